@@ -11,7 +11,7 @@ PREFIX  ?= /usr/local
 
 CSTD      = -std=c99
 WARN      = -Wall -Wextra $(WERROR)
-CPPFLAGS += -D_POSIX_C_SOURCE=200809L -Irobot -Igenerated
+CPPFLAGS += -D_POSIX_C_SOURCE=200809L -I.
 ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) -MMD -MP
 LDLIBS_BASE = -lm
 

@@ -2,8 +2,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include "cli_common.h"
-#include "param_file.h"
+#include "cli/cli_common.h"
+#include "robot/param_file.h"
 
 void cli_usage(const char *usage)
 {

@@ -5,8 +5,8 @@
 #define CLI_COMMON_H
 
 #include <stdio.h>
-#include "kinematics.h"
-#include "robot_param.h"
+#include "robot/kinematics.h"
+#include "robot/robot_param.h"
 
 /* Exit statuses of the tool. */
 #define CLI_EXIT_OK 0

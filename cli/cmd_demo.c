@@ -4,10 +4,10 @@
  * their peak acceleration and joint speeds. Human-readable text, not for parsing. */
 #include <math.h>
 #include <stdio.h>
-#include "cli_common.h"
-#include "delta_commands.h"
-#include "kinematics.h"
-#include "path.h"
+#include "cli/cli_common.h"
+#include "cli/delta_commands.h"
+#include "robot/kinematics.h"
+#include "robot/path.h"
 
 #define DEMO_DT 4e-4 /* s, task class #1 of the thesis (8.2) */
 

@@ -2,9 +2,9 @@
  * arm-side theta, dtheta, ddtheta of the four axes, as one line of JSON with 17 digits.
  * No answer (unreachable, singular, shaft out of range): exit status 2, one line on stderr. */
 #include <stdio.h>
-#include "cli_common.h"
-#include "delta_commands.h"
-#include "dynamics.h"
+#include "cli/cli_common.h"
+#include "cli/delta_commands.h"
+#include "robot/dynamics.h"
 
 int cmd_id(int argc, char **argv)
 {

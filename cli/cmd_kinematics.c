@@ -2,9 +2,9 @@
  * numbers with 17 significant digits so the output can be checked as tightly as the
  * library. No solution: exit status 2 and one line on stderr naming the arm. */
 #include <stdio.h>
-#include "cli_common.h"
-#include "delta_commands.h"
-#include "kinematics.h"
+#include "cli/cli_common.h"
+#include "cli/delta_commands.h"
+#include "robot/kinematics.h"
 
 int cmd_fk(int argc, char **argv)
 {

@@ -4,9 +4,9 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
-#include "cli_common.h"
-#include "delta_commands.h"
-#include "param_file.h"
+#include "cli/cli_common.h"
+#include "cli/delta_commands.h"
+#include "robot/param_file.h"
 
 static const char *usage = "params write FILE | params check FILE [--params FILE]";
 

@@ -9,10 +9,10 @@
  * so must every sampled point of the line between them. Refused: exit status 2 and one
  * line on stderr naming the point and the reason. */
 #include <stdio.h>
-#include "cli_common.h"
-#include "delta_commands.h"
-#include "kinematics.h"
-#include "path.h"
+#include "cli/cli_common.h"
+#include "cli/delta_commands.h"
+#include "robot/kinematics.h"
+#include "robot/path.h"
 
 static const char *usage = "path X0 Y0 Z0 X1 Y1 Z1 ACC DT [--params FILE]";
 

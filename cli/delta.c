@@ -2,8 +2,8 @@
  * dynamics of the Delta robot on the same C code the PLC tasks run. */
 #include <stdio.h>
 #include <string.h>
-#include "cli_common.h"
-#include "delta_commands.h"
+#include "cli/cli_common.h"
+#include "cli/delta_commands.h"
 
 typedef struct DeltaCommand {
     const char *name;

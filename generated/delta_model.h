@@ -37,7 +37,7 @@
 #ifndef DELTA_MODEL_H
 #define DELTA_MODEL_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 #define GEN_NQ 7 /* redundant coordinates */
 #define GEN_NC 3 /* closure constraints */

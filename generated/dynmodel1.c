@@ -17,7 +17,7 @@
  * shared/MODEL.md. Do not edit: change codegen/ and regenerate.
  * Uses only math.h, allocates nothing, keeps no state. */
 #include <math.h>
-#include "dynmodel1.h"
+#include "generated/dynmodel1.h"
 
 /* dynmodel1_step -- one explicit Euler step of the index-reduced DAE
  * Inputs:  P  the parameter set (read at run time, never cached)

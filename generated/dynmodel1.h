@@ -17,7 +17,7 @@
 #ifndef DYNMODEL1_H
 #define DYNMODEL1_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 
 /* dynmodel1_step -- one explicit Euler step of the index-reduced DAE

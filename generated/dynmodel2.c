@@ -11,7 +11,7 @@
  * shared/MODEL.md. Do not edit: change codegen/ and regenerate.
  * Uses only math.h, allocates nothing, keeps no state. */
 #include <math.h>
-#include "dynmodel2.h"
+#include "generated/dynmodel2.h"
 
 /* dynmodel2_project -- one Newton step of p onto the position constraints
  * Inputs:  P  the parameter set (read at run time, never cached)

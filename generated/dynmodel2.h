@@ -11,7 +11,7 @@
 #ifndef DYNMODEL2_H
 #define DYNMODEL2_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 
 /* dynmodel2_project -- one Newton step of p onto the position constraints

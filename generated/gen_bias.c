@@ -8,7 +8,7 @@
  * shared/MODEL.md. Do not edit: change codegen/ and regenerate.
  * Uses only math.h, allocates nothing, keeps no state. */
 #include <math.h>
-#include "delta_model.h"
+#include "generated/delta_model.h"
 
 /* gen_bias -- bias h(q, qd): Coriolis, centrifugal and gravity terms
  * Inputs:  P  the parameter set (read at run time, never cached)

@@ -11,7 +11,7 @@
  * shared/MODEL.md. Do not edit: change codegen/ and regenerate.
  * Uses only math.h, allocates nothing, keeps no state. */
 #include <math.h>
-#include "delta_model.h"
+#include "generated/delta_model.h"
 
 /* gen_constraint -- closure constraints and their Jacobian
  * Inputs:  P  the parameter set (read at run time, never cached)

@@ -9,7 +9,7 @@
  * shared/MODEL.md. Do not edit: change codegen/ and regenerate.
  * Uses only math.h, allocates nothing, keeps no state. */
 #include <math.h>
-#include "delta_model.h"
+#include "generated/delta_model.h"
 
 /* gen_exact_inverse -- exact inverse dynamics, arm side (no integration)
  * Inputs:  P  the parameter set (read at run time, never cached)

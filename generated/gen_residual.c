@@ -8,7 +8,7 @@
  * shared/MODEL.md. Do not edit: change codegen/ and regenerate.
  * Uses only math.h, allocates nothing, keeps no state. */
 #include <math.h>
-#include "delta_model.h"
+#include "generated/delta_model.h"
 
 /* gen_residual -- M(q) qdd + h(q, qd) in one pass (inverse dynamics)
  * Inputs:  P  the parameter set (read at run time, never cached)

@@ -10,7 +10,7 @@
  * shared/MODEL.md. Do not edit: change codegen/ and regenerate.
  * Uses only math.h, allocates nothing, keeps no state. */
 #include <math.h>
-#include "initial.h"
+#include "generated/initial.h"
 
 /* initial_rest -- static equilibrium: reaction forces and holding torques
  * Inputs:  P  the parameter set (read at run time, never cached)

@@ -10,7 +10,7 @@
 #ifndef INITIAL_H
 #define INITIAL_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 
 /* initial_rest -- static equilibrium: reaction forces and holding torques

@@ -13,7 +13,7 @@
  * shared/MODEL.md. Do not edit: change codegen/ and regenerate.
  * Uses only math.h, allocates nothing, keeps no state. */
 #include <math.h>
-#include "jacobian.h"
+#include "generated/jacobian.h"
 
 /* jacobian_velocity -- plate velocity dp = J dtheta and the Jacobian J
  * Inputs:  P  the parameter set (read at run time, never cached)

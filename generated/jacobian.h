@@ -13,7 +13,7 @@
 #ifndef JACOBIAN_H
 #define JACOBIAN_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 
 /* jacobian_velocity -- plate velocity dp = J dtheta and the Jacobian J

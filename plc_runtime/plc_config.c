@@ -1,7 +1,7 @@
 /* plc_config.c -- reads and writes the task configuration file and holds the shipped
  * default (Figure 8.1). The parser is line based so every error names its line; checks that
  * need the whole file (tick multiples, programs in no class) run after the last line. */
-#include "plc_config.h"
+#include "plc_runtime/plc_config.h"
 
 #include <ctype.h>
 #include <errno.h>

@@ -8,7 +8,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "plc_api.h"
+#include "plc_runtime/plc_api.h"
 
 #define PLC_CLASS_COUNT 8
 #define PLC_MAX_PROGRAMS 64          /* program instances in one configuration */

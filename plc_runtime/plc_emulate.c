@@ -5,7 +5,7 @@
  * Semantics of B&R's tolerance: cycle k is released at (k-1)*cycle, starts no earlier than
  * the end of cycle k-1 (an overrun delays the next start), and is a cycle-time violation if
  * it is still running, or not even started, at release + cycle + tolerance. */
-#include "plc_emulate.h"
+#include "plc_runtime/plc_emulate.h"
 
 #include <string.h>
 

@@ -4,8 +4,8 @@
 #ifndef PLC_EMULATE_H
 #define PLC_EMULATE_H
 
-#include "plc_runtime.h"
-#include "plc_trace.h"
+#include "plc_runtime/plc_runtime.h"
+#include "plc_runtime/plc_trace.h"
 
 /* Run after plc_runtime_init. trace may be NULL. Returns 0 (the run ended at a limit or in
  * service mode); the profile and violation records are in rt. */

@@ -1,7 +1,7 @@
 /* plc_image.c -- process variables and their consistent hand-over between task classes.
  * Single writer per producer buffer, so a preempted writer never blocks a reader: the reader
  * always finds one complete buffer. Retries are bounded (cyclic code has no unbounded loop). */
-#include "plc_image.h"
+#include "plc_runtime/plc_image.h"
 
 #include <stdio.h>
 #include <string.h>

@@ -6,7 +6,7 @@
 
 #include <stdint.h>
 
-#include "plc_api.h"
+#include "plc_runtime/plc_api.h"
 
 #define PLC_PV_MAX 512
 #define PLC_PRODUCERS 9          /* eight task classes + the non-cyclic world */

@@ -1,10 +1,10 @@
 /* plc_load.c -- the synthetic load program. On the emulated target it reports its cost;
  * in real time it burns that much CPU time on the host. */
-#include "plc_load.h"
+#include "plc_runtime/plc_load.h"
 
 #include <string.h>
 
-#include "plc_clock.h"
+#include "plc_runtime/plc_clock.h"
 
 static uint32_t xorshift32(uint32_t *s)
 {

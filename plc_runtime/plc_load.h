@@ -6,8 +6,8 @@
 
 #include <stdint.h>
 
-#include "plc_api.h"
-#include "plc_config.h"
+#include "plc_runtime/plc_api.h"
+#include "plc_runtime/plc_config.h"
 
 typedef struct PlcLoadState {
     PlcLoadSpec spec;

@@ -1,5 +1,5 @@
 /* plc_log.c -- single-producer / single-consumer ring buffer of log messages. */
-#include "plc_log.h"
+#include "plc_runtime/plc_log.h"
 
 PlcLogEntry *plc_log_ring_reserve(PlcLogRing *r)
 {

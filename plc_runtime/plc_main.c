@@ -8,10 +8,10 @@
 #include <string.h>
 #include <time.h>
 
-#include "plc_emulate.h"
-#include "plc_rt.h"
-#include "plc_runtime.h"
-#include "plc_trace.h"
+#include "plc_runtime/plc_emulate.h"
+#include "plc_runtime/plc_rt.h"
+#include "plc_runtime/plc_runtime.h"
+#include "plc_runtime/plc_trace.h"
 
 /* The application (tasks/) provides a strong plc_app_register that registers its programs;
  * linked without it, the runtime has only the synthetic load programs of the configuration. */

@@ -1,9 +1,9 @@
 /* plc_profile.c -- prints the profile of a run as a table and writes it as JSON. */
-#include "plc_profile.h"
+#include "plc_runtime/plc_profile.h"
 
 #include <string.h>
 
-#include "plc_runtime.h"
+#include "plc_runtime/plc_runtime.h"
 
 int64_t plc_hist_percentile_us(const PlcClassProfile *p, double q)
 {

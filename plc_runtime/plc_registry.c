@@ -2,7 +2,7 @@
  * registration is start-up work, the cyclic path only sees the resolved instances. */
 #include <string.h>
 
-#include "plc_runtime.h"
+#include "plc_runtime/plc_runtime.h"
 
 #define REGISTRY_MAX 128
 

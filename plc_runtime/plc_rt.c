@@ -1,8 +1,8 @@
 /* plc_rt.c -- the real-time scheduler: class threads, the watchdog and the supervising
  * main loop (non-real-time CPU: drains logs, enters service mode, watches the limits). */
 #define _GNU_SOURCE
-#include "plc_rt.h"
-#include "plc_clock.h"
+#include "plc_runtime/plc_rt.h"
+#include "plc_runtime/plc_clock.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -5,8 +5,8 @@
 #ifndef PLC_RT_H
 #define PLC_RT_H
 
-#include "plc_runtime.h"
-#include "plc_trace.h"
+#include "plc_runtime/plc_runtime.h"
+#include "plc_runtime/plc_trace.h"
 
 typedef struct PlcRtReport {
     int realtime;           /* 1: SCHED_FIFO threads; 0: ordinary threads */

@@ -1,14 +1,14 @@
 /* plc_runtime.c -- the runtime object: resolves the configured programs, runs init and exit,
  * executes one cycle of a task class with its consistent input/output copy, computes the
  * emulated cost of each program, and records cycle-time violations and service mode. */
-#include "plc_runtime.h"
+#include "plc_runtime/plc_runtime.h"
 
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "plc_clock.h"
+#include "plc_runtime/plc_clock.h"
 
 int plc_runtime_missing_programs(const PlcConfig *cfg, char *out, size_t len)
 {

@@ -9,12 +9,12 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "plc_api.h"
-#include "plc_config.h"
-#include "plc_image.h"
-#include "plc_load.h"
-#include "plc_log.h"
-#include "plc_profile.h"
+#include "plc_runtime/plc_api.h"
+#include "plc_runtime/plc_config.h"
+#include "plc_runtime/plc_image.h"
+#include "plc_runtime/plc_load.h"
+#include "plc_runtime/plc_log.h"
+#include "plc_runtime/plc_profile.h"
 
 #define PLC_MAX_VIOLATION_RECORDS 256
 #define PLC_MAX_SAFE_STOP 8

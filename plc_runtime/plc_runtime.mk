@@ -6,7 +6,7 @@ PLC_LIB := $(BUILD)/lib/libplc.a
 PLC_BIN := $(BUILD)/bin/plc
 LIBS += $(PLC_LIB)
 BINS += $(PLC_BIN)
-CPPFLAGS += -Iplc_runtime
+
 TEST_LDLIBS += -lpthread
 # The application's objects (tasks/) that define plc_app_register(); appended by tasks.mk.
 PLC_APP_OBJS ?=

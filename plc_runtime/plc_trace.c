@@ -1,5 +1,5 @@
 /* plc_trace.c -- writes the Chrome trace-event JSON file of a run. */
-#include "plc_trace.h"
+#include "plc_runtime/plc_trace.h"
 
 #include <errno.h>
 #include <stdlib.h>

@@ -8,7 +8,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "plc_config.h"
+#include "plc_runtime/plc_config.h"
 
 typedef struct PlcVcdChange { int64_t t; uint32_t seq; int var; int value; } PlcVcdChange;
 

@@ -4,10 +4,10 @@
  * eliminated through the plate rows of Lagrange's equations (one 3x3 inverse). */
 #include <math.h>
 #include <stddef.h>
-#include "delta_model.h"
-#include "dynamics.h"
-#include "finite.h"
-#include "kinematics.h"
+#include "generated/delta_model.h"
+#include "robot/dynamics.h"
+#include "robot/finite.h"
+#include "robot/kinematics.h"
 
 /* dPhi/dp has rows 2 d_i^T with |d_i| = l3, so det/(2 l3)^3 is the volume spanned by the
  * three unit forearm directions: >= 0.29 in the default workspace, >= 0.065 anywhere in the

@@ -5,7 +5,7 @@
 #ifndef DYNAMICS_H
 #define DYNAMICS_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 typedef enum DynStatus {
     DYN_OK = 0,

@@ -4,14 +4,14 @@
  * checks, the bounded Newton loop (CONITER, CONTOL), the divergence bound and the status. */
 #include <math.h>
 #include <string.h>
-#include "dynamics.h"
-#include "dynmodel.h"
-#include "dynmodel1.h"
-#include "dynmodel2.h"
-#include "finite.h"
-#include "initial.h"
-#include "jacobian.h"
-#include "kinematics.h"
+#include "robot/dynamics.h"
+#include "robot/dynmodel.h"
+#include "generated/dynmodel1.h"
+#include "generated/dynmodel2.h"
+#include "robot/finite.h"
+#include "generated/initial.h"
+#include "generated/jacobian.h"
+#include "robot/kinematics.h"
 
 /* cond = det Φ_p / Π|rows| (the volume of the three unit forearm directions) below this:
  * singular. Rows have length 2·l3, so this is the exact model's (robot/dynamics.c)

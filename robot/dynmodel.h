@@ -20,7 +20,7 @@
 #ifndef DYNMODEL_H
 #define DYNMODEL_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 typedef enum DynModelStatus {
     DYNMODEL_OK = 0,

@@ -11,7 +11,7 @@ DYNMODEL_BENCH := $(BUILD)/bench/bench_dynmodel
 
 $(DYNMODEL_FIGURES) $(DYNMODEL_BENCH): $(BUILD)/bench/%: tests/bench/%.c $(LIBS) | $(SETUP_DEB)
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) -Itests $(ALL_CFLAGS) -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(SUNDIALS_LDLIBS) $(LDLIBS_BASE)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(SUNDIALS_LDLIBS) $(LDLIBS_BASE)
 
 .PHONY: figures bench-dynmodel
 figures: $(SETUP) $(DYNMODEL_FIGURES)

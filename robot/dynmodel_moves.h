@@ -5,8 +5,8 @@
 #ifndef DYNMODEL_MOVES_H
 #define DYNMODEL_MOVES_H
 
-#include "robot_param.h"
-#include "path.h"
+#include "robot/robot_param.h"
+#include "robot/path.h"
 
 typedef enum DynMoveId {
     DYN_MOVE_REST = 0,  /* hold home */

@@ -1,6 +1,6 @@
 /* finite.c -- robot_all_finite(), shared by kinematics, dynamics and the dynamic models. */
 #include <math.h>
-#include "finite.h"
+#include "robot/finite.h"
 
 int robot_all_finite(const double *v, int n)
 {

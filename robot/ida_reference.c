@@ -8,8 +8,8 @@
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunlinsol/sunlinsol_dense.h>
-#include "ida_reference.h"
-#include "dynmodel1.h"
+#include "robot/ida_reference.h"
+#include "generated/dynmodel1.h"
 
 #define NY 9
 

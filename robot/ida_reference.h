@@ -14,8 +14,8 @@
 #ifndef IDA_REFERENCE_H
 #define IDA_REFERENCE_H
 
-#include "robot_param.h"
-#include "dynmodel.h"
+#include "robot/robot_param.h"
+#include "robot/dynmodel.h"
 
 /* θ, θ̇, θ̈ of the four axes at time t; returns 0, or nonzero when t is outside the
  * motion (IDA then retries a smaller step or fails). */

@@ -4,8 +4,8 @@
  * shoulder; the elbow offset l4r just rotates that circle by phi = atan2(l4r, l4). */
 #include <math.h>
 #include <stddef.h>
-#include "finite.h"
-#include "kinematics.h"
+#include "robot/finite.h"
+#include "robot/kinematics.h"
 
 #define KIN_TWO_PI_3 2.0943951023931954923 /* 2*pi/3 */
 #define KIN_PI 3.14159265358979323846

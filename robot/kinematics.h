@@ -4,7 +4,7 @@
 #ifndef KINEMATICS_H
 #define KINEMATICS_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 typedef enum KinStatus {
     KIN_OK = 0,

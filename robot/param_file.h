@@ -4,7 +4,7 @@
 #ifndef PARAM_FILE_H
 #define PARAM_FILE_H
 
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 typedef struct ParamError {
     char field[64];     /* offending field ("section.name"), "" when not field-specific */

@@ -5,8 +5,8 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-#include "kinematics.h"
-#include "param_file.h"
+#include "robot/kinematics.h"
+#include "robot/param_file.h"
 
 #define PV_PI 3.14159265358979323846
 

@@ -1,7 +1,7 @@
 /* path.c -- what the path generators share: status texts and the PathSegment dispatch
  * that lets the sampler and the PLC's Main task treat a move and the jogs alike. */
 #include <stddef.h>
-#include "path_internal.h"
+#include "robot/path_internal.h"
 
 const char *path_status_str(PathStatus s)
 {

@@ -3,8 +3,8 @@
 #define PATH_INTERNAL_H
 
 #include <math.h>
-#include "finite.h"
-#include "path.h"
+#include "robot/finite.h"
+#include "robot/path.h"
 
 #define PATH_SQRT3 1.7320508075688772935274463
 #define PATH_PI 3.14159265358979323846264338

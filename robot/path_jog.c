@@ -2,7 +2,7 @@
  * or of the angular velocity around a circle in the zx-plane, continued at constant
  * speed after the change. The position is the exact integral of the velocity profile. */
 #include <stddef.h>
-#include "path_internal.h"
+#include "robot/path_internal.h"
 
 PathStatus path_line_jog_init(PathLineJog *j, const double p0[3], const double dir[3],
                               double vs, double vf, double acc, PathProfile profile)

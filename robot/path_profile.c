@@ -1,7 +1,7 @@
 /* path_profile.c -- the velocity change of thesis 5.2 (cubic) and its jerk-continuous
  * quintic variant: speed, acceleration, jerk and the exactly integrated distance. */
 #include <stddef.h>
-#include "path_internal.h"
+#include "robot/path_internal.h"
 
 /* Peak |V'|·tf/|Δv| of each shape g(τ), reached at τ = 1/2: cubic 6τ(1-τ) -> 3/2,
  * quintic 30τ²(1-τ)² -> 15/8. tf = factor·|Δv|/Acc. */

@@ -1,7 +1,7 @@
 /* path_ptp.c -- the quintic point-to-point move of thesis 5.1: rest to rest along the
  * straight line in the time-optimal end time for a maximum acceleration (5.1.1). */
 #include <stddef.h>
-#include "path_internal.h"
+#include "robot/path_internal.h"
 
 PathStatus path_ptp_end_time(double d, double acc, double *tf)
 {

@@ -1,7 +1,7 @@
 /* path_sampler.c -- steps a path at the cycle time: rows at t = 0, dt, 2dt, ... and a
  * last row exactly at the end time, as the 0.4 ms task class of the PLC consumes them. */
 #include <stddef.h>
-#include "path_internal.h"
+#include "robot/path_internal.h"
 
 PathStatus path_sampler_init_span(PathSampler *s, const PathSegment *seg, double dt,
                                   double t_end)

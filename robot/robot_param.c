@@ -2,7 +2,7 @@
  * The table is the single list of fields: file I/O, validation, HMI and DDS walk it. */
 #include <stddef.h>
 #include <string.h>
-#include "robot_param.h"
+#include "robot/robot_param.h"
 
 void robot_param_default(RobotParameter *p)
 {

@@ -7,4 +7,4 @@ TEST_LDLIBS += -lcmocka -linih -lpthread
 
 $(BUILD)/tests/%: tests/%.c $(LIBS) | $(SETUP_DEB)
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) -Itests $(ALL_CFLAGS) -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(TEST_LDLIBS) $(LDLIBS_BASE)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(TEST_LDLIBS) $(LDLIBS_BASE)

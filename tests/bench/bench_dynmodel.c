@@ -9,9 +9,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "dynamics.h"
-#include "dynmodel.h"
-#include "ida_reference.h"
+#include "robot/dynamics.h"
+#include "robot/dynmodel.h"
+#include "robot/ida_reference.h"
 
 #define BENCH_H 0.4e-3 /* s, task class #1 */
 #define BENCH_WARMUP 200

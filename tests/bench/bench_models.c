@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "dynamics.h"
+#include "robot/dynamics.h"
 
 #define BENCH_STATES 64
 

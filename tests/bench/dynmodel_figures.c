@@ -5,7 +5,7 @@
  * the default divergence bound stops an unstabilised DynModel1.
  * Run by `make figures` (BUILD=... as usual). Not a test: it prints, it does not judge. */
 #include <stdio.h>
-#include "dynmodel/dynmodel_study.h"
+#include "tests/dynmodel/dynmodel_study.h"
 
 static const double steps[2] = {0.4e-3, 3.2e-3};
 

@@ -44,7 +44,7 @@ def test_every_generated_file_says_so():
 
 
 def test_generated_c_uses_only_math_h():
-    own_headers = {'"%s"' % h.name for h in GENERATED.glob("*.h")} | {'"robot_param.h"'}
+    own_headers = {'"generated/%s"' % h.name for h in GENERATED.glob("*.h")} | {'"robot/robot_param.h"'}
     for p in GENERATED.glob("*.[ch]"):
         includes = [line.split(None, 1)[1] for line in p.read_text().splitlines()
                     if line.startswith("#include")]

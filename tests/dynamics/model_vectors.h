@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "tolerance.h"
+#include "tests/dynamics/tolerance.h"
 
 #define MV_MAX 32
 #define MV_PATH_DEFAULT "../shared/vectors/model-vectors.json"

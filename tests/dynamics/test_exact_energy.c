@@ -1,10 +1,10 @@
 /* test_exact_energy.c -- the exact model conserves energy: along random smooth trajectories
  * the motor power sum tau_m,i * dtheta_m,i equals dE/dt of the total energy (friction off);
  * and the generated exact dE/dt agrees with a finite difference of the generated energy. */
-#include "model_vectors.h"
-#include "delta_model.h"
-#include "dynamics.h"
-#include "trajectory.h"
+#include "tests/dynamics/model_vectors.h"
+#include "generated/delta_model.h"
+#include "robot/dynamics.h"
+#include "tests/dynamics/trajectory.h"
 
 #define N_TRAJ 6
 #define N_SAMPLES 40

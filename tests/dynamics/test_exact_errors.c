@@ -1,8 +1,8 @@
 /* test_exact_errors.c -- the friction option and every status of the exact model: bad
  * inputs, parameters outside the model's range, unreachable and singular poses. A failing
  * call returns its status and leaves the torques untouched (never NaN torques). */
-#include "model_vectors.h"
-#include "dynamics.h"
+#include "tests/dynamics/model_vectors.h"
+#include "robot/dynamics.h"
 
 static const double zero[4] = {0.0, 0.0, 0.0, 0.0};
 

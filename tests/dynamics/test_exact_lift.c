@@ -1,11 +1,11 @@
 /* test_exact_lift.c -- the state the exact model lifts theta to is consistent: the plate
  * centre closes all three arms, its velocity and acceleration satisfy the velocity and
  * acceleration constraints, and it agrees with robot/kinematics.c (FK and the Jacobian). */
-#include "model_vectors.h"
-#include "delta_model.h"
-#include "dynamics.h"
-#include "kinematics.h"
-#include "trajectory.h"
+#include "tests/dynamics/model_vectors.h"
+#include "generated/delta_model.h"
+#include "robot/dynamics.h"
+#include "robot/kinematics.h"
+#include "tests/dynamics/trajectory.h"
 
 #define N_STATES 80
 

@@ -1,8 +1,8 @@
 /* test_exact_vectors.c -- the exact model against the MODEL.md test vectors (an independent
  * implementation of the page, default parameters) and the static holding torques at home. */
-#include "model_vectors.h"
-#include "dynamics.h"
-#include "kinematics.h"
+#include "tests/dynamics/model_vectors.h"
+#include "robot/dynamics.h"
+#include "robot/kinematics.h"
 
 /* MODEL.md: "a correct implementation matches them to 1e-9 relative". Relative to the
  * vector's largest torque, since single components may be ~0 (axis 4 at rest). */

@@ -1,10 +1,10 @@
 /* test_theta_model.c -- the reduced model in theta that the plant integrates:
  * M_theta symmetric positive definite, M_theta ddtheta + b equal to the inverse dynamics,
  * and the 7x7 mass matrix consistent with the generated kinetic energy. */
-#include "model_vectors.h"
-#include "delta_model.h"
-#include "dynamics.h"
-#include "trajectory.h"
+#include "tests/dynamics/model_vectors.h"
+#include "generated/delta_model.h"
+#include "robot/dynamics.h"
+#include "tests/dynamics/trajectory.h"
 
 #define N_STATES 60
 

@@ -5,8 +5,8 @@
 
 #include <stdio.h>
 #include <string.h>
-#include "dynamics/tolerance.h"
-#include "dynmodel_study.h"
+#include "tests/dynamics/tolerance.h"
+#include "tests/dynmodel/dynmodel_study.h"
 
 static const double check_zero[4] = {0.0, 0.0, 0.0, 0.0};
 

@@ -7,10 +7,10 @@
 
 #include <math.h>
 #include <string.h>
-#include "dynamics.h"
-#include "dynmodel.h"
-#include "dynmodel_moves.h"
-#include "ida_reference.h"
+#include "robot/dynamics.h"
+#include "robot/dynmodel.h"
+#include "robot/dynmodel_moves.h"
+#include "robot/ida_reference.h"
 
 typedef struct DynStudy {
     double err_max;   /* N m, max over cycles and axes of |tau - tau_exact| */

@@ -3,7 +3,7 @@
  * thesis moves within the measured bounds and of first order in the step, the drift of
  * the unstabilised residual and its removal by Baumgarte, divergence detection, and every
  * error status (never a NaN torque). */
-#include "dynmodel_check.h"
+#include "tests/dynmodel/dynmodel_check.h"
 
 static DynModelConfig config(double h)
 {

@@ -3,7 +3,7 @@
  * at rest, |Phi| < CONTOL after every cycle of every reference move at 0.4 and 3.2 ms,
  * the torque error that CONTOL implies, CONITER and CONTOL honoured at run time, and the
  * error statuses (never a NaN torque). */
-#include "dynmodel_check.h"
+#include "tests/dynmodel/dynmodel_check.h"
 
 static void test_rest_holds_exact_torque(void **state)
 {

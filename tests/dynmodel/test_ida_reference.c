@@ -3,7 +3,7 @@
  * robot/ida_reference.h) solved by SUNDIALS IDA at tight tolerance along the four thesis
  * reference moves agrees with the exact model (closed-form kinematics, no integration) to
  * 1e-6 of the move's peak torque; and the harness reports its failures. */
-#include "dynmodel_check.h"
+#include "tests/dynmodel/dynmodel_check.h"
 
 /* The issue's criterion: 1e-6 relative in torque, relative to the peak |tau| of the move
  * (a sample-wise ratio would be meaningless where a torque crosses zero). */

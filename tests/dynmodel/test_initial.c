@@ -3,11 +3,11 @@
  * the physics (symmetry, the principle of virtual work on the model's potential energy,
  * the static force balance of the plate) and against the hand-written kinematics; the
  * state after a parameter edit; every error status. */
-#include "dynmodel_check.h"
-#include "delta_model.h"
-#include "initial.h"
-#include "jacobian.h"
-#include "kinematics.h"
+#include "tests/dynmodel/dynmodel_check.h"
+#include "generated/delta_model.h"
+#include "generated/initial.h"
+#include "generated/jacobian.h"
+#include "robot/kinematics.h"
 
 /* |Phi| of a polished pose: Phi = |d|^2 - l3^2 with l3^2 = 0.64 m^2 has an ulp of 1.1e-16;
  * a handful of roundings in |d|^2 stay below 1e-15, 1e-14 leaves a decade of margin. */

@@ -6,7 +6,7 @@
 #include <string.h>
 #include <setjmp.h>
 #include <cmocka.h>
-#include "kinematics.h"
+#include "robot/kinematics.h"
 
 /* shared/vectors/model-vectors.json, "kinematics": independent implementation of
  * MODEL.md with the default parameters; MODEL.md says a correct one matches to 1e-9. */

@@ -4,8 +4,8 @@
 #define PATH_CHECK_H
 
 #include <string.h>
-#include "dynamics/tolerance.h"
-#include "path.h"
+#include "tests/dynamics/tolerance.h"
+#include "robot/path.h"
 
 #define EPS 2.220446049250313e-16
 

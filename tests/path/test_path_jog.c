@@ -1,7 +1,7 @@
 /* test_path_jog.c -- the velocity changes of thesis 5.2 (cubic) and the jerk-continuous
  * quintic, the line jog and the circle jog in the zx-plane (thesis 5.3), the speed
  * change from a running jog, and every error status of these functions. */
-#include "path_check.h"
+#include "tests/path/path_check.h"
 
 static const PathProfile profiles[] = {PATH_PROFILE_CUBIC, PATH_PROFILE_QUINTIC};
 

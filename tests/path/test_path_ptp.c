@@ -1,7 +1,7 @@
 /* test_path_ptp.c -- the quintic point-to-point move (thesis 5.1, 5.1.1): the
  * time-optimal end time, the peak acceleration, boundary conditions, velocity and
  * acceleration as derivatives, the straight line, and every error status. */
-#include "path_check.h"
+#include "tests/path/path_check.h"
 
 typedef struct Move {
     double p0[3], p1[3], acc;

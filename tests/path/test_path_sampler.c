@@ -1,6 +1,6 @@
 /* test_path_sampler.c -- the sampler (rows at t = k·dt, the last one exactly at the end
  * time), the PathSegment dispatch, the status texts, and their error statuses. */
-#include "path_check.h"
+#include "tests/path/path_check.h"
 
 static PathSegment ptp_segment(const double p0[3], const double p1[3], double acc)
 {

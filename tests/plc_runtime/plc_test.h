@@ -4,7 +4,7 @@
 #ifndef PLC_TEST_H
 #define PLC_TEST_H
 
-#include "plc_runtime.h"
+#include "plc_runtime/plc_runtime.h"
 
 /* Parse text into *cfg and create the runtime; any error fails the test, naming it. */
 static inline PlcRuntime *plc_test_create(PlcConfig *cfg, const char *text, int emulated,

@@ -1,7 +1,7 @@
 /* test_plc_api.c -- the public PLC API as an application program sees it: the program part
  * below includes nothing but plc_api.h (as tasks/ must), then the harness checks the API's
  * explicit error returns. */
-#include "plc_api.h"
+#include "plc_runtime/plc_api.h"
 
 /* ---- application side: only plc_api.h ---- */
 static int pv_set, pv_ref, late_declare_rc, late_stop_rc, write_rc;
@@ -39,9 +39,9 @@ static const PlcProgram AXIS_00 = {"Axis_00", axis_init, axis_cyclic, 0, 0};
 
 #include <cmocka.h>
 
-#include "plc_emulate.h"
-#include "plc_runtime.h"
-#include "plc_test.h"
+#include "plc_runtime/plc_emulate.h"
+#include "plc_runtime/plc_runtime.h"
+#include "tests/plc_runtime/plc_test.h"
 
 static void test_program_against_the_api(void **state)
 {

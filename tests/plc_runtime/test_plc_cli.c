@@ -16,7 +16,7 @@
 
 #include <cmocka.h>
 
-#include "plc_rt_lock.h"
+#include "tests/plc_runtime/plc_rt_lock.h"
 
 static char plc[512];
 static char out[1 << 16];

@@ -9,8 +9,8 @@
 
 #include <cmocka.h>
 
-#include "plc_config.h"
-#include "plc_runtime.h"
+#include "plc_runtime/plc_config.h"
+#include "plc_runtime/plc_runtime.h"
 
 static PlcConfig cfg;
 static char err[512];

@@ -14,9 +14,9 @@
 
 #include <cmocka.h>
 
-#include "plc_emulate.h"
-#include "plc_runtime.h"
-#include "plc_test.h"
+#include "plc_runtime/plc_emulate.h"
+#include "plc_runtime/plc_runtime.h"
+#include "tests/plc_runtime/plc_test.h"
 
 #define US 1000LL
 #define MS 1000000LL

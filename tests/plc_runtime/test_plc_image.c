@@ -12,7 +12,7 @@
 
 #include <cmocka.h>
 
-#include "plc_image.h"
+#include "plc_runtime/plc_image.h"
 
 static PlcPvTable table;
 

@@ -21,10 +21,10 @@
 
 #include <cmocka.h>
 
-#include "plc_rt.h"
-#include "plc_rt_lock.h"
-#include "plc_runtime.h"
-#include "plc_test.h"
+#include "plc_runtime/plc_rt.h"
+#include "tests/plc_runtime/plc_rt_lock.h"
+#include "plc_runtime/plc_runtime.h"
+#include "tests/plc_runtime/plc_test.h"
 
 #define MS 1000000LL
 

@@ -33,6 +33,7 @@ all: $(SETUP) binaries
 include robot/robot.mk
 -include generated/generated.mk
 -include codegen/codegen.mk
+include tasks/tasks.mk
 -include plc_runtime/plc_runtime.mk
 include cli/cli.mk
 include tests/tests.mk

@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "common/parse_error.h"
 #include "plc_runtime/plc_api.h"
 
 #define PLC_CLASS_COUNT 8
@@ -15,6 +16,8 @@
 #define PLC_MAX_CLASS_PROGRAMS 32    /* programs in one task class */
 #define PLC_MAX_FAULTS 16
 #define PLC_ERR_MAX 256
+#define PLC_CONFIG_LINE_MAX 1023     /* characters of one line of the file */
+#define PLC_CONFIG_FILE_MAX 1048575  /* bytes of the file: a table is a few kB, more is a mistake */
 
 typedef enum { PLC_REACT_LOG = 0, PLC_REACT_SERVICE = 1 } PlcReaction;
 typedef enum { PLC_COST_FIXED = 0, PLC_COST_MEASURED = 1, PLC_COST_REPORTED = 2 } PlcCostModel;
@@ -60,9 +63,10 @@ typedef struct PlcFault {
 } PlcFault;
 
 typedef struct PlcConfig {
-    char source[256];            /* file name, or "default (Figure 8.1)" */
+    char source[256];            /* the file it was read from */
     int64_t tick_ns;             /* system tick: every cycle time is a multiple of it */
     PlcReaction reaction;
+    PlcReaction failure_reaction;
     PlcCostModel cost_model;
     int64_t default_cost_ns;     /* fixed cost of a program without its own */
     double cpu_factor;           /* target time = host time * cpu_factor ("measured") */
@@ -77,12 +81,14 @@ typedef struct PlcConfig {
     int nfaults;
 } PlcConfig;
 
-/* Fill cfg with the shipped default: Figure 8.1 of the thesis. */
-void plc_config_default(PlcConfig *cfg);
-/* Parse a configuration text / file. 0 on success; else -1 and err = "FILE:LINE: reason". */
-int plc_config_parse_string(PlcConfig *cfg, const char *text, const char *source,
-                            char *err, size_t errlen);
-int plc_config_parse_file(PlcConfig *cfg, const char *path, char *err, size_t errlen);
+/* Fill cfg with an empty table (no class defined) and the [system] defaults. */
+void plc_config_clear(PlcConfig *cfg);
+/* Parse a configuration text (source: its name in errors) / file (plc_config_parse.c, on
+ * libinih). 0 on success; else -1 and *err (may be NULL) says where, which and why:
+ * file, line, section ("class 1"), key, code, reason; parse_error_text makes it the line
+ * "FILE:LINE: reason". A file must be a regular file of at most PLC_CONFIG_FILE_MAX bytes. */
+int plc_config_parse_string(PlcConfig *cfg, const char *text, const char *source, ParseError *err);
+int plc_config_parse_file(PlcConfig *cfg, const char *path, ParseError *err);
 /* Add a fault from the command line, "PROGRAM:EXTRA_US:K..L" (or K for one cycle). */
 int plc_config_add_fault(PlcConfig *cfg, const char *spec, char *err, size_t errlen);
 /* Write cfg in the file format (plc_config_parse_string reads it back). */
@@ -91,6 +97,8 @@ void plc_config_write(FILE *f, const PlcConfig *cfg);
 int plc_valid_program_name(const char *s);
 /* Index of a program instance by name, or -1. */
 int plc_config_find_program(const PlcConfig *cfg, const char *name);
+/* Index of the program instance NAME, added (in no class yet) if new; -1 if the table is full. */
+int plc_config_add_program(PlcConfig *cfg, const char *name);
 /* Effective SCHED_FIFO priority / CPU of class index c. */
 int plc_config_class_priority(const PlcConfig *cfg, int c);
 int plc_config_class_cpu(const PlcConfig *cfg, int c);
@@ -107,6 +115,9 @@ int plc_parse_reaction(const char *s, PlcReaction *out);
 int plc_parse_cost_model(const char *s, PlcCostModel *out);
 const char *plc_reaction_name(PlcReaction r);
 const char *plc_cost_model_name(PlcCostModel m);
+
+/* Parse cycles "K" or "K..L" (1 <= K <= L). 0 on success, -1. */
+int plc_parse_cycles(const char *text, uint64_t *first, uint64_t *last);
 
 /* Parse "400us", "0.4 ms", "1 s", "250ns" into ns (0..PLC_DURATION_MAX_NS). 0 on success. */
 int plc_parse_duration(const char *text, int64_t *ns);

@@ -1,6 +1,6 @@
 /* plc_main.c -- build/bin/plc, the soft-PLC executable: `plc run` executes the task
  * configuration in real time or on the emulated X20CP1486 timeline; `plc check` validates a
- * configuration; `plc config` prints the default (Figure 8.1); `plc programs` lists programs. */
+ * configuration; `plc config` prints the table in force; `plc programs` lists programs. */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -8,14 +8,24 @@
 #include <string.h>
 #include <time.h>
 
+#include "plc_runtime/plc_app.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
 #include "plc_runtime/plc_trace.h"
 
-/* The application (tasks/) provides a strong plc_app_register that registers its programs;
- * linked without it, the runtime has only the synthetic load programs of the configuration. */
-__attribute__((weak)) int plc_app_register(void) { return 0; }
+/* The task table without --config: $PLC_CONFIG, else the application's table at the path
+ * the build gave (tasks/tasks.mk: the source tree's tasks/tasks.cfg; `make install`: the
+ * installed $(SYSCONFDIR)/plc/plc.cfg). */
+#ifndef PLC_DEFAULT_CONFIG
+#error "PLC_DEFAULT_CONFIG must name the default task table (set by plc_runtime/plc_runtime.mk)"
+#endif
+
+static const char *default_config(void)
+{
+    const char *env = getenv("PLC_CONFIG");
+    return env && *env ? env : PLC_DEFAULT_CONFIG;
+}
 
 static volatile sig_atomic_t stop_requested;
 static void on_signal(int sig) { (void)sig; stop_requested = 1; }
@@ -40,8 +50,9 @@ static void usage(FILE *f)
           "               [--reaction log|service] [--cost-model fixed|reported|measured]\n"
           "               [--cpu-factor F] [--stub-missing] [--quiet]\n"
           "       plc check [--config FILE] [--stub-missing]\n"
-          "       plc config          print the default task configuration (Figure 8.1)\n"
+          "       plc config          print the task table in force without --config\n"
           "       plc programs        list the registered programs\n"
+          "without --config: $PLC_CONFIG, else the application's table " PLC_DEFAULT_CONFIG "\n"
           "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n",
           f);
 }
@@ -144,18 +155,23 @@ static int parse_options(int argc, char **argv, Options *o)
     return 0;
 }
 
+/* Read the task table at path; 0, or 1 after the message "plc: FILE:LINE: reason". */
+static int read_config(const char *path, PlcConfig *cfg)
+{
+    ParseError perr;
+    char text[PARSE_ERROR_TEXT_MAX];
+    if (plc_config_parse_file(cfg, path, &perr) == 0)
+        return 0;
+    fprintf(stderr, "plc: %s\n", parse_error_text(&perr, text, sizeof text));
+    return 1;
+}
+
 /* Load the configuration and apply the command-line overrides. */
 static int load_config(const Options *o, PlcConfig *cfg)
 {
     char err[PLC_ERR_MAX + 64];
-    if (o->config) {
-        if (plc_config_parse_file(cfg, o->config, err, sizeof err) != 0) {
-            fprintf(stderr, "plc: %s\n", err);
-            return 1;
-        }
-    } else {
-        plc_config_default(cfg);
-    }
+    if (read_config(o->config ? o->config : default_config(), cfg))
+        return 1;
     for (int i = 0; i < o->nfaults; i++)
         if (plc_config_add_fault(cfg, o->faults[i], err, sizeof err) != 0) {
             fprintf(stderr, "plc: %s\n", err);
@@ -177,10 +193,9 @@ static PlcRuntime *make_runtime(const Options *o, PlcConfig *cfg)
     if (load_config(o, cfg))
         return NULL;
     if (!o->config && !o->stub_missing && plc_runtime_missing_programs(cfg, missing, sizeof missing)) {
-        fprintf(stderr, "plc: the default task table (Figure 8.1) names programs that are not "
-                "registered: %s.\nplc: the robot application (tasks/) is not linked into this "
-                "build; use --config FILE (e.g. plc_runtime/examples/load.cfg) or --stub-missing "
-                "to run them as empty programs\n", missing);
+        fprintf(stderr, "plc: the default task table %s names programs that are not "
+                "registered: %s.\nplc: the robot application (tasks/) does not register them yet; use --config FILE (e.g. plc_runtime/examples/load.cfg) or --stub-missing "
+                "to run them as empty programs\n", cfg->source, missing);
         return NULL;
     }
     PlcRuntime *rt = plc_runtime_create_ex(cfg, o->emulate, o->stub_missing, err, sizeof err);
@@ -332,7 +347,8 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "config") == 0 && argc == 2) {
         PlcConfig cfg;
-        plc_config_default(&cfg);
+        if (read_config(default_config(), &cfg))
+            return 1;
         plc_config_write(stdout, &cfg);
         return 0;
     }

@@ -8,19 +8,33 @@ LIBS += $(PLC_LIB)
 BINS += $(PLC_BIN)
 
 TEST_LDLIBS += -lpthread
-# The application's objects (tasks/) that define plc_app_register(); appended by tasks.mk.
+# The application (tasks/tasks.mk, included before this file): PLC_APP_OBJS, the objects
+# that define plc_app_register() (plc_runtime/plc_app.h), PLC_APP_LIBS its archives, and
+# PLC_APP_CONFIG / PLC_DEFAULT_CONFIG its task table in the source tree.
 PLC_APP_OBJS ?=
 PLC_APP_LIBS ?=
+PLC_LDLIBS = -lpthread -linih $(LDLIBS_BASE)
 
 $(PLC_LIB): $(PLC_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-$(PLC_BIN): $(BUILD)/obj/plc_runtime/plc_main.o $(PLC_APP_OBJS) $(PLC_LIB) $(PLC_APP_LIBS)
+# plc reads the task table at a path fixed when plc_main.c is compiled (PLC_DEFAULT_CONFIG;
+# $PLC_CONFIG and --config override it). A stamp file holding the path recompiles
+# plc_main.c when the path changes: it is rewritten only then.
+PLC_MAIN_OBJ := $(BUILD)/obj/plc_runtime/plc_main.o
+$(PLC_MAIN_OBJ): CPPFLAGS += -DPLC_DEFAULT_CONFIG='"$(PLC_DEFAULT_CONFIG)"'
+$(PLC_MAIN_OBJ): $(BUILD)/obj/plc_runtime/plc_main.config-path
+$(BUILD)/obj/plc_runtime/plc_main.config-path: plc-path-force
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) -o $@ $(BUILD)/obj/plc_runtime/plc_main.o $(PLC_APP_OBJS) \
-	    -Wl,--start-group $(PLC_APP_LIBS) $(PLC_LIB) -Wl,--end-group -lpthread $(LDLIBS_BASE)
+	@[ "$$(cat $@ 2>/dev/null)" = '$(PLC_DEFAULT_CONFIG)' ] || echo '$(PLC_DEFAULT_CONFIG)' > $@
+.PHONY: plc-path-force
+
+$(PLC_BIN): $(PLC_MAIN_OBJ) $(PLC_APP_OBJS) $(PLC_LIB) $(PLC_APP_LIBS)
+	@mkdir -p $(@D)
+	$(CC) $(ALL_CFLAGS) -o $@ $(PLC_MAIN_OBJ) $(PLC_APP_OBJS) \
+	    -Wl,--start-group $(PLC_APP_LIBS) $(PLC_LIB) -Wl,--end-group $(PLC_LDLIBS)
 
 # make bench: cyclictest vs class #1, and the emulation speed (PLC_BENCH_SECONDS per run).
 PLC_BENCH_SECONDS ?= 5
@@ -30,22 +44,34 @@ BENCH_TARGETS += plc-bench
 plc-bench: $(PLC_BIN)
 	plc_runtime/bench/bench.sh $(PLC_BIN) $(PLC_BENCH_SECONDS) $(PLC_BENCH_ROUNDS)
 
-# make install PREFIX=... [DESTDIR=...]: the binary, the default configuration (Figure 8.1,
-# written by `plc config`), the example load configuration, the README and a systemd unit.
+# make install PREFIX=... [DESTDIR=...]: the binary, the application's task table
+# (PLC_APP_CONFIG as $(SYSCONFDIR)/plc/plc.cfg, an existing one kept), the example load
+# configuration, the README and a systemd unit. The installed plc is linked apart, its
+# plc_main.c compiled with the installed table as PLC_DEFAULT_CONFIG.
 SYSCONFDIR ?= $(PREFIX)/etc
 PLC_DOCDIR ?= $(PREFIX)/share/doc/plc
 PLC_UNITDIR ?= $(PREFIX)/lib/systemd/system
+PLC_INSTALL_CONFIG = $(SYSCONFDIR)/plc/plc.cfg
+PLC_INSTALL_DIR := $(BUILD)/install
+$(PLC_INSTALL_DIR)/plc_main.config-path: plc-path-force
+	@mkdir -p $(@D)
+	@[ "$$(cat $@ 2>/dev/null)" = '$(PLC_INSTALL_CONFIG)' ] || echo '$(PLC_INSTALL_CONFIG)' > $@
+$(PLC_INSTALL_DIR)/plc_main.o: plc_runtime/plc_main.c $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
+	$(CC) $(CPPFLAGS) -DPLC_DEFAULT_CONFIG='"$(PLC_INSTALL_CONFIG)"' $(ALL_CFLAGS) -c $< -o $@
+$(PLC_INSTALL_DIR)/plc: $(PLC_INSTALL_DIR)/plc_main.o $(PLC_APP_OBJS) $(PLC_LIB) $(PLC_APP_LIBS)
+	$(CC) $(ALL_CFLAGS) -o $@ $< $(PLC_APP_OBJS) \
+	    -Wl,--start-group $(PLC_APP_LIBS) $(PLC_LIB) -Wl,--end-group $(PLC_LDLIBS)
 install: plc-install
 .PHONY: plc-install
-plc-install: $(PLC_BIN)
+plc-install: $(PLC_INSTALL_DIR)/plc
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(SYSCONFDIR)/plc $(DESTDIR)$(PLC_DOCDIR)/examples \
 	    $(DESTDIR)$(PLC_UNITDIR)
-	install -m 755 $(PLC_BIN) $(DESTDIR)$(PREFIX)/bin/plc
-	@if [ -e $(DESTDIR)$(SYSCONFDIR)/plc/plc.cfg ]; then \
-	    echo "keeping existing $(DESTDIR)$(SYSCONFDIR)/plc/plc.cfg"; \
+	install -m 755 $(PLC_INSTALL_DIR)/plc $(DESTDIR)$(PREFIX)/bin/plc
+	@if [ -e $(DESTDIR)$(PLC_INSTALL_CONFIG) ]; then \
+	    echo "keeping existing $(DESTDIR)$(PLC_INSTALL_CONFIG)"; \
 	else \
-	    $(PLC_BIN) config > $(DESTDIR)$(SYSCONFDIR)/plc/plc.cfg; \
-	    echo "installed default configuration $(DESTDIR)$(SYSCONFDIR)/plc/plc.cfg"; \
+	    install -m 644 $(PLC_APP_CONFIG) $(DESTDIR)$(PLC_INSTALL_CONFIG); \
+	    echo "installed the task table $(PLC_APP_CONFIG) as $(DESTDIR)$(PLC_INSTALL_CONFIG)"; \
 	fi
 	install -m 644 plc_runtime/examples/load.cfg $(DESTDIR)$(PLC_DOCDIR)/examples/load.cfg
 	install -m 644 plc_runtime/README.md $(DESTDIR)$(PLC_DOCDIR)/README.md

@@ -10,9 +10,10 @@
 static inline PlcRuntime *plc_test_create(PlcConfig *cfg, const char *text, int emulated,
                                           int stub_missing)
 {
-    char err[PLC_ERR_MAX + 128];
-    if (plc_config_parse_string(cfg, text, "test.cfg", err, sizeof err) != 0)
-        fail_msg("config: %s", err);
+    char err[PARSE_ERROR_TEXT_MAX];
+    ParseError perr;
+    if (plc_config_parse_string(cfg, text, "test.cfg", &perr) != 0)
+        fail_msg("config: %s", parse_error_text(&perr, err, sizeof err));
     PlcRuntime *rt = plc_runtime_create_ex(cfg, emulated, stub_missing, err, sizeof err);
     if (!rt)
         fail_msg("create: %s", err);

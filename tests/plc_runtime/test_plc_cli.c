@@ -1,5 +1,5 @@
-/* test_plc_cli.c -- the plc executable as an engineer uses it: the default table names its
- * missing programs, bad options and files exit 1 with a message, emulated runs write the
+/* test_plc_cli.c -- the plc executable as an engineer uses it: the application's table
+ * (tasks/tasks.cfg) is found without --config and names its missing programs, bad options and files exit 1 with a message, emulated runs write the
  * profile and trace, an injected fault makes the run exit 2, SIGTERM stops cleanly. */
 #define _GNU_SOURCE
 #include <setjmp.h>
@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <cmocka.h>
+#include <limits.h>
 
 #include "tests/plc_runtime/plc_rt_lock.h"
 
@@ -70,12 +71,44 @@ static void write_file(const char *path, const char *text)
 static void test_default_table_names_missing_programs(void **state)
 {
     (void)state;
-    assert_int_equal(run("run --cycles 10"), 1);
-    expect_out("not registered: AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Jacobian1, "
-               "Initial, ErrorHandling, NeWmoving, NewDynamic");
+    /* Without --config: the application's table, at the source-tree path the build gave
+     * (run from elsewhere, so a path relative to the working directory would not do). */
+    char cmd[700], abs[PATH_MAX];
+    assert_non_null(realpath(plc, abs));
+    assert_true(snprintf(cmd, sizeof cmd, "cd /tmp && %s run --cycles 10 2>&1", abs) <
+                (int)sizeof cmd);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    out[fread(out, 1, sizeof out - 1, p)] = '\0';
+    int st = pclose(p);
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 1);
+    expect_out("/tasks/tasks.cfg names programs that are not registered: AxisConfig, Main1, "
+               "Axis_00, Axis_01, Axis_02, Jacobian1, Initial, ErrorHandling, NeWmoving, "
+               "NewDynamic");
+    /* `plc config`: the table in force, as the file format, naming its file. */
     assert_int_equal(run("config"), 0);
+    expect_out("/tasks/tasks.cfg)\n[system]\n");
     expect_out("programs = AxisConfig, Main1, Axis_00");
     expect_out("cycle = 62.4 ms");
+    expect_out("failure_reaction = log\n");
+    /* $PLC_CONFIG overrides the build's path, --config overrides both. */
+    assert_int_equal(run("check --config plc_runtime/examples/load.cfg"), 0);
+    char env[700];
+    assert_true(snprintf(env, sizeof env, "PLC_CONFIG=plc_runtime/examples/load.cfg %s", plc) <
+                (int)sizeof plc);
+    char saved[512];
+    memcpy(saved, plc, sizeof saved);
+    memcpy(plc, env, sizeof plc);
+    int rc = run("check");
+    expect_out("task configuration: plc_runtime/examples/load.cfg");
+    assert_int_equal(run("config"), 0);
+    expect_out("(source: plc_runtime/examples/load.cfg)");
+    assert_true(snprintf(plc, sizeof plc, "PLC_CONFIG=/nonexistent.cfg %s", saved) <
+                (int)sizeof plc);
+    assert_int_equal(run("run"), 1);
+    expect_out("plc: /nonexistent.cfg: cannot open: No such file or directory");
+    memcpy(plc, saved, sizeof saved);
+    assert_int_equal(rc, 0);
 }
 
 static void test_bad_options_and_files(void **state)
@@ -120,6 +153,8 @@ static void test_bad_options_and_files(void **state)
     expect_out("--profile /nonexistent/p.json: cannot write");
     assert_int_equal(run("run --config /nonexistent/plc.cfg"), 1);
     expect_out("/nonexistent/plc.cfg: cannot open");
+    assert_int_equal(run("check --config /tmp"), 1); /* once "file larger than 1048575 bytes" */
+    expect_out("plc: /tmp: not a regular file (a directory)\n");
     write_file("/tmp/plc_cli_bad.cfg", "[class 1]\ncycle = 0.4 ms\ntolerance = 0 ms\n"
                                        "programs = Ghost\n");
     assert_int_equal(run("run --config /tmp/plc_cli_bad.cfg --emulate x20cp1486"), 1);
@@ -259,13 +294,34 @@ static void test_make_install(void **state)
     slurp("/tmp/plc_inst/lib/systemd/system/plc.service");
     expect_out("ExecStart=/tmp/plc_inst/bin/plc run --config /tmp/plc_inst/etc/plc/plc.cfg");
     expect_out("LimitRTPRIO=99");
+    /* The application's table, installed as it is in the source tree (comments and all). */
+    static char shipped[1 << 14];
+    slurp("tasks/tasks.cfg");
+    memcpy(shipped, out, sizeof shipped);
     slurp("/tmp/plc_inst/etc/plc/plc.cfg");
+    assert_string_equal(out, shipped);
     expect_out("cycle = 62.4 ms");
     assert_int_equal(access("/tmp/plc_inst/share/doc/plc/examples/load.cfg", R_OK), 0);
     /* The installed default is the Figure 8.1 table: valid, waiting for the application. */
     assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg --stub-missing"), 0);
     assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg"), 1);
     expect_out("unknown program 'AxisConfig' in class 1");
+    /* The installed plc reads the installed table without --config, not the source tree's. */
+    char saved[512];
+    memcpy(saved, plc, sizeof saved);
+    snprintf(plc, sizeof plc, "/tmp/plc_inst/bin/plc");
+    int rc = run("run");
+    expect_out("plc: the default task table /tmp/plc_inst/etc/plc/plc.cfg names programs that "
+               "are not registered: AxisConfig,");
+    memcpy(plc, saved, sizeof saved);
+    assert_int_equal(rc, 1);
+    /* A second install keeps the table the user edited. */
+    write_file("/tmp/plc_inst/etc/plc/plc.cfg", "# edited\n");
+    snprintf(cmd, sizeof cmd, "make -s BUILD=%s plc-install PREFIX=/tmp/plc_inst > /dev/null 2>&1",
+             build ? build : "build");
+    assert_int_equal(system(cmd), 0);
+    slurp("/tmp/plc_inst/etc/plc/plc.cfg");
+    assert_string_equal(out, "# edited\n");
     assert_int_equal(system("rm -rf /tmp/plc_inst"), 0);
 }
 

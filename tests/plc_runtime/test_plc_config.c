@@ -1,11 +1,14 @@
-/* test_plc_config.c -- the task configuration: the shipped Figure 8.1 default, a valid
- * file, the round trip through the writer, and every configuration error with its line. */
+/* test_plc_config.c -- the task configuration: the application's Figure 8.1 table
+ * (tasks/tasks.cfg), a valid file, the round trip through the writer, and every
+ * configuration error with its file, line, section, key and reason. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -13,17 +16,30 @@
 #include "plc_runtime/plc_runtime.h"
 
 static PlcConfig cfg;
-static char err[512];
+static char err[PARSE_ERROR_TEXT_MAX];
+static ParseError perr;
 
-static void test_default_is_figure_8_1(void **state)
+/* The robot application's table, read from the source tree (the tests run from the
+ * repository root, as tests/run_tests.sh does). */
+#define APP_TABLE "tasks/tasks.cfg"
+
+static void load_app_table(PlcConfig *c)
+{
+    if (plc_config_parse_file(c, APP_TABLE, &perr) != 0)
+        fail_msg("%s", parse_error_text(&perr, err, sizeof err));
+}
+
+static void test_app_table_is_figure_8_1(void **state)
 {
     (void)state;
-    plc_config_default(&cfg);
+    load_app_table(&cfg);
     static const int64_t cycle_us[8] = {400, 3200, 3200, 100000, 62400, 500000, 1000000, 500000};
     for (int c = 0; c < 8; c++) {
         assert_true(cfg.cls[c].defined);
         assert_int_equal(cfg.cls[c].cycle_ns, cycle_us[c] * 1000);
         assert_int_equal(cfg.cls[c].cycle_ns % cfg.tick_ns, 0);
+        /* The stated assumption: the thesis gives no tolerances, tolerance = cycle time. */
+        assert_int_equal(cfg.cls[c].tolerance_ns, cfg.cls[c].cycle_ns);
     }
     static const char *const class1[] = {"AxisConfig", "Main1",     "Axis_00", "Axis_01",
                                          "Axis_02",    "Jacobian1", "Initial", "ErrorHandling"};
@@ -41,6 +57,9 @@ static void test_default_is_figure_8_1(void **state)
     assert_true(plc_config_class_priority(&cfg, 0) > plc_config_class_priority(&cfg, 7));
     assert_int_equal(plc_config_class_cpu(&cfg, 0), 1);
     assert_int_equal(cfg.nonrt_cpu, 0);
+    assert_int_equal(cfg.reaction, PLC_REACT_SERVICE);
+    assert_int_equal(cfg.failure_reaction, PLC_REACT_LOG);
+    assert_int_equal(cfg.tick_ns, 400000); /* the X20CP1486's 0.4 ms, class #1's cycle */
 }
 
 static const char *GOOD =
@@ -48,6 +67,7 @@ static const char *GOOD =
     "[system]\n"
     "tick = 200 us\n"
     "reaction = log ; trailing comment\n"
+    "failure_reaction = service # the other comment\n"
     "cost_model = fixed\n"
     "cost = 7 us\n"
     "cpu_factor = 12.3456789012345\n"
@@ -77,9 +97,11 @@ static const char *GOOD =
 static void test_parse_good(void **state)
 {
     (void)state;
-    assert_int_equal(plc_config_parse_string(&cfg, GOOD, "good.cfg", err, sizeof err), 0);
+    assert_int_equal(plc_config_parse_string(&cfg, GOOD, "good.cfg", &perr), 0);
+    assert_int_equal(perr.code, PARSE_OK);
     assert_int_equal(cfg.tick_ns, 200000);
     assert_int_equal(cfg.reaction, PLC_REACT_LOG);
+    assert_int_equal(cfg.failure_reaction, PLC_REACT_SERVICE);
     assert_int_equal(cfg.cost_model, PLC_COST_FIXED);
     assert_int_equal(cfg.default_cost_ns, 7000);
     assert_true(cfg.cpu_factor == 12.3456789012345);
@@ -110,11 +132,11 @@ static void test_round_trip(void **state)
     (void)state;
     static char text[8192];
     PlcConfig back;
-    assert_int_equal(plc_config_parse_string(&cfg, GOOD, "good.cfg", err, sizeof err), 0);
+    assert_int_equal(plc_config_parse_string(&cfg, GOOD, "good.cfg", &perr), 0);
     FILE *f = fmemopen(text, sizeof text, "w");
     plc_config_write(f, &cfg);
     fclose(f);
-    assert_int_equal(plc_config_parse_string(&back, text, "written", err, sizeof err), 0);
+    assert_int_equal(plc_config_parse_string(&back, text, "written", &perr), 0);
     snprintf(back.source, sizeof back.source, "%s", cfg.source);
     /* The program table may differ only in ref/section line numbers. */
     for (int i = 0; i < back.nprograms; i++) {
@@ -126,23 +148,30 @@ static void test_round_trip(void **state)
     back.fault[0].line = cfg.fault[0].line;
     assert_memory_equal(&back, &cfg, sizeof cfg);
 
-    plc_config_default(&cfg);
+    load_app_table(&cfg);
     f = fmemopen(text, sizeof text, "w");
     plc_config_write(f, &cfg);
     fclose(f);
-    assert_int_equal(plc_config_parse_string(&back, text, "default", err, sizeof err), 0);
+    assert_int_equal(plc_config_parse_string(&back, text, "written", &perr), 0);
     for (int c = 0; c < 8; c++) {
         assert_int_equal(back.cls[c].cycle_ns, cfg.cls[c].cycle_ns);
+        assert_int_equal(back.cls[c].tolerance_ns, cfg.cls[c].tolerance_ns);
         assert_int_equal(back.cls[c].nprograms, cfg.cls[c].nprograms);
     }
+    assert_int_equal(back.failure_reaction, cfg.failure_reaction);
 }
 
-/* Each bad file must be refused naming its file, line and the reason. */
+/* Each bad file must be refused naming its file, line and the reason (in the text the
+ * edge prints, "FILE:LINE: reason"). */
 static void expect_error(const char *text, const char *where, const char *reason)
 {
-    assert_int_equal(plc_config_parse_string(&cfg, text, "bad.cfg", err, sizeof err), -1);
+    memset(&perr, 0, sizeof perr);
+    assert_int_equal(plc_config_parse_string(&cfg, text, "bad.cfg", &perr), -1);
+    parse_error_text(&perr, err, sizeof err);
     if (strstr(err, where) == NULL || strstr(err, reason) == NULL)
         fail_msg("error '%s' lacks '%s' / '%s'", err, where, reason);
+    assert_true(perr.code != PARSE_OK);
+    assert_string_equal(perr.file, "bad.cfg");
 }
 
 #define CLASS1 "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
@@ -242,7 +271,36 @@ static void test_more_errors(void **state)
     expect_error(text, "bad.cfg:1:", "line too long (at most 1023 characters)");
 }
 
-/* Files: a NUL byte (not text) and a file too large for the parser's buffer. */
+/* Parse the file at path; its error as text in err. */
+static int parse_path(const char *path)
+{
+    memset(&perr, 0, sizeof perr);
+    int rc = plc_config_parse_file(&cfg, path, &perr);
+    parse_error_text(&perr, err, sizeof err);
+    return rc;
+}
+
+/* A valid table padded with comment lines to exactly size bytes. */
+static void write_padded(const char *path, long size)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    long n = fputs(CLASS1, f) >= 0 ? (long)strlen(CLASS1) : 0;
+    while (size - n >= 16) {
+        fputs("# a long file..\n", f);
+        n += 16;
+    }
+    for (; n < size - 1; n++)
+        fputc('#', f);
+    if (n < size)
+        fputc('\n', f);
+    fclose(f);
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    assert_int_equal(st.st_size, size);
+}
+
+/* Files: a NUL byte (not text), the size limit on both sides, what cannot be opened. */
 static void test_file_errors(void **state)
 {
     (void)state;
@@ -251,18 +309,82 @@ static void test_file_errors(void **state)
     assert_non_null(f);
     fwrite(CLASS1 "\0", 1, sizeof CLASS1, f);
     fclose(f);
-    assert_int_equal(plc_config_parse_file(&cfg, path, err, sizeof err), -1);
-    assert_non_null(strstr(err, "contains a NUL byte (not a text file)"));
-    f = fopen(path, "wb");
-    assert_non_null(f);
-    for (int i = 0; i < (1 << 20) / 16 + 1; i++)
-        fputs("# a long file..\n", f);
-    fclose(f);
-    assert_int_equal(plc_config_parse_file(&cfg, path, err, sizeof err), -1);
-    assert_non_null(strstr(err, "file larger than 1048575 bytes"));
+    assert_int_equal(parse_path(path), -1);
+    assert_non_null(strstr(err, "plc_test_config_file.cfg:4: contains a NUL byte (not a text file)"));
+    assert_int_equal(perr.code, PARSE_ERR_SYNTAX);
+    /* PLC_CONFIG_FILE_MAX (1048575) bytes are read; one byte more is refused. */
+    write_padded(path, PLC_CONFIG_FILE_MAX);
+    if (parse_path(path) != 0)
+        fail_msg("a file of exactly %d bytes: %s", PLC_CONFIG_FILE_MAX, err);
+    write_padded(path, PLC_CONFIG_FILE_MAX + 1L);
+    assert_int_equal(parse_path(path), -1);
+    assert_non_null(strstr(err, "plc_test_config_file.cfg: file larger than 1048575 bytes"));
+    assert_int_equal(perr.code, PARSE_ERR_IO);
+    assert_int_equal(perr.line, 0);
     remove(path);
-    assert_int_equal(plc_config_parse_file(&cfg, path, err, sizeof err), -1);
+    assert_int_equal(parse_path(path), -1);
     assert_non_null(strstr(err, "plc_test_config_file.cfg: cannot open"));
+    assert_int_equal(perr.code, PARSE_ERR_IO);
+}
+
+/* What is not a regular file is refused with what it is: a directory (once "file larger
+ * than 1048575 bytes"), a FIFO (once a read that waited forever for a writer). */
+static void test_not_a_regular_file(void **state)
+{
+    (void)state;
+    assert_int_equal(parse_path("/tmp"), -1);
+    assert_string_equal(err, "/tmp: not a regular file (a directory)");
+    assert_int_equal(perr.code, PARSE_ERR_IO);
+    const char *fifo = "/tmp/plc_test_config.fifo";
+    remove(fifo);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(parse_path(fifo), -1);
+    assert_string_equal(err, "/tmp/plc_test_config.fifo: not a regular file (a FIFO)");
+    remove(fifo);
+    assert_int_equal(parse_path("/dev/null"), -1);
+    assert_string_equal(err, "/dev/null: not a regular file (a device)");
+}
+
+/* Every refusal carries where (file, line), which (section, key) and why (a code), not only
+ * the text: the edge (plc, an HMI) can point at the field. */
+static void expect_fields(const char *text, int line, const char *section, const char *key,
+                          ParseErrorCode code)
+{
+    memset(&perr, 0, sizeof perr);
+    assert_int_equal(plc_config_parse_string(&cfg, text, "s.cfg", &perr), -1);
+    if (perr.line != line || strcmp(perr.section, section) != 0 || strcmp(perr.key, key) != 0 ||
+        perr.code != code || strcmp(perr.file, "s.cfg") != 0)
+        fail_msg("expected s.cfg:%d [%s] '%s' %s, got %s:%d [%s] '%s' %s: %s", line, section, key,
+                 parse_error_code_name(code), perr.file, perr.line, perr.section, perr.key,
+                 parse_error_code_name(perr.code), perr.reason);
+}
+
+static void test_structured_errors(void **state)
+{
+    (void)state;
+    expect_fields("[system]\ntick = 400\n", 2, "system", "tick", PARSE_ERR_VALUE);
+    expect_fields("[system]\nfailure_reaction = reboot\n", 2, "system", "failure_reaction",
+                  PARSE_ERR_VALUE);
+    expect_fields(CLASS1 "cycle_time = 1 ms\n", 4, "class 1", "cycle_time", PARSE_ERR_UNKNOWN);
+    expect_fields(CLASS1 "cycle = 0.8 ms\n", 4, "class 1", "cycle", PARSE_ERR_DUPLICATE);
+    expect_fields("[class 1]\ntolerance = 0 ms\n", 1, "class 1", "cycle", PARSE_ERR_MISSING);
+    expect_fields("[class 1]\ncycle = 0.5 ms\ntolerance = 0 ms\n", 1, "class 1", "cycle",
+                  PARSE_ERR_INVALID);
+    expect_fields("[clas 1]\n", 1, "clas 1", "", PARSE_ERR_UNKNOWN);
+    expect_fields(CLASS1 "programs\n", 4, "class 1", "", PARSE_ERR_SYNTAX);
+    expect_fields(CLASS1 "programs: A\n", 4, "class 1", "", PARSE_ERR_SYNTAX);
+    expect_fields(CLASS1 "programs = A\n[fault]\nprogram = A\nextra = 1 us\n", 5, "fault",
+                  "cycles", PARSE_ERR_MISSING);
+    expect_fields(CLASS1 "programs = A\n[program A]\nspike = 1 ms\n", 5, "program A",
+                  "spike_every", PARSE_ERR_MISSING);
+    expect_fields(CLASS1 "[class 2]\ncycle = 0.8 ms\ntolerance = 0 ms\npriority = 95\n", 4,
+                  "class 2", "priority", PARSE_ERR_INVALID);
+    /* The reason alone, without the location (the text is made at the edge). */
+    assert_string_equal(perr.reason, "priority 95 of class 2 is not below the 90 of class 1 "
+                                     "(task classes are in priority order, #1 highest)");
+    assert_string_equal(parse_error_text(&perr, err, sizeof err),
+                        "s.cfg:4: priority 95 of class 2 is not below the 90 of class 1 "
+                        "(task classes are in priority order, #1 highest)");
 }
 
 static void test_unknown_program_refused_at_start(void **state)
@@ -270,7 +392,7 @@ static void test_unknown_program_refused_at_start(void **state)
     (void)state;
     plc_registry_clear();
     assert_int_equal(plc_config_parse_string(&cfg, CLASS1 "\nprograms = Known, Nobody\n", "u.cfg",
-                                             err, sizeof err), 0);
+                                             &perr), 0);
     PlcProgram known = {"Known", NULL, NULL, NULL, NULL};
     assert_int_equal(plc_register_program(&known), PLC_OK);
     assert_int_equal(plc_register_program(&known), PLC_ERR_DUPLICATE);
@@ -282,7 +404,7 @@ static void test_unknown_program_refused_at_start(void **state)
     assert_string_equal(missing, "Nobody");
     /* A registered program may not also be a synthetic load (the stand-in would win). */
     assert_int_equal(plc_config_parse_string(&cfg, CLASS1 "programs = Known\n[program Known]\n"
-                                             "busy = 5 us\n", "u.cfg", err, sizeof err), 0);
+                                             "busy = 5 us\n", "u.cfg", &perr), 0);
     assert_null(plc_runtime_create(&cfg, 1, err, sizeof err));
     assert_non_null(strstr(err, "u.cfg:5: program 'Known' is registered by the application and "
                                 "also configured as a synthetic load"));
@@ -304,7 +426,7 @@ static void test_durations_and_faults(void **state)
     char b[32];
     assert_string_equal(plc_format_duration(400000, b, sizeof b), "0.4 ms");
     assert_string_equal(plc_format_duration(62400000, b, sizeof b), "62.4 ms");
-    plc_config_default(&cfg);
+    load_app_table(&cfg);
     assert_int_equal(plc_config_add_fault(&cfg, "Main1:500:1000..1002", err, sizeof err), 0);
     assert_int_equal(cfg.fault[0].extra_ns, 500000);
     assert_int_equal(cfg.fault[0].first, 1000);
@@ -331,12 +453,14 @@ static void test_durations_and_faults(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_default_is_figure_8_1),
+        cmocka_unit_test(test_app_table_is_figure_8_1),
         cmocka_unit_test(test_parse_good),
         cmocka_unit_test(test_round_trip),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_more_errors),
         cmocka_unit_test(test_file_errors),
+        cmocka_unit_test(test_not_a_regular_file),
+        cmocka_unit_test(test_structured_errors),
         cmocka_unit_test(test_unknown_program_refused_at_start),
         cmocka_unit_test(test_durations_and_faults),
     };

@@ -267,7 +267,8 @@ static PlcRuntime *figure81_with_fault(PlcReaction reaction, FILE *log)
     plc_registry_clear();
     reg("ErrorHandling", eh_init, eh_cyclic, NULL, NULL);
     safe_stops = eh_cycles = 0;
-    plc_config_default(&cfg);
+    ParseError perr;
+    assert_int_equal(plc_config_parse_file(&cfg, "tasks/tasks.cfg", &perr), 0); /* Figure 8.1 */
     cfg.reaction = reaction;
     /* Class #1 costs 8 x 10 us; +800 us on cycle 1000 ends it 880 us after its release,
      * past cycle + tolerance (800 us). */
@@ -444,7 +445,7 @@ static void test_load_program(void **state)
 static size_t run_to_trace(const char *path, char *buf, size_t len)
 {
     PlcConfig c;
-    assert_int_equal(plc_config_parse_file(&c, "plc_runtime/examples/load.cfg", err, sizeof err), 0);
+    assert_int_equal(plc_config_parse_file(&c, "plc_runtime/examples/load.cfg", NULL), 0);
     assert_int_equal(plc_config_add_fault(&c, "Motion:900:50", err, sizeof err), 0);
     c.reaction = PLC_REACT_LOG;
     PlcRuntime *rt = plc_runtime_create(&c, 1, err, sizeof err);

@@ -1,0 +1,585 @@
+/* plc_config_parse.c -- reads the task configuration file with libinih. The line reader
+ * handed to inih counts lines, cuts '#'/';' comments and takes the section headers itself
+ * (so empty and repeated sections are seen); inih splits and trims 'key = value'. Checks
+ * that need the whole file (tick multiples, programs in no class) run after the last line.
+ * Every refusal is a ParseError (file, line, section, key, code, reason). */
+#include "plc_runtime/plc_config.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <ini.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define PLC_CONFIG_MAX_KEYS 32 /* distinct keys remembered per section (duplicate check) */
+
+typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT } SectionKind;
+
+typedef struct Parser {
+    PlcConfig *cfg;
+    const char *source;
+    const char *text;       /* the text being read: a string ... */
+    FILE *file;             /* ... or an open file */
+    long bytes;             /* read so far from file */
+    int line;               /* line last handed to inih */
+    int failed;
+    SectionKind sec;
+    int index;              /* class index, program index or fault index */
+    char section[PARSE_ERROR_NAME_MAX]; /* current section as written: "class 1", "fault" */
+    char seen[PLC_CONFIG_MAX_KEYS][24]; /* keys seen in the current section */
+    int nseen;
+    int system_seen;
+    int program_section_seen[PLC_MAX_PROGRAMS];
+    ParseError *err;
+} Parser;
+
+static int fail(Parser *p, ParseErrorCode code, int line, const char *section, const char *key,
+                const char *fmt, ...) PARSE_PRINTF(6, 7);
+static int fail(Parser *p, ParseErrorCode code, int line, const char *section, const char *key,
+                const char *fmt, ...)
+{
+    char reason[PARSE_ERROR_REASON_MAX];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(reason, sizeof reason, fmt, ap);
+    va_end(ap);
+    parse_error_set(p->err, code, p->source, line, section, key, "%s", reason);
+    p->failed = 1;
+    return -1;
+}
+
+/* In the current section, on the current line. */
+#define FAIL(p, code, key, ...) fail((p), (code), (p)->line, (p)->section, (key), __VA_ARGS__)
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    return s;
+}
+
+/* --- sections (taken by the line reader, in file order) -------------------------------- */
+
+/* [class N]: its fields start as "missing" (-1), checked after the last line. */
+static int section_class(Parser *p, char *number)
+{
+    char *end;
+    long n = strtol(number, &end, 10);
+    if (*trim(end) != '\0' || n < 1 || n > PLC_CLASS_COUNT)
+        return FAIL(p, PARSE_ERR_VALUE, NULL, "task class must be 1..%d in [class N]",
+                    PLC_CLASS_COUNT);
+    PlcClassCfg *k = &p->cfg->cls[n - 1];
+    if (k->defined)
+        return FAIL(p, PARSE_ERR_DUPLICATE, NULL, "duplicate section [class %ld] (first on line %d)",
+                    n, k->line);
+    k->defined = 1;
+    k->line = p->line;
+    k->cycle_ns = -1;
+    k->tolerance_ns = -1;
+    p->sec = SEC_CLASS;
+    p->index = (int)n - 1;
+    return 0;
+}
+
+/* [program NAME]: the program may already be known from a class's list (or later be). */
+static int section_program(Parser *p, const char *pname)
+{
+    if (!plc_valid_program_name(pname))
+        return FAIL(p, PARSE_ERR_VALUE, NULL, "bad program name '%s' (1..%d chars of A-Z a-z 0-9 _)",
+                    pname, PLC_PROGRAM_NAME_MAX - 1);
+    int i = plc_config_add_program(p->cfg, pname);
+    if (i < 0)
+        return FAIL(p, PARSE_ERR_LIMIT, NULL, "too many programs (at most %d)", PLC_MAX_PROGRAMS);
+    if (p->program_section_seen[i])
+        return FAIL(p, PARSE_ERR_DUPLICATE, NULL, "duplicate section [program %s] (first on line %d)",
+                    pname, p->program_section_seen[i]);
+    p->program_section_seen[i] = p->line;
+    p->cfg->program[i].line = p->line;
+    p->sec = SEC_PROGRAM;
+    p->index = i;
+    return 0;
+}
+
+/* [fault]: repeatable; its fields start as "missing", checked after the last line. */
+static int section_fault(Parser *p)
+{
+    if (p->cfg->nfaults >= PLC_MAX_FAULTS)
+        return FAIL(p, PARSE_ERR_LIMIT, NULL, "too many [fault] sections (at most %d)",
+                    PLC_MAX_FAULTS);
+    PlcFault *f = &p->cfg->fault[p->cfg->nfaults];
+    memset(f, 0, sizeof *f);
+    f->program = -1;
+    f->extra_ns = -1;
+    f->line = p->line;
+    p->index = p->cfg->nfaults++;
+    p->sec = SEC_FAULT;
+    return 0;
+}
+
+/* A line that starts with '[' (comment already cut, trimmed). */
+static int parse_section(Parser *p, char *head)
+{
+    char *close = strchr(head, ']');
+    p->sec = SEC_NONE; /* keys after a refused header belong to no section */
+    p->section[0] = '\0';
+    if (!close || trim(close + 1)[0] != '\0')
+        return FAIL(p, PARSE_ERR_SYNTAX, NULL, "malformed section header (expected [name])");
+    *close = '\0';
+    char *name = trim(head + 1);
+    snprintf(p->section, sizeof p->section, "%s", name);
+    p->nseen = 0;
+    if (strcmp(name, "system") == 0) {
+        if (p->system_seen)
+            return FAIL(p, PARSE_ERR_DUPLICATE, NULL, "duplicate section [system] (first on line %d)",
+                        p->system_seen);
+        p->system_seen = p->line;
+        p->sec = SEC_SYSTEM;
+        return 0;
+    }
+    if (strncmp(name, "class", 5) == 0 && isspace((unsigned char)name[5]))
+        return section_class(p, name + 5);
+    if (strncmp(name, "program", 7) == 0 && isspace((unsigned char)name[7]))
+        return section_program(p, trim(name + 7));
+    if (strcmp(name, "fault") == 0)
+        return section_fault(p);
+    return FAIL(p, PARSE_ERR_UNKNOWN, NULL,
+                "unknown section [%s] (expected system, class N, program NAME, fault)", name);
+}
+
+/* --- the line reader inih calls ------------------------------------------------------------ */
+
+static int next_char(Parser *p)
+{
+    if (p->file) {
+        int c = getc(p->file);
+        if (c != EOF)
+            p->bytes++;
+        return c;
+    }
+    return *p->text ? (unsigned char)*p->text++ : EOF;
+}
+
+/* One whole line into str (num bytes, at least PLC_CONFIG_LINE_MAX + 2 as set in
+ * run_parser): the comment cut, a section header taken here and handed on blank, a
+ * key line checked to have '=' before any ':' (inih would split at either). NULL at the
+ * end of the text or after an error. */
+static char *read_line(char *str, int num, void *stream)
+{
+    Parser *p = stream;
+    int n = 0, c = EOF, too_long = 0;
+    if (p->failed)
+        return NULL;
+    while ((c = next_char(p)) != EOF && c != '\n') {
+        if (c == '\0')
+            return fail(p, PARSE_ERR_SYNTAX, p->line + 1, p->section, NULL,
+                        "contains a NUL byte (not a text file)"), NULL;
+        if (n < PLC_CONFIG_LINE_MAX && n < num - 2)
+            str[n++] = (char)c;
+        else
+            too_long = 1;
+    }
+    if (n == 0 && c == EOF && !too_long)
+        return NULL;
+    p->line++;
+    if (too_long)
+        return FAIL(p, PARSE_ERR_SYNTAX, NULL, "line too long (at most %d characters)",
+                    PLC_CONFIG_LINE_MAX), NULL;
+    if (p->file && p->bytes > PLC_CONFIG_FILE_MAX)
+        return fail(p, PARSE_ERR_IO, 0, NULL, NULL, "file larger than %d bytes",
+                    PLC_CONFIG_FILE_MAX), NULL;
+    str[n] = '\0';
+    char *hash = strpbrk(str, "#;");
+    if (hash)
+        *hash = '\0';
+    char *s = trim(str);
+    if (*s == '[') {
+        if (parse_section(p, s) != 0)
+            return NULL;
+        str[0] = '\0';
+    } else if (*s != '\0') {
+        char *eq = strchr(s, '='), *colon = strchr(s, ':');
+        if (!eq || (colon && colon < eq))
+            return FAIL(p, PARSE_ERR_SYNTAX, NULL, "expected 'key = value' or '[section]'"), NULL;
+    }
+    strcat(str, "\n");
+    return str;
+}
+
+/* --- values ---------------------------------------------------------------------------- */
+
+static int get_duration(Parser *p, const char *key, const char *val, int64_t *out)
+{
+    if (plc_parse_duration(val, out) != 0)
+        return FAIL(p, PARSE_ERR_VALUE, key, "bad duration '%s' for '%s' (a number with unit ns, "
+                    "us, ms or s, at most 10000000 s)", val, key);
+    return 0;
+}
+
+static int get_int(Parser *p, const char *key, const char *val, long lo, long hi, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(val, &end, 10);
+    if (end == val || *end != '\0' || errno != 0 || v < lo || v > hi)
+        return FAIL(p, PARSE_ERR_VALUE, key, "bad value '%s' for '%s' (an integer %ld..%ld)", val,
+                    key, lo, hi);
+    *out = v;
+    return 0;
+}
+
+static int get_double(Parser *p, const char *key, const char *val, double *out)
+{
+    char *end;
+    double v = strtod(val, &end);
+    if (end == val || *end != '\0' || !(v > 0) || v > PLC_FACTOR_MAX)
+        return FAIL(p, PARSE_ERR_VALUE, key, "bad value '%s' for '%s' (a positive number up to %g)",
+                    val, key, PLC_FACTOR_MAX);
+    *out = v;
+    return 0;
+}
+
+static int get_reaction(Parser *p, const char *key, const char *val, PlcReaction *out)
+{
+    if (plc_parse_reaction(val, out) != 0)
+        return FAIL(p, PARSE_ERR_VALUE, key, "bad %s '%s' (log or service)", key, val);
+    return 0;
+}
+
+/* --- keys of each section --------------------------------------------------------------- */
+
+static int system_key(Parser *p, const char *key, const char *val)
+{
+    PlcConfig *cfg = p->cfg;
+    long v;
+    if (strcmp(key, "tick") == 0) {
+        if (get_duration(p, key, val, &cfg->tick_ns))
+            return -1;
+        if (cfg->tick_ns <= 0)
+            return FAIL(p, PARSE_ERR_VALUE, key, "system tick must be > 0");
+        return 0;
+    }
+    if (strcmp(key, "reaction") == 0)
+        return get_reaction(p, key, val, &cfg->reaction);
+    if (strcmp(key, "failure_reaction") == 0)
+        return get_reaction(p, key, val, &cfg->failure_reaction);
+    if (strcmp(key, "cost_model") == 0) {
+        if (plc_parse_cost_model(val, &cfg->cost_model) != 0)
+            return FAIL(p, PARSE_ERR_VALUE, key, "bad cost_model '%s' (fixed, measured or reported)",
+                        val);
+        return 0;
+    }
+    if (strcmp(key, "cost") == 0)
+        return get_duration(p, key, val, &cfg->default_cost_ns);
+    if (strcmp(key, "cpu_factor") == 0)
+        return get_double(p, key, val, &cfg->cpu_factor);
+    if (strcmp(key, "ns_per_instruction") == 0)
+        return get_double(p, key, val, &cfg->ns_per_instruction);
+    if (strcmp(key, "cpu") == 0 || strcmp(key, "nonrt_cpu") == 0) {
+        if (get_int(p, key, val, -1, 1023, &v))
+            return -1;
+        *(key[0] == 'c' ? &cfg->cpu : &cfg->nonrt_cpu) = (int)v;
+        return 0;
+    }
+    if (strcmp(key, "priority") == 0) {
+        if (get_int(p, key, val, PLC_CLASS_COUNT, 99, &v))
+            return -1;
+        cfg->priority = (int)v;
+        return 0;
+    }
+    return FAIL(p, PARSE_ERR_UNKNOWN, key, "unknown key '%s' in [system]", key);
+}
+
+static int class_programs(Parser *p, const char *value)
+{
+    PlcClassCfg *k = &p->cfg->cls[p->index];
+    char val[PLC_CONFIG_LINE_MAX + 1];
+    snprintf(val, sizeof val, "%s", value);
+    for (char *tok = strtok(val, ", \t"); tok; tok = strtok(NULL, ", \t")) {
+        if (!plc_valid_program_name(tok))
+            return FAIL(p, PARSE_ERR_VALUE, "programs", "bad program name '%s'", tok);
+        int i = plc_config_add_program(p->cfg, tok);
+        if (i < 0)
+            return FAIL(p, PARSE_ERR_LIMIT, "programs", "too many programs (at most %d)",
+                        PLC_MAX_PROGRAMS);
+        PlcProgramCfg *pc = &p->cfg->program[i];
+        if (pc->class_index >= 0)
+            return FAIL(p, PARSE_ERR_DUPLICATE, "programs", "duplicate program '%s' (already in "
+                        "class %d on line %d)", tok, pc->class_index + 1, pc->ref_line);
+        if (k->nprograms >= PLC_MAX_CLASS_PROGRAMS)
+            return FAIL(p, PARSE_ERR_LIMIT, "programs", "too many programs in class %d (at most %d)",
+                        p->index + 1, PLC_MAX_CLASS_PROGRAMS);
+        pc->class_index = p->index;
+        pc->ref_line = p->line;
+        k->program[k->nprograms++] = i;
+    }
+    return 0;
+}
+
+static int class_key(Parser *p, const char *key, const char *val)
+{
+    PlcClassCfg *k = &p->cfg->cls[p->index];
+    long v;
+    if (strcmp(key, "cycle") == 0)
+        return get_duration(p, key, val, &k->cycle_ns);
+    if (strcmp(key, "tolerance") == 0)
+        return get_duration(p, key, val, &k->tolerance_ns);
+    if (strcmp(key, "programs") == 0)
+        return class_programs(p, val);
+    if (strcmp(key, "cpu") == 0) {
+        if (get_int(p, key, val, -1, 1023, &v))
+            return -1;
+        k->cpu = (int)v;
+        return 0;
+    }
+    if (strcmp(key, "priority") == 0) {
+        if (get_int(p, key, val, 1, 99, &v))
+            return -1;
+        k->priority = (int)v;
+        return 0;
+    }
+    return FAIL(p, PARSE_ERR_UNKNOWN, key, "unknown key '%s' in [class %d]", key, p->index + 1);
+}
+
+static int program_key(Parser *p, const char *key, const char *val)
+{
+    PlcProgramCfg *pc = &p->cfg->program[p->index];
+    long v;
+    if (strcmp(key, "cost") == 0)
+        return get_duration(p, key, val, &pc->cost_ns);
+    pc->load.defined = 1;
+    if (strcmp(key, "busy") == 0)
+        return get_duration(p, key, val, &pc->load.busy_ns);
+    if (strcmp(key, "jitter") == 0)
+        return get_duration(p, key, val, &pc->load.jitter_ns);
+    if (strcmp(key, "spike") == 0)
+        return get_duration(p, key, val, &pc->load.spike_ns);
+    if (strcmp(key, "spike_every") == 0) {
+        if (get_int(p, key, val, 1, 2000000000L, &v))
+            return -1;
+        pc->load.spike_every = (uint64_t)v;
+        return 0;
+    }
+    if (strcmp(key, "seed") == 0) {
+        if (get_int(p, key, val, 0, 2000000000L, &v))
+            return -1;
+        pc->load.seed = (uint32_t)v;
+        return 0;
+    }
+    return FAIL(p, PARSE_ERR_UNKNOWN, key, "unknown key '%s' in [program %s] (cost, busy, jitter, "
+                "spike, spike_every, seed)", key, pc->name);
+}
+
+static int fault_key(Parser *p, const char *key, const char *val)
+{
+    PlcFault *f = &p->cfg->fault[p->index];
+    if (strcmp(key, "program") == 0) {
+        if (!plc_valid_program_name(val))
+            return FAIL(p, PARSE_ERR_VALUE, key, "bad program name '%s'", val);
+        f->program = plc_config_add_program(p->cfg, val);
+        if (f->program < 0)
+            return FAIL(p, PARSE_ERR_LIMIT, key, "too many programs (at most %d)", PLC_MAX_PROGRAMS);
+        return 0;
+    }
+    if (strcmp(key, "extra") == 0)
+        return get_duration(p, key, val, &f->extra_ns);
+    if (strcmp(key, "cycles") == 0) {
+        if (plc_parse_cycles(val, &f->first, &f->last))
+            return FAIL(p, PARSE_ERR_VALUE, key, "bad cycles '%s' (K or K..L, 1 <= K <= L)", val);
+        return 0;
+    }
+    return FAIL(p, PARSE_ERR_UNKNOWN, key, "unknown key '%s' in [fault] (program, extra, cycles)",
+                key);
+}
+
+/* inih's handler: one 'key = value' (section from the reader, inih's own is not used).
+ * 1 to go on, 0 after an error. */
+static int on_key(void *user, const char *section, const char *key, const char *val)
+{
+    Parser *p = user;
+    (void)section;
+    if (p->failed)
+        return 0;
+    if (*key == '\0')
+        return FAIL(p, PARSE_ERR_SYNTAX, NULL, "missing key before '='"), 0;
+    if (*val == '\0')
+        return FAIL(p, PARSE_ERR_VALUE, key, "missing value for '%s'", key), 0;
+    if (p->sec == SEC_NONE)
+        return FAIL(p, PARSE_ERR_SYNTAX, key, "'%s' outside a section", key), 0;
+    for (int i = 0; i < p->nseen; i++)
+        if (strcmp(p->seen[i], key) == 0)
+            return FAIL(p, PARSE_ERR_DUPLICATE, key, "duplicate key '%s' in this section", key), 0;
+    if (p->nseen < PLC_CONFIG_MAX_KEYS)
+        snprintf(p->seen[p->nseen++], sizeof p->seen[0], "%s", key);
+    int rc = -1;
+    switch (p->sec) {
+    case SEC_SYSTEM: rc = system_key(p, key, val); break;
+    case SEC_CLASS: rc = class_key(p, key, val); break;
+    case SEC_PROGRAM: rc = program_key(p, key, val); break;
+    case SEC_FAULT: rc = fault_key(p, key, val); break;
+    case SEC_NONE: break;
+    }
+    return rc == 0;
+}
+
+/* --- checks that need the whole file ------------------------------------------------------ */
+
+/* The classes: fields, tick, priority order. */
+static int check_classes(Parser *p)
+{
+    PlcConfig *cfg = p->cfg;
+    char a[32], b[32], sec[16];
+    int any = 0;
+    for (int c = 0; c < PLC_CLASS_COUNT; c++) {
+        PlcClassCfg *k = &cfg->cls[c];
+        if (!k->defined)
+            continue;
+        any = 1;
+        snprintf(sec, sizeof sec, "class %d", c + 1);
+        if (k->cycle_ns < 0)
+            return fail(p, PARSE_ERR_MISSING, k->line, sec, "cycle",
+                        "missing field 'cycle' in [class %d]", c + 1);
+        if (k->tolerance_ns < 0)
+            return fail(p, PARSE_ERR_MISSING, k->line, sec, "tolerance",
+                        "missing field 'tolerance' in [class %d]", c + 1);
+        if (k->cycle_ns == 0 || k->cycle_ns % cfg->tick_ns != 0)
+            return fail(p, PARSE_ERR_INVALID, k->line, sec, "cycle",
+                        "cycle %s of class %d is not a multiple of the system tick %s",
+                        plc_format_duration(k->cycle_ns, a, sizeof a), c + 1,
+                        plc_format_duration(cfg->tick_ns, b, sizeof b));
+    }
+    if (!any)
+        return fail(p, PARSE_ERR_MISSING, p->line, NULL, NULL,
+                    "no [class N] section: nothing to run");
+    /* Priorities follow the class order, as the emulated scheduler assumes. (None is below
+     * 1: [system] priority is at least 8 and a class's own at least 1.) */
+    for (int c = 0, prev = -1; c < PLC_CLASS_COUNT; c++) {
+        if (!cfg->cls[c].defined)
+            continue;
+        int prio = plc_config_class_priority(cfg, c);
+        snprintf(sec, sizeof sec, "class %d", c + 1);
+        if (prev >= 0 && prio >= plc_config_class_priority(cfg, prev))
+            return fail(p, PARSE_ERR_INVALID, cfg->cls[c].line, sec, "priority",
+                        "priority %d of class %d is not below the %d of class %d (task classes "
+                        "are in priority order, #1 highest)", prio, c + 1,
+                        plc_config_class_priority(cfg, prev), prev + 1);
+        prev = c;
+    }
+    return 0;
+}
+
+/* The [program] sections and the [fault] sections. */
+static int check_programs_and_faults(Parser *p)
+{
+    PlcConfig *cfg = p->cfg;
+    char sec[PARSE_ERROR_NAME_MAX];
+    for (int i = 0; i < cfg->nprograms; i++) {
+        PlcProgramCfg *pc = &cfg->program[i];
+        snprintf(sec, sizeof sec, "program %s", pc->name);
+        if (pc->class_index < 0 && pc->line > 0)
+            return fail(p, PARSE_ERR_INVALID, pc->line, sec, NULL,
+                        "program '%s' is configured but in no task class", pc->name);
+        if (pc->load.spike_ns > 0 && pc->load.spike_every == 0)
+            return fail(p, PARSE_ERR_MISSING, pc->line, sec, "spike_every",
+                        "'spike' without 'spike_every' in [program %s] (on which cycles?)",
+                        pc->name);
+    }
+    for (int i = 0; i < cfg->nfaults; i++) {
+        PlcFault *f = &cfg->fault[i];
+        static const char *const need[] = {"program", "extra", "cycles"};
+        int missing = f->program < 0 ? 0 : f->extra_ns < 0 ? 1 : f->first == 0 ? 2 : -1;
+        if (missing >= 0)
+            return fail(p, PARSE_ERR_MISSING, f->line, "fault", need[missing],
+                        "missing field '%s' in [fault]", need[missing]);
+        if (cfg->program[f->program].class_index < 0)
+            return fail(p, PARSE_ERR_INVALID, f->line, "fault", "program",
+                        "fault program '%s' is in no task class", cfg->program[f->program].name);
+    }
+    return 0;
+}
+
+/* --- entry points ------------------------------------------------------------------------ */
+
+static int run_parser(Parser *p)
+{
+    /* libinih's run-time options (Debian builds it with them): one logical line per line, a
+     * buffer for the longest line the format allows, stop at the first error. */
+    ini_allow_multiline = false;
+    ini_use_stack = true;
+    ini_max_line = PLC_CONFIG_LINE_MAX + 3;
+    ini_stop_on_first_error = true;
+    int rc = ini_parse_stream(read_line, p, on_key, p);
+    if (p->failed)
+        return -1;
+    if (p->file && ferror(p->file))
+        return fail(p, PARSE_ERR_IO, 0, NULL, NULL, "cannot read: %s", strerror(errno));
+    if (rc != 0) /* the reader lets through only lines inih accepts; kept for safety */
+        return fail(p, PARSE_ERR_SYNTAX, rc > 0 ? rc : p->line, NULL, NULL,
+                    "expected 'key = value' or '[section]'");
+    p->section[0] = '\0';
+    return check_classes(p) != 0 ? -1 : check_programs_and_faults(p);
+}
+
+static void parser_init(Parser *p, PlcConfig *cfg, const char *source, ParseError *err)
+{
+    plc_config_clear(cfg);
+    snprintf(cfg->source, sizeof cfg->source, "%s", source);
+    memset(p, 0, sizeof *p);
+    p->cfg = cfg;
+    p->source = source;
+    p->err = err;
+    parse_error_set(err, PARSE_OK, source, 0, NULL, NULL, "ok");
+}
+
+int plc_config_parse_string(PlcConfig *cfg, const char *text, const char *source, ParseError *err)
+{
+    Parser p;
+    parser_init(&p, cfg, source, err);
+    p.text = text;
+    return run_parser(&p);
+}
+
+/* What a path that is not a regular file is, for the refusal. */
+static const char *file_kind(mode_t m)
+{
+    return S_ISDIR(m) ? "a directory" : S_ISFIFO(m) ? "a FIFO" : S_ISSOCK(m) ? "a socket"
+         : S_ISCHR(m) || S_ISBLK(m) ? "a device" : "not a plain file";
+}
+
+int plc_config_parse_file(PlcConfig *cfg, const char *path, ParseError *err)
+{
+    Parser p;
+    struct stat st;
+    parser_init(&p, cfg, path, err);
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below. */
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0)
+        return fail(&p, PARSE_ERR_IO, 0, NULL, NULL, "cannot open: %s", strerror(errno));
+    if (fstat(fd, &st) != 0) {
+        int e = errno;
+        close(fd);
+        return fail(&p, PARSE_ERR_IO, 0, NULL, NULL, "cannot read: %s", strerror(e));
+    }
+    if (!S_ISREG(st.st_mode) || st.st_size > PLC_CONFIG_FILE_MAX) {
+        close(fd);
+        if (!S_ISREG(st.st_mode))
+            return fail(&p, PARSE_ERR_IO, 0, NULL, NULL, "not a regular file (%s)",
+                        file_kind(st.st_mode));
+        return fail(&p, PARSE_ERR_IO, 0, NULL, NULL, "file larger than %d bytes",
+                    PLC_CONFIG_FILE_MAX);
+    }
+    p.file = fdopen(fd, "r");
+    if (!p.file) {
+        int e = errno;
+        close(fd);
+        return fail(&p, PARSE_ERR_IO, 0, NULL, NULL, "cannot read: %s", strerror(e));
+    }
+    int rc = run_parser(&p);
+    fclose(p.file);
+    return rc;
+}

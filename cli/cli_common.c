@@ -5,6 +5,20 @@
 #include "cli/cli_common.h"
 #include "robot/param_file.h"
 
+const char *cli_param_error_text(const ParseError *err, char *buf, size_t n)
+{
+    int k = 0;
+    int field = err->section[0] && err->key[0] && err->code != PARSE_ERR_UNKNOWN;
+    buf[0] = '\0';
+    if (err->line > 0)
+        k = snprintf(buf, n, "line %d: ", err->line);
+    if (field && k >= 0 && (size_t)k < n)
+        k += snprintf(buf + k, n - (size_t)k, "%s.%s: ", err->section, err->key);
+    if (k >= 0 && (size_t)k < n)
+        snprintf(buf + k, n - (size_t)k, "%s", err->reason);
+    return buf;
+}
+
 void cli_usage(const char *usage)
 {
     fprintf(stderr, "usage: delta %s\n", usage);
@@ -38,9 +52,11 @@ int cli_parse(int argc, char **argv, CliArgs *args, const char *usage)
     args->argc = n;
     robot_param_default(&args->param);
     if (param_path) {
-        ParamError err;
+        ParseError err;
+        char text[PARSE_ERROR_TEXT_MAX];
         if (robot_param_load(param_path, &args->param, &err) != 0) {
-            fprintf(stderr, "delta: %s: %s\n", param_path, err.message);
+            fprintf(stderr, "delta: %s: %s\n", param_path,
+                    cli_param_error_text(&err, text, sizeof(text)));
             return CLI_EXIT_USAGE;
         }
     }

@@ -12,9 +12,10 @@ static const char *usage = "params write FILE | params check FILE [--params FILE
 
 static int params_write(const CliArgs *a, const char *path)
 {
-    ParamError err;
+    ParseError err;
+    char text[PARSE_ERROR_TEXT_MAX];
     if (robot_param_save(path, &a->param, &err) != 0) {
-        fprintf(stderr, "delta: %s\n", err.message);
+        fprintf(stderr, "delta: %s\n", cli_param_error_text(&err, text, sizeof(text)));
         return CLI_EXIT_FAILED;
     }
     return CLI_EXIT_OK;
@@ -23,7 +24,8 @@ static int params_write(const CliArgs *a, const char *path)
 static int params_check(const char *path)
 {
     RobotParameter param;
-    ParamError err;
+    ParseError err;
+    char text[PARSE_ERROR_TEXT_MAX];
     FILE *f = fopen(path, "r");
     /* Unreadable (missing, a folder, no permission): the tool's convention for a bad
      * argument, exit status 1; a readable file that is refused: exit status 2. */
@@ -36,7 +38,7 @@ static int params_check(const char *path)
     fclose(f);
     robot_param_default(&param);
     if (robot_param_load(path, &param, &err) != 0) {
-        fprintf(stderr, "delta: %s: %s\n", path, err.message);
+        fprintf(stderr, "delta: %s: %s\n", path, cli_param_error_text(&err, text, sizeof(text)));
         return CLI_EXIT_FAILED;
     }
     printf("ok\n");

@@ -1,6 +1,7 @@
 /* param_file.c -- the human-editable parameter file: INI sections and keys exactly as in
  * the field table robot_param_fields[], read with libinih over a copy of the current set
- * and validated before use; written atomically (temporary file, fsync, rename). */
+ * and validated before use; written atomically (temporary file, fsync, rename). Errors
+ * are ParseError records (file, line, section, key, code, reason). */
 #include <errno.h>
 #include <fcntl.h>
 #include <ini.h>
@@ -17,10 +18,11 @@
 
 typedef struct LoadState {
     FILE *file;
+    const char *path;
     int line;          /* line of the text last handed to inih */
     int next_line;
     int failed;
-    ParamError err;
+    ParseError err;
     int set_on_line[PARAM_FILE_MAX_FIELDS]; /* line each field was set on, 0 = not set */
     RobotParameter work;
 } LoadState;
@@ -50,7 +52,7 @@ static void check_section_header(LoadState *s, const char *text)
     memcpy(name, text + 1, n);
     name[n] = '\0';
     if (!section_known(name)) {
-        param_error_set(&s->err, NULL, s->line,
+        parse_error_set(&s->err, PARSE_ERR_UNKNOWN, s->path, s->line, name, NULL,
                         "unknown section [%s] (known: geometry, masses, inertias, drives, "
                         "friction, limits, workspace)", name);
         s->failed = 1;
@@ -70,7 +72,8 @@ static char *read_line(char *str, int num, void *stream)
     if (n > 0 && str[n - 1] == '\n') {
         s->next_line++;
     } else if (!feof(s->file)) {
-        param_error_set(&s->err, NULL, s->line, "line longer than %d characters", num - 3);
+        parse_error_set(&s->err, PARSE_ERR_SYNTAX, s->path, s->line, NULL, NULL,
+                        "line longer than %d characters", num - 3);
         s->failed = 1;
         return NULL;
     }
@@ -83,19 +86,22 @@ static void unknown_key(LoadState *s, const char *section, const char *name)
     const RobotParamField *elsewhere = robot_param_find(NULL, name);
     int i;
     if (elsewhere) {
-        param_error_set(&s->err, NULL, s->line, "unknown key '%s' in [%s] (did you mean "
-                        "[%s] %s?)", name, section, elsewhere->section, name);
+        parse_error_set(&s->err, PARSE_ERR_UNKNOWN, s->path, s->line, section, name,
+                        "unknown key '%s' in [%s] (did you mean [%s] %s?)", name, section,
+                        elsewhere->section, name);
         return;
     }
     for (i = 0; i < robot_param_field_count; i++) {
         const RobotParamField *f = &robot_param_fields[i];
         if (strcasecmp(f->name, name) == 0) {
-            param_error_set(&s->err, NULL, s->line, "unknown key '%s' in [%s] (did you "
-                            "mean [%s] %s?)", name, section, f->section, f->name);
+            parse_error_set(&s->err, PARSE_ERR_UNKNOWN, s->path, s->line, section, name,
+                            "unknown key '%s' in [%s] (did you mean [%s] %s?)", name,
+                            section, f->section, f->name);
             return;
         }
     }
-    param_error_set(&s->err, NULL, s->line, "unknown key '%s' in [%s]", name, section);
+    parse_error_set(&s->err, PARSE_ERR_UNKNOWN, s->path, s->line, section, name,
+                    "unknown key '%s' in [%s]", name, section);
 }
 
 /* Strict: the whole value must be one finite number (strtod, nothing after it). */
@@ -113,14 +119,14 @@ static int on_key(void *user, const char *section, const char *name, const char 
 {
     LoadState *s = user;
     const RobotParamField *f;
-    char field[64];
     int idx;
     double v;
 
     if (s->failed)
         return 1;
     if (section[0] == '\0') {
-        param_error_set(&s->err, NULL, s->line, "key '%s' before any [section]", name);
+        parse_error_set(&s->err, PARSE_ERR_SYNTAX, s->path, s->line, NULL, name,
+                        "key '%s' before any [section]", name);
         s->failed = 1;
         return 1;
     }
@@ -131,13 +137,13 @@ static int on_key(void *user, const char *section, const char *name, const char 
         return 1;
     }
     idx = (int)(f - robot_param_fields);
-    snprintf(field, sizeof(field), "%s.%s", f->section, f->name);
     if (s->set_on_line[idx]) {
-        param_error_set(&s->err, field, s->line, "duplicate key (first set on line %d)",
-                        s->set_on_line[idx]);
+        parse_error_set(&s->err, PARSE_ERR_DUPLICATE, s->path, s->line, f->section, f->name,
+                        "duplicate key (first set on line %d)", s->set_on_line[idx]);
         s->failed = 1;
     } else if (parse_number(value, &v) != 0) {
-        param_error_set(&s->err, field, s->line, "'%.60s' is not a finite number", value);
+        parse_error_set(&s->err, PARSE_ERR_VALUE, s->path, s->line, f->section, f->name,
+                        "'%.60s' is not a finite number", value);
         s->failed = 1;
     } else {
         *robot_param_ref(&s->work, f) = v;
@@ -146,64 +152,60 @@ static int on_key(void *user, const char *section, const char *name, const char 
     return 1;
 }
 
-/* A validation error names a field; when the file set that field, add its line. */
-static void add_line_of_field(const LoadState *s, ParamError *err)
+/* A validation error names a field; when the file set that field, it is on that line. */
+static void add_line_of_field(const LoadState *s, ParseError *err)
 {
-    const RobotParamField *f;
-    char section[64], reason[sizeof(err->message)];
-    const char *dot = strchr(err->field, '.');
-    size_t n = strlen(err->field);
-
-    if (!dot || (size_t)(dot - err->field) >= sizeof(section))
-        return;
-    memcpy(section, err->field, (size_t)(dot - err->field));
-    section[dot - err->field] = '\0';
-    f = robot_param_find(section, dot + 1);
-    if (!f || !s->set_on_line[f - robot_param_fields] ||
-        strncmp(err->message, err->field, n) != 0 || strncmp(err->message + n, ": ", 2) != 0)
-        return;
-    snprintf(reason, sizeof(reason), "%s", err->message + n + 2);
-    snprintf(section, sizeof(section), "%s", err->field);
-    param_error_set(err, section, s->set_on_line[f - robot_param_fields], "%s", reason);
+    const RobotParamField *f = robot_param_find(err->section, err->key);
+    snprintf(err->file, sizeof(err->file), "%s", s->path);
+    if (f && s->set_on_line[f - robot_param_fields])
+        err->line = s->set_on_line[f - robot_param_fields];
 }
 
 static int parse_file(LoadState *s, const char *path)
 {
     int rc;
-    /* Indented lines are ordinary keys here, not continuations of the previous value. */
+    /* Indented lines are ordinary keys here, not continuations of the previous value; the
+     * line buffer is inih's default (another reader in the process may have changed it). */
     ini_allow_multiline = false;
+    ini_use_stack = true;
+    ini_max_line = INI_MAX_LINE;
     rc = ini_parse_stream(read_line, s, on_key, s);
     if (ferror(s->file)) {
-        param_error_set(&s->err, NULL, s->line, "cannot read %s: %s", path, strerror(errno));
+        parse_error_set(&s->err, PARSE_ERR_IO, path, s->line, NULL, NULL, "cannot read %s: %s",
+                        path, strerror(errno));
         return -1;
     }
     if (rc > 0 && (!s->failed || rc < s->err.line)) {
-        param_error_set(&s->err, NULL, rc, "syntax error, expected '[section]' or "
-                        "'name = value'");
+        parse_error_set(&s->err, PARSE_ERR_SYNTAX, path, rc, NULL, NULL,
+                        "syntax error, expected '[section]' or 'name = value'");
         return -1;
     }
     if (rc < 0 && !s->failed) {
-        param_error_set(&s->err, NULL, 0, "cannot parse %s (out of memory)", path);
+        parse_error_set(&s->err, PARSE_ERR_IO, path, 0, NULL, NULL,
+                        "cannot parse %s (out of memory)", path);
         return -1;
     }
     return s->failed ? -1 : 0;
 }
 
-int robot_param_load(const char *path, RobotParameter *param, ParamError *err)
+int robot_param_load(const char *path, RobotParameter *param, ParseError *err)
 {
     LoadState s;
     int rc;
 
     if (robot_param_field_count > PARAM_FILE_MAX_FIELDS) {
-        param_error_set(err, NULL, 0, "parameter table larger than PARAM_FILE_MAX_FIELDS");
+        parse_error_set(err, PARSE_ERR_LIMIT, path, 0, NULL, NULL,
+                        "parameter table larger than PARAM_FILE_MAX_FIELDS");
         return -1;
     }
     memset(&s, 0, sizeof(s));
     s.next_line = 1;
+    s.path = path;
     s.work = *param;
     s.file = fopen(path, "r");
     if (!s.file) {
-        param_error_set(err, NULL, 0, "cannot open %s: %s", path, strerror(errno));
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
+                        strerror(errno));
         return -1;
     }
     rc = parse_file(&s, path);
@@ -283,19 +285,21 @@ static void sync_directory(const char *path)
     }
 }
 
-int robot_param_save(const char *path, const RobotParameter *param, ParamError *err)
+int robot_param_save(const char *path, const RobotParameter *param, ParseError *err)
 {
     char tmp[4096];
     FILE *f;
     int bad, saved_errno;
 
     if (snprintf(tmp, sizeof(tmp), "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof(tmp)) {
-        param_error_set(err, NULL, 0, "cannot save %s: path too long", path);
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot save %s: path too long",
+                        path);
         return -1;
     }
     f = fopen(tmp, "w");
     if (!f) {
-        param_error_set(err, NULL, 0, "cannot create %s: %s", tmp, strerror(errno));
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot create %s: %s", tmp,
+                        strerror(errno));
         return -1;
     }
     errno = 0;
@@ -307,17 +311,18 @@ int robot_param_save(const char *path, const RobotParameter *param, ParamError *
     }
     if (bad) {
         remove(tmp);
-        param_error_set(err, NULL, 0, "cannot write %s: %s", tmp,
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot write %s: %s", tmp,
                         strerror(saved_errno ? saved_errno : EIO));
         return -1;
     }
     if (rename(tmp, path) != 0) {
         saved_errno = errno;
         remove(tmp);
-        param_error_set(err, NULL, 0, "cannot replace %s: %s", path, strerror(saved_errno));
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot replace %s: %s", path,
+                        strerror(saved_errno));
         return -1;
     }
     sync_directory(path);
-    param_error_set(err, NULL, 0, "ok");
+    parse_error_set(err, PARSE_OK, path, 0, NULL, NULL, "ok");
     return 0;
 }

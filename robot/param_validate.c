@@ -10,50 +10,43 @@
 
 #define PV_PI 3.14159265358979323846
 
-/* Here rather than in param_file.c: a program that validates an edited set (the HMI)
- * then links no file I/O and no libinih. */
-void param_error_set(ParamError *err, const char *field, int line, const char *fmt, ...)
-{
-    va_list ap;
-    size_t n = 0, cap = sizeof(err->message);
-    if (!err)
-        return;
-    snprintf(err->field, sizeof(err->field), "%s", field ? field : "");
-    err->line = line;
-    err->message[0] = '\0';
-    if (line > 0)
-        n += (size_t)snprintf(err->message, cap, "line %d: ", line);
-    if (err->field[0] && n < cap)
-        n += (size_t)snprintf(err->message + n, cap - n, "%s: ", err->field);
-    if (n < cap) {
-        va_start(ap, fmt);
-        vsnprintf(err->message + n, cap - n, fmt, ap);
-        va_end(ap);
-    }
-}
-
-/* "section.name" of a field given by name (NULL section: the table is unique by name). */
-static const char *qualified(const char *name, char *buf, size_t n)
+/* The field NAME (its section from the table, unique by name) is at fault: code and why. */
+static int fail_code(ParseError *err, ParseErrorCode code, const char *name, const char *fmt,
+                     va_list ap)
 {
     const RobotParamField *f = robot_param_find(NULL, name);
-    snprintf(buf, n, "%s.%s", f ? f->section : "?", name);
-    return buf;
+    char reason[PARSE_ERROR_REASON_MAX];
+    vsnprintf(reason, sizeof(reason), fmt, ap);
+    parse_error_set(err, code, NULL, 0, f ? f->section : "?", name, "%s", reason);
+    return -1;
 }
 
-static int fail(ParamError *err, const char *name, const char *fmt, ...)
+/* One field's own value is wrong. */
+static int fail_value(ParseError *err, const char *name, const char *fmt, ...)
+    PARSE_PRINTF(3, 4);
+static int fail_value(ParseError *err, const char *name, const char *fmt, ...)
 {
-    char field[64], reason[200];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(reason, sizeof(reason), fmt, ap);
+    fail_code(err, PARSE_ERR_VALUE, name, fmt, ap);
     va_end(ap);
-    param_error_set(err, qualified(name, field, sizeof(field)), 0, "%s", reason);
+    return -1;
+}
+
+/* The field's value does not fit the others (ordering, geometry, workspace). */
+static int fail(ParseError *err, const char *name, const char *fmt, ...) PARSE_PRINTF(3, 4);
+static int fail(ParseError *err, const char *name, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fail_code(err, PARSE_ERR_INVALID, name, fmt, ap);
+    va_end(ap);
     return -1;
 }
 
 /* --- per field --------------------------------------------------------------------- */
 
-static int check_fields(const RobotParameter *P, ParamError *err)
+static int check_fields(const RobotParameter *P, ParseError *err)
 {
     int i;
     for (i = 0; i < robot_param_field_count; i++) {
@@ -63,18 +56,18 @@ static int check_fields(const RobotParameter *P, ParamError *err)
                        f->kind == PARAM_RATIO || f->kind == PARAM_SPEED;
         int nonnegative = f->kind == PARAM_INERTIA || f->kind == PARAM_TORQUE;
         if (!isfinite(v))
-            return fail(err, f->name, "not a finite number (%g)", v);
+            return fail_value(err, f->name, "not a finite number (%g)", v);
         if (positive && !(v > 0.0))
-            return fail(err, f->name, "must be > 0 %s (got %.17g)", f->unit, v);
+            return fail_value(err, f->name, "must be > 0 %s (got %.17g)", f->unit, v);
         if (nonnegative && v < 0.0)
-            return fail(err, f->name, "must be >= 0 %s (got %.17g)", f->unit, v);
+            return fail_value(err, f->name, "must be >= 0 %s (got %.17g)", f->unit, v);
     }
     return 0;
 }
 
 /* --- orderings ----------------------------------------------------------------------- */
 
-static int check_orderings(const RobotParameter *P, ParamError *err)
+static int check_orderings(const RobotParameter *P, ParseError *err)
 {
     if (P->ThetaMin >= P->ThetaMax)
         return fail(err, "ThetaMin", "must be below limits.ThetaMax (%g >= %g)", P->ThetaMin,
@@ -99,7 +92,7 @@ static int check_orderings(const RobotParameter *P, ParamError *err)
 
 /* --- geometric sanity -------------------------------------------------------------- */
 
-static int check_geometry(const RobotParameter *P, ParamError *err)
+static int check_geometry(const RobotParameter *P, ParseError *err)
 {
     if (P->l4center > P->l4)
         return fail(err, "l4center", "the mass centre must lie on the upper arm "
@@ -118,7 +111,7 @@ static int check_geometry(const RobotParameter *P, ParamError *err)
 
 /* Home (all theta = 0): the virtual elbows (thesis 3.1.1) sit on a circle of radius
  * RAD + l4 - lmitt, so the forearms close only when l3 exceeds that radius. */
-static int check_home(const RobotParameter *P, ParamError *err)
+static int check_home(const RobotParameter *P, ParseError *err)
 {
     static const double home[3] = {0.0, 0.0, 0.0};
     double p[3];
@@ -140,7 +133,7 @@ static int check_home(const RobotParameter *P, ParamError *err)
  * rho the horizontal radius of p and h = y + Middle2 - Middleheight: the nearest workspace
  * point is on the axis at the y of smallest |h|, the farthest on the rim at the y of
  * largest |h|. Both extremes exactly, no sampling needed (MODEL.md body 6). */
-static int check_shaft(const RobotParameter *P, ParamError *err)
+static int check_shaft(const RobotParameter *P, ParseError *err)
 {
     double off = P->Middle2 - P->Middleheight;
     double h_lo = P->WorkspaceYMin + off, h_hi = P->WorkspaceYMax + off;
@@ -398,7 +391,7 @@ static void ws_refine_extremes(WsScan *s)
         }
 }
 
-static int check_workspace(const RobotParameter *P, ParamError *err)
+static int check_workspace(const RobotParameter *P, ParseError *err)
 {
     WsScan s;
     memset(&s, 0, sizeof(s));
@@ -423,12 +416,12 @@ static int check_workspace(const RobotParameter *P, ParamError *err)
     return 0;
 }
 
-int robot_param_validate(const RobotParameter *param, ParamError *err)
+int robot_param_validate(const RobotParameter *param, ParseError *err)
 {
     if (check_fields(param, err) || check_orderings(param, err) ||
         check_geometry(param, err) || check_home(param, err) || check_workspace(param, err) ||
         check_shaft(param, err))
         return -1;
-    param_error_set(err, NULL, 0, "ok");
+    parse_error_set(err, PARSE_OK, NULL, 0, NULL, NULL, "ok");
     return 0;
 }

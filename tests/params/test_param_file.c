@@ -118,7 +118,7 @@ static void test_table_covers_struct(void **state)
 static void test_round_trip_bit_exact(void **state)
 {
     RobotParameter saved, loaded;
-    ParamError err;
+    ParseError err;
     char path[300];
     (void)state;
     in_dir("set.params", path, sizeof(path));
@@ -128,7 +128,7 @@ static void test_round_trip_bit_exact(void **state)
     /* Start from zeros: a field the file forgot would stay 0 and fail the memcmp. */
     memset(&loaded, 0, sizeof(loaded));
     if (robot_param_load(path, &loaded, &err) != 0)
-        fail_msg("%s", err.message);
+        fail_msg("%s", err.reason);
     assert_memory_equal(&saved, &loaded, sizeof(saved));
     assert_int_equal(entries_in_dir(), 1); /* no temporary file left behind */
 }
@@ -136,7 +136,7 @@ static void test_round_trip_bit_exact(void **state)
 static void test_saved_file_lists_every_field_by_section(void **state)
 {
     RobotParameter P;
-    ParamError err;
+    ParseError err;
     char path[300], text[16384], needle[128];
     const char *cursor;
     int i;
@@ -167,13 +167,13 @@ static void test_saved_file_lists_every_field_by_section(void **state)
 static void test_shipped_defaults_file(void **state)
 {
     RobotParameter def, loaded;
-    ParamError err;
+    ParseError err;
     char path[300], fresh[16384], shipped[16384];
     (void)state;
     robot_param_default(&def);
     memset(&loaded, 0, sizeof(loaded));
     if (robot_param_load("robot/default.params", &loaded, &err) != 0)
-        fail_msg("robot/default.params: %s", err.message);
+        fail_msg("robot/default.params: %s", err.reason);
     assert_memory_equal(&def, &loaded, sizeof(def));
     in_dir("fresh.params", path, sizeof(path));
     assert_int_equal(robot_param_save(path, &def, &err), 0);
@@ -185,7 +185,7 @@ static void test_shipped_defaults_file(void **state)
 static void test_partial_file_keeps_other_fields(void **state)
 {
     RobotParameter P, expect;
-    ParamError err;
+    ParseError err;
     char path[300];
     (void)state;
     in_dir("part.params", path, sizeof(path));
@@ -198,20 +198,20 @@ static void test_partial_file_keeps_other_fields(void **state)
     expect.MassLoad = 0.25;
     expect.MassTravel = 0.6;
     if (robot_param_load(path, &P, &err) != 0)
-        fail_msg("%s", err.message);
+        fail_msg("%s", err.reason);
     assert_memory_equal(&expect, &P, sizeof(P));
 }
 
 /* --- read errors ------------------------------------------------------------------- */
 
-/* Loading TEXT fails on LINE with FIELD (may be "") and a message containing WHAT, and
- * leaves the caller's set exactly as it was. */
-static void expect_load_error(const char *text, int line, const char *field,
-                              const char *what)
+/* Loading TEXT fails in the file on LINE, in SECTION at KEY (either may be "": none),
+ * with CODE and a reason containing WHAT, and leaves the caller's set exactly as it was. */
+static void expect_load_error(const char *text, int line, const char *section,
+                              const char *key, ParseErrorCode code, const char *what)
 {
     RobotParameter P, before;
-    ParamError err;
-    char path[300], prefix[32];
+    ParseError err;
+    char path[300];
     in_dir("bad.params", path, sizeof(path));
     write_text(path, text);
     awkward_set(&P); /* not the defaults, so "untouched" is not "reset" */
@@ -219,73 +219,86 @@ static void expect_load_error(const char *text, int line, const char *field,
     memset(&err, 0, sizeof(err));
     assert_int_equal(robot_param_load(path, &P, &err), -1);
     assert_memory_equal(&before, &P, sizeof(P));
-    snprintf(prefix, sizeof(prefix), "line %d: ", line);
-    if (err.line != line || strcmp(err.field, field) != 0 ||
-        strncmp(err.message, prefix, strlen(prefix)) != 0 || !strstr(err.message, what) ||
-        !strstr(err.message, field))
-        fail_msg("expected line %d field '%s' '%s', got line %d field '%s': %s", line,
-                 field, what, err.line, err.field, err.message);
+    if (err.line != line || strcmp(err.section, section) != 0 || strcmp(err.key, key) != 0 ||
+        err.code != code || strcmp(err.file, path) != 0 || !strstr(err.reason, what))
+        fail_msg("expected line %d [%s] '%s' %s '%s', got %s:%d [%s] '%s' %s: %s", line,
+                 section, key, parse_error_code_name(code), what, err.file, err.line,
+                 err.section, err.key, parse_error_code_name(err.code), err.reason);
+    /* The reason is the why only: the location is made into text at the edge. */
+    snprintf(path, sizeof(path), "line %d: ", line);
+    assert_int_not_equal(strncmp(err.reason, path, strlen(path)), 0);
 }
 
 static void test_unknown_section(void **state)
 {
     (void)state;
-    expect_load_error("; comment\n\n[geometri]\nRAD = 0.2\n", 3, "",
-                      "unknown section [geometri]");
-    expect_load_error("[geometry]\nRAD = 0.2\n[empty]\n", 3, "", "unknown section [empty]");
+    expect_load_error("; comment\n\n[geometri]\nRAD = 0.2\n", 3, "geometri", "",
+                      PARSE_ERR_UNKNOWN, "unknown section [geometri]");
+    expect_load_error("[geometry]\nRAD = 0.2\n[empty]\n", 3, "empty", "", PARSE_ERR_UNKNOWN,
+                      "unknown section [empty]");
 }
 
 static void test_unknown_key(void **state)
 {
     (void)state;
-    expect_load_error("[geometry]\nRAD = 0.2\nRADD = 0.3\n", 3, "", "unknown key 'RADD'");
+    expect_load_error("[geometry]\nRAD = 0.2\nRADD = 0.3\n", 3, "geometry", "RADD",
+                      PARSE_ERR_UNKNOWN, "unknown key 'RADD'");
     /* Trivial suggestions: the key belongs to another section, or differs in case. */
-    expect_load_error("[masses]\nl3 = 0.8\n", 2, "", "did you mean [geometry] l3?");
-    expect_load_error("[masses]\nmassload = 0.1\n", 2, "", "did you mean [masses] MassLoad?");
-    expect_load_error("RAD = 0.2\n", 1, "", "before any [section]");
+    expect_load_error("[masses]\nl3 = 0.8\n", 2, "masses", "l3", PARSE_ERR_UNKNOWN,
+                      "did you mean [geometry] l3?");
+    expect_load_error("[masses]\nmassload = 0.1\n", 2, "masses", "massload", PARSE_ERR_UNKNOWN,
+                      "did you mean [masses] MassLoad?");
+    expect_load_error("RAD = 0.2\n", 1, "", "RAD", PARSE_ERR_SYNTAX, "before any [section]");
 }
 
 static void test_bad_number(void **state)
 {
     (void)state;
-    expect_load_error("[geometry]\nl3 = 0.8x\n", 2, "geometry.l3", "'0.8x' is not a finite");
-    expect_load_error("[geometry]\nl3 = 0.8 # m\n", 2, "geometry.l3", "not a finite");
-    expect_load_error("[geometry]\n\nl3 =\n", 3, "geometry.l3", "'' is not a finite");
-    expect_load_error("[geometry]\nl3 = nan\n", 2, "geometry.l3", "not a finite");
-    expect_load_error("[limits]\nThetaMax = 1e999\n", 2, "limits.ThetaMax", "not a finite");
+    expect_load_error("[geometry]\nl3 = 0.8x\n", 2, "geometry", "l3", PARSE_ERR_VALUE,
+                      "'0.8x' is not a finite");
+    expect_load_error("[geometry]\nl3 = 0.8 # m\n", 2, "geometry", "l3", PARSE_ERR_VALUE,
+                      "not a finite");
+    expect_load_error("[geometry]\n\nl3 =\n", 3, "geometry", "l3", PARSE_ERR_VALUE,
+                      "'' is not a finite");
+    expect_load_error("[geometry]\nl3 = nan\n", 2, "geometry", "l3", PARSE_ERR_VALUE,
+                      "not a finite");
+    expect_load_error("[limits]\nThetaMax = 1e999\n", 2, "limits", "ThetaMax", PARSE_ERR_VALUE,
+                      "not a finite");
 }
 
 static void test_duplicate_key(void **state)
 {
     (void)state;
-    expect_load_error("[geometry]\nl3 = 0.8\n\n[geometry]\nl3 = 0.8\n", 5, "geometry.l3",
-                      "duplicate key (first set on line 2)");
+    expect_load_error("[geometry]\nl3 = 0.8\n\n[geometry]\nl3 = 0.8\n", 5, "geometry", "l3",
+                      PARSE_ERR_DUPLICATE, "duplicate key (first set on line 2)");
 }
 
 static void test_syntax_error_and_long_line(void **state)
 {
     char text[400];
     (void)state;
-    expect_load_error("[geometry]\nl3 0.8\n", 2, "", "syntax error");
+    expect_load_error("[geometry]\nl3 0.8\n", 2, "", "", PARSE_ERR_SYNTAX, "syntax error");
     memset(text, 'x', sizeof(text));
     memcpy(text, "[geometry]\n; ", 13);
     text[sizeof(text) - 2] = '\n';
     text[sizeof(text) - 1] = '\0';
-    expect_load_error(text, 2, "", "longer than");
+    expect_load_error(text, 2, "", "", PARSE_ERR_SYNTAX, "longer than");
 }
 
 /* A set the validator rejects: the message carries the line the field was set on. */
 static void test_invalid_set_names_line(void **state)
 {
     (void)state;
-    expect_load_error("[geometry]\n\nl3 = 0.4\n", 3, "geometry.l3", "home position");
-    expect_load_error("[masses]\nMassLoad = -1\n", 2, "masses.MassLoad", "> 0");
+    expect_load_error("[geometry]\n\nl3 = 0.4\n", 3, "geometry", "l3", PARSE_ERR_INVALID,
+                      "home position");
+    expect_load_error("[masses]\nMassLoad = -1\n", 2, "masses", "MassLoad", PARSE_ERR_VALUE,
+                      "> 0");
 }
 
 static void test_invalid_inherited_field_has_no_line(void **state)
 {
     RobotParameter P, before;
-    ParamError err;
+    ParseError err;
     char path[300];
     (void)state;
     in_dir("ok.params", path, sizeof(path));
@@ -296,13 +309,15 @@ static void test_invalid_inherited_field_has_no_line(void **state)
     assert_int_equal(robot_param_load(path, &P, &err), -1);
     assert_memory_equal(&before, &P, sizeof(P));
     assert_int_equal(err.line, 0);
-    assert_string_equal(err.field, "geometry.l3");
+    assert_string_equal(err.section, "geometry");
+    assert_string_equal(err.key, "l3");
+    assert_int_equal(err.code, PARSE_ERR_INVALID);
 }
 
 static void test_unreadable_file(void **state)
 {
     RobotParameter P, before;
-    ParamError err;
+    ParseError err;
     char path[300];
     (void)state;
     robot_param_default(&P);
@@ -311,12 +326,12 @@ static void test_unreadable_file(void **state)
     assert_int_equal(robot_param_load(path, &P, &err), -1);
     assert_memory_equal(&before, &P, sizeof(P));
     assert_int_equal(err.line, 0);
-    assert_non_null(strstr(err.message, "cannot open"));
-    assert_non_null(strstr(err.message, path));
+    assert_non_null(strstr(err.reason, "cannot open"));
+    assert_non_null(strstr(err.reason, path));
     /* A folder opens for reading but cannot be read. */
     assert_int_equal(robot_param_load(dir, &P, &err), -1);
     assert_memory_equal(&before, &P, sizeof(P));
-    assert_non_null(strstr(err.message, "cannot read"));
+    assert_non_null(strstr(err.reason, "cannot read"));
 }
 
 /* --- failing saves ----------------------------------------------------------------- */
@@ -329,14 +344,14 @@ static void tmp_name(const char *path, char *buf, size_t n)
 static void test_save_to_unwritable_folder(void **state)
 {
     RobotParameter P;
-    ParamError err;
+    ParseError err;
     char path[300], tmp[340];
     (void)state;
     robot_param_default(&P);
     /* A folder that does not exist. */
     in_dir("no/such/folder/x.params", path, sizeof(path));
     assert_int_equal(robot_param_save(path, &P, &err), -1);
-    assert_non_null(strstr(err.message, "cannot create"));
+    assert_non_null(strstr(err.reason, "cannot create"));
     assert_int_equal(entries_in_dir(), 0);
     /* /proc takes no new files, even for root (tests run as root here, so a chmod-ed
      * folder would not be unwritable). */
@@ -359,7 +374,7 @@ static void assert_old_file_intact(const char *path)
 static void test_failed_create_keeps_file(void **state)
 {
     RobotParameter P;
-    ParamError err;
+    ParseError err;
     char path[300], tmp[340];
     (void)state;
     in_dir("keep.params", path, sizeof(path));
@@ -378,7 +393,7 @@ static void test_failed_create_keeps_file(void **state)
 static void test_failed_write_keeps_file(void **state)
 {
     RobotParameter P;
-    ParamError err;
+    ParseError err;
     char path[300];
     struct rlimit old, small;
     void (*old_handler)(int);
@@ -396,7 +411,7 @@ static void test_failed_write_keeps_file(void **state)
     setrlimit(RLIMIT_FSIZE, &old);
     signal(SIGXFSZ, old_handler);
     assert_int_equal(rc, -1);
-    assert_non_null(strstr(err.message, "cannot write"));
+    assert_non_null(strstr(err.reason, "cannot write"));
     assert_old_file_intact(path);
     assert_int_equal(entries_in_dir(), 1);
 }
@@ -405,7 +420,7 @@ static void test_failed_write_keeps_file(void **state)
 static void test_failed_rename_removes_temp(void **state)
 {
     RobotParameter P;
-    ParamError err;
+    ParseError err;
     char path[300];
     struct stat st;
     (void)state;
@@ -413,7 +428,7 @@ static void test_failed_rename_removes_temp(void **state)
     assert_int_equal(mkdir(path, 0700), 0);
     robot_param_default(&P);
     assert_int_equal(robot_param_save(path, &P, &err), -1);
-    assert_non_null(strstr(err.message, "cannot replace"));
+    assert_non_null(strstr(err.reason, "cannot replace"));
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
     assert_int_equal(entries_in_dir(), 1);
@@ -423,7 +438,7 @@ static void test_failed_rename_removes_temp(void **state)
 static void test_save_replaces_file(void **state)
 {
     RobotParameter P, loaded;
-    ParamError err;
+    ParseError err;
     char path[300];
     (void)state;
     in_dir("keep.params", path, sizeof(path));

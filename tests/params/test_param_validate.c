@@ -11,25 +11,35 @@
 #include <valgrind/valgrind.h>
 #include "robot/param_file.h"
 
-/* Rejects P with err.field == field and a message containing the field and `reason`. */
+/* Rejects P naming field "section.key" (err.section, err.key) with a reason containing
+ * `reason`; a validator error has no file and no line (the loader adds them). The code:
+ * a value wrong by itself (not finite, a sign) or one that does not fit the others. */
 static void expect_reject(const RobotParameter *P, const char *field, const char *reason)
 {
-    ParamError err;
+    ParseError err;
+    char got[2 * PARSE_ERROR_NAME_MAX + 2];
     memset(&err, 0, sizeof(err));
     if (robot_param_validate(P, &err) == 0)
         fail_msg("accepted, expected a rejection naming %s", field);
-    if (strcmp(err.field, field) != 0 || strstr(err.message, field) == NULL ||
-        strstr(err.message, reason) == NULL)
-        fail_msg("expected %s / '%s', got field '%s': %s", field, reason, err.field,
-                 err.message);
+    snprintf(got, sizeof(got), "%s.%s", err.section, err.key);
+    if (strcmp(got, field) != 0 || strstr(err.reason, reason) == NULL)
+        fail_msg("expected %s / '%s', got field '%s': %s", field, reason, got, err.reason);
     assert_int_equal(err.line, 0);
+    assert_string_equal(err.file, "");
+    assert_true(err.code == PARSE_ERR_VALUE || err.code == PARSE_ERR_INVALID);
+    /* The sign checks are about one value; "finite" too. */
+    if (strstr(reason, "> 0") || strstr(reason, ">= 0") || strcmp(reason, "finite") == 0)
+        assert_int_equal(err.code, PARSE_ERR_VALUE);
+    else
+        assert_int_equal(err.code, PARSE_ERR_INVALID);
 }
 
 static void expect_accept(const RobotParameter *P)
 {
-    ParamError err;
+    ParseError err;
     if (robot_param_validate(P, &err) != 0)
-        fail_msg("rejected: %s", err.message);
+        fail_msg("rejected: %s.%s: %s", err.section, err.key, err.reason);
+    assert_int_equal(err.code, PARSE_OK);
 }
 
 /* |B - E|^2 - l3^2 of arm 1 (alpha = 0, arm frame = base frame) for a plate point in its

@@ -63,6 +63,7 @@ typedef struct PlcConfig {
     char source[256];            /* file name, or "default (Figure 8.1)" */
     int64_t tick_ns;             /* system tick: every cycle time is a multiple of it */
     PlcReaction reaction;
+    PlcReaction failure_reaction; /* to a program's PLC_FAIL_ERROR (plc_fail); default log */
     PlcCostModel cost_model;
     int64_t default_cost_ns;     /* fixed cost of a program without its own */
     double cpu_factor;           /* target time = host time * cpu_factor ("measured") */

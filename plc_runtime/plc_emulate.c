@@ -133,6 +133,17 @@ static int violation(Emu *e, int c, uint64_t cycle, int program, int64_t release
     return 1;
 }
 
+/* A program's failure asked for service mode while its cycle ran: the timeline stops at the
+ * virtual time it was raised. */
+static void failure_service_mode(Emu *e, int c)
+{
+    PlcFailure f;
+    int64_t t = plc_failures_latest(&e->rt->ctx[c], &f, 1) == 1 ? f.t_ns : e->t;
+    plc_trace_instant(e->trace, c, "service mode", e->cls[c].job.cycle, t);
+    plc_runtime_enter_service_mode(e->rt, t);
+    e->stop = 1;
+}
+
 static void check_deadlines(Emu *e)
 {
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
@@ -229,6 +240,10 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
         if (run >= 0 && !e->cls[run].job.started) {
             start_job(e, run);
             plc_runtime_drain_logs(rt);
+            if (rt->service_mode) {
+                failure_service_mode(e, run);
+                break;
+            }
         }
         if (run >= 0 && e->cls[run].job.consumed == e->cls[run].job.total) {
             finish_job(e, run, lim); /* a cycle that costs nothing */

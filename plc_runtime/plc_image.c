@@ -1,23 +1,39 @@
-/* plc_image.c -- process variables and their consistent hand-over between task classes.
- * Single writer per producer buffer, so a preempted writer never blocks a reader: the reader
- * always finds one complete buffer. Retries are bounded (cyclic code has no unbounded loop). */
+/* plc_image.c -- process variables in a byte arena and their consistent hand-over between task
+ * classes. Single writer per producer buffer, so a preempted writer never blocks a reader: the
+ * reader always finds one complete buffer. Retries are bounded (cyclic code has no unbounded
+ * loop); nothing here allocates. */
 #include "plc_runtime/plc_image.h"
 
 #include <stdio.h>
 #include <string.h>
 
-int plc_pv_table_declare(PlcPvTable *t, const char *name, int owner, double initial)
+int plc_pv_table_declare(PlcPvTable *t, const char *name, const PlcType *type, const char *unit,
+                         unsigned flags, int owner, const void *initial)
 {
-    if (!name || !name[0] || strlen(name) >= PLC_PV_NAME_MAX || owner < 0 || owner >= PLC_PRODUCERS)
+    if (!name || !name[0] || strlen(name) >= PLC_PV_NAME_MAX || owner < 0 ||
+        owner >= PLC_PRODUCERS || (unit && strlen(unit) >= PLC_PV_UNIT_MAX) ||
+        (flags & ~(unsigned)PLC_PV_RETAIN))
         return PLC_ERR_ARG;
+    if (plc_type_check(type, NULL, 0) != 0)
+        return PLC_ERR_TYPE;
     if (plc_pv_table_find(t, name) >= 0)
         return PLC_ERR_DUPLICATE;
-    if (t->count >= PLC_PV_MAX)
+    size_t size = plc_type_size(type);
+    uint32_t off = (t->used + PLC_IMAGE_ALIGN - 1) / PLC_IMAGE_ALIGN * PLC_IMAGE_ALIGN;
+    if (t->count >= PLC_PV_MAX || size > PLC_IMAGE_BYTES - off || off > PLC_IMAGE_BYTES)
         return PLC_ERR_FULL;
     int id = t->count++;
-    snprintf(t->name[id], sizeof t->name[id], "%s", name);
-    t->owner[id] = owner;
-    t->initial[id] = initial;
+    PlcPvVar *v = &t->var[id];
+    snprintf(v->name, sizeof v->name, "%s", name);
+    snprintf(v->unit, sizeof v->unit, "%s", unit ? unit : "");
+    v->type = type;
+    v->offset = off;
+    v->size = (uint32_t)size;
+    v->owner = owner;
+    v->flags = flags;
+    t->used = off + (uint32_t)size;
+    if (initial)
+        memcpy(t->initial.b + off, initial, size);
     return id;
 }
 
@@ -26,64 +42,98 @@ int plc_pv_table_find(const PlcPvTable *t, const char *name)
     if (!name)
         return PLC_ERR_ARG;
     for (int i = 0; i < t->count; i++)
-        if (strcmp(t->name[i], name) == 0)
+        if (strcmp(t->var[i].name, name) == 0)
             return i;
     return PLC_ERR_NOT_FOUND;
+}
+
+const PlcPvVar *plc_pv_table_var(const PlcPvTable *t, int pv)
+{
+    return t && pv >= 0 && pv < t->count ? &t->var[pv] : NULL;
 }
 
 void plc_pv_table_seal(PlcPvTable *t)
 {
     for (int p = 0; p < PLC_PRODUCERS; p++)
-        t->producer[p].n = 0;
+        t->producer[p].nvars = t->producer[p].nranges = 0;
     for (int i = 0; i < t->count; i++) {
-        PlcProducer *pr = &t->producer[t->owner[i]];
-        pr->ids[pr->n++] = i;
-        pr->val[0][i] = pr->val[1][i] = t->initial[i];
+        const PlcPvVar *v = &t->var[i];
+        PlcProducer *pr = &t->producer[v->owner];
+        PlcRange *last = pr->nranges ? &pr->range[pr->nranges - 1] : NULL;
+        /* Offsets grow with the handle: a variable that starts (padding aside) where the
+         * producer's last range ends extends it, so a block of declarations is one memcpy. */
+        uint32_t end = last ? last->offset + last->size : 0;
+        if (last && v->offset - end < PLC_IMAGE_ALIGN && t->var[i - 1].owner == v->owner)
+            last->size = v->offset + v->size - last->offset;
+        else
+            pr->range[pr->nranges++] = (PlcRange){v->offset, v->size};
+        pr->nvars++;
+        memcpy(pr->buf[0].b + v->offset, t->initial.b + v->offset, v->size);
+        memcpy(pr->buf[1].b + v->offset, t->initial.b + v->offset, v->size);
     }
 }
 
-void plc_pv_publish(PlcPvTable *t, int p, const double *image)
+void plc_pv_publish(PlcPvTable *t, int p, const PlcArena *image)
 {
     PlcProducer *pr = &t->producer[p];
-    if (pr->n == 0)
+    if (pr->nvars == 0)
         return;
     uint64_t g = __atomic_load_n(&pr->gen, __ATOMIC_RELAXED);
     /* The buffer written now is the one a reader may still copy from since the previous
      * publish: keep these stores after that gen store (free on x86, a barrier elsewhere),
      * so a reader that overlaps them always sees gen moved and retries. */
     __atomic_thread_fence(__ATOMIC_RELEASE);
-    double *dst = pr->val[(g + 1) & 1];
-    for (int k = 0; k < pr->n; k++)
-        dst[pr->ids[k]] = image[pr->ids[k]];
+    uint8_t *dst = pr->buf[(g + 1) & 1].b;
+    for (int k = 0; k < pr->nranges; k++)
+        memcpy(dst + pr->range[k].offset, image->b + pr->range[k].offset, pr->range[k].size);
     __atomic_store_n(&pr->gen, g + 1, __ATOMIC_RELEASE);
 }
 
-/* Copy into a scratch buffer and take it only when no publish overtook the copy: when the
- * retries run out the class keeps its previous copy (stale but consistent, and counted). */
-static int copy_from(PlcProducer *pr, double *image)
+/* Copy into scratch and take it only when no publish overtook the copy: when the retries
+ * run out the class keeps its previous copy (stale but consistent, and counted). */
+int plc_pv_copy_producer(PlcPvTable *t, int p, PlcArena *image, PlcArena *scratch)
 {
-    double scratch[PLC_PV_MAX];
+    PlcProducer *pr = &t->producer[p];
     for (int attempt = 0; attempt < PLC_COPY_RETRIES; attempt++) {
         uint64_t g1 = __atomic_load_n(&pr->gen, __ATOMIC_ACQUIRE);
-        const volatile double *src = pr->val[g1 & 1];
-        for (int k = 0; k < pr->n; k++)
-            scratch[k] = src[pr->ids[k]];
+        const uint8_t *src = pr->buf[g1 & 1].b;
+        for (int k = 0; k < pr->nranges; k++)
+            memcpy(scratch->b + pr->range[k].offset, src + pr->range[k].offset, pr->range[k].size);
         __atomic_thread_fence(__ATOMIC_ACQUIRE);
         if (__atomic_load_n(&pr->gen, __ATOMIC_RELAXED) == g1) {
-            for (int k = 0; k < pr->n; k++)
-                image[pr->ids[k]] = scratch[k];
+            for (int k = 0; k < pr->nranges; k++)
+                memcpy(image->b + pr->range[k].offset, scratch->b + pr->range[k].offset,
+                       pr->range[k].size);
             return 0;
         }
     }
     return -1;
 }
 
-void plc_pv_latch(PlcPvTable *t, int self, double *image)
+void plc_pv_latch(PlcPvTable *t, int self, PlcArena *image, PlcArena *scratch)
 {
     for (int p = 0; p < PLC_PRODUCERS; p++) {
-        if (p == self || t->producer[p].n == 0)
+        if (p == self || t->producer[p].nvars == 0)
             continue;
-        if (copy_from(&t->producer[p], image) != 0)
+        if (plc_pv_copy_producer(t, p, image, scratch) != 0)
             __atomic_add_fetch(&t->stale_copies, 1, __ATOMIC_RELAXED);
     }
 }
+
+int plc_pv_fill_info(const PlcPvTable *t, int pv, PlcPvInfo *out)
+{
+    const PlcPvVar *v = plc_pv_table_var(t, pv);
+    if (!out)
+        return PLC_ERR_ARG;
+    if (!v)
+        return PLC_ERR_HANDLE;
+    out->name = v->name;
+    out->type = v->type;
+    plc_type_name(v->type, out->type_name, sizeof out->type_name);
+    out->size = v->size;
+    out->owner_class = v->owner == PLC_EXTERNAL ? PLC_OWNER_EXTERNAL : v->owner + 1;
+    out->unit = v->unit;
+    out->flags = v->flags;
+    return PLC_OK;
+}
+

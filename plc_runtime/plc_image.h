@@ -1,6 +1,6 @@
-/* plc_image.h -- the process image: named process variables, each produced by one task
- * class, handed between classes through per-producer double buffers so that a class's
- * input copy is never torn, without a lock that a lower class could hold. */
+/* plc_image.h -- the process image: a fixed-size byte arena of typed, named process variables,
+ * each produced by one task class (or the non-cyclic world), handed between classes through
+ * per-producer double buffers so that a class's input copy is never torn, without a lock. */
 #ifndef PLC_IMAGE_H
 #define PLC_IMAGE_H
 
@@ -9,35 +9,67 @@
 #include "plc_runtime/plc_api.h"
 
 #define PLC_PV_MAX 512
+#define PLC_IMAGE_BYTES 65536    /* arena of one image: 8192 LREAL */
+#define PLC_IMAGE_ALIGN 8        /* every variable starts on an 8-byte boundary */
 #define PLC_PRODUCERS 9          /* eight task classes + the non-cyclic world */
 #define PLC_EXTERNAL 8           /* producer index of non-cyclic writers */
 #define PLC_COPY_RETRIES 16      /* bounded retry of a copy that a writer overtook */
+
+/* One image: bytes, aligned for any elementary type. */
+typedef union PlcArena {
+    uint8_t b[PLC_IMAGE_BYTES];
+    double align_d;
+    int64_t align_i;
+} PlcArena;
+
+typedef struct PlcPvVar {
+    char name[PLC_PV_NAME_MAX];
+    char unit[PLC_PV_UNIT_MAX];
+    const PlcType *type;         /* the declarer's static descriptor */
+    uint32_t offset, size;       /* bytes in the arena */
+    int owner;                   /* producer index: class 0..7 or PLC_EXTERNAL */
+    unsigned flags;              /* PLC_PV_RETAIN ... */
+} PlcPvVar;
+
+/* A run of bytes one producer hands over (adjacent variables merged at seal). */
+typedef struct PlcRange { uint32_t offset, size; } PlcRange;
 
 /* Published values of one producer. A writer fills buffer (gen+1)&1 and then bumps gen;
  * a reader copies buffer gen&1 and retries when gen moved meanwhile. */
 typedef struct PlcProducer {
     volatile uint64_t gen;
-    int n;                       /* number of variables it produces */
-    int ids[PLC_PV_MAX];
-    double val[2][PLC_PV_MAX];   /* indexed by variable handle */
+    int nvars;                   /* number of variables it produces */
+    int nranges;
+    PlcRange range[PLC_PV_MAX];
+    PlcArena buf[2];             /* indexed by arena offset, like every image */
 } PlcProducer;
 
 typedef struct PlcPvTable {
     int count;
-    char name[PLC_PV_MAX][PLC_PV_NAME_MAX];
-    int owner[PLC_PV_MAX];       /* producer index */
-    double initial[PLC_PV_MAX];
+    uint32_t used;               /* arena bytes taken */
+    PlcPvVar var[PLC_PV_MAX];
+    PlcArena initial;            /* declared initial values (a cold start's values) */
     PlcProducer producer[PLC_PRODUCERS];
     uint64_t stale_copies;       /* copies overtaken PLC_COPY_RETRIES times: old copy kept */
 } PlcPvTable;
 
-int plc_pv_table_declare(PlcPvTable *t, const char *name, int owner, double initial);
+/* Declare (before seal); initial may be NULL (zeros). >= 0 handle, or PLC_ERR_*. */
+int plc_pv_table_declare(PlcPvTable *t, const char *name, const PlcType *type, const char *unit,
+                         unsigned flags, int owner, const void *initial);
 int plc_pv_table_find(const PlcPvTable *t, const char *name);
+/* The variable of a handle, or NULL. */
+const PlcPvVar *plc_pv_table_var(const PlcPvTable *t, int pv);
+/* Introspection of variable pv: 0, PLC_ERR_HANDLE or PLC_ERR_ARG. */
+int plc_pv_fill_info(const PlcPvTable *t, int pv, PlcPvInfo *out);
 /* After the declarations: index every producer's variables and publish the initial values. */
 void plc_pv_table_seal(PlcPvTable *t);
-/* Publish producer p's variables from image (its end of cycle). */
-void plc_pv_publish(PlcPvTable *t, int p, const double *image);
-/* Refresh every variable not produced by `self` in image from the producers. */
-void plc_pv_latch(PlcPvTable *t, int self, double *image);
+/* Publish producer p's variables from image (its end of cycle, or a commit). */
+void plc_pv_publish(PlcPvTable *t, int p, const PlcArena *image);
+/* Copy producer p's latest publication into image (its ranges only) through scratch;
+ * 0, or -1 when every retry was overtaken (image unchanged). Lock free, bounded. */
+int plc_pv_copy_producer(PlcPvTable *t, int p, PlcArena *image, PlcArena *scratch);
+/* Refresh every variable not produced by `self` in image from the producers (stale copies
+ * counted). */
+void plc_pv_latch(PlcPvTable *t, int self, PlcArena *image, PlcArena *scratch);
 
 #endif

@@ -1,6 +1,7 @@
 /* plc_main.c -- build/bin/plc, the soft-PLC executable: `plc run` executes the task
  * configuration in real time or on the emulated X20CP1486 timeline; `plc check` validates a
- * configuration; `plc config` prints the default (Figure 8.1); `plc programs` lists programs. */
+ * configuration; `plc config` prints the default (Figure 8.1); `plc programs` lists programs;
+ * `plc vars` lists the process variables the programs declare. */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -8,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "plc_runtime/plc_app.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
@@ -21,8 +23,8 @@ static volatile sig_atomic_t stop_requested;
 static void on_signal(int sig) { (void)sig; stop_requested = 1; }
 
 typedef struct Options {
-    const char *config, *profile, *trace;
-    int emulate, stub_missing, quiet, has_cycles;
+    const char *config, *profile, *trace, *retain;
+    int emulate, stub_missing, quiet, has_cycles, cold;
     uint64_t cycles;
     int64_t duration_ns;
     const char *faults[PLC_MAX_FAULTS];
@@ -38,8 +40,9 @@ static void usage(FILE *f)
     fputs("usage: plc run [--config FILE] [--emulate x20cp1486] [--cycles N] [--duration S]\n"
           "               [--profile FILE.json] [--trace FILE.json|FILE.vcd] [--fault P:US:K..L]\n"
           "               [--reaction log|service] [--cost-model fixed|reported|measured]\n"
-          "               [--cpu-factor F] [--stub-missing] [--quiet]\n"
+          "               [--cpu-factor F] [--stub-missing] [--quiet] [--retain FILE [--cold]]\n"
           "       plc check [--config FILE] [--stub-missing]\n"
+          "       plc vars [--config FILE] [--stub-missing]   the process variables after init\n"
           "       plc config          print the default task configuration (Figure 8.1)\n"
           "       plc programs        list the registered programs\n"
           "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n",
@@ -94,6 +97,8 @@ static int parse_valued(Options *o, const char *a, const char *v)
         o->profile = v;
     } else if (strcmp(a, "--trace") == 0) {
         o->trace = v;
+    } else if (strcmp(a, "--retain") == 0) {
+        o->retain = v;
     } else if (strcmp(a, "--fault") == 0) {
         if (o->nfaults >= PLC_MAX_FAULTS)
             return bad("too many --fault options%s", "");
@@ -119,7 +124,7 @@ static int parse_options(int argc, char **argv, Options *o)
 {
     static const char *const valued[] = {"--config", "--emulate", "--cycles", "--duration",
                                          "--profile", "--trace", "--fault", "--reaction",
-                                         "--cost-model", "--cpu-factor"};
+                                         "--cost-model", "--cpu-factor", "--retain"};
     memset(o, 0, sizeof *o);
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -129,6 +134,10 @@ static int parse_options(int argc, char **argv, Options *o)
         }
         if (strcmp(a, "--quiet") == 0) {
             o->quiet = 1;
+            continue;
+        }
+        if (strcmp(a, "--cold") == 0) {
+            o->cold = 1;
             continue;
         }
         int takes = 0;
@@ -186,6 +195,11 @@ static PlcRuntime *make_runtime(const Options *o, PlcConfig *cfg)
     PlcRuntime *rt = plc_runtime_create_ex(cfg, o->emulate, o->stub_missing, err, sizeof err);
     if (!rt)
         fprintf(stderr, "plc: %s\n", err);
+    else if (o->retain && plc_runtime_set_retain(rt, o->retain, o->cold, 0) != PLC_OK) {
+        fprintf(stderr, "plc: --retain: '%s' is not a usable file name\n", o->retain);
+        plc_runtime_destroy(rt);
+        return NULL;
+    }
     return rt;
 }
 
@@ -216,6 +230,26 @@ static int cmd_check(const Options *o)
         return 1;
     print_table(&cfg);
     printf("ok\n");
+    plc_runtime_destroy(rt);
+    return 0;
+}
+
+/* plc vars: every process variable the programs declare in their init, then their exit. */
+static int cmd_vars(const Options *o)
+{
+    PlcConfig cfg;
+    char err[PLC_ERR_MAX + 64];
+    PlcRuntime *rt = make_runtime(o, &cfg);
+    if (!rt)
+        return 1;
+    rt->quiet = 1;
+    if (plc_runtime_init(rt, err, sizeof err) != 0) {
+        fprintf(stderr, "plc: %s\n", err);
+        plc_runtime_destroy(rt);
+        return 1;
+    }
+    plc_runtime_print_vars(rt, stdout);
+    plc_runtime_exit(rt);
     plc_runtime_destroy(rt);
     return 0;
 }
@@ -298,6 +332,8 @@ static int cmd_run(const Options *o)
     }
     double wall_s;
     int rc = run_timeline(o, rt, tp, &wall_s);
+    if (plc_retain_final(rt) != 0)
+        rc = -1;
     plc_runtime_exit(rt);
     if (tp)
         plc_trace_close(tp);
@@ -344,9 +380,13 @@ int main(int argc, char **argv)
     Options o;
     if (strcmp(cmd, "config") == 0 || strcmp(cmd, "programs") == 0)
         return bad("'%s' takes no options", cmd);
-    if (strcmp(cmd, "run") != 0 && strcmp(cmd, "check") != 0)
+    if (strcmp(cmd, "run") != 0 && strcmp(cmd, "check") != 0 && strcmp(cmd, "vars") != 0)
         return bad("unknown command '%s'", cmd);
     if (parse_options(argc, argv, &o) != 0)
         return 1;
+    if (o.cold && !o.retain)
+        return bad("--cold needs --retain FILE%s", "");
+    if (strcmp(cmd, "vars") == 0)
+        return cmd_vars(&o);
     return strcmp(cmd, "run") == 0 ? cmd_run(&o) : cmd_check(&o);
 }

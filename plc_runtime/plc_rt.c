@@ -258,6 +258,9 @@ static void *watchdog_main(void *arg)
 
 static void on_wake(int sig) { (void)sig; }
 
+/* rt->wake: a failure's service mode wakes the supervisor at once (sem_post is lock free). */
+static void wake_supervisor(void *arg) { sem_post(arg); }
+
 static int start_thread(pthread_t *th, void *(*fn)(void *), void *arg, int prio, int cpu,
                         int *realtime, PlcRtReport *rep)
 {
@@ -414,6 +417,8 @@ static void prepare(Rt *r, PlcTrace *trace, PlcRtReport *rep)
         sched_setaffinity(0, sizeof set, &set);
     }
     sem_init(&r->wake, 0, 0);
+    rt->wake_arg = &r->wake;
+    rt->wake = wake_supervisor;
 }
 
 /* One thread per configured class, then the watchdog; 0 or the pthread error. */
@@ -453,6 +458,7 @@ static void supervise(Rt *r, const PlcRunLimits *lim)
         plc_runtime_drain_logs(rt);
         if (__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE))
             plc_runtime_enter_service_mode(rt, plc_mono_ns() - rt->epoch_ns);
+        plc_retain_tick(rt, now);
         if (limits_reached(r, lim, r->counted, now))
             return;
         int64_t next = now + SUPERVISOR_PERIOD_NS;
@@ -472,6 +478,7 @@ static void release(Rt *r)
 {
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
         free(r->cls[c].events);
+    r->rt->wake = NULL; /* the semaphore goes with this run */
     munlockall();
     if (r->dma_fd >= 0)
         close(r->dma_fd);

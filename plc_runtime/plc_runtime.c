@@ -74,6 +74,7 @@ PlcRuntime *plc_runtime_create_ex(const PlcConfig *cfg, int emulated, int stub_m
     rt->emulated = emulated;
     rt->log_file = stderr;
     pthread_mutex_init(&rt->ext_lock, NULL);
+    pthread_mutex_init(&rt->retain.lock, NULL);
     for (int i = 0; i < rt->cfg.nprograms; i++) {
         if (rt->cfg.program[i].class_index < 0)
             continue; /* named only by a removed fault: never runs */
@@ -108,10 +109,42 @@ void plc_runtime_destroy(PlcRuntime *rt)
     if (!rt)
         return;
     pthread_mutex_destroy(&rt->ext_lock);
+    pthread_mutex_destroy(&rt->retain.lock);
     free(rt);
 }
 
 /* --- init and exit ---------------------------------------------------------------------- */
+
+int plc_runtime_set_retain(PlcRuntime *rt, const char *path, int cold, int64_t period_ns)
+{
+    if (!rt || !path || !path[0] || strlen(path) >= sizeof rt->retain.path || period_ns < 0 ||
+        rt->started)
+        return PLC_ERR_ARG;
+    snprintf(rt->retain.path, sizeof rt->retain.path, "%s", path);
+    rt->retain.cold = cold;
+    rt->retain.period_ns = period_ns ? period_ns : PLC_RETAIN_PERIOD_NS;
+    rt->retain.next_ns = rt->retain.period_ns;
+    return PLC_OK;
+}
+
+/* Warm start: the saved RETAIN values replace the initial ones (all of them or none). */
+static void restore_retain(PlcRuntime *rt)
+{
+    char err[PLC_ERR_MAX + PLC_RETAIN_PATH_MAX];
+    if (!rt->retain.path[0])
+        return;
+    const char *what;
+    if (rt->retain.cold) {
+        what = "cold reset: RETAIN variables start from their initial values";
+    } else {
+        int rc = plc_retain_restore(rt, rt->retain.path, err, sizeof err);
+        what = rc > 0 ? "warm restart: RETAIN variables restored"
+               : rc == 0 ? "no retain file yet: RETAIN variables start from their initial values"
+                         : err;
+    }
+    if (rt->log_file)
+        fprintf(rt->log_file, "plc: %s: %s\n", rt->retain.path, what);
+}
 
 int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
 {
@@ -136,14 +169,15 @@ int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
         }
         ctx->in_init = 0;
     }
+    restore_retain(rt);
     /* Hand the initial values over, then give every class its first consistent copy. */
     plc_pv_table_seal(&rt->pv);
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
-        plc_pv_publish(&rt->pv, c, rt->ctx[c].image);
-    plc_pv_publish(&rt->pv, PLC_EXTERNAL, rt->ext.image);
+        plc_pv_publish(&rt->pv, c, &rt->ctx[c].image);
+    plc_pv_publish(&rt->pv, PLC_EXTERNAL, &rt->ext.image);
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
-        plc_pv_latch(&rt->pv, c, rt->ctx[c].image);
-    plc_pv_latch(&rt->pv, PLC_EXTERNAL, rt->ext.image);
+        plc_pv_latch(&rt->pv, c, &rt->ctx[c].image, &rt->ctx[c].scratch);
+    plc_pv_latch(&rt->pv, PLC_EXTERNAL, &rt->ext.image, &rt->ext.scratch);
     rt->started = 1;
     plc_runtime_drain_logs(rt);
     return 0;
@@ -174,12 +208,12 @@ void plc_class_begin(PlcRuntime *rt, int c, uint64_t cycle, int64_t release_ns)
     PlcContext *ctx = &rt->ctx[c];
     ctx->cycle = cycle;
     ctx->release_ns = release_ns;
-    plc_pv_latch(&rt->pv, c, ctx->image);
+    plc_pv_latch(&rt->pv, c, &ctx->image, &ctx->scratch);
 }
 
 void plc_class_end(PlcRuntime *rt, int c)
 {
-    plc_pv_publish(&rt->pv, c, rt->ctx[c].image);
+    plc_pv_publish(&rt->pv, c, &rt->ctx[c].image);
 }
 
 static int64_t fault_extra_ns(const PlcRuntime *rt, int prog, uint64_t cycle)
@@ -318,6 +352,40 @@ static void print_violation(const PlcRuntime *rt, const PlcViolation *v)
 
 static const char *const LEVEL_NAME[] = {"ERROR", "WARN", "INFO", "DEBUG"};
 
+/* What plc_fail's reaction to a failure of this severity is. */
+static const char *failure_reaction(const PlcRuntime *rt, PlcSeverity s)
+{
+    if (s == PLC_FAIL_FATAL || (s == PLC_FAIL_ERROR && rt->cfg.failure_reaction == PLC_REACT_SERVICE))
+        return "service mode";
+    return "log";
+}
+
+/* Failures raised since the last drain, oldest first, per class; those overwritten before
+ * this look are counted and said. */
+static void drain_failures(PlcRuntime *rt)
+{
+    for (int c = 0; c < PLC_CLASS_COUNT; c++) {
+        PlcFailureRing *r = &rt->ctx[c].failures;
+        uint64_t head = __atomic_load_n(&r->head, __ATOMIC_ACQUIRE);
+        if (head - r->printed > PLC_FAILURE_SLOTS) {
+            uint64_t lost = head - PLC_FAILURE_SLOTS - r->printed;
+            r->lost += lost;
+            r->printed = head - PLC_FAILURE_SLOTS;
+            if (rt->log_file)
+                fprintf(rt->log_file, "plc: task class #%d raised %llu failure(s) faster than they "
+                        "could be printed: not printed\n", c + 1, (unsigned long long)lost);
+        }
+        for (PlcFailure f; r->printed < head; r->printed++) {
+            if (plc_failure_get(r, r->printed, &f) != 0 || !rt->log_file)
+                continue;
+            plc_log_time(rt->log_file, f.t_ns);
+            fprintf(rt->log_file, " #%d %s FAILURE %s, status %d: %s; reaction: %s\n", f.task_class,
+                    f.program, plc_severity_name(f.severity), f.status, f.msg,
+                    failure_reaction(rt, f.severity));
+        }
+    }
+}
+
 void plc_runtime_drain_logs(PlcRuntime *rt)
 {
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
@@ -332,6 +400,7 @@ void plc_runtime_drain_logs(PlcRuntime *rt)
             plc_log_ring_release(r);
         }
     }
+    drain_failures(rt);
     uint32_t reserved = __atomic_load_n(&rt->nviol_reserved, __ATOMIC_ACQUIRE);
     uint32_t limit = reserved < PLC_MAX_VIOLATION_RECORDS ? reserved : PLC_MAX_VIOLATION_RECORDS;
     while (rt->nviol_printed < limit &&
@@ -350,84 +419,7 @@ void plc_runtime_drain_logs(PlcRuntime *rt)
         fflush(rt->log_file);
 }
 
-/* --- non-cyclic process-variable access --------------------------------------------------- */
-
-int plc_runtime_pv_find(PlcRuntime *rt, const char *name)
-{
-    return plc_pv_table_find(&rt->pv, name);
-}
-
-int plc_runtime_pv_declare_external(PlcRuntime *rt, const char *name, double initial)
-{
-    if (rt->started)
-        return PLC_ERR_STATE;
-    int id = plc_pv_table_declare(&rt->pv, name, PLC_EXTERNAL, initial);
-    if (id >= 0)
-        rt->ext.image[id] = initial;
-    return id;
-}
-
-int plc_runtime_pv_write_external(PlcRuntime *rt, int pv, double value)
-{
-    if (pv < 0 || pv >= rt->pv.count)
-        return PLC_ERR_ARG;
-    if (rt->pv.owner[pv] != PLC_EXTERNAL)
-        return PLC_ERR_OWNER;
-    pthread_mutex_lock(&rt->ext_lock); /* only non-cyclic writers take it */
-    rt->ext.image[pv] = value;
-    plc_pv_publish(&rt->pv, PLC_EXTERNAL, rt->ext.image);
-    pthread_mutex_unlock(&rt->ext_lock);
-    return PLC_OK;
-}
-
-double plc_runtime_pv_read_external(PlcRuntime *rt, int pv)
-{
-    if (pv < 0 || pv >= rt->pv.count)
-        return NAN;
-    pthread_mutex_lock(&rt->ext_lock);
-    plc_pv_latch(&rt->pv, PLC_EXTERNAL, rt->ext.image);
-    double v = rt->ext.image[pv];
-    pthread_mutex_unlock(&rt->ext_lock);
-    return v;
-}
-
-/* --- the public API (plc_api.h) ------------------------------------------------------------- */
-
-int plc_pv_declare(PlcContext *ctx, const char *name, double initial)
-{
-    if (!ctx)
-        return PLC_ERR_ARG;
-    if (!ctx->in_init || ctx->rt->started)
-        return PLC_ERR_STATE;
-    int id = plc_pv_table_declare(&ctx->rt->pv, name, ctx->class_index, initial);
-    if (id >= 0)
-        ctx->image[id] = initial;
-    return id;
-}
-
-int plc_pv_find(PlcContext *ctx, const char *name)
-{
-    return ctx ? plc_pv_table_find(&ctx->rt->pv, name) : PLC_ERR_ARG;
-}
-
-double plc_pv_read(const PlcContext *ctx, int pv)
-{
-    if (!ctx || pv < 0 || pv >= ctx->rt->pv.count)
-        return NAN;
-    return ctx->image[pv];
-}
-
-int plc_pv_write(PlcContext *ctx, int pv, double value)
-{
-    if (!ctx || pv < 0 || pv >= ctx->rt->pv.count)
-        return PLC_ERR_ARG;
-    if (ctx->rt->pv.owner[pv] != ctx->class_index) {
-        ctx->owner_errors++;
-        return PLC_ERR_OWNER;
-    }
-    ctx->image[pv] = value;
-    return PLC_OK;
-}
+/* --- the public API (plc_api.h; process variables: plc_pv.c, failures: plc_failure.c) --- */
 
 /* The getters answer 0 (PLC_ERR_ARG for the class) on a NULL context rather than crash. */
 int64_t plc_cycle_start_ns(const PlcContext *ctx) { return ctx ? ctx->release_ns : 0; }

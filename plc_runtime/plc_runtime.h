@@ -10,11 +10,14 @@
 #include <stdio.h>
 
 #include "plc_runtime/plc_api.h"
+#include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_config.h"
+#include "plc_runtime/plc_failure.h"
 #include "plc_runtime/plc_image.h"
 #include "plc_runtime/plc_load.h"
 #include "plc_runtime/plc_log.h"
 #include "plc_runtime/plc_profile.h"
+#include "plc_runtime/plc_retain.h"
 
 #define PLC_MAX_VIOLATION_RECORDS 256
 #define PLC_MAX_SAFE_STOP 8
@@ -50,8 +53,10 @@ struct PlcContext {
     int64_t release_ns;
     int64_t now_ns;             /* emulated: virtual time of the running program */
     uint64_t owner_errors;      /* writes to variables of another class */
-    double image[PLC_PV_MAX];   /* this class's consistent copy of all process variables */
+    PlcArena image;             /* this class's consistent copy of all process variables */
+    PlcArena scratch;           /* where a producer's publication is copied before it is taken */
     PlcLogRing log;
+    PlcFailureRing failures;    /* raised by this class's programs */
 };
 
 typedef struct PlcViolation {
@@ -64,13 +69,15 @@ typedef struct PlcViolation {
 
 typedef struct PlcSafeStop { PlcSafeStopFn fn; void *user; } PlcSafeStop;
 
-typedef struct PlcRuntime {
+struct PlcRuntime {
     PlcConfig cfg;
     int emulated;
     PlcProgInst prog[PLC_MAX_PROGRAMS];      /* indexed like cfg.program */
     PlcContext ctx[PLC_CLASS_COUNT];
     PlcContext ext;                          /* non-cyclic writers (drive simulation, bridges) */
-    pthread_mutex_t ext_lock;
+    pthread_mutex_t ext_lock;                /* non-cyclic writers and readers take turns */
+    volatile int tx_open;                    /* a transaction holds ext_lock ... */
+    pthread_t tx_thread;                     /* ... in this thread */
     PlcPvTable pv;
     PlcClassProfile prof[PLC_CLASS_COUNT];
     int64_t elapsed_ns;                      /* run length for CPU load */
@@ -88,7 +95,11 @@ typedef struct PlcRuntime {
     int64_t epoch_ns;                        /* CLOCK_MONOTONIC of runtime time 0 (real time) */
     FILE *log_file;                          /* where logs and violations are printed */
     int quiet;                               /* suppress INFO/DEBUG program logs */
-} PlcRuntime;
+    volatile uint64_t failure_seq;           /* failures raised, all classes */
+    void (*wake)(void *arg);                 /* wakes the supervisor (lock free), or NULL */
+    void *wake_arg;
+    PlcRetain retain;                        /* RETAIN file, set before plc_runtime_init */
+};
 
 /* Create from a validated configuration. Resolves every program (registry or synthetic
  * load); on an unknown program returns NULL with err naming the line. */
@@ -123,14 +134,16 @@ void plc_runtime_violation(PlcRuntime *rt, int c, uint64_t cycle, int program,
 void plc_runtime_enter_service_mode(PlcRuntime *rt, int64_t now_ns);
 /* Name of a configured program by index, or what a violation record's PLC_PROG_* means. */
 const char *plc_runtime_program_name(const PlcRuntime *rt, int program);
-/* Print pending program logs and new violation records (non-cyclic context). */
+/* Print pending program logs, failures and new violation records (non-cyclic context). */
 void plc_runtime_drain_logs(PlcRuntime *rt);
+/* Use a RETAIN file: restored by plc_runtime_init (warm) or not (cold), saved every
+ * period_ns (0: PLC_RETAIN_PERIOD_NS) while running and at the end. 0, or PLC_ERR_ARG. */
+int plc_runtime_set_retain(PlcRuntime *rt, const char *path, int cold, int64_t period_ns);
+/* Print the declared process variables (name, type, size, owner, unit, flags). */
+void plc_runtime_print_vars(PlcRuntime *rt, FILE *f);
 
-/* Non-cyclic access to process variables (HMI, bridges, drive simulation, tests). */
-int plc_runtime_pv_find(PlcRuntime *rt, const char *name);
-int plc_runtime_pv_declare_external(PlcRuntime *rt, const char *name, double initial);
-int plc_runtime_pv_write_external(PlcRuntime *rt, int pv, double value);
-double plc_runtime_pv_read_external(PlcRuntime *rt, int pv);
+/* Non-cyclic access to process variables (HMI, bridges, drive simulation, tests):
+ * plc_client.h. */
 
 /* Limits of a run: stop after `cycles` cycles of class #1 or `duration_ns`, whichever is
  * first (0: no limit); `stop` is polled (signal handler flag). */

@@ -4,7 +4,7 @@
 #include "plc_runtime/plc_api.h"
 
 /* ---- application side: only plc_api.h ---- */
-static int pv_set, pv_ref, late_declare_rc, late_stop_rc, write_rc;
+static int pv_set, pv_ref, late_declare_rc, late_stop_rc, write_rc, read_rc;
 static double seen_ref;
 static void stop_axes(void *user) { (void)user; }
 static int axis_init(PlcContext *ctx, void *user)
@@ -21,7 +21,7 @@ static int axis_init(PlcContext *ctx, void *user)
 static void axis_cyclic(PlcContext *ctx, void *user)
 {
     (void)user;
-    seen_ref = plc_pv_read(ctx, pv_ref);
+    read_rc = plc_pv_read(ctx, pv_ref, &seen_ref);
     write_rc = plc_pv_write(ctx, pv_set, seen_ref * 2.0);
     late_declare_rc = plc_pv_declare(ctx, "too.late", 0.0);
     late_stop_rc = plc_register_safe_stop(ctx, stop_axes, 0);
@@ -30,7 +30,6 @@ static void axis_cyclic(PlcContext *ctx, void *user)
 static const PlcProgram AXIS_00 = {"Axis_00", axis_init, axis_cyclic, 0, 0};
 
 /* ---- harness ---- */
-#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -60,14 +59,19 @@ static void test_program_against_the_api(void **state)
     assert_int_equal(rt->nsafe_stop, 1);
     PlcRunLimits lim = {4, 0, NULL};
     plc_emulate_run(rt, &lim, NULL);
+    assert_int_equal(read_rc, PLC_OK);
     assert_true(seen_ref == 0.25);
     assert_int_equal(write_rc, PLC_OK);
     assert_int_equal(late_declare_rc, PLC_ERR_STATE);
     assert_int_equal(late_stop_rc, PLC_ERR_STATE);
-    assert_true(plc_runtime_pv_read_external(rt, pv_set) == 0.5);
-    assert_int_equal(plc_runtime_pv_write_external(rt, pv_set, 1.0), PLC_ERR_OWNER);
-    assert_true(isnan(plc_pv_read(&rt->ctx[0], 9999)));
-    assert_int_equal(plc_pv_write(&rt->ctx[0], -1, 0.0), PLC_ERR_ARG);
+    double v = 0;
+    assert_int_equal(plc_client_read_lreal(rt, pv_set, &v), PLC_OK);
+    assert_true(v == 0.5);
+    assert_int_equal(plc_client_write_lreal(rt, pv_set, 1.0), PLC_ERR_OWNER);
+    v = 7.0;
+    assert_int_equal(plc_pv_read(&rt->ctx[0], 9999, &v), PLC_ERR_HANDLE);
+    assert_true(v == 7.0); /* a refused read leaves *out alone */
+    assert_int_equal(plc_pv_write(&rt->ctx[0], -1, 0.0), PLC_ERR_HANDLE);
     assert_int_equal(plc_pv_find(&rt->ctx[0], "nope"), PLC_ERR_NOT_FOUND);
     /* 1200 instructions x 1.5 ns = 1.8 us per cycle on the target. */
     assert_int_equal(rt->prog[0].net.max_ns, 1800);
@@ -78,11 +82,12 @@ static void test_program_against_the_api(void **state)
     assert_int_equal(plc_pv_find(NULL, "x"), PLC_ERR_ARG);
     assert_int_equal(plc_pv_find(&rt->ctx[0], NULL), PLC_ERR_ARG);
     assert_int_equal(plc_pv_write(NULL, pv_set, 0.0), PLC_ERR_ARG);
-    assert_true(isnan(plc_pv_read(NULL, pv_set)));
+    assert_int_equal(plc_pv_read(NULL, pv_set, &v), PLC_ERR_ARG);
+    assert_int_equal(plc_pv_read(&rt->ctx[0], pv_set, NULL), PLC_ERR_ARG);
     assert_int_equal(plc_register_safe_stop(NULL, stop_axes, 0), PLC_ERR_ARG);
     assert_int_equal(plc_register_safe_stop(&rt->ctx[0], NULL, 0), PLC_ERR_ARG);
-    assert_int_equal(plc_runtime_pv_write_external(rt, 999, 0.0), PLC_ERR_ARG);
-    assert_true(isnan(plc_runtime_pv_read_external(rt, -1)));
+    assert_int_equal(plc_client_write_lreal(rt, 999, 0.0), PLC_ERR_HANDLE);
+    assert_int_equal(plc_client_read_lreal(rt, -1, &v), PLC_ERR_HANDLE);
     assert_int_equal(plc_task_class(NULL), PLC_ERR_ARG);
     assert_int_equal(plc_cycle_start_ns(NULL), 0);
     assert_int_equal(plc_cycle_time_ns(NULL), 0);

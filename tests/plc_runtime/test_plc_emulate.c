@@ -116,7 +116,7 @@ static void w1_cyclic(PlcContext *ctx, void *u)
     (void)u;
     uint64_t k = plc_cycle_count(ctx);
     if (k < 16)
-        slow_seen[k] = plc_pv_read(ctx, plc_pv_find(ctx, "slow"));
+        plc_pv_read(ctx, plc_pv_find(ctx, "slow"), &slow_seen[k]);
     plc_pv_write(ctx, pv_fast, (double)k);
 }
 static int w2_init(PlcContext *ctx, void *u)
@@ -130,7 +130,7 @@ static void w2_cyclic(PlcContext *ctx, void *u)
     (void)u;
     uint64_t k = plc_cycle_count(ctx);
     if (k < 4)
-        fast_seen[k] = plc_pv_read(ctx, pv_fast);
+        plc_pv_read(ctx, pv_fast, &fast_seen[k]);
     owner_rc = plc_pv_write(ctx, pv_fast, -1.0); /* not ours: refused */
     plc_pv_write(ctx, pv_slow, (double)k);
 }
@@ -167,7 +167,9 @@ static void test_preemption_and_consistent_copy(void **state)
     assert_true(slow_seen[10] == 2.0);
     assert_int_equal(owner_rc, PLC_ERR_OWNER);
     assert_int_equal(rt->ctx[1].owner_errors, 2);  /* counted for the profile */
-    assert_true(plc_runtime_pv_read_external(rt, pv_fast) == 10.0);
+    double v = 0;
+    assert_int_equal(plc_client_read_lreal(rt, pv_fast, &v), PLC_OK);
+    assert_true(v == 10.0);
     plc_runtime_destroy(rt);
     plc_registry_clear();
 }
@@ -275,7 +277,7 @@ static PlcRuntime *figure81_with_fault(PlcReaction reaction, FILE *log)
     PlcRuntime *rt = plc_runtime_create_ex(&cfg, 1, 1, err, sizeof err);
     assert_non_null(rt);
     rt->log_file = log;
-    pv_hmi = plc_runtime_pv_declare_external(rt, "hmi.command", 0.0); /* an interface */
+    pv_hmi = plc_client_declare_lreal(rt, "hmi.command", 0.0); /* an interface */
     assert_true(pv_hmi >= 0);
     assert_int_equal(plc_runtime_init(rt, err, sizeof err), 0);
     return rt;
@@ -316,8 +318,10 @@ static void test_violation_service_mode(void **state)
     assert_int_equal(rt->elapsed_ns, 999 * 400 * US + 800 * US);
     assert_int_equal(rt->service_ns, 999 * 400 * US + 800 * US); /* hooks at the deadline */
     /* The process keeps its interfaces: external variables still written and read. */
-    assert_int_equal(plc_runtime_pv_write_external(rt, pv_hmi, 3.0), PLC_OK);
-    assert_true(plc_runtime_pv_read_external(rt, pv_hmi) == 3.0);
+    double v = 0;
+    assert_int_equal(plc_client_write_lreal(rt, pv_hmi, 3.0), PLC_OK);
+    assert_int_equal(plc_client_read_lreal(rt, pv_hmi, &v), PLC_OK);
+    assert_true(v == 3.0);
     plc_runtime_exit(rt);                    /* the process and its exit path stay usable */
     char text[2048];
     plc_test_read_log(log, text, sizeof text);
@@ -500,7 +504,7 @@ static void logger_cyclic(PlcContext *ctx, void *u)
     (void)u;
     uint64_t k = plc_cycle_count(ctx);
     if (k < 4)
-        ext_seen[k] = plc_pv_read(ctx, pv_ext);
+        plc_pv_read(ctx, pv_ext, &ext_seen[k]);
     plc_log(ctx, PLC_LOG_WARN, "cycle %llu of class %d", (unsigned long long)k, plc_task_class(ctx));
 }
 
@@ -515,12 +519,14 @@ static void test_logger_and_external_variables(void **state)
                                           "[program AxesIO]\nbusy = 20 us\n", 1, 0);
     FILE *log = tmpfile();
     rt->log_file = log;
-    pv_ext = plc_runtime_pv_declare_external(rt, "drive.position", 1.25);
+    pv_ext = plc_client_declare_lreal(rt, "drive.position", 1.25);
     assert_true(pv_ext >= 0);
     assert_int_equal(plc_runtime_init(rt, err, sizeof err), 0);
-    assert_int_equal(plc_runtime_pv_declare_external(rt, "late", 0.0), PLC_ERR_STATE);
-    assert_true(plc_runtime_pv_read_external(rt, pv_ext) == 1.25);
-    assert_int_equal(plc_runtime_pv_write_external(rt, pv_ext, 2.5), PLC_OK);
+    assert_int_equal(plc_client_declare_lreal(rt, "late", 0.0), PLC_ERR_STATE);
+    double v = 0;
+    assert_int_equal(plc_client_read_lreal(rt, pv_ext, &v), PLC_OK);
+    assert_true(v == 1.25);
+    assert_int_equal(plc_client_write_lreal(rt, pv_ext, 2.5), PLC_OK);
     run_cycles(rt, 3);
     assert_true(ext_seen[1] == 2.5);  /* latched at the class's next cycle start */
     assert_true(ext_seen[2] == 2.5);

@@ -1,0 +1,234 @@
+/* plc_client.c -- the non-cyclic clients' access (plc_client.h). Their variables form one
+ * producer, PLC_EXTERNAL, whose staging image is rt->ext.image: a transaction writes there
+ * under ext_lock and commit publishes it in one hand-over, so a class latches all or none. */
+#include <stdio.h>
+#include <string.h>
+
+#include "plc_runtime/plc_runtime.h"
+
+int plc_client_count(PlcRuntime *rt) { return rt ? rt->pv.count : PLC_ERR_ARG; }
+
+int plc_client_info(PlcRuntime *rt, int pv, PlcPvInfo *out)
+{
+    return rt ? plc_pv_fill_info(&rt->pv, pv, out) : PLC_ERR_ARG;
+}
+
+int plc_client_find(PlcRuntime *rt, const char *name)
+{
+    return rt ? plc_pv_table_find(&rt->pv, name) : PLC_ERR_ARG;
+}
+
+int plc_client_ref(PlcRuntime *rt, const char *path, PlcPvRef *out)
+{
+    if (!rt || !path || !out)
+        return PLC_ERR_ARG;
+    /* The longest declared name that the path starts with, followed by a member or index. */
+    int best = PLC_ERR_NOT_FOUND;
+    size_t best_len = 0;
+    for (int i = 0; i < rt->pv.count; i++) {
+        size_t n = strlen(rt->pv.var[i].name);
+        if (n > best_len && strncmp(path, rt->pv.var[i].name, n) == 0 &&
+            (path[n] == '\0' || path[n] == '.' || path[n] == '[')) {
+            best = i;
+            best_len = n;
+        }
+    }
+    if (best < 0)
+        return best;
+    if (plc_type_locate(rt->pv.var[best].type, path + best_len, &out->offset, &out->type) != 0)
+        return PLC_ERR_NOT_FOUND;
+    out->pv = best;
+    return PLC_OK;
+}
+
+int plc_client_declare(PlcRuntime *rt, const char *name, const PlcType *type, const char *unit,
+                       unsigned flags, const void *initial)
+{
+    if (!rt)
+        return PLC_ERR_ARG;
+    if (rt->started)
+        return PLC_ERR_STATE;
+    int id = plc_pv_table_declare(&rt->pv, name, type, unit, flags, PLC_EXTERNAL, initial);
+    if (id >= 0) {
+        const PlcPvVar *v = &rt->pv.var[id];
+        memcpy(rt->ext.image.b + v->offset, rt->pv.initial.b + v->offset, v->size);
+    }
+    return id;
+}
+
+int plc_client_declare_lreal(PlcRuntime *rt, const char *name, double initial)
+{
+    return plc_client_declare(rt, name, &plc_type_lreal, "", 0, &initial);
+}
+
+/* ext_lock, unless this thread holds it already for its open transaction. 1 if taken. */
+static int lock_ext(PlcRuntime *rt)
+{
+    if (__atomic_load_n(&rt->tx_open, __ATOMIC_ACQUIRE) && pthread_equal(rt->tx_thread, pthread_self()))
+        return 0;
+    pthread_mutex_lock(&rt->ext_lock);
+    return 1;
+}
+
+int plc_client_read_ref(PlcRuntime *rt, const PlcPvRef *ref, void *out)
+{
+    if (!rt || !ref || !out || !ref->type)
+        return PLC_ERR_ARG;
+    const PlcPvVar *v = plc_pv_table_var(&rt->pv, ref->pv);
+    if (!v)
+        return PLC_ERR_HANDLE;
+    size_t size = plc_type_size(ref->type);
+    if (ref->offset > v->size || size > v->size - ref->offset)
+        return PLC_ERR_TYPE;
+    int taken = lock_ext(rt);
+    if (rt->started)
+        plc_pv_latch(&rt->pv, PLC_EXTERNAL, &rt->ext.image, &rt->ext.scratch);
+    /* Before the start, a class's variable holds its declared initial value. */
+    const PlcArena *src = rt->started || v->owner == PLC_EXTERNAL ? &rt->ext.image : &rt->pv.initial;
+    memcpy(out, src->b + v->offset + ref->offset, size);
+    if (taken)
+        pthread_mutex_unlock(&rt->ext_lock);
+    return PLC_OK;
+}
+
+/* A whole variable as a reference, its type checked. */
+static int whole(PlcRuntime *rt, int pv, const PlcType *type, PlcPvRef *ref)
+{
+    const PlcPvVar *v = rt ? plc_pv_table_var(&rt->pv, pv) : NULL;
+    if (!rt || !type)
+        return PLC_ERR_ARG;
+    if (!v)
+        return PLC_ERR_HANDLE;
+    if (!plc_type_equal(v->type, type))
+        return PLC_ERR_TYPE;
+    *ref = (PlcPvRef){pv, 0, type};
+    return PLC_OK;
+}
+
+int plc_client_read(PlcRuntime *rt, int pv, const PlcType *type, void *out)
+{
+    PlcPvRef ref;
+    int rc = whole(rt, pv, type, &ref);
+    return rc == PLC_OK ? plc_client_read_ref(rt, &ref, out) : rc;
+}
+
+int plc_client_read_lreal(PlcRuntime *rt, int pv, double *out)
+{
+    return plc_client_read(rt, pv, &plc_type_lreal, out);
+}
+
+/* --- transactions ------------------------------------------------------------------------- */
+
+int plc_client_begin(PlcRuntime *rt, PlcTx *tx)
+{
+    if (!rt || !tx)
+        return PLC_ERR_ARG;
+    if (!rt->started)
+        return PLC_ERR_STATE; /* before the start, the declared initial values are the values */
+    pthread_mutex_lock(&rt->ext_lock);
+    rt->tx_thread = pthread_self();
+    __atomic_store_n(&rt->tx_open, 1, __ATOMIC_RELEASE);
+    *tx = (PlcTx){rt, 1, 0};
+    return PLC_OK;
+}
+
+int plc_client_tx_write_ref(PlcTx *tx, const PlcPvRef *ref, const void *value)
+{
+    if (!tx || !tx->open || !ref || !value || !ref->type)
+        return PLC_ERR_ARG;
+    PlcRuntime *rt = tx->rt;
+    const PlcPvVar *v = plc_pv_table_var(&rt->pv, ref->pv);
+    if (!v)
+        return PLC_ERR_HANDLE;
+    if (v->owner != PLC_EXTERNAL)
+        return PLC_ERR_OWNER;
+    size_t size = plc_type_size(ref->type);
+    if (ref->offset > v->size || size > v->size - ref->offset)
+        return PLC_ERR_TYPE;
+    memcpy(rt->ext.image.b + v->offset + ref->offset, value, size);
+    tx->writes++;
+    return PLC_OK;
+}
+
+int plc_client_tx_write(PlcTx *tx, int pv, const PlcType *type, const void *value)
+{
+    PlcPvRef ref;
+    int rc = tx && tx->open ? whole(tx->rt, pv, type, &ref) : PLC_ERR_ARG;
+    return rc == PLC_OK ? plc_client_tx_write_ref(tx, &ref, value) : rc;
+}
+
+int plc_client_tx_write_lreal(PlcTx *tx, int pv, double value)
+{
+    return plc_client_tx_write(tx, pv, &plc_type_lreal, &value);
+}
+
+static void close_tx(PlcTx *tx)
+{
+    __atomic_store_n(&tx->rt->tx_open, 0, __ATOMIC_RELEASE);
+    tx->open = 0;
+    pthread_mutex_unlock(&tx->rt->ext_lock);
+}
+
+int plc_client_commit(PlcTx *tx)
+{
+    if (!tx || !tx->open)
+        return PLC_ERR_ARG;
+    if (tx->writes)
+        plc_pv_publish(&tx->rt->pv, PLC_EXTERNAL, &tx->rt->ext.image);
+    close_tx(tx);
+    return PLC_OK;
+}
+
+void plc_client_abort(PlcTx *tx)
+{
+    if (!tx || !tx->open)
+        return;
+    /* Back to the last publication: nobody else publishes PLC_EXTERNAL while we hold the
+     * lock, so the first copy succeeds. */
+    PlcRuntime *rt = tx->rt;
+    if (tx->writes)
+        plc_pv_copy_producer(&rt->pv, PLC_EXTERNAL, &rt->ext.image, &rt->ext.scratch);
+    close_tx(tx);
+}
+
+int plc_client_write_lreal(PlcRuntime *rt, int pv, double value)
+{
+    PlcTx tx;
+    PlcPvRef ref;
+    int rc = whole(rt, pv, &plc_type_lreal, &ref);
+    if (rc == PLC_OK && plc_pv_table_var(&rt->pv, pv)->owner != PLC_EXTERNAL)
+        rc = PLC_ERR_OWNER;
+    if (rc == PLC_OK)
+        rc = plc_client_begin(rt, &tx);
+    if (rc != PLC_OK)
+        return rc;
+    rc = plc_client_tx_write_ref(&tx, &ref, &value);
+    if (rc == PLC_OK)
+        return plc_client_commit(&tx);
+    plc_client_abort(&tx);
+    return rc;
+}
+
+int plc_client_failures(PlcRuntime *rt, PlcFailure *out, int max)
+{
+    if (!rt || !out || max < 0)
+        return PLC_ERR_ARG;
+    return plc_failures_latest(&rt->ctx[0], out, max);
+}
+
+void plc_runtime_print_vars(PlcRuntime *rt, FILE *f)
+{
+    PlcPvInfo in;
+    fprintf(f, "%-32s %-28s %7s %-8s %-10s %s\n", "name", "type", "bytes", "owner", "unit", "flags");
+    for (int i = 0; plc_client_info(rt, i, &in) == PLC_OK; i++) {
+        char owner[16];
+        if (in.owner_class == PLC_OWNER_EXTERNAL)
+            snprintf(owner, sizeof owner, "external");
+        else
+            snprintf(owner, sizeof owner, "#%d", in.owner_class);
+        fprintf(f, "%-32s %-28s %7zu %-8s %-10s %s\n", in.name, in.type_name, in.size, owner,
+                in.unit[0] ? in.unit : "-", in.flags & PLC_PV_RETAIN ? "RETAIN" : "-");
+    }
+    if (rt->pv.count == 0)
+        fprintf(f, "(no process variables declared)\n");
+}

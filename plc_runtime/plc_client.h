@@ -1,0 +1,55 @@
+/* plc_client.h -- what non-cyclic clients (the digital twin, the DDS bridge, the HMI) use:
+ * list and find process variables, read them consistently, and write as transactions that
+ * the task classes see whole or not at all. Nothing of the runtime's internals. */
+#ifndef PLC_CLIENT_H
+#define PLC_CLIENT_H
+
+#include <stddef.h>
+
+#include "plc_runtime/plc_api.h"
+
+typedef struct PlcRuntime PlcRuntime;   /* opaque to clients */
+
+/* --- introspection --- */
+int plc_client_count(PlcRuntime *rt);
+int plc_client_info(PlcRuntime *rt, int pv, PlcPvInfo *out);
+int plc_client_find(PlcRuntime *rt, const char *name);
+/* A variable or a part of it: "robot.param", "robot.param.l3", "axis.q[2]". */
+typedef struct PlcPvRef {
+    int pv;
+    size_t offset;              /* bytes into the variable */
+    const PlcType *type;        /* type of the part */
+} PlcPvRef;
+int plc_client_ref(PlcRuntime *rt, const char *path, PlcPvRef *out);
+
+/* --- variables the non-cyclic world produces (before the runtime starts) --- */
+int plc_client_declare(PlcRuntime *rt, const char *name, const PlcType *type, const char *unit,
+                       unsigned flags, const void *initial);
+int plc_client_declare_lreal(PlcRuntime *rt, const char *name, double initial);
+
+/* --- reads: the latest publication of the variable's producer (consistent) --- */
+int plc_client_read(PlcRuntime *rt, int pv, const PlcType *type, void *out);
+int plc_client_read_ref(PlcRuntime *rt, const PlcPvRef *ref, void *out);
+int plc_client_read_lreal(PlcRuntime *rt, int pv, double *out);
+
+/* --- transactions: begin, write many, commit (or abort). Only variables the non-cyclic
+ * world produces can be written. Non-cyclic writers take turns on a mutex between begin and
+ * commit; cyclic classes never wait on it. Do not nest; reads inside one are fine. --- */
+typedef struct PlcTx {
+    PlcRuntime *rt;
+    int open;
+    int writes;
+} PlcTx;
+int plc_client_begin(PlcRuntime *rt, PlcTx *tx);
+int plc_client_tx_write(PlcTx *tx, int pv, const PlcType *type, const void *value);
+int plc_client_tx_write_ref(PlcTx *tx, const PlcPvRef *ref, const void *value);
+int plc_client_tx_write_lreal(PlcTx *tx, int pv, double value);
+int plc_client_commit(PlcTx *tx);       /* publishes every write at once */
+void plc_client_abort(PlcTx *tx);       /* drops them */
+/* One LREAL value as its own transaction. */
+int plc_client_write_lreal(PlcRuntime *rt, int pv, double value);
+
+/* --- failures raised by the programs, newest first --- */
+int plc_client_failures(PlcRuntime *rt, PlcFailure *out, int max);
+
+#endif

@@ -1,0 +1,323 @@
+/* test_plc_retain.c -- RETAIN variables: a warm restart restores them (the parameter set in
+ * force, a RobotParameter STRUCT, and a counter of a cyclic program), a cold reset starts from
+ * the initial values, a file for another layout or a damaged one is refused whole, a process
+ * killed while saving leaves the old or the new file complete, and the real-time supervisor
+ * saves periodically. */
+#define _GNU_SOURCE /* flock (plc_rt_lock.h), pthread_setaffinity_np */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "plc_runtime/plc_emulate.h"
+#include "plc_runtime/plc_rt.h"
+#include "tests/plc_runtime/plc_pv_test.h"
+#include "tests/plc_runtime/plc_rt_lock.h"
+#include "tests/plc_runtime/plc_test.h"
+
+static PlcConfig cfg;
+static char path[256];
+static int pv_count, pv_scratch, pv_param;
+static unsigned count_flags = PLC_PV_RETAIN;
+
+/* Main1 counts its cycles in a RETAIN LINT (in place) and keeps a non-retained LREAL. */
+static int main_init(PlcContext *ctx, void *u)
+{
+    (void)u;
+    int64_t zero = 0;
+    pv_count = plc_pv_declare_typed(ctx, "main.cycles", &plc_type_lint, "", count_flags, &zero);
+    pv_scratch = plc_pv_declare(ctx, "main.scratch", -1.0);
+    return pv_count >= 0 && pv_scratch >= 0 ? 0 : -1;
+}
+static void main_cyclic(PlcContext *ctx, void *u)
+{
+    (void)u;
+    int64_t *n;
+    if (plc_pv_edit(ctx, pv_count, &plc_type_lint, (void **)&n) == PLC_OK)
+        (*n)++;
+    plc_pv_write(ctx, pv_scratch, 42.0);
+}
+
+/* A runtime with the parameter set (version 0, RETAIN, of type ptype) and Main1, warm or
+ * cold on path; log: where the restore is said (or NULL). */
+static PlcRuntime *start(const PlcType *ptype, int cold, FILE *log)
+{
+    char err[PLC_ERR_MAX + 128];
+    plc_registry_clear();
+    PlcProgram m = {"Main1", main_init, main_cyclic, NULL, NULL};
+    assert_int_equal(plc_register_program(&m), PLC_OK);
+    PlcRuntime *rt = plc_test_create(&cfg, "[system]\ncost_model = fixed\ncost = 10 us\n"
+                                          "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+                                          "programs = Main1\n", 1, 0);
+    rt->log_file = log;
+    RobotParameter p;
+    robot_fill_version(&p, 0);
+    pv_param = plc_client_declare(rt, "robot.parameter", ptype, "", PLC_PV_RETAIN, &p);
+    assert_true(pv_param >= 0);
+    assert_int_equal(plc_runtime_set_retain(rt, path, cold, 0), PLC_OK);
+    if (plc_runtime_init(rt, err, sizeof err) != 0)
+        fail_msg("init: %s", err);
+    return rt;
+}
+
+static void set_version(PlcRuntime *rt, uint64_t k)
+{
+    PlcTx tx;
+    RobotParameter p;
+    robot_fill_version(&p, k);
+    assert_int_equal(plc_client_begin(rt, &tx), PLC_OK);
+    assert_int_equal(plc_client_tx_write(&tx, pv_param, robot_param_type(), &p), PLC_OK);
+    assert_int_equal(plc_client_commit(&tx), PLC_OK);
+}
+
+static long long version_in(PlcRuntime *rt)
+{
+    RobotParameter p;
+    PlcPvInfo in; /* read with the type declared, which may be a changed one */
+    assert_int_equal(plc_client_info(rt, pv_param, &in), PLC_OK);
+    assert_int_equal(plc_client_read(rt, pv_param, in.type, &p), PLC_OK);
+    return robot_version_of(&p);
+}
+
+static int64_t count_in(PlcRuntime *rt)
+{
+    int64_t n = -1;
+    assert_int_equal(plc_client_read(rt, pv_count, &plc_type_lint, &n), PLC_OK);
+    return n;
+}
+
+static void run(PlcRuntime *rt, uint64_t cycles)
+{
+    PlcRunLimits lim = {cycles, 0, NULL};
+    plc_emulate_run(rt, &lim, NULL);
+}
+
+/* A first run: 10 cycles, parameter version 7, saved at its end. */
+static void first_run(void)
+{
+    PlcRuntime *rt = start(robot_param_type(), 0, NULL);
+    run(rt, 10);
+    set_version(rt, 7);
+    assert_int_equal(plc_retain_final(rt), 0);
+    plc_runtime_destroy(rt);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(path, sizeof path, "/tmp/plc_retain_test.%ld.ret", (long)getpid());
+    unlink(path);
+    count_flags = PLC_PV_RETAIN;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    unlink(path);
+    plc_registry_clear();
+    return 0;
+}
+
+static void test_warm_restart_restores(void **state)
+{
+    (void)state;
+    first_run();
+    FILE *log = tmpfile();
+    char text[2048];
+    PlcRuntime *rt = start(robot_param_type(), 0, log);
+    assert_int_equal(version_in(rt), 7);
+    assert_int_equal(count_in(rt), 10);
+    double scratch = 0;
+    assert_int_equal(plc_client_read_lreal(rt, pv_scratch, &scratch), PLC_OK);
+    assert_true(scratch == -1.0);          /* not RETAIN: its initial value */
+    run(rt, 5);
+    assert_int_equal(count_in(rt), 15);    /* Main1 counts on from the restored value */
+    plc_test_read_log(log, text, sizeof text);
+    assert_non_null(strstr(text, "warm restart: RETAIN variables restored"));
+    rt->log_file = NULL;
+    plc_runtime_destroy(rt);
+}
+
+static void test_cold_reset_clears(void **state)
+{
+    (void)state;
+    first_run();
+    PlcRuntime *rt = start(robot_param_type(), 1, NULL);
+    assert_int_equal(version_in(rt), 0);
+    assert_int_equal(count_in(rt), 0);
+    assert_int_equal(plc_retain_final(rt), 0);   /* the cold values replace the file */
+    plc_runtime_destroy(rt);
+    rt = start(robot_param_type(), 0, NULL);
+    assert_int_equal(version_in(rt), 0);
+    plc_runtime_destroy(rt);
+}
+
+static void expect_refused(const PlcType *ptype, const char *why)
+{
+    FILE *log = tmpfile();
+    char text[4096];
+    PlcRuntime *rt = start(ptype, 0, log);
+    /* Refused whole: neither the parameter set nor the counter (which would match) is applied. */
+    assert_int_equal(version_in(rt), 0);
+    assert_int_equal(count_in(rt), 0);
+    plc_test_read_log(log, text, sizeof text);
+    if (!strstr(text, why) || !strstr(text, "refused, RETAIN variables start from their initial values"))
+        fail_msg("log does not say '%s': %s", why, text);
+    rt->log_file = NULL;
+    plc_runtime_destroy(rt);
+}
+
+static void test_another_layout_is_refused(void **state)
+{
+    (void)state;
+    first_run();
+    /* The parameter set of the next release: the same struct, one unit changed (m -> mm). */
+    static PlcMember members[ROBOT_FIELDS_MAX];
+    static PlcType changed;
+    changed = *robot_param_type();
+    memcpy(members, changed.members, sizeof(PlcMember) * changed.nmembers);
+    members[0].unit = "mm";
+    changed.members = members;
+    expect_refused(&changed, "was saved for another layout of the RETAIN variables");
+    /* And a program that no longer retains its counter. */
+    count_flags = 0;
+    expect_refused(robot_param_type(), "another layout");
+}
+
+static void damage(long at, int truncate_instead)
+{
+    FILE *f = fopen(path, "r+b");
+    assert_non_null(f);
+    if (truncate_instead) {
+        assert_int_equal(ftruncate(fileno(f), at), 0);
+    } else {
+        fseek(f, at, SEEK_SET);
+        int c = fgetc(f);
+        fseek(f, at, SEEK_SET);
+        fputc(c ^ 0x40, f);
+    }
+    fclose(f);
+}
+
+static void test_damaged_file_is_refused(void **state)
+{
+    (void)state;
+    first_run();
+    damage(100, 0);                 /* one bit in the payload */
+    expect_refused(robot_param_type(), "is corrupt (checksum)");
+    first_run();
+    damage(60, 1);                  /* a file cut short */
+    expect_refused(robot_param_type(), "is truncated");
+    FILE *f = fopen(path, "w");
+    fputs("not a retain file\n", f);
+    fclose(f);
+    expect_refused(robot_param_type(), "is not a retain file");
+}
+
+/* --- a kill while saving ------------------------------------------------------------------ */
+
+/* The child saves version 1, 2, 3, ... as fast as it can until it is killed. */
+static void saver_child(void)
+{
+    PlcRuntime *rt = start(robot_param_type(), 1, NULL);
+    char err[512];
+    for (uint64_t k = 1;; k++) {
+        set_version(rt, k);
+        if (plc_retain_save(rt, path, err, sizeof err) != 0) {
+            fprintf(stderr, "child: %s\n", err);
+            _exit(3);
+        }
+    }
+}
+
+static void test_kill_during_saves_leaves_a_complete_file(void **state)
+{
+    (void)state;
+    first_run();
+    long long last = 7;
+    int mid_save = 0;
+    srand(12345);
+    for (int round = 0; round < 12; round++) {
+        pid_t pid = fork();
+        assert_true(pid >= 0);
+        if (pid == 0)
+            saver_child();
+        struct timespec ts = {0, 20000000L + (rand() % 20000) * 1000L}; /* 20..40 ms */
+        nanosleep(&ts, NULL);
+        kill(pid, SIGKILL);
+        int st;
+        waitpid(pid, &st, 0);
+        assert_true(WIFSIGNALED(st));       /* killed while saving, not ended by an error */
+        FILE *log = tmpfile();
+        char text[2048];
+        PlcRuntime *rt = start(robot_param_type(), 0, log);
+        long long k = version_in(rt);
+        plc_test_read_log(log, text, sizeof text);
+        if (!strstr(text, "warm restart: RETAIN variables restored"))
+            fail_msg("round %d: the file left by the kill was not restored: %s", round, text);
+        assert_true(k >= 1);                /* a whole version the child saved, never a mix */
+        last = k;
+        rt->log_file = NULL;
+        plc_runtime_destroy(rt);
+        char tmp[300];
+        snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)pid);
+        mid_save += unlink(tmp) == 0;       /* what a kill between create and rename leaves */
+    }
+    print_message("last version restored after a kill: %lld; %d of 12 kills hit a save between "
+                  "create and rename\n", last, mid_save);
+}
+
+/* Real time: the supervisor saves every period while the classes run. */
+static void test_real_time_saves_periodically(void **state)
+{
+    (void)state;
+    char err[PLC_ERR_MAX + 128];
+    plc_registry_clear();
+    PlcProgram m = {"Main1", main_init, main_cyclic, NULL, NULL};
+    assert_int_equal(plc_register_program(&m), PLC_OK);
+    PlcRuntime *rt = plc_test_create(&cfg, "[system]\nreaction = log\n"
+                                          "[class 1]\ncycle = 0.8 ms\ntolerance = 0.8 ms\n"
+                                          "programs = Main1\n", 0, 0);
+    RobotParameter p;
+    robot_fill_version(&p, 3);
+    pv_param = plc_client_declare(rt, "robot.parameter", robot_param_type(), "", PLC_PV_RETAIN, &p);
+    assert_int_equal(plc_runtime_set_retain(rt, path, 1, 20000000LL), PLC_OK); /* every 20 ms */
+    if (plc_runtime_init(rt, err, sizeof err) != 0)
+        fail_msg("init: %s", err);
+    PlcRunLimits lim = {0, 200000000LL, NULL};   /* 200 ms */
+    PlcRtReport rep;
+    plc_rt_lock();
+    assert_int_equal(plc_rt_run(rt, &lim, NULL, &rep), 0);
+    /* 200 ms / 20 ms = 10 periods; the supervisor looks every 5 ms, so at least 7 are met
+     * even when the VM stalls it for a period or two. */
+    print_message("%llu saves in 200 ms\n", (unsigned long long)rt->retain.saves);
+    assert_true(rt->retain.saves >= 7 && rt->retain.saves <= 10);
+    plc_runtime_destroy(rt);
+    rt = start(robot_param_type(), 0, NULL);
+    assert_int_equal(version_in(rt), 3);
+    assert_true(count_in(rt) >= 100);             /* 0.8 ms cycles: about 200-250 by the last save */
+    plc_runtime_destroy(rt);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_warm_restart_restores, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_cold_reset_clears, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_another_layout_is_refused, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_damaged_file_is_refused, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_kill_during_saves_leaves_a_complete_file, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_real_time_saves_periodically, setup, teardown),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,102 @@
+/* test_plc_retain_cli.c -- the executable's side of process variables: `plc vars` lists them
+ * after init, `plc run --retain FILE` writes the RETAIN file and restores it on the next run,
+ * `--cold` starts from the initial values, and the options' misuse exits 1 with a message. */
+#define _GNU_SOURCE
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+static char plc[512], file[256];
+static char out[1 << 16];
+
+static int run(const char *args)
+{
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "%s %s 2>&1", plc, args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(out, 1, sizeof out - 1, p);
+    out[n] = '\0';
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void expect_out(const char *text)
+{
+    if (!strstr(out, text))
+        fail_msg("output lacks '%s':\n%s", text, out);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    const char *build = getenv("BUILD");
+    snprintf(plc, sizeof plc, "%s/bin/plc", build ? build : "build");
+    snprintf(file, sizeof file, "/tmp/plc_retain_cli.%ld.ret", (long)getpid());
+    unlink(file);
+    return access(plc, X_OK) == 0 ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    unlink(file);
+    return 0;
+}
+
+static void test_vars_lists_after_init(void **state)
+{
+    (void)state;
+    /* This build links no application: the listing is the header and says it is empty. */
+    assert_int_equal(run("vars --config plc_runtime/examples/load.cfg"), 0);
+    expect_out("name");
+    expect_out("owner");
+    expect_out("(no process variables declared)");
+}
+
+static void test_run_retain_warm_then_cold(void **state)
+{
+    (void)state;
+    char args[512];
+    snprintf(args, sizeof args, "run --config plc_runtime/examples/load.cfg --emulate x20cp1486 "
+             "--cycles 10 --quiet --retain %s", file);
+    assert_int_equal(run(args), 0);
+    expect_out("no retain file yet");
+    assert_int_equal(access(file, R_OK), 0);   /* written at the end of the run */
+    assert_int_equal(run(args), 0);
+    expect_out("warm restart: RETAIN variables restored");
+    strcat(args, " --cold");
+    assert_int_equal(run(args), 0);
+    expect_out("cold reset");
+}
+
+static void test_retain_option_misuse(void **state)
+{
+    (void)state;
+    assert_int_equal(run("run --cold --emulate x20cp1486 --stub-missing --cycles 1"), 1);
+    expect_out("--cold needs --retain FILE");
+    assert_int_equal(run("run --retain"), 1);
+    expect_out("option --retain needs a value");
+    /* A folder that does not exist: the run goes on, the save says why, exit 1 at the end. */
+    assert_int_equal(run("run --config plc_runtime/examples/load.cfg --emulate x20cp1486 "
+                         "--cycles 3 --quiet --retain /nonexistent/dir/x.ret"), 1);
+    expect_out("cannot create /nonexistent/dir/x.ret.tmp.");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_vars_lists_after_init),
+        cmocka_unit_test(test_run_retain_warm_then_cold),
+        cmocka_unit_test(test_retain_option_misuse),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}

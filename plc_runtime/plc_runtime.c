@@ -117,9 +117,10 @@ void plc_runtime_destroy(PlcRuntime *rt)
 
 int plc_runtime_set_retain(PlcRuntime *rt, const char *path, int cold, int64_t period_ns)
 {
-    if (!rt || !path || !path[0] || strlen(path) >= sizeof rt->retain.path || period_ns < 0 ||
-        rt->started)
+    if (!rt || !path || !path[0] || strlen(path) >= sizeof rt->retain.path || period_ns < 0)
         return PLC_ERR_ARG;
+    if (rt->started)
+        return PLC_ERR_STATE; /* the restore is part of the start */
     snprintf(rt->retain.path, sizeof rt->retain.path, "%s", path);
     rt->retain.cold = cold;
     rt->retain.period_ns = period_ns ? period_ns : PLC_RETAIN_PERIOD_NS;

@@ -137,7 +137,8 @@ const char *plc_runtime_program_name(const PlcRuntime *rt, int program);
 /* Print pending program logs, failures and new violation records (non-cyclic context). */
 void plc_runtime_drain_logs(PlcRuntime *rt);
 /* Use a RETAIN file: restored by plc_runtime_init (warm) or not (cold), saved every
- * period_ns (0: PLC_RETAIN_PERIOD_NS) while running and at the end. 0, or PLC_ERR_ARG. */
+ * period_ns (0: PLC_RETAIN_PERIOD_NS) while running and at the end. 0, PLC_ERR_ARG, or
+ * PLC_ERR_STATE after the start. */
 int plc_runtime_set_retain(PlcRuntime *rt, const char *path, int cold, int64_t period_ns);
 /* Print the declared process variables (name, type, size, owner, unit, flags). */
 void plc_runtime_print_vars(PlcRuntime *rt, FILE *f);

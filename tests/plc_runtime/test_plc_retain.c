@@ -155,6 +155,7 @@ static void test_cold_reset_clears(void **state)
     PlcRuntime *rt = start(robot_param_type(), 1, NULL);
     assert_int_equal(version_in(rt), 0);
     assert_int_equal(count_in(rt), 0);
+    assert_int_equal(plc_runtime_set_retain(rt, path, 0, 0), PLC_ERR_STATE); /* too late */
     assert_int_equal(plc_retain_final(rt), 0);   /* the cold values replace the file */
     plc_runtime_destroy(rt);
     rt = start(robot_param_type(), 0, NULL);

@@ -1,7 +1,8 @@
 /* dynamics.c -- the exact model: closed-form inverse dynamics (one generated kernel,
- * gen_exact_inverse, plus status checks and friction) and the reduced mass matrix in theta
+ * delta_exact_inverse, plus statuses and friction) and the reduced mass matrix in theta
  * on the 7-coordinate kernels of generated/delta_model.h. In both the constraint forces are
- * eliminated through the plate rows of Lagrange's equations (one 3x3 inverse). */
+ * eliminated through the plate rows of Lagrange's equations (one 3x3 inverse). Also the
+ * one place where arm-side torques become motor torques (dyn_motor_torques). */
 #include <math.h>
 #include <stddef.h>
 #include "generated/delta_model.h"
@@ -9,16 +10,9 @@
 #include "robot/finite.h"
 #include "robot/kinematics.h"
 
-/* dPhi/dp has rows 2 d_i^T with |d_i| = l3, so det/(2 l3)^3 is the volume spanned by the
- * three unit forearm directions: >= 0.29 in the default workspace, >= 0.065 anywhere in the
- * joint-limit box. At an exact type-2 singularity (forearms coplanar) reached through
- * forward kinematics it is not 0 but ~4e-8, because the plate height h = sqrt(h2) turns an
- * ulp of h2 into ~1e-8 m; the bound must lie above that floor. Below 1e-6 lambda grows by
- * more than 1e6 against a regular pose (still ~10 digits in the solve): singular. */
-#define DYN_SINGULAR_EPS 1e-6
-/* m: the elbow triangle (the three virtual elbows) with a side or height below this has
- * no plane for forward kinematics (arms of zero reach). */
-#define DYN_DEGENERATE_M 1e-9
+/* The singularity measure is the generated one (generated/delta_status.h): sigma, the
+ * Hadamard ratio det Phi_p / prod |rows| of dPhi/dp, refused at or below
+ * DELTA_SINGULAR_EPS (why that value: there). */
 
 const char *dyn_status_str(DynStatus s)
 {
@@ -77,14 +71,27 @@ int dyn_shaft_in_range(const RobotParameter *P, const double p[3])
     return l2 >= lo * lo && l2 <= hi * hi;
 }
 
-/* inv = A^-1 by the adjugate; 0 when A is singular relative to scale^3. */
-static int invert3(const double A[9], double scale, double inv[9])
+void dyn_motor_torques(const RobotParameter *P, const double tau_arm[4], double tau[4])
+{
+    int i;
+    for (i = 0; i < 4; i++)
+        tau[i] = tau_arm[i] / (i < 3 ? P->GearRatio : P->GearRatioAxis4);
+}
+
+static double row_norm(const double a[3])
+{
+    return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+
+/* inv = A^-1 by the adjugate; 0 when A is singular: |det A| / prod |rows| (the generated
+ * kernels' sigma) at or below DELTA_SINGULAR_EPS. */
+static int invert3(const double A[9], double inv[9])
 {
     double c0 = A[4] * A[8] - A[5] * A[7];
     double c1 = A[5] * A[6] - A[3] * A[8];
     double c2 = A[3] * A[7] - A[4] * A[6];
     double det = A[0] * c0 + A[1] * c1 + A[2] * c2, r;
-    if (!(fabs(det) > DYN_SINGULAR_EPS * scale * scale * scale))
+    if (!(fabs(det) > DELTA_SINGULAR_EPS * row_norm(A) * row_norm(A + 3) * row_norm(A + 6)))
         return 0;
     r = 1.0 / det;
     inv[0] = c0 * r;
@@ -123,14 +130,14 @@ static DynStatus lift_position(const RobotParameter *P, const double theta[4],
         L->q[i] = theta[i];
     for (i = 0; i < 3; i++)
         L->q[4 + i] = p[i];
-    gen_constraint(P, L->q, phi, phi_q);
+    delta_constraint(P, L->q, phi, phi_q);
     for (i = 0; i < 3; i++) {
         L->phi_theta[i] = phi_q[7 * i + i];
         L->phi_p[3 * i] = phi_q[7 * i + 4];
         L->phi_p[3 * i + 1] = phi_q[7 * i + 5];
         L->phi_p[3 * i + 2] = phi_q[7 * i + 6];
     }
-    if (!invert3(L->phi_p, 2.0 * P->l3, L->phi_p_inv))
+    if (!invert3(L->phi_p, L->phi_p_inv))
         return DYN_SINGULAR;
     return DYN_OK;
 }
@@ -144,7 +151,7 @@ static DynStatus lift_rates(const RobotParameter *P, const double dtheta[4],
     plate_rates(L, dtheta, NULL, L->qd + 4);
     if (ddtheta) {
         double gamma[3];
-        gen_constraint_bias(P, L->q, L->qd, gamma);
+        delta_constraint_bias(P, L->q, L->qd, gamma);
         for (i = 0; i < 4; i++)
             L->qdd[i] = ddtheta[i];
         plate_rates(L, ddtheta, gamma, L->qdd + 4);
@@ -196,18 +203,20 @@ static DynStatus overflow_status(const RobotParameter *P)
     return dyn_params_finite(P) ? DYN_OVERFLOW : DYN_BAD_PARAM;
 }
 
-/* Status from the generated kernel's checks (forward kinematics as kin_forward). */
-static DynStatus exact_checks(const RobotParameter *P, const double check[4], const double p[3])
+/* The status of an exact kernel (forward kinematics as kin_forward): the generated one,
+ * with the 4th-axis shaft range on its plate centre p checked between UNREACHABLE and
+ * SINGULAR (the kernel returns the first failing check in that order). */
+static DynStatus exact_status(const RobotParameter *P, DeltaStatus st, const double p[3])
 {
-    if (!(check[1] >= DYN_DEGENERATE_M) || !(check[2] >= DYN_DEGENERATE_M))
-        return isfinite(check[1]) && isfinite(check[2]) ? DYN_SINGULAR : DYN_OVERFLOW;
-    if (check[0] < 0.0)
-        return DYN_UNREACHABLE;
+    switch (st) {
+    case DELTA_NOT_FINITE: return DYN_OVERFLOW;
+    case DELTA_DEGENERATE: return DYN_SINGULAR;
+    case DELTA_UNREACHABLE: return DYN_UNREACHABLE;
+    default: break;
+    }
     if (!dyn_shaft_in_range(P, p))
         return DYN_SHAFT_RANGE;
-    if (!(fabs(check[3]) > DYN_SINGULAR_EPS))
-        return DYN_SINGULAR;
-    return DYN_OK;
+    return st == DELTA_OK ? DYN_OK : DYN_SINGULAR;
 }
 
 DynStatus dyn_inverse_dynamics_ex(const RobotParameter *P, const double theta[4],
@@ -217,18 +226,18 @@ DynStatus dyn_inverse_dynamics_ex(const RobotParameter *P, const double theta[4]
     /* Computed into a local and copied out only on success: a failed call leaves *out as
      * it was, so no half-written or NaN torque reaches the caller. */
     DynInverse r;
-    double p[3], pd[3], pdd[3], check[4];
+    double p[3], pd[3], pdd[3];
     DynStatus st;
     int i;
     if (!robot_all_finite(theta, 4) || !robot_all_finite(dtheta, 4) || !robot_all_finite(ddtheta, 4))
         return DYN_BAD_INPUT;
     if (!dyn_params_in_range(P))
         return DYN_BAD_PARAM;
-    gen_exact_inverse(P, theta, dtheta, ddtheta, r.tau_arm, r.lambda, p, pd, pdd, check);
-    if ((st = exact_checks(P, check, p)) != DYN_OK)
+    st = exact_status(P, delta_exact_inverse(P, theta, dtheta, ddtheta, r.tau_arm, r.lambda, p,
+                                             pd, pdd), p);
+    if (st != DYN_OK)
         return st;
-    for (i = 0; i < 4; i++)
-        r.tau[i] = r.tau_arm[i] / (i < 3 ? P->GearRatio : P->GearRatioAxis4);
+    dyn_motor_torques(P, r.tau_arm, r.tau);
     if (friction)
         for (i = 0; i < 3; i++)
             r.tau[i] += dyn_friction(P, P->GearRatio * dtheta[i]);
@@ -264,19 +273,19 @@ DynStatus dyn_inverse_dynamics(const RobotParameter *P, const double theta[4],
 }
 
 /* One generated call: M_theta = T^T M T, b = T^T (M qdd0 + h), T = dq/dtheta = [I4; dp/dtheta],
- * qdd0 the acceleration of q at ddtheta = 0 (gen_theta_model). */
+ * qdd0 the acceleration of q at ddtheta = 0 (delta_theta_model). */
 DynStatus dyn_theta_model(const RobotParameter *P, const double theta[4],
                           const double dtheta[4], double M_theta[16], double b[4])
 {
-    double M[16], bb[4], p[3], check[4];
+    double M[16], bb[4], p[3];
     DynStatus st;
     int i;
     if (!robot_all_finite(theta, 4) || !robot_all_finite(dtheta, 4))
         return DYN_BAD_INPUT;
     if (!dyn_params_in_range(P))
         return DYN_BAD_PARAM;
-    gen_theta_model(P, theta, dtheta, M, bb, p, check);
-    if ((st = exact_checks(P, check, p)) != DYN_OK)
+    st = exact_status(P, delta_theta_model(P, theta, dtheta, M, bb, p), p);
+    if (st != DYN_OK)
         return st;
     if (!robot_all_finite(M, 16) || !robot_all_finite(bb, 4))
         return overflow_status(P);

@@ -38,6 +38,12 @@ typedef struct DynInverse {
 
 const char *dyn_status_str(DynStatus s);
 
+/* Motor torques from arm-side ones, tau_m,i = tau_arm,i / r_i (r = GearRatio, axis 4
+ * GearRatioAxis4): the one place of the conversion. Every generated kernel is arm side
+ * (the generalised forces Q of Lagrange's equations); the rotor inertias are already in
+ * the model's mass matrix on the arm side, so nothing else changes sides. */
+void dyn_motor_torques(const RobotParameter *P, const double tau_arm[4], double tau[4]);
+
 /* Friction torque of axes 1-3 at motor speed omega [rad/s] (MODEL.md, thesis 4.4). */
 double dyn_friction(const RobotParameter *P, double omega);
 

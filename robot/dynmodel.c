@@ -1,23 +1,21 @@
 /* dynmodel.c -- per-cycle drivers of DynModel1 / DynModel2 and Initial around the
- * generated kernels (generated/dynmodel1.c, dynmodel2.c, jacobian.c, initial.c). The
- * kernels are straight-line code; this file holds what they leave out: input and state
- * checks, the bounded Newton loop (CONITER, CONTOL), the divergence bound and the status. */
+ * generated kernels (generated/delta_dynmodel1.c, delta_dynmodel2.c, delta_jacobian.c,
+ * delta_initial.c). The kernels are straight-line code returning a DeltaStatus; this file
+ * holds what they leave out: input and state checks, the bounded Newton loop (CONITER,
+ * CONTOL), the divergence bound, the status and the motor side (dyn_motor_torques). */
 #include <math.h>
 #include <string.h>
 #include "robot/dynamics.h"
 #include "robot/dynmodel.h"
-#include "generated/dynmodel1.h"
-#include "generated/dynmodel2.h"
+#include "generated/delta_dynmodel1.h"
+#include "generated/delta_dynmodel2.h"
+#include "generated/delta_initial.h"
+#include "generated/delta_jacobian.h"
 #include "robot/finite.h"
-#include "generated/initial.h"
-#include "generated/jacobian.h"
 #include "robot/kinematics.h"
 
-/* cond = det Φ_p / Π|rows| (the volume of the three unit forearm directions) below this:
- * singular. Rows have length 2·l3, so this is the exact model's (robot/dynamics.c)
- * threshold of 1e-6·(2 l3)³ on the determinant: both refuse the same poses (why 1e-6:
- * there; a valid pose has cond >= 0.065, a singular one met through kinematics ~4e-8). */
-#define DYNMODEL_SINGULAR_EPS 1e-6
+/* Singular Φ_p: the kernels' DELTA_SINGULAR, the one measure σ = det Φ_p / Π|rows| of
+ * generated/delta_status.h that the exact model (robot/dynamics.c) refuses too. */
 /* Initial polishes the closed-form pose until |Φ| is at rounding level (|Φ| ~ l3²·1e-16):
  * from a start within ~1e-12 m² Newton needs one or two of these. */
 #define DYNMODEL_INIT_ITER 8
@@ -49,11 +47,6 @@ void dynmodel_config_default(DynModelConfig *cfg, double h)
     cfg->residual_max = DYNMODEL_DEFAULT_RESIDUAL_MAX;
 }
 
-static int singular(double cond)
-{
-    return !(fabs(cond) > DYNMODEL_SINGULAR_EPS);
-}
-
 static void output_invalid(DynModelOutput *out, double residual, int iterations)
 {
     memset(out, 0, sizeof(*out));
@@ -79,20 +72,20 @@ static DynModelStatus step_generated(const RobotParameter *P, const double cfg[3
                                   const double ddtheta[4], const double p[3],
                                   const double dp[3], double x_next[6], DynModelOutput *out)
 {
-    double res[2];
+    double tau_arm[4], phi_norm;
 
     memset(out, 0, sizeof(*out));
     if (!dyn_params_in_range(P))
         return DYNMODEL_BAD_PARAM;
     if (!dyn_shaft_in_range(P, p))
         return DYNMODEL_OUT_OF_RANGE;
-    dynmodel1_step(P, theta, dtheta, ddtheta, p, dp, cfg, x_next, out->ddp, out->lambda,
-                   out->tau, res);
-    if (singular(res[1]))
+    if (delta_dynmodel1_step(P, theta, dtheta, ddtheta, p, dp, cfg, x_next, out->ddp,
+                             out->lambda, tau_arm, &phi_norm) != DELTA_OK)
         return DYNMODEL_SINGULAR;
-    out->residual = res[0];
+    dyn_motor_torques(P, tau_arm, out->tau);
+    out->residual = phi_norm;
     if (!robot_all_finite(x_next, 6) || !robot_all_finite(out->ddp, 3) || !robot_all_finite(out->lambda, 3) ||
-        !robot_all_finite(out->tau, 4) || !isfinite(res[0]))
+        !robot_all_finite(out->tau, 4) || !isfinite(phi_norm))
         return DYNMODEL_DIVERGED;
     out->valid = 1;
     return DYNMODEL_OK;
@@ -193,17 +186,17 @@ DynModelStatus dynmodel1_cycle(const RobotParameter *P, const DynModelConfig *cf
 static int project_position(const RobotParameter *P, const double theta[4], double p[3],
                             int maxiter, double tol, double *residual, int *iterations)
 {
-    double p_new[3], res[2];
+    double p_new[3], phi_norm;
     int it;
 
     *iterations = 0;
     *residual = 0.0;
     for (it = 0; it < maxiter; it++) {
-        dynmodel2_project(P, theta, p, p_new, res);
-        *residual = res[0];
-        if (!(res[0] >= tol))
+        DeltaStatus st = delta_dynmodel2_project(P, theta, p, p_new, &phi_norm);
+        *residual = phi_norm;
+        if (!(phi_norm >= tol))
             return 0;
-        if (singular(res[1]))
+        if (st != DELTA_OK)
             return 1;
         memcpy(p, p_new, sizeof(p_new));
         *iterations = it + 1;
@@ -215,9 +208,8 @@ static int project_position(const RobotParameter *P, const double theta[4], doub
 static int project_velocity(const RobotParameter *P, const double theta[4],
                             const double dtheta[4], const double p[3], double dp[3])
 {
-    double J[9], cond;
-    jacobian_velocity(P, theta, dtheta, p, J, dp, &cond);
-    return singular(cond);
+    double J[9];
+    return delta_jacobian_velocity(P, theta, dtheta, p, J, dp) != DELTA_OK;
 }
 
 DynModelStatus dynmodel2_cycle(const RobotParameter *P, const DynModelConfig *cfg,
@@ -278,7 +270,7 @@ DynModelStatus dynmodel_initial(const RobotParameter *P, DynModelState *s,
                                 const double theta[4], const double dtheta[4],
                                 const double ddtheta[4], DynModelOutput *out)
 {
-    double p[3], dp[3], cond;
+    double p[3], dp[3], tau_arm[4];
     DynModelOutput o;
     DynModelStatus st;
 
@@ -295,9 +287,9 @@ DynModelStatus dynmodel_initial(const RobotParameter *P, DynModelState *s,
     if (at_rest(dtheta, ddtheta)) {
         /* The static equilibrium: the same numbers as the dynamics at rest, from the
          * gravity terms alone (thesis 4.2's Initial). */
-        initial_rest(P, theta, p, o.lambda, o.tau, &cond);
-        if (singular(cond))
+        if (delta_initial_rest(P, theta, p, o.lambda, tau_arm) != DELTA_OK)
             return DYNMODEL_SINGULAR;
+        dyn_motor_torques(P, tau_arm, o.tau);
     }
     memset(s, 0, sizeof(*s));
     memcpy(s->p, p, sizeof(p));

@@ -82,7 +82,7 @@ typedef struct DynModelOutput {
     int valid;        /* 1: the torques may be published; 0: they are zero, do not use */
 } DynModelOutput;
 
-/* One DynModel1 cycle (generated dynmodel1_step + status). Inputs θ, θ̇, θ̈ [4] (rad,
+/* One DynModel1 cycle (generated delta_dynmodel1_step + status). Inputs θ, θ̇, θ̈ [4] (rad,
  * rad/s, rad/s²) of this cycle. On any status but OK the state is left as it was (a
  * divergence marks it diverged) and out->valid = 0 with zero torques. */
 DynModelStatus dynmodel1_cycle(const RobotParameter *P, const DynModelConfig *cfg,
@@ -90,8 +90,9 @@ DynModelStatus dynmodel1_cycle(const RobotParameter *P, const DynModelConfig *cf
                                const double dtheta[4], const double ddtheta[4],
                                DynModelOutput *out);
 
-/* One DynModel2 cycle: projection (generated dynmodel2_project, jacobian_velocity), then
- * the DynModel1 step. NOT_CONVERGED still publishes (valid = 1). */
+/* One DynModel2 cycle: projection (generated delta_dynmodel2_project,
+ * delta_jacobian_velocity), then the DynModel1 step. NOT_CONVERGED still publishes
+ * (valid = 1). */
 DynModelStatus dynmodel2_cycle(const RobotParameter *P, const DynModelConfig *cfg,
                                DynModelState *s, const double theta[4],
                                const double dtheta[4], const double ddtheta[4],
@@ -99,7 +100,7 @@ DynModelStatus dynmodel2_cycle(const RobotParameter *P, const DynModelConfig *cf
 
 /* Initial (thesis 4.2, at any pose): p from the closed-form forward kinematics polished
  * by Newton on the generated Φ to rounding level, ṗ = J θ̇ (generated Jacobian), λ at
- * rest from the static equilibrium (generated initial_rest), else from the dynamics, so
+ * rest from the static equilibrium (generated delta_initial_rest), else from the dynamics, so
  * either model starts consistent, also after a parameter edit. out (may be NULL) gets
  * the torques of that state. Errors: BAD_INPUT, BAD_PARAM, OUT_OF_RANGE, SINGULAR. */
 DynModelStatus dynmodel_initial(const RobotParameter *P, DynModelState *s,

@@ -1,6 +1,6 @@
 /* ida_reference.c -- SUNDIALS IDA (6.4) on the index-1 formulation of ida_reference.h:
  * a 9-unknown dense DAE whose residual comes from the same generated kernel as
- * DynModel1/2 (generated/dynmodel1.c), so model and reference solve one and the same DAE
+ * DynModel1/2 (generated/delta_dynmodel1.c), so model and reference solve one and the same DAE
  * and differ only in the integration. */
 #include <stdlib.h>
 #include <string.h>
@@ -9,7 +9,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include "robot/ida_reference.h"
-#include "generated/dynmodel1.h"
+#include "generated/delta_dynmodel1.h"
 
 #define NY 9
 
@@ -51,7 +51,7 @@ static int residual(sunrealtype t, N_Vector yy, N_Vector yd, N_Vector rr, void *
     stab[1] = r->cfg.beta;
     for (i = 0; i < 3; i++)
         F[i] = yp[i] - y[3 + i];
-    dynmodel1_residual(r->P, th, dth, ddth, y, y + 3, yp + 3, y + 6, stab, F + 3);
+    delta_dynmodel1_residual(r->P, th, dth, ddth, y, y + 3, yp + 3, y + 6, stab, F + 3);
     return 0;
 }
 

@@ -3,14 +3,16 @@ theta (th1..th4) are inputs, the plate centre p and its velocity the state, lamb
 reaction forces. Lagrange M(q) qdd + h = Q + Phi_q^T lambda splits into p rows (no applied
 force: they fix lambda) and theta rows (they give the axis torques); the constraints enter
 at acceleration level, Phi_p pdd = -Phi_th thdd - gamma (- 2 alpha Phidot - beta^2 Phi).
-3x3 solves are written out by the adjugate (Cramer) so the C has no loops; cond, the
-determinant over the product of the row norms, lets the caller refuse a singular Phi_p."""
+3x3 solves are written out by the adjugate (Cramer) so the C has no loops; every function
+that solves through Phi_p returns DELTA_SINGULAR when its Hadamard ratio sigma is below
+DELTA_SINGULAR_EPS (status.py). Torques are arm side, as Q in Lagrange's equations."""
 import functools
 
 import sympy as sp
 
 from . import dynamics
-from .emit_c import Arg
+from .emit_c import Arg, Output
+from .status import det3, singularity, singular_check
 from .model import NC, q, qd, qdd
 
 THETA, DTHETA, DDTHETA = q[:4], qd[:4], qdd[:4]
@@ -39,12 +41,6 @@ def lagrange_blocks():
     return f, M[:, 4:7]
 
 
-def det3(A):
-    return (A[0, 0] * (A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1])
-            - A[0, 1] * (A[1, 0] * A[2, 2] - A[1, 2] * A[2, 0])
-            + A[0, 2] * (A[1, 0] * A[2, 1] - A[1, 1] * A[2, 0]))
-
-
 def solve3(A, b):
     """x = A^-1 b by the adjugate."""
     adj = sp.Matrix(3, 3, lambda i, j: (-1) ** (i + j) * A.minor(j, i))
@@ -52,10 +48,13 @@ def solve3(A, b):
     return [e * inv_det for e in adj * sp.Matrix(b)]
 
 
-def cond3(A):
-    """det A / (|a_0| |a_1| |a_2|): 1 for orthogonal rows, 0 when singular (Hadamard)."""
-    norms = [sp.sqrt(sum(A[i, j] ** 2 for j in range(3))) for i in range(3)]
-    return det3(A) / (norms[0] * norms[1] * norms[2])
+def sigma_measure():
+    """The singularity measure of Phi_p as a status-only output, and its check."""
+    _, phi_p, _, _, _ = constraint_blocks()
+    return Output("sigma", [singularity(phi_p)], "Hadamard ratio of Phi_p", kind="measure")
+
+
+CHECKS = [singular_check()]
 
 
 def norm(v):
@@ -78,13 +77,6 @@ def reactions_and_torques(pdd):
     lam = solve3(phi_p.T, r[4:7])
     tau_arm = [r[i] - (phi_th[i] * lam[i] if i < NC else 0) for i in range(4)]
     return lam, tau_arm
-
-
-def motor_torques(tau_arm):
-    """Motor side: tau_m = tau_arm / r (the rotor inertia is already in M)."""
-    from .params import P
-    return [t / (P["GearRatio"] if i < 3 else P["GearRatioAxis4"])
-            for i, t in enumerate(tau_arm)]
 
 
 def plate_velocity():

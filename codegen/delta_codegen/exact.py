@@ -9,6 +9,7 @@ from . import dependents, dynamics, model
 from .emit_c import Arg, Function, Output, copysign
 from .model import NC, q, qd, qdd
 from .params import P
+from .status import row_norms, singular_check
 
 
 def _syms(prefix, n):
@@ -88,6 +89,7 @@ class _Lift:
         self._on_p, self._rates = on_p, rates
         phi, phi_q, gamma = dynamics.constraint_terms()
         self.ft, fp = _syms("ft", 3), _syms("fp", 9)
+        self.fp = fp
         self.stages.append([(self.ft[i], self.sub(phi_q[i, i])) for i in range(3)] +
                            [(fp[3 * i + j], self.sub(phi_q[i, 4 + j]))
                             for i in range(3) for j in range(3)])
@@ -111,15 +113,24 @@ class _Lift:
     def add_dependents(self):
         self.stages.append(dependents.stage(self.sub))
 
-    def checks(self):
+    def measures(self):
+        """The status-only outputs: h2, the elbow triangle's side and height, sigma."""
         h2, d, n = self.fk_checks
-        return [h2, d, n, self.det / (2 * P["l3"]) ** 3]
+        rows = row_norms(sp.Matrix(3, 3, self.fp))
+        sigma = self.det / (rows[0] * rows[1] * rows[2])
+        return [Output("reach2", [h2], kind="measure"), Output("tri_side", [d], kind="measure"),
+                Output("tri_height", [n], kind="measure"),
+                Output("sigma", [sigma], kind="measure")]
 
 
-CHECK_DOC = ("h2 [m^2] (< 0: unreachable), the elbow triangle's |C1-C0| and height [m] "
-             "(~0: singular), det(dPhi/dp)/(2 l3)^3 (~0: singular)")
-CHECK_NOTE = ["Valid only when the caller's checks on `check` pass; the other outputs are then",
-              "finite. Forward kinematics as kin_forward (robot/kinematics.c), same root."]
+# In this order: no elbow plane (or a NaN there), no meeting point, a singular Phi_p. The
+# caller checks the 4th-axis shaft range on p between UNREACHABLE and SINGULAR.
+CHECKS = [("!(tri_side >= DELTA_DEGENERATE_M) || !(tri_height >= DELTA_DEGENERATE_M)",
+           "isfinite(tri_side) && isfinite(tri_height) ? DELTA_DEGENERATE : DELTA_NOT_FINITE"),
+          ("reach2 < 0.0", "DELTA_UNREACHABLE"),
+          singular_check()]
+CHECK_NOTE = ["Outputs are finite only when it returns DELTA_OK. Forward kinematics as",
+              "kin_forward (robot/kinematics.c), same root; sigma the Hadamard ratio of Phi_p."]
 
 
 def _theta_args(with_ddtheta):
@@ -138,20 +149,19 @@ def exact_function():
     r = _syms("res", 7)
     lift.stages.append([(r[k], lift.sub(e)) for k, e in enumerate(res)])
     fi, ft = lift.fi, lift.ft
-    lam = _syms("lam", 3)
+    lam = _syms("lambda", 3)
     lift.stages.append([(lam[i], fi[i] * r[4] + fi[3 + i] * r[5] + fi[6 + i] * r[6])
                         for i in range(3)])
     tau = [r[i] - ft[i] * lam[i] for i in range(3)] + [r[3]]
     return Function(
-        "gen_exact_inverse", "exact inverse dynamics, arm side (no integration)",
+        "delta_exact_inverse", "exact inverse dynamics, arm side (no integration)",
         _theta_args(True),
         [Output("tau_arm", tau, "arm-side torques r_i (tau_m,i - tau_f,i) [N m]"),
          Output("lambda", list(lam), "multipliers of Phi_i [N/m]: M qdd + h = Q + Phi_q^T lambda"),
          Output("p", list(PX), "plate centre [m] (forward kinematics, lower root)"),
          Output("pd", list(PD), "plate velocity [m/s]"),
-         Output("pdd", list(PDD), "plate acceleration [m/s^2]"),
-         Output("check", lift.checks(), CHECK_DOC)],
-        CHECK_NOTE, lift.stages)
+         Output("pdd", list(PDD), "plate acceleration [m/s^2]")] + lift.measures(),
+        CHECK_NOTE, lift.stages, CHECKS)
 
 
 def theta_model_function():
@@ -184,10 +194,9 @@ def theta_model_function():
     Mth = T.T * Msym * T
     b = T.T * sp.Matrix(r)
     return Function(
-        "gen_theta_model", "reduced model in theta: M_theta(theta), b(theta, dtheta)",
+        "delta_theta_model", "reduced model in theta: M_theta(theta), b(theta, dtheta)",
         _theta_args(False),
         [Output("M_theta", [sp.expand(e) for e in Mth], "row-major 4x4, arm side [kg m^2]"),
          Output("b", list(b), "bias [N m]: M_theta ddtheta + b = tau_arm"),
-         Output("p", list(PX), "plate centre [m] (forward kinematics, lower root)"),
-         Output("check", lift.checks(), CHECK_DOC)],
-        CHECK_NOTE, lift.stages)
+         Output("p", list(PX), "plate centre [m] (forward kinematics, lower root)")]
+        + lift.measures(), CHECK_NOTE, lift.stages, CHECKS)

@@ -1,10 +1,11 @@
-"""files.py -- the list of generated files: for each, the functions it holds, their C
-signatures and the words of their header comments. generate.py walks FILES in order."""
+"""files.py -- the list of generated files of the 7-coordinate model (delta_model.h): for
+each, the functions it holds, their C signatures and the words of their header comments.
+generate.py walks FILES in order. Every function is called by robot/ (constraint,
+constraint bias, exact inverse, theta model) or is the tests' independent check of those
+(energy and power: the power balance and the virtual work; codegen/README.md)."""
 import functools
 
-import sympy as sp
-
-from . import dependents, dynamics, exact, model
+from . import dependents, dynamics, exact
 from .emit_c import Arg, Function, Output, c_file, h_file
 from .model import NC, NQ, q, qd, qdd
 
@@ -33,36 +34,9 @@ def _energy():
 
 
 @functools.lru_cache(maxsize=None)
-def fn_mass_matrix():
-    M = dynamics.mass_matrix(keep_dependents=True)
-    return Function("gen_mass_matrix", "mass matrix M(q) of the redundant coordinates",
-                    [_q()], [Output("M", list(M), "row-major 7x7, symmetric, kg / kg m / kg m^2")],
-                    ["Kinetic energy T = qd^T M(q) qd / 2 (rotor inertias included)."],
-                    [dependents.stage()])
-
-
-@functools.lru_cache(maxsize=None)
-def fn_bias():
-    return Function("gen_bias", "bias h(q, qd): Coriolis, centrifugal and gravity terms",
-                    [_q(), _qd()],
-                    [Output("h", dynamics.residual(False, keep_dependents=True), "N m / N")],
-                    ["Lagrange: M(q) qdd + h(q, qd) = Q + Phi_q^T lambda."],
-                    [dependents.stage()])
-
-
-@functools.lru_cache(maxsize=None)
-def fn_residual():
-    return Function("gen_residual", "M(q) qdd + h(q, qd) in one pass (inverse dynamics)",
-                    [_q(), _qd(), _qdd()],
-                    [Output("r", dynamics.residual(True, keep_dependents=True),
-                            "N m (rows 1-4) / N (rows 5-7)")],
-                    ["Cheaper than gen_mass_matrix + gen_bias."], [dependents.stage()])
-
-
-@functools.lru_cache(maxsize=None)
 def fn_energy():
     T, V = _energy()
-    return Function("gen_energy", "kinetic and potential energy",
+    return Function("delta_energy", "kinetic and potential energy",
                     [_q(), _qd()], [Output("E", [T, V], "(T, V) [J], V = 0 at y = 0")],
                     [], [dependents.stage()])
 
@@ -70,9 +44,10 @@ def fn_energy():
 @functools.lru_cache(maxsize=None)
 def fn_power():
     T, V = _energy()
-    return Function("gen_power", "dE/dt of E = T + V, by exact differentiation",
+    return Function("delta_power", "dE/dt of E = T + V, by exact differentiation",
                     [_q(), _qd(), _qdd()],
-                    [Output("dE", [dynamics.power(T, V, keep_dependents=True)], "[W]")],
+                    [Output("dE", [dynamics.power(T, V, keep_dependents=True)], "[W]",
+                            kind="scalar")],
                     ["Equals the power of the applied forces on a consistent trajectory."],
                     [dependents.stage()])
 
@@ -80,7 +55,7 @@ def fn_power():
 @functools.lru_cache(maxsize=None)
 def fn_constraint():
     phi, phi_q, _ = dynamics.constraint_terms()
-    return Function("gen_constraint", "closure constraints and their Jacobian",
+    return Function("delta_constraint", "closure constraints and their Jacobian",
                     [_q()], [Output("phi", phi, "Phi_i = |B_i - E_i|^2 - l3^2 [m^2]"),
                              Output("phi_q", list(phi_q), "row-major 3x7 dPhi/dq")])
 
@@ -88,22 +63,9 @@ def fn_constraint():
 @functools.lru_cache(maxsize=None)
 def fn_constraint_bias():
     _, _, gamma = dynamics.constraint_terms()
-    return Function("gen_constraint_bias", "acceleration term of the constraints",
+    return Function("delta_constraint_bias", "acceleration term of the constraints",
                     [_q(), _qd()], [Output("gamma", gamma, "(Phi_q qd)_q qd [m^2/s^2]")],
                     ["Acceleration level: Phi_q qdd + gamma = 0."])
-
-
-@functools.lru_cache(maxsize=None)
-def fn_passive():
-    out = []
-    for i in range(NC):
-        out += list(model.passive_angles(i))
-    g1, g2 = model.shaft_angles()
-    out += [g1, g2, model.shaft_length()]
-    return Function("gen_passive", "passive coordinates as functions of q",
-                    [_q()], [Output("pas", out, "beta1, psi, beta2 of arms 1..3 [rad], "
-                                                "gamma1, gamma2 [rad], |D - A| [m]")],
-                    ["Meaningful on the constraint manifold (|B_i - E_i| = l3)."])
 
 
 @functools.lru_cache(maxsize=None)
@@ -123,33 +85,28 @@ def _header():
                            "9.81 m/s^2 along -y.",
                            "Lagrange: M(q) qdd + h(q, qd) = Q + Phi_q^T lambda, Phi(q) = 0, "
                            "Q = (arm-side axis torques, 0, 0, 0)."],
-                  fns, [("GEN_NQ", NQ, "redundant coordinates"),
-                        ("GEN_NC", NC, "closure constraints")], "DELTA_MODEL_H")
+                  fns, [("DELTA_NQ", NQ, "redundant coordinates"),
+                        ("DELTA_NC", NC, "closure constraints")], "DELTA_MODEL_H")
 
 
 def _file(title, purpose, fns):
     return lambda: c_file(title, purpose, [f() for f in fns], HEADER)
 
 
-FUNCTIONS = [fn_mass_matrix, fn_bias, fn_residual, fn_energy, fn_power, fn_constraint,
-             fn_constraint_bias, fn_passive, fn_exact, fn_theta_model]
+FUNCTIONS = [fn_energy, fn_power, fn_constraint, fn_constraint_bias, fn_exact,
+             fn_theta_model]
 
 FILES = [
     (HEADER, _header),
-    ("gen_mass_matrix.c", _file("gen_mass_matrix.c", ["mass matrix M(q)."], [fn_mass_matrix])),
-    ("gen_bias.c", _file("gen_bias.c", ["bias h(q, qd)."], [fn_bias])),
-    ("gen_residual.c", _file("gen_residual.c", ["M(q) qdd + h(q, qd)."], [fn_residual])),
-    ("gen_energy.c", _file("gen_energy.c", ["energy and its exact rate."],
+    ("delta_energy.c", _file("delta_energy.c", ["energy and its exact rate."],
                            [fn_energy, fn_power])),
-    ("gen_constraint.c", _file("gen_constraint.c", ["closure constraints of the three arms."],
+    ("delta_constraint.c", _file("delta_constraint.c", ["closure constraints of the three arms."],
                                [fn_constraint, fn_constraint_bias])),
-    ("gen_passive.c", _file("gen_passive.c", ["passive angles of forearms and shaft."],
-                            [fn_passive])),
-    ("gen_exact.c", _file("gen_exact.c", ["the exact model: closed-form inverse dynamics.",
+    ("delta_exact.c", _file("delta_exact.c", ["the exact model: closed-form inverse dynamics.",
                                           "Forward kinematics, exact plate rates, Lagrange "
                                           "in q, constraint forces eliminated."],
                           [fn_exact])),
-    ("gen_theta_model.c", _file("gen_theta_model.c", ["the reduced model in theta for the plant.",
+    ("delta_theta_model.c", _file("delta_theta_model.c", ["the reduced model in theta for the plant.",
                                                       "M_theta(theta) ddtheta + b(theta, dtheta) "
                                                       "= tau_arm, constraints eliminated."],
                                 [fn_theta_model])),

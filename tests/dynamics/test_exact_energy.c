@@ -35,7 +35,7 @@ static void test_power_balance(void **state)
                 power += pi;
                 scale += fabs(pi);
             }
-            gen_power(&P, out.q, out.qd, out.qdd, &dE);
+            delta_power(&P, out.q, out.qd, out.qdd, &dE);
             assert_close(power, dE, 1e-9 * scale);
             checked++;
         }
@@ -49,11 +49,11 @@ static double total_energy(const RobotParameter *P, const Trajectory *tr, double
     DynLift L;
     traj_eval(tr, t, th, dth, ddth);
     assert_int_equal(dyn_lift(P, th, dth, NULL, &L), DYN_OK);
-    gen_energy(P, L.q, L.qd, E);
+    delta_energy(P, L.q, L.qd, E);
     return E[0] + E[1];
 }
 
-/* gen_power against a 4th-order central difference of gen_energy, h = 1e-4 s: truncation
+/* delta_power against a 4th-order central difference of delta_energy, h = 1e-4 s: truncation
  * ~h^4 w^5 E / 30 ~ 1e-12 W for w <= 15 rad/s, rounding ~1e-16 E / h ~ 1e-11 W, against
  * power flows of O(1..100) W: 1e-8 relative (of the flows) plus 1e-9 W covers both. */
 static void test_power_is_energy_rate(void **state)
@@ -71,8 +71,8 @@ static void test_power_is_energy_rate(void **state)
             DynLift L;
             traj_eval(&tr, t, th, dth, ddth);
             assert_int_equal(dyn_lift(&P, th, dth, ddth, &L), DYN_OK);
-            gen_power(&P, L.q, L.qd, L.qdd, &dE);
-            gen_energy(&P, L.q, L.qd, E);
+            delta_power(&P, L.q, L.qd, L.qdd, &dE);
+            delta_energy(&P, L.q, L.qd, E);
             fd = (-total_energy(&P, &tr, t + 2 * h) + 8 * total_energy(&P, &tr, t + h) -
                   8 * total_energy(&P, &tr, t - h) + total_energy(&P, &tr, t - 2 * h)) /
                  (12 * h);
@@ -91,8 +91,8 @@ static void test_rest_has_no_power(void **state)
     (void)state;
     robot_param_default(&P);
     assert_int_equal(dyn_lift(&P, th, zero, zero, &L), DYN_OK);
-    gen_energy(&P, L.q, L.qd, E);
-    gen_power(&P, L.q, L.qd, L.qdd, &dE);
+    delta_energy(&P, L.q, L.qd, E);
+    delta_power(&P, L.q, L.qd, L.qdd, &dE);
     assert_true(E[0] == 0.0);
     assert_true(dE == 0.0);
 }

@@ -24,8 +24,8 @@ static void test_lift_satisfies_constraints(void **state)
         traj_random(&tr);
         traj_eval(&tr, 0.07, th, dth, ddth);
         assert_int_equal(dyn_inverse_dynamics_ex(&P, th, dth, ddth, 0, &out), DYN_OK);
-        gen_constraint(&P, out.q, phi, phi_q);
-        gen_constraint_bias(&P, out.q, out.qd, gamma);
+        delta_constraint(&P, out.q, phi, phi_q);
+        delta_constraint_bias(&P, out.q, out.qd, gamma);
         for (i = 0; i < 3; i++) {
             double v = 0.0, a = gamma[i], sv = 0.0, sa = fabs(gamma[i]);
             assert_close(phi[i], 0.0, 1e-13);

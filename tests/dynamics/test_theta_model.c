@@ -1,6 +1,6 @@
 /* test_theta_model.c -- the reduced model in theta that the plant integrates:
  * M_theta symmetric positive definite, M_theta ddtheta + b equal to the inverse dynamics,
- * and the 7x7 mass matrix consistent with the generated kinetic energy. */
+ * and M_theta consistent with the generated kinetic energy. */
 #include "tests/dynamics/model_vectors.h"
 #include "generated/delta_model.h"
 #include "robot/dynamics.h"
@@ -86,8 +86,10 @@ static void test_consistent_with_inverse_dynamics(void **state)
     }
 }
 
-/* T = qd^T M(q) qd / 2 must equal the generated kinetic energy (two separate code paths of
- * the generator: Jacobians of body points versus squared body velocities). */
+/* dtheta^T M_theta dtheta / 2 must equal the generated kinetic energy T(q, qd) at the
+ * lifted state: qd = T dtheta with T = dq/dtheta, so qd^T M qd = dtheta^T (T^T M T) dtheta.
+ * Two separate code paths of the generator (Jacobians of body points in M versus squared
+ * body velocities in T); sums of a few hundred terms, 1e-12 relative. */
 static void test_mass_matrix_is_kinetic_energy(void **state)
 {
     RobotParameter P;
@@ -96,49 +98,18 @@ static void test_mass_matrix_is_kinetic_energy(void **state)
     robot_param_default(&P);
     for (n = 0; n < N_STATES; n++) {
         Trajectory tr;
-        double th[4], dth[4], ddth[4], M[49], E[2], T = 0.0;
+        double th[4], dth[4], ddth[4], M[16], b[4], E[2], T = 0.0;
         DynLift L;
         traj_random(&tr);
         traj_eval(&tr, 0.2, th, dth, ddth);
+        assert_int_equal(dyn_theta_model(&P, th, dth, M, b), DYN_OK);
         assert_int_equal(dyn_lift(&P, th, dth, NULL, &L), DYN_OK);
-        gen_mass_matrix(&P, L.q, M);
-        gen_energy(&P, L.q, L.qd, E);
-        for (i = 0; i < 7; i++)
-            for (j = 0; j < 7; j++) {
-                T += 0.5 * L.qd[i] * M[7 * i + j] * L.qd[j];
-                assert_close(M[7 * i + j], M[7 * j + i], 1e-15 * (fabs(M[7 * i + j]) + 1e-3));
-            }
+        assert_int_equal(delta_energy(&P, L.q, L.qd, E), DELTA_OK);
+        for (i = 0; i < 4; i++)
+            for (j = 0; j < 4; j++)
+                T += 0.5 * dth[i] * M[4 * i + j] * dth[j];
         assert_true(E[0] > 0.0);
         assert_close(T, E[0], 1e-12 * E[0]);
-    }
-}
-
-/* The one-pass residual kernel equals the 7x7 model: gen_residual = M qdd + gen_bias
- * (separately generated expressions; rounding only, 1e-12 of their size). */
-static void test_residual_is_M_qdd_plus_h(void **state)
-{
-    RobotParameter P;
-    int n, i, j;
-    (void)state;
-    robot_param_default(&P);
-    for (n = 0; n < N_STATES; n++) {
-        Trajectory tr;
-        double th[4], dth[4], ddth[4], M[49], h[7], r[7], scale = 0.0;
-        DynLift L;
-        traj_random(&tr);
-        traj_eval(&tr, 0.3, th, dth, ddth);
-        assert_int_equal(dyn_lift(&P, th, dth, ddth, &L), DYN_OK);
-        gen_mass_matrix(&P, L.q, M);
-        gen_bias(&P, L.q, L.qd, h);
-        gen_residual(&P, L.q, L.qd, L.qdd, r);
-        for (i = 0; i < 7; i++)
-            scale += fabs(r[i]) + fabs(h[i]);
-        for (i = 0; i < 7; i++) {
-            double s = h[i];
-            for (j = 0; j < 7; j++)
-                s += M[7 * i + j] * L.qdd[j];
-            assert_close(s, r[i], 1e-12 * scale);
-        }
     }
 }
 
@@ -148,7 +119,6 @@ int main(void)
         cmocka_unit_test(test_mass_matrix_spd),
         cmocka_unit_test(test_consistent_with_inverse_dynamics),
         cmocka_unit_test(test_mass_matrix_is_kinetic_energy),
-        cmocka_unit_test(test_residual_is_M_qdd_plus_h),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,5 @@
 /* test_dynmodel1.c -- DynModel1 (thesis "NeWmoving", robot/dynmodel.c on the generated
- * dynmodel1_step): the exact model's holding torque at rest, its torque error along the
+ * delta_dynmodel1_step): the exact model's holding torque at rest, its torque error along the
  * thesis moves within the measured bounds and of first order in the step, the drift of
  * the unstabilised residual and its removal by Baumgarte, divergence detection, and every
  * error status (never a NaN torque). */

@@ -1,6 +1,7 @@
 /* test_dynmodel2.c -- DynModel2 (thesis "NewDynamic", robot/dynmodel.c on the generated
- * dynmodel2_project + jacobian_velocity + dynmodel1_step): the exact model's holding torque
- * at rest, |Phi| < CONTOL after every cycle of every reference move at 0.4 and 3.2 ms,
+ * delta_dynmodel2_project + delta_jacobian_velocity + delta_dynmodel1_step): the exact
+ * model's holding torque at rest, |Phi| < CONTOL after every cycle of every reference
+ * move at 0.4 and 3.2 ms,
  * the torque error that CONTOL implies, CONITER and CONTOL honoured at run time, and the
  * error statuses (never a NaN torque). */
 #include "tests/dynmodel/dynmodel_check.h"

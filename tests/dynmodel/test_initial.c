@@ -1,12 +1,11 @@
-/* test_initial.c -- Initial and Jacobian (generated/initial.c, jacobian.c via
+/* test_initial.c -- Initial and Jacobian (generated/delta_initial.c, delta_jacobian.c via
  * robot/dynmodel.c): a consistent state at home and at any rest pose, checked against
  * the physics (symmetry, the principle of virtual work on the model's potential energy,
  * the static force balance of the plate) and against the hand-written kinematics; the
  * state after a parameter edit; every error status. */
 #include "tests/dynmodel/dynmodel_check.h"
 #include "generated/delta_model.h"
-#include "generated/initial.h"
-#include "generated/jacobian.h"
+#include "generated/delta_jacobian.h"
 #include "robot/kinematics.h"
 
 /* |Phi| of a polished pose: Phi = |d|^2 - l3^2 with l3^2 = 0.64 m^2 has an ulp of 1.1e-16;
@@ -21,7 +20,7 @@ static double potential_at(const RobotParameter *P, const double th[4])
     for (i = 0; i < 4; i++)
         q[i] = th[i];
     assert_int_equal(kin_forward(P, th, q + 4, NULL), KIN_OK);
-    gen_energy(P, q, qd, E);
+    delta_energy(P, q, qd, E);
     return E[1];
 }
 
@@ -29,7 +28,7 @@ static double potential_at(const RobotParameter *P, const double th[4])
 static double potential_q(const RobotParameter *P, const double q[7])
 {
     double qd[7] = {0}, E[2];
-    gen_energy(P, q, qd, E);
+    delta_energy(P, q, qd, E);
     return E[1];
 }
 
@@ -65,7 +64,7 @@ static void check_plate_balance(const RobotParameter *P, const double th[4],
         q[i] = th[i];
     for (i = 0; i < 3; i++)
         q[4 + i] = s->p[i];
-    gen_constraint(P, q, phi, phi_q);
+    delta_constraint(P, q, phi, phi_q);
     for (j = 0; j < 3; j++) {
         double qp[7], qm[7], force = 0.0;
         memcpy(qp, q, sizeof(qp));
@@ -194,7 +193,8 @@ static void test_initial_moving(void **state)
 }
 
 /* The generated Jacobian against the hand-written kinematics (robot/kinematics.c):
- * plate velocity and acceleration back from the joint rates the inverse gave. */
+ * plate velocity back from the joint rates the inverse gave, and the DAE's plate
+ * acceleration (dynmodel_evaluate, unstabilised) back from the joint accelerations. */
 static void test_jacobian_round_trip(void **state)
 {
     RobotParameter P;
@@ -205,22 +205,35 @@ static void test_jacobian_round_trip(void **state)
         double ang = 0.7 * k, rad = 0.02 * k;
         double p[3] = {rad * sin(ang), -0.62 - 0.015 * k, rad * cos(ang)};
         double v[3] = {cos(k), 0.5 * sin(2.0 * k), -0.8}, a[3] = {40.0 * sin(k), -25.0, 10.0};
-        double th[4], dth[4], ddth[4], J[9], dp[3], ddp[3], cond;
+        double th[4], dth[4], ddth[4], J[9], dp[3];
+        DynModelOutput o;
         int i, j;
         assert_int_equal(kin_joint_acceleration(&P, p, v, a, th, dth, ddth, NULL), KIN_OK);
         th[3] = dth[3] = ddth[3] = 0.0;
-        jacobian_velocity(&P, th, dth, p, J, dp, &cond);
-        assert_true(fabs(cond) > 0.01);
-        jacobian_acceleration(&P, th, dth, ddth, p, v, ddp, &cond);
+        assert_int_equal(delta_jacobian_velocity(&P, th, dth, p, J, dp), DELTA_OK);
+        assert_int_equal(dynmodel_evaluate(&P, 0.0, 0.0, th, dth, ddth, p, v, &o), DYNMODEL_OK);
         for (i = 0; i < 3; i++) {
             double Jw = 0.0;
             for (j = 0; j < 3; j++)
                 Jw += J[3 * i + j] * dth[j];
             assert_close(dp[i], v[i], 1e-10);
             assert_close(Jw, dp[i], 1e-12);
-            assert_close(ddp[i], a[i], 1e-8);
+            assert_close(o.ddp[i], a[i], 1e-8);
         }
     }
+}
+
+/* The plate level with the elbows (all forearms horizontal, Phi_p of rank 2): the
+ * generated Jacobian says DELTA_SINGULAR rather than return a meaningless J. */
+static void test_jacobian_singular(void **state)
+{
+    RobotParameter P;
+    double p[3] = {0.0, 0.0, 0.0}, J[9], dp[3];
+    (void)state;
+    robot_param_default(&P);
+    p[1] = -P.l4r; /* elbow height at theta = 0 */
+    assert_int_equal(delta_jacobian_velocity(&P, check_zero, check_zero, p, J, dp),
+                     DELTA_SINGULAR);
 }
 
 static void test_initial_errors(void **state)
@@ -260,7 +273,7 @@ static void test_initial_errors(void **state)
                      DYNMODEL_OUT_OF_RANGE);
     /* Forearms 1e-14 m longer than the horizontal reach at home
      * (tests/dynamics/test_exact_errors.c): the plate ~1e-7 m below the elbows' plane,
-     * cond ~5e-7, a type-2 singularity for every practical purpose. */
+     * sigma ~5e-7, a type-2 singularity for every practical purpose. */
     robot_param_default(&P);
     P.l4r = 0.0;
     P.l3 = P.RAD + P.l4 - P.lmitt + 1e-14;
@@ -277,6 +290,7 @@ int main(void)
         cmocka_unit_test(test_parameter_edit_at_rest),
         cmocka_unit_test(test_initial_moving),
         cmocka_unit_test(test_jacobian_round_trip),
+        cmocka_unit_test(test_jacobian_singular),
         cmocka_unit_test(test_initial_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

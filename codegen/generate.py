@@ -13,12 +13,12 @@ if os.environ.get("PYTHONHASHSEED") != "0":
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from delta_codegen import files  # noqa: E402
-from delta_codegen import dynmodel1, dynmodel2, initial, jacobian, status  # noqa: E402
+from delta_codegen import dynmodel1, dynmodel2, initial, jacobian, param_files, status  # noqa: E402,E501
 
-# The status convention, the model's own files, then the dynamic models' (DynModel1/2,
-# Jacobian, Initial).
-ALL_FILES = (status.FILES + files.FILES + dynmodel1.FILES + dynmodel2.FILES
-             + jacobian.FILES + initial.FILES)
+# The parameter schema's C, the status convention, the model's own files, then the dynamic
+# models' (DynModel1/2, Jacobian, Initial).
+ALL_FILES = (param_files.FILES + status.FILES + files.FILES + dynmodel1.FILES
+             + dynmodel2.FILES + jacobian.FILES + initial.FILES)
 
 
 def main():

@@ -20,7 +20,7 @@
 #ifndef DELTA_DYNMODEL1_H
 #define DELTA_DYNMODEL1_H
 
-#include "robot/robot_param.h"
+#include "generated/delta_param.h"
 #include "generated/delta_status.h"
 
 

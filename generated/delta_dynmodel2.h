@@ -1,7 +1,7 @@
 /* delta_dynmodel2.h -- Dynamic model 2 (thesis "NewDynamic"): constraint projection of the plate centre.
  * Inputs: theta (th1..th3 used), the state p[3]. Output: the Newton update of p,
  * Phi_p (p_new - p) = -Phi, with |Phi| of the p it started from. State: none
- * here (the integrated state p, dp and lambda of dynmodel1.h lives in the caller).
+ * here (the integrated state p, dp and lambda lives in the caller, robot/dynmodel.h).
  *
  * delta_dynmodel2_project: one Newton step of p onto the position constraints.
  *   inputs  P, theta[4], p[3]
@@ -12,7 +12,7 @@
 #ifndef DELTA_DYNMODEL2_H
 #define DELTA_DYNMODEL2_H
 
-#include "robot/robot_param.h"
+#include "generated/delta_param.h"
 #include "generated/delta_status.h"
 
 

@@ -11,7 +11,7 @@
 #ifndef DELTA_INITIAL_H
 #define DELTA_INITIAL_H
 
-#include "robot/robot_param.h"
+#include "generated/delta_param.h"
 #include "generated/delta_status.h"
 
 

@@ -31,7 +31,7 @@
 #ifndef DELTA_MODEL_H
 #define DELTA_MODEL_H
 
-#include "robot/robot_param.h"
+#include "generated/delta_param.h"
 #include "generated/delta_status.h"
 
 #define DELTA_NQ 7 /* redundant coordinates */

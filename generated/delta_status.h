@@ -8,11 +8,19 @@
 #define DELTA_STATUS_H
 
 typedef enum DeltaStatus {
-    DELTA_OK = 0, /* every output is finite and meaningful */
-    DELTA_NOT_FINITE, /* a check quantity is NaN or infinite (a non-finite parameter or an overflow): no output is meaningful */
-    DELTA_DEGENERATE, /* forward kinematics: the triangle of the three virtual elbows has a side or height below DELTA_DEGENERATE_M (no plane to solve in) */
-    DELTA_UNREACHABLE, /* forward kinematics: the three forearm spheres do not meet (h2 < 0) */
-    DELTA_SINGULAR /* |sigma| <= DELTA_SINGULAR_EPS: Phi_p singular (type-2 singularity), the solves through it meaningless */
+    /* every output is finite and meaningful */
+    DELTA_OK = 0,
+    /* a check quantity is NaN or infinite (a non-finite parameter or an overflow): no
+     * output is meaningful */
+    DELTA_NOT_FINITE,
+    /* forward kinematics: the triangle of the three virtual elbows has a side or
+     * height below DELTA_DEGENERATE_M (no plane to solve in) */
+    DELTA_DEGENERATE,
+    /* forward kinematics: the three forearm spheres do not meet (h2 < 0) */
+    DELTA_UNREACHABLE,
+    /* |sigma| <= DELTA_SINGULAR_EPS: Phi_p singular (type-2 singularity), the solves
+     * through it meaningless */
+    DELTA_SINGULAR
 } DeltaStatus;
 
 /* sigma below this: singular. sigma is 1 for orthogonal forearms, >= 0.29 in the

@@ -14,7 +14,7 @@ PURPOSE = [
     "Dynamic model 2 (thesis \"NewDynamic\"): constraint projection of the plate centre.",
     "Inputs: theta (th1..th3 used), the state p[3]. Output: the Newton update of p,",
     "Phi_p (p_new - p) = -Phi, with |Phi| of the p it started from. State: none",
-    "here (the integrated state p, dp and lambda of dynmodel1.h lives in the caller).",
+    "here (the integrated state p, dp and lambda lives in the caller, robot/dynmodel.h).",
 ]
 
 

@@ -2,6 +2,8 @@
 every emitted function returns a DeltaStatus, checked after all its outputs are written,
 and the thresholds those checks use. One singularity measure everywhere: sigma, the
 Hadamard ratio of the plate block Phi_p of the constraint Jacobian (singularity())."""
+import textwrap
+
 import sympy as sp
 
 from .emit_c import GENERATED_BY
@@ -73,7 +75,10 @@ def header():
            "typedef enum DeltaStatus {"]
     for k, (name, doc) in enumerate(STATUSES):
         sep = "," if k + 1 < len(STATUSES) else ""
-        out.append("    %s%s%s /* %s */" % (name, " = 0" if k == 0 else "", sep, doc))
+        lines = textwrap.wrap(doc, 80)
+        out += ["    /* " + lines[0]] + ["     * " + line for line in lines[1:]]
+        out[-1] += " */"
+        out.append("    %s%s%s" % (name, " = 0" if k == 0 else "", sep))
     out += ["} DeltaStatus;", ""]
     for name, value, why in THRESHOLDS:
         out += ["/* " + why[0]] + [" * " + w for w in why[1:]]

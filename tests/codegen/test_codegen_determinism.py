@@ -41,9 +41,14 @@ def test_every_generated_file_says_so():
         assert "Do not edit" in head, p.name
         # the issue: what it computes, inputs, outputs, status and state, at the top of
         # every file that holds functions (delta_status.h holds only the convention)
-        if "DeltaStatus delta_" in text:
-            assert " inputs  P" in head and " outputs " in head and "state" in head, p.name
-            assert " returns DELTA_OK" in head, p.name
+        if "DeltaStatus delta_" in text or "robot_param_default(" in text:
+            if "DeltaStatus delta_" in text:
+                assert " inputs  P" in head and " outputs " in head and "state" in head, p.name
+                assert " returns DELTA_OK" in head, p.name
+
+
+# The parameter set keeps its own names (robot/robot_param.h's API, issue 7 part 5).
+PARAM_API = {"robot_param_default"}
 
 
 def test_one_prefix_and_one_status_convention():
@@ -58,17 +63,24 @@ def test_one_prefix_and_one_status_convention():
         for name in re.findall(r"^#define (\w+)", text, re.M):
             assert name.startswith("DELTA_"), (p.name, name)
         for ret, name in re.findall(r"^(\w+) (\w+)\(", text, re.M):
+            if name in PARAM_API:
+                continue
             assert name.startswith("delta_"), (p.name, name)
             assert ret == "DeltaStatus", (p.name, name)
 
 
 def test_generated_c_uses_only_math_h():
-    own_headers = {'"generated/%s"' % h.name for h in GENERATED.glob("*.h")} | {'"robot/robot_param.h"'}
+    # generated/ is a leaf beside the schema: it includes nothing of robot/ (the
+    # dependency runs schema -> codegen -> generated -> robot); the parameter table needs
+    # offsetof and memset.
+    own_headers = {'"generated/%s"' % h.name for h in GENERATED.glob("*.h")}
     for p in GENERATED.glob("*.[ch]"):
         includes = [line.split(None, 1)[1] for line in p.read_text().splitlines()
                     if line.startswith("#include")]
+        allowed = {"<math.h>"} | ({"<stddef.h>", "<string.h>"} if p.name == "delta_param.c"
+                                 else set())
         for inc in includes:
-            assert inc == "<math.h>" or inc in own_headers, (p.name, inc)
+            assert inc in allowed or inc in own_headers, (p.name, inc)
         text = p.read_text()
         for word in ("malloc", "calloc", "static double", "printf"):
             assert word not in text, (p.name, word)

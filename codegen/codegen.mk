@@ -1,6 +1,7 @@
 # codegen.mk -- `make codegen`: regenerates generated/ from the symbolic model
 # (codegen/generate.py in the project's .venv). The output is committed; a pytest
-# (tests/codegen) regenerates into a temporary folder and compares bytes.
+# (tests/codegen) regenerates into a temporary folder and compares bytes, and
+# generated/generated.mk refuses to build a generated/ older than its inputs.
 .PHONY: codegen
 codegen: $(SETUP_VENV)
 	$(VENV_PY) codegen/generate.py --out generated

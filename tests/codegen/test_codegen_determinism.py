@@ -32,7 +32,7 @@ def test_regenerated_bytes_match_committed(tmp_path):
 
 def test_every_generated_file_says_so():
     for p in GENERATED.iterdir():
-        if p.name in NOT_GENERATED:
+        if p.name in NOT_GENERATED or p.name == "delta_sources.sha256":  # sha256sum format
             continue
         text = p.read_text(encoding="utf-8")
         assert text.startswith("/* "), p.name

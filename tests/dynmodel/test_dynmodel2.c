@@ -142,7 +142,8 @@ static void test_iterations_bounded(void **state)
     assert_true(saw_nc);
 }
 
-static void test_errors(void **state)
+/* Not initialised, or a non-finite input: refused, the state left as it was. */
+static void test_state_and_input_errors(void **state)
 {
     RobotParameter P;
     DynModelConfig c;
@@ -167,28 +168,64 @@ static void test_errors(void **state)
                      DYNMODEL_BAD_INPUT);
     assert_unpublished(&o);
     assert_memory_equal(&s, &before, sizeof(s));
-    c.coniter = -1;
-    assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
-                     DYNMODEL_BAD_CONFIG);
-    c.coniter = 101; /* the loop bound of cyclic code (dynmodel.h: 0..100) */
-    assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
-                     DYNMODEL_BAD_CONFIG);
-    c.coniter = 3;
+}
+
+/* CONITER outside 0..100 (the loop bound of cyclic code, dynmodel.h) or CONTOL <= 0. */
+static void test_config_errors(void **state)
+{
+    RobotParameter P;
+    DynModelConfig c;
+    DynModelState s;
+    DynModelOutput o;
+    const int coniter[2] = {-1, 101};
+    int k;
+    (void)state;
+    robot_param_default(&P);
+    assert_int_equal(dynmodel_initial(&P, &s, check_zero, check_zero, check_zero, NULL),
+                     DYNMODEL_OK);
+    for (k = 0; k < 2; k++) {
+        dynmodel_config_default(&c, 3.2e-3);
+        c.coniter = coniter[k];
+        assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
+                         DYNMODEL_BAD_CONFIG);
+        assert_unpublished(&o);
+    }
+    dynmodel_config_default(&c, 3.2e-3);
     c.contol = 0.0;
     assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
                      DYNMODEL_BAD_CONFIG);
     assert_unpublished(&o);
-    /* A NaN length in the projection's own geometry: BAD_PARAM, not SINGULAR. */
+}
+
+/* A NaN length in the projection's own geometry: BAD_PARAM, not SINGULAR, and the state
+ * is not marked diverged. */
+static void test_param_error(void **state)
+{
+    RobotParameter P;
+    DynModelConfig c;
+    DynModelState s;
+    DynModelOutput o;
+    (void)state;
+    robot_param_default(&P);
+    dynmodel_config_default(&c, 3.2e-3);
     assert_int_equal(dynmodel_initial(&P, &s, check_zero, check_zero, check_zero, NULL),
                      DYNMODEL_OK);
-    c.contol = DYNMODEL_DEFAULT_CONTOL;
     P.l4 = NAN;
     assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
                      DYNMODEL_BAD_PARAM);
     assert_unpublished(&o);
     assert_int_equal(s.diverged, 0);
+}
+
+/* The type-2 singular pose of test_dynmodel1.c: forearms level with the elbows. */
+static void test_singular(void **state)
+{
+    RobotParameter P;
+    DynModelConfig c;
+    DynModelState s;
+    DynModelOutput o;
+    (void)state;
     robot_param_default(&P);
-    /* The type-2 singular pose of test_dynmodel1.c: forearms level with the elbows. */
     P.Middle11 = P.Middle12 = 0.04;
     memset(&s, 0, sizeof(s));
     s.p[1] = -P.l4r;
@@ -207,7 +244,10 @@ int main(void)
         cmocka_unit_test(test_circle_10_s_below_contol),
         cmocka_unit_test(test_coniter_contol_at_run_time),
         cmocka_unit_test(test_iterations_bounded),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_state_and_input_errors),
+        cmocka_unit_test(test_config_errors),
+        cmocka_unit_test(test_param_error),
+        cmocka_unit_test(test_singular),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

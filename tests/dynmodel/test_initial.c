@@ -236,7 +236,7 @@ static void test_jacobian_singular(void **state)
                      DELTA_SINGULAR);
 }
 
-static void test_initial_errors(void **state)
+static void test_initial_input_errors(void **state)
 {
     RobotParameter P;
     DynModelState s;
@@ -252,28 +252,48 @@ static void test_initial_errors(void **state)
                      DYNMODEL_BAD_INPUT);
     assert_int_equal(dynmodel_initial(&P, &s, th, check_zero, bad, NULL),
                      DYNMODEL_BAD_INPUT);
-    P.GearRatio = 0.0;
-    assert_int_equal(dynmodel_initial(&P, &s, th, check_zero, check_zero, NULL),
-                     DYNMODEL_BAD_PARAM);
+}
+
+/* A zero divisor, a NaN mass (not divided by, but no consistent state either) and an
+ * infinite length of the closed-form pose: BAD_PARAM. */
+static void test_initial_param_errors(void **state)
+{
+    RobotParameter P;
+    DynModelState s;
+    double th[4] = {0.1, 0.2, 0.3, 0.0};
+    int k;
+    (void)state;
+    for (k = 0; k < 3; k++) {
+        robot_param_default(&P);
+        if (k == 0)
+            P.GearRatio = 0.0;
+        else if (k == 1)
+            P.MassLoad = NAN;
+        else
+            P.lmitt = INFINITY;
+        assert_int_equal(dynmodel_initial(&P, &s, th, check_zero, check_zero, NULL),
+                         DYNMODEL_BAD_PARAM);
+    }
+}
+
+/* No pose: forearms too short to close, or a shaft too short for the plate (at most
+ * 0.4 m, the plate is ~0.7 m down): OUT_OF_RANGE. Forearms 1e-14 m longer than the
+ * horizontal reach at home (tests/dynamics/test_exact_errors.c): the plate ~1e-7 m below
+ * the elbows' plane, sigma ~5e-7, a type-2 singularity for every practical purpose. */
+static void test_initial_pose_errors(void **state)
+{
+    RobotParameter P;
+    DynModelState s;
+    double th[4] = {0.1, 0.2, 0.3, 0.0};
+    (void)state;
     robot_param_default(&P);
-    P.MassLoad = NAN; /* not divided by, but no consistent state either */
-    assert_int_equal(dynmodel_initial(&P, &s, th, check_zero, check_zero, NULL),
-                     DYNMODEL_BAD_PARAM);
-    robot_param_default(&P);
-    P.lmitt = INFINITY; /* a length of the closed-form pose */
-    assert_int_equal(dynmodel_initial(&P, &s, th, check_zero, check_zero, NULL),
-                     DYNMODEL_BAD_PARAM);
-    robot_param_default(&P);
-    P.l3 = 0.1; /* forearms too short to close: no pose */
+    P.l3 = 0.1;
     assert_int_equal(dynmodel_initial(&P, &s, th, check_zero, check_zero, NULL),
                      DYNMODEL_OUT_OF_RANGE);
     robot_param_default(&P);
-    P.Middle11 = P.Middle12 = 0.2; /* shaft at most 0.4 m, the plate is ~0.7 m down */
+    P.Middle11 = P.Middle12 = 0.2;
     assert_int_equal(dynmodel_initial(&P, &s, th, check_zero, check_zero, NULL),
                      DYNMODEL_OUT_OF_RANGE);
-    /* Forearms 1e-14 m longer than the horizontal reach at home
-     * (tests/dynamics/test_exact_errors.c): the plate ~1e-7 m below the elbows' plane,
-     * sigma ~5e-7, a type-2 singularity for every practical purpose. */
     robot_param_default(&P);
     P.l4r = 0.0;
     P.l3 = P.RAD + P.l4 - P.lmitt + 1e-14;
@@ -291,7 +311,9 @@ int main(void)
         cmocka_unit_test(test_initial_moving),
         cmocka_unit_test(test_jacobian_round_trip),
         cmocka_unit_test(test_jacobian_singular),
-        cmocka_unit_test(test_initial_errors),
+        cmocka_unit_test(test_initial_input_errors),
+        cmocka_unit_test(test_initial_param_errors),
+        cmocka_unit_test(test_initial_pose_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

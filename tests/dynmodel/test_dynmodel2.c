@@ -32,7 +32,7 @@ static void test_rest_holds_exact_torque(void **state)
 
 /* Every cycle ends below CONTOL (no NOT_CONVERGED with the default CONITER = 3), and the
  * torques follow: |Phi| < 1e-10 m^2 leaves a plate position error of about
- * |Phi| / (2 l3) ~ 6e-11 m (cond ~ 1 on these moves), and torques move by at most
+ * |Phi| / (2 l3) ~ 6e-11 m (sigma ~ 1 on these moves), and torques move by at most
  * ~100 N m per m of plate position on them, so 1e-8 N m bounds the error from the physics
  * (measured: <= 1.7e-10 N m, `make figures`). */
 static void test_moves_below_contol(void **state)

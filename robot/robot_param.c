@@ -5,6 +5,12 @@
 #include <string.h>
 #include "robot/robot_param.h"
 
+/* robot_param_ref / _get address a field as a double at its offset: the struct must be
+ * DELTA_PARAM_COUNT doubles and nothing else (a schema row of another type would break
+ * them). A negative array size stops the build otherwise. */
+typedef char robot_param_all_doubles[sizeof(RobotParameter) == DELTA_PARAM_COUNT * sizeof(double)
+                                     ? 1 : -1];
+
 const RobotParamField *robot_param_find(const char *section, const char *name)
 {
     int i;

@@ -14,8 +14,9 @@
 #include "robot/finite.h"
 #include "robot/kinematics.h"
 
-/* Singular Φ_p: the kernels' DELTA_SINGULAR, the one measure σ = det Φ_p / Π|rows| of
- * generated/delta_status.h that the exact model (robot/dynamics.c) refuses too. */
+/* A singular Φ_p is the kernels' DELTA_SINGULAR: the one measure σ = det Φ_p / Π|rows|
+ * of generated/delta_status.h, the same the exact model (robot/dynamics.c) refuses. */
+
 /* Initial polishes the closed-form pose until |Φ| is at rounding level (|Φ| ~ l3²·1e-16):
  * from a start within ~1e-12 m² Newton needs one or two of these. */
 #define DYNMODEL_INIT_ITER 8

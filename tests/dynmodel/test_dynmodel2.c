@@ -1,6 +1,7 @@
 /* test_dynmodel2.c -- DynModel2 (thesis "NewDynamic", robot/dynmodel.c on the generated
- * dynmodel2_project + jacobian_velocity + dynmodel1_step): the exact model's holding torque
- * at rest, |Phi| < CONTOL after every cycle of every reference move at 0.4 and 3.2 ms,
+ * delta_dynmodel2_project + delta_jacobian_velocity + delta_dynmodel1_step): the exact
+ * model's holding torque at rest, |Phi| < CONTOL after every cycle of every reference
+ * move at 0.4 and 3.2 ms,
  * the torque error that CONTOL implies, CONITER and CONTOL honoured at run time, and the
  * error statuses (never a NaN torque). */
 #include "tests/dynmodel/dynmodel_check.h"
@@ -31,7 +32,7 @@ static void test_rest_holds_exact_torque(void **state)
 
 /* Every cycle ends below CONTOL (no NOT_CONVERGED with the default CONITER = 3), and the
  * torques follow: |Phi| < 1e-10 m^2 leaves a plate position error of about
- * |Phi| / (2 l3) ~ 6e-11 m (cond ~ 1 on these moves), and torques move by at most
+ * |Phi| / (2 l3) ~ 6e-11 m (sigma ~ 1 on these moves), and torques move by at most
  * ~100 N m per m of plate position on them, so 1e-8 N m bounds the error from the physics
  * (measured: <= 1.7e-10 N m, `make figures`). */
 static void test_moves_below_contol(void **state)
@@ -141,7 +142,8 @@ static void test_iterations_bounded(void **state)
     assert_true(saw_nc);
 }
 
-static void test_errors(void **state)
+/* Not initialised, or a non-finite input: refused, the state left as it was. */
+static void test_state_and_input_errors(void **state)
 {
     RobotParameter P;
     DynModelConfig c;
@@ -166,28 +168,64 @@ static void test_errors(void **state)
                      DYNMODEL_BAD_INPUT);
     assert_unpublished(&o);
     assert_memory_equal(&s, &before, sizeof(s));
-    c.coniter = -1;
-    assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
-                     DYNMODEL_BAD_CONFIG);
-    c.coniter = 101; /* the loop bound of cyclic code (dynmodel.h: 0..100) */
-    assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
-                     DYNMODEL_BAD_CONFIG);
-    c.coniter = 3;
+}
+
+/* CONITER outside 0..100 (the loop bound of cyclic code, dynmodel.h) or CONTOL <= 0. */
+static void test_config_errors(void **state)
+{
+    RobotParameter P;
+    DynModelConfig c;
+    DynModelState s;
+    DynModelOutput o;
+    const int coniter[2] = {-1, 101};
+    int k;
+    (void)state;
+    robot_param_default(&P);
+    assert_int_equal(dynmodel_initial(&P, &s, check_zero, check_zero, check_zero, NULL),
+                     DYNMODEL_OK);
+    for (k = 0; k < 2; k++) {
+        dynmodel_config_default(&c, 3.2e-3);
+        c.coniter = coniter[k];
+        assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
+                         DYNMODEL_BAD_CONFIG);
+        assert_unpublished(&o);
+    }
+    dynmodel_config_default(&c, 3.2e-3);
     c.contol = 0.0;
     assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
                      DYNMODEL_BAD_CONFIG);
     assert_unpublished(&o);
-    /* A NaN length in the projection's own geometry: BAD_PARAM, not SINGULAR. */
+}
+
+/* A NaN length in the projection's own geometry: BAD_PARAM, not SINGULAR, and the state
+ * is not marked diverged. */
+static void test_param_error(void **state)
+{
+    RobotParameter P;
+    DynModelConfig c;
+    DynModelState s;
+    DynModelOutput o;
+    (void)state;
+    robot_param_default(&P);
+    dynmodel_config_default(&c, 3.2e-3);
     assert_int_equal(dynmodel_initial(&P, &s, check_zero, check_zero, check_zero, NULL),
                      DYNMODEL_OK);
-    c.contol = DYNMODEL_DEFAULT_CONTOL;
     P.l4 = NAN;
     assert_int_equal(dynmodel2_cycle(&P, &c, &s, check_zero, check_zero, check_zero, &o),
                      DYNMODEL_BAD_PARAM);
     assert_unpublished(&o);
     assert_int_equal(s.diverged, 0);
+}
+
+/* The type-2 singular pose of test_dynmodel1.c: forearms level with the elbows. */
+static void test_singular(void **state)
+{
+    RobotParameter P;
+    DynModelConfig c;
+    DynModelState s;
+    DynModelOutput o;
+    (void)state;
     robot_param_default(&P);
-    /* The type-2 singular pose of test_dynmodel1.c: forearms level with the elbows. */
     P.Middle11 = P.Middle12 = 0.04;
     memset(&s, 0, sizeof(s));
     s.p[1] = -P.l4r;
@@ -206,7 +244,10 @@ int main(void)
         cmocka_unit_test(test_circle_10_s_below_contol),
         cmocka_unit_test(test_coniter_contol_at_run_time),
         cmocka_unit_test(test_iterations_bounded),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_state_and_input_errors),
+        cmocka_unit_test(test_config_errors),
+        cmocka_unit_test(test_param_error),
+        cmocka_unit_test(test_singular),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,9 @@
 # Makefile -- the two user commands `make run` and `make test`, plus `make bench`,
 # `make codegen` and `make install`. Each does its own set-up first (mk/setup.sh, guarded
-# by stamp files so a second run does none). Parts add themselves through their *.mk file.
+# by stamp files so a second run does none). Parts add themselves through their *.mk file;
+# every fragment is mandatory (plain `include`), and each declares its library's link
+# needs (X_LDLIBS) so a program links exactly the libraries it calls, each before the
+# ones it calls, without --start-group.
 
 BUILD   ?= build
 CC      ?= cc
@@ -13,7 +16,7 @@ CSTD      = -std=c99
 WARN      = -Wall -Wextra $(WERROR)
 CPPFLAGS += -D_POSIX_C_SOURCE=200809L -I.
 ALL_CFLAGS = $(CSTD) $(WARN) $(CFLAGS) -MMD -MP
-LDLIBS_BASE = -lm
+LDFLAGS  ?=
 
 VENV        = .venv
 VENV_PY     = $(VENV)/bin/python
@@ -21,7 +24,8 @@ SETUP_DEB   = $(BUILD)/.setup-debian
 SETUP_VENV  = $(VENV)/.setup-stamp
 SETUP       = $(SETUP_DEB) $(SETUP_VENV)
 
-# Filled in by the parts below.
+# Filled in by the parts below. LIBS: every library, for `make binaries` (a program links
+# its own list, not this one).
 LIBS        =
 BINS        =
 TEST_BINS   =
@@ -30,13 +34,19 @@ BENCH_TARGETS =
 .PHONY: all setup run test bench codegen install clean
 all: $(SETUP) binaries
 
+# Leaf libraries first: a program's prerequisites name the libraries of the fragments
+# before it (make expands them as it reads the rule). mk/boundaries.mk checks which folder
+# may include and link which (README.md, Layout).
+include generated/generated.mk
 include robot/robot.mk
--include generated/generated.mk
--include codegen/codegen.mk
--include plc_runtime/plc_runtime.mk
+include params/params.mk
+include plc_runtime/plc_runtime.mk
+include tests/support/support.mk
 include cli/cli.mk
+include codegen/codegen.mk
 include tests/tests.mk
--include robot/dynmodel.mk
+include tests/bench/dynmodel.mk
+include mk/boundaries.mk
 
 .PHONY: binaries
 binaries: $(LIBS) $(BINS)

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli/cli_common.h"
-#include "robot/param_file.h"
+#include "params/param_file.h"
 
 void cli_usage(const char *usage)
 {

@@ -6,7 +6,7 @@
 #include <string.h>
 #include "cli/cli_common.h"
 #include "cli/delta_commands.h"
-#include "robot/param_file.h"
+#include "params/param_file.h"
 
 static const char *usage = "params write FILE | params check FILE [--params FILE]";
 

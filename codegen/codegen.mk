@@ -10,9 +10,9 @@ codegen: $(SETUP_VENV)
 BENCH_BIN := $(BUILD)/bench/bench_models
 BENCH_TARGETS += bench-models
 
-$(BENCH_BIN): tests/bench/bench_models.c $(LIBS) | $(SETUP_DEB)
+$(BENCH_BIN): tests/bench/bench_models.c $(ROBOT_LIB) $(GENERATED_LIB) | $(SETUP_DEB)
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -o $@ $< -Wl,--start-group $(LIBS) -Wl,--end-group $(TEST_LDLIBS) $(LDLIBS_BASE)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(ROBOT_LIB) $(GENERATED_LIB) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS)
 
 .PHONY: bench-models
 bench-models: $(BENCH_BIN)

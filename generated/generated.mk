@@ -5,11 +5,12 @@ GENERATED_SRC := $(wildcard generated/*.c)
 GENERATED_OBJ := $(GENERATED_SRC:%.c=$(BUILD)/obj/%.o)
 GENERATED_LIB := $(BUILD)/lib/libgenerated.a
 LIBS += $(GENERATED_LIB)
-CLI_LIBS += $(GENERATED_LIB)
+# Link needs: libgenerated.a calls libm only (math.h).
+GENERATED_LDLIBS = -lm
 
 $(GENERATED_OBJ): CSTD = -std=c99 -pedantic
 
-$(GENERATED_LIB): $(GENERATED_OBJ)
+$(GENERATED_LIB): $(GENERATED_OBJ) generated
 	@mkdir -p $(@D)
 	rm -f $@
-	$(AR) rcs $@ $^
+	$(AR) rcs $@ $(filter %.o,$^)

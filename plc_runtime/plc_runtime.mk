@@ -7,10 +7,12 @@ PLC_BIN := $(BUILD)/bin/plc
 LIBS += $(PLC_LIB)
 BINS += $(PLC_BIN)
 
-TEST_LDLIBS += -lpthread
+# Link needs: libplc.a calls POSIX threads (and libm).
+PLC_LDLIBS = -lpthread -lm
 # The application's objects (tasks/) that define plc_app_register(); appended by tasks.mk.
 PLC_APP_OBJS ?=
 PLC_APP_LIBS ?=
+PLC_APP_LDLIBS ?=
 
 $(PLC_LIB): $(PLC_OBJ)
 	@mkdir -p $(@D)
@@ -19,8 +21,8 @@ $(PLC_LIB): $(PLC_OBJ)
 
 $(PLC_BIN): $(BUILD)/obj/plc_runtime/plc_main.o $(PLC_APP_OBJS) $(PLC_LIB) $(PLC_APP_LIBS)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) -o $@ $(BUILD)/obj/plc_runtime/plc_main.o $(PLC_APP_OBJS) \
-	    -Wl,--start-group $(PLC_APP_LIBS) $(PLC_LIB) -Wl,--end-group -lpthread $(LDLIBS_BASE)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $(BUILD)/obj/plc_runtime/plc_main.o $(PLC_APP_OBJS) \
+	    $(PLC_LIB) $(PLC_APP_LIBS) $(PLC_APP_LDLIBS) $(PLC_LDLIBS)
 
 # make bench: cyclictest vs class #1, and the emulation speed (PLC_BENCH_SECONDS per run).
 PLC_BENCH_SECONDS ?= 5

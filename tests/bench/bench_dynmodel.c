@@ -11,7 +11,7 @@
 #include <string.h>
 #include "robot/dynamics.h"
 #include "robot/dynmodel.h"
-#include "robot/ida_reference.h"
+#include "tests/support/ida_reference.h"
 
 #define BENCH_H 0.4e-3 /* s, task class #1 */
 #define BENCH_WARMUP 200

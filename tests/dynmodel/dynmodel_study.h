@@ -9,8 +9,8 @@
 #include <string.h>
 #include "robot/dynamics.h"
 #include "robot/dynmodel.h"
-#include "robot/dynmodel_moves.h"
-#include "robot/ida_reference.h"
+#include "tests/support/dynmodel_moves.h"
+#include "tests/support/ida_reference.h"
 
 typedef struct DynStudy {
     double err_max;   /* N m, max over cycles and axes of |tau - tau_exact| */

@@ -15,7 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cmocka.h>
-#include "robot/param_file.h"
+#include "params/param_file.h"
 
 static char dir[256]; /* a fresh temporary folder per test */
 

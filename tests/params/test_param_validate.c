@@ -9,7 +9,7 @@
 #include <time.h>
 #include <cmocka.h>
 #include <valgrind/valgrind.h>
-#include "robot/param_file.h"
+#include "params/param_file.h"
 
 /* Rejects P with err.field == field and a message containing the field and `reason`. */
 static void expect_reject(const RobotParameter *P, const char *field, const char *reason)

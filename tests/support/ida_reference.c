@@ -8,7 +8,7 @@
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunlinsol/sunlinsol_dense.h>
-#include "robot/ida_reference.h"
+#include "tests/support/ida_reference.h"
 #include "generated/dynmodel1.h"
 
 #define NY 9

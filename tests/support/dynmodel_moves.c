@@ -2,7 +2,7 @@
  * path sample -> kin_joint_acceleration for θ1..3, a quintic of its own for θ4. */
 #include <math.h>
 #include <string.h>
-#include "robot/dynmodel_moves.h"
+#include "tests/support/dynmodel_moves.h"
 #include "robot/kinematics.h"
 
 static const double home[3] = {0.0, -0.6545, 0.0};

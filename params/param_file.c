@@ -10,7 +10,7 @@
 #include <string.h>
 #include <strings.h>
 #include <unistd.h>
-#include "robot/param_file.h"
+#include "params/param_file.h"
 
 /* Enough for the table (about 60 fields); a larger table is caught at load time. */
 #define PARAM_FILE_MAX_FIELDS 256

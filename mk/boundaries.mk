@@ -1,0 +1,1 @@
+# boundaries.mk -- the module boundary check (filled in by the next commit).

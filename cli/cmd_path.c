@@ -4,15 +4,17 @@
  * (t = 0, DT, 2DT, ...) and the last row exactly at the end time, numbers with 17
  * significant digits.
  *
- * Before a row is printed the move is checked as in the thesis' STATE_CHECK_WORKSPACE:
- * both end points must lie in the workspace and be reachable within the arm limits, and
- * so must every sampled point of the line between them. Refused: exit status 2 and one
- * line on stderr naming the point and the reason. */
+ * Before a row is printed the move is checked as in the thesis' STATE_CHECK_WORKSPACE
+ * (robot/path_workspace.h, what Main1 calls): both end points must lie in the workspace
+ * and be reachable within the arm limits, and so must every sampled point of the line
+ * between them. Refused: exit status 2 and one line on stderr naming the point and the
+ * reason. */
 #include <stdio.h>
 #include "cli/cli_common.h"
 #include "cli/delta_commands.h"
 #include "robot/kinematics.h"
 #include "robot/path.h"
+#include "robot/path_workspace.h"
 
 static const char *usage = "path X0 Y0 Z0 X1 Y1 Z1 ACC DT [--params FILE]";
 
@@ -26,24 +28,25 @@ static int refuse(const char *what, const double p[3], const char *why, int arm)
     return CLI_EXIT_FAILED;
 }
 
-/* One point of the move: inside the workspace cylinder, and reachable within the arm
- * angle limits. Returns CLI_EXIT_OK or, after the message, CLI_EXIT_FAILED. */
-static int check_point(const RobotParameter *P, const char *what, const double p[3],
-                       int workspace)
+/* The failure of the check as one line: which point, and why (the cylinder's size when
+ * the point lies outside it). */
+static int refuse_failure(const RobotParameter *P, const PathWsFailure *f)
 {
-    double theta[3];
-    KinInfo info = {0};
-    KinStatus st;
+    char what[64], why[160];
 
-    if (workspace && (st = kin_workspace_check(P, p)) != KIN_OK) {
-        char why[160];
-        snprintf(why, sizeof why, "%s (radius %g m, y in [%g, %g] m)", kin_status_str(st),
-                 P->WorkspaceRadius, P->WorkspaceYMin, P->WorkspaceYMax);
-        return refuse(what, p, why, 0);
-    }
-    if ((st = kin_inverse(P, p, theta, &info)) != KIN_OK)
-        return refuse(what, p, kin_status_str(st), info.arm);
-    return CLI_EXIT_OK;
+    if (f->where == PATH_WS_START)
+        snprintf(what, sizeof what, "start point");
+    else if (f->where == PATH_WS_END)
+        snprintf(what, sizeof what, "end point");
+    else
+        snprintf(what, sizeof what, "point at t = %.6g s", f->t);
+    if (f->reason == KIN_OUTSIDE_WORKSPACE)
+        snprintf(why, sizeof why, "%s (radius %g m, y in [%g, %g] m)",
+                 kin_status_str(f->reason), P->WorkspaceRadius, P->WorkspaceYMin,
+                 P->WorkspaceYMax);
+    else
+        snprintf(why, sizeof why, "%s", kin_status_str(f->reason));
+    return refuse(what, f->p, why, f->arm);
 }
 
 /* x + 0.0 turns a negative zero (e.g. -0.0·velocity at rest) into 0: "0", not "-0". */
@@ -54,25 +57,20 @@ static void print_row(const PathSample *s)
            s->v[2] + 0.0, s->a[0] + 0.0, s->a[1] + 0.0, s->a[2] + 0.0);
 }
 
-/* STATE_CHECK_WORKSPACE. The workspace is a cylinder, a convex set, so a straight line
- * whose end points lie in it lies in it as a whole: the end points suffice for the
- * workspace test. Reachability within the arm limits is not convex in general, so it is
- * checked at every row the drives would get. */
+/* STATE_CHECK_WORKSPACE (robot/path_workspace.h), run to its end at once: here the whole
+ * move is checked before its first row is printed. */
 static int check_move(const RobotParameter *P, const PathSegment *seg, double dt)
 {
-    PathSampler smp;
-    PathSample s;
-    int rc;
+    PathWsCheck chk;
+    PathWsStatus st = path_ws_begin(&chk, P, seg, dt); /* seg, dt accepted by the caller */
 
-    if ((rc = check_point(P, "start point", seg->u.ptp.p0, 1)) != 0 ||
-        (rc = check_point(P, "end point", seg->u.ptp.p1, 1)) != 0)
-        return rc;
-    path_sampler_init(&smp, seg, dt); /* accepted by the caller */
-    while (path_sampler_next(&smp, &s)) {
-        char what[64];
-        snprintf(what, sizeof what, "point at t = %.6g s", s.t);
-        if ((rc = check_point(P, what, s.p, 0)) != 0)
-            return rc;
+    while (st == PATH_WS_PENDING)
+        st = path_ws_run(&chk, 4096);
+    if (st == PATH_WS_FAILED)
+        return refuse_failure(P, &chk.fail);
+    if (st != PATH_WS_OK) {
+        fprintf(stderr, "delta: path: workspace check: %s\n", path_ws_status_str(st));
+        return CLI_EXIT_FAILED;
     }
     return CLI_EXIT_OK;
 }

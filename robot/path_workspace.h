@@ -1,0 +1,69 @@
+/* path_workspace.h -- the thesis' STATE_CHECK_WORKSPACE: before a move starts, both end
+ * points lie in the workspace cylinder and every point the drives would get (the path
+ * sampled at the cycle time) is reachable within the arm limits. For Main1 and the CLI.
+ *
+ * Cyclic use: no allocation, no I/O, and the work of one call is bounded by its budget of
+ * points (one inverse kinematics each, ~0.3 µs), so a long move is checked over a few
+ * cycles: path_ws_begin() once, then path_ws_run(&c, budget) each cycle until it answers
+ * something else than PATH_WS_PENDING. A failure names the point, its time and the arm.
+ *
+ * Which points: a point-to-point move runs on a straight line, and the cylinder is convex,
+ * so its two end points suffice for the cylinder test; reachability within the arm limits
+ * is not convex, so it is checked at every sampled point. A jog or a circle (any other
+ * PathSegment) is checked at every sampled point up to its end time, cylinder and limits. */
+#ifndef PATH_WORKSPACE_H
+#define PATH_WORKSPACE_H
+
+#include "robot/kinematics.h"
+#include "robot/path.h"
+#include "robot/robot_param.h"
+
+typedef enum PathWsStatus {
+    PATH_WS_OK = 0,    /* every point passed */
+    PATH_WS_PENDING,   /* the budget is used up: call path_ws_run again */
+    PATH_WS_FAILED,    /* a point failed: PathWsCheck.fail says which and why */
+    PATH_WS_BAD_INPUT  /* NULL pointer, a segment or cycle time the sampler refuses, or a
+                          budget < 1: nothing checked */
+} PathWsStatus;
+
+typedef enum PathWsWhere {
+    PATH_WS_NONE = 0,
+    PATH_WS_START,     /* start point of a point-to-point move */
+    PATH_WS_END,       /* end point of a point-to-point move */
+    PATH_WS_SAMPLE     /* a sampled point, at time t */
+} PathWsWhere;
+
+typedef struct PathWsFailure {
+    PathWsWhere where;
+    KinStatus reason;  /* KIN_OUTSIDE_WORKSPACE (the cylinder test), else the inverse
+                          kinematics' status: UNREACHABLE, OUTSIDE_LIMITS, BAD_INPUT */
+    int arm;           /* 1..3, the arm that failed; 0 for the cylinder test */
+    double t;          /* s since the start of the path (start 0, end its end time) */
+    double p[3];       /* m, the point, base frame */
+} PathWsFailure;
+
+typedef struct PathWsCheck {
+    const RobotParameter *P;  /* must stay valid and unchanged until the check is done */
+    PathSampler smp;          /* the sampled points, a copy of the segment inside */
+    int stage;                /* next: 0 start, 1 end, 2 samples; 3 done */
+    PathWsStatus status;      /* the answer once done (OK or FAILED) */
+    long long checked;        /* points checked so far */
+    PathWsFailure fail;       /* where = PATH_WS_NONE unless status is FAILED */
+} PathWsCheck;
+
+const char *path_ws_status_str(PathWsStatus s);
+
+/* Prepares the check of seg sampled at cycle time dt [s] against P's workspace and arm
+ * limits; checks nothing yet. Returns PATH_WS_PENDING, or BAD_INPUT with *c untouched. */
+PathWsStatus path_ws_begin(PathWsCheck *c, const RobotParameter *P, const PathSegment *seg,
+                           double dt);
+
+/* Checks at most budget points. Returns PENDING (call again), OK, FAILED (c->fail), or
+ * BAD_INPUT (c NULL, not begun, or budget < 1). Once done, answers the same again. */
+PathWsStatus path_ws_run(PathWsCheck *c, long long budget);
+
+/* One point: in the cylinder when `cylinder` is nonzero, then reachable within the arm
+ * limits. KIN_OK, or the failing status with *arm (0 for the cylinder test). */
+KinStatus path_ws_point(const RobotParameter *P, const double p[3], int cylinder, int *arm);
+
+#endif

@@ -1,11 +1,12 @@
 /* dynmodel_moves.c -- joint-space samples of the thesis reference moves (see the header):
- * path sample -> kin_joint_acceleration for θ1..3, a quintic of its own for θ4. */
+ * path sample -> kin_joint_acceleration for θ1..3, a quintic of its own for θ4. Home is
+ * the plate centre at θ = 0 from the kinematics of the set in use, not MODEL.md's rounded
+ * (0, -0.6545, 0), so "rest at home" rests at θ = 0 exactly and every move starts there. */
 #include <math.h>
 #include <string.h>
 #include "tests/support/dynmodel_moves.h"
+#include "tests/support/reference.h"
 #include "robot/kinematics.h"
-
-static const double home[3] = {0.0, -0.6545, 0.0};
 
 const char *dynmodel_move_name(DynMoveId id)
 {
@@ -20,7 +21,7 @@ const char *dynmodel_move_name(DynMoveId id)
     return "unknown move";
 }
 
-static int init_ptp(DynMove *m, const double target[3], double acc)
+static int init_ptp(DynMove *m, const double home[3], const double target[3], double acc)
 {
     m->seg.kind = PATH_KIND_PTP;
     if (path_ptp_init(&m->seg.u.ptp, home, target, acc) != PATH_OK)
@@ -32,25 +33,26 @@ static int init_ptp(DynMove *m, const double target[3], double acc)
 
 int dynmodel_move_init(DynMove *m, DynMoveId id, const RobotParameter *P, double t_end)
 {
-    static const double t1[3] = {-0.1, -0.75, 0.3}, t2[3] = {0.3, -0.8, 0.0};
-    static const double c[3] = {0.0, -0.7, 0.0};
-    double span = 0.5;
+    double home[3], span = 0.5;
     int rc = 0;
 
+    if (!P || ref_home(P, home) != 0)
+        return -1;
     memset(m, 0, sizeof(*m));
     m->id = id;
     m->P = P;
     switch (id) {
     case DYN_MOVE_REST:
-        rc = init_ptp(m, home, 1.0); /* zero length: rests at home */
+        rc = init_ptp(m, home, home, 1.0); /* zero length: rests at home */
         m->t4 = 0.0;
         break;
-    case DYN_MOVE_PTP80: rc = init_ptp(m, t1, 80.0); break;
-    case DYN_MOVE_PTP100: rc = init_ptp(m, t1, 100.0); break;
-    case DYN_MOVE_PTP160: rc = init_ptp(m, t2, 160.0); break;
+    case DYN_MOVE_PTP80: rc = init_ptp(m, home, ref_target1, REF_ACC1_MPS2); break;
+    case DYN_MOVE_PTP100: rc = init_ptp(m, home, ref_target1, REF_ACC1_FAST_MPS2); break;
+    case DYN_MOVE_PTP160: rc = init_ptp(m, home, ref_target2, REF_ACC2_MPS2); break;
     case DYN_MOVE_CIRCLE:
         m->seg.kind = PATH_KIND_CIRCLE_JOG;
-        if (path_circle_jog_init(&m->seg.u.circle, c, 0.2, 0.0, 0.0, 16.0, 800.0,
+        if (path_circle_jog_init(&m->seg.u.circle, ref_circle_centre, REF_CIRCLE_RADIUS_M,
+                                 0.0, 0.0, REF_CIRCLE_SPEED_RADPS, REF_CIRCLE_ACC_RADPS2,
                                  PATH_PROFILE_CUBIC) != PATH_OK)
             return -1;
         m->t_move = m->seg.u.circle.vc.tf;

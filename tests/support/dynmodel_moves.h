@@ -1,7 +1,8 @@
 /* dynmodel_moves.h -- the thesis reference moves of MODEL.md (chapter 9.6) in joint space,
  * for the dynamic-model tests, figures, benchmark and the IDA reference: plate path from
  * robot/path.h, θ1..3 from kin_joint_acceleration, θ4 a quintic 0 -> 0.5 rad of its own
- * (over the PTP end time, over 0.25 s on the circle) so the 4th axis is exercised too. */
+ * (over the PTP end time, over 0.25 s on the circle) so the 4th axis is exercised too.
+ * Home is FK(θ = 0) of the set in use; the targets are tests/support/reference.h's. */
 #ifndef DYNMODEL_MOVES_H
 #define DYNMODEL_MOVES_H
 
@@ -33,7 +34,8 @@ typedef struct DynMove {
 const char *dynmodel_move_name(DynMoveId id);
 
 /* t_end <= 0 picks the default span: PTP end time + 0.05 s, the circle 0.5 s (ramp and a
- * full turn), rest 0.5 s. Returns 0, or -1 for a bad id or a path error. */
+ * full turn), rest 0.5 s. Returns 0, or -1 for a bad id, a NULL P, a set without a home
+ * pose or a path error. */
 int dynmodel_move_init(DynMove *m, DynMoveId id, const RobotParameter *P, double t_end);
 
 /* θ, θ̇, θ̈ at time t (an IdaJointFn: ctx is the DynMove). Returns 0, or -1 when t is

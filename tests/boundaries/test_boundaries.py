@@ -98,7 +98,7 @@ def test_symbol_violations_fail_and_are_named(tmp_path):
     assert r.returncode == 1
     out = r.stdout
     for what, sym in (("SUNDIALS", "IDACreate"), ("libinih", "ini_parse"),
-                      ("stdio", "printf"), ("the heap", "malloc"), ("the heap", "free")):
+                      ("stdio or file I/O", "printf"), ("the heap", "malloc"), ("the heap", "free")):
         line = next((l for l in out.splitlines() if f"need {what}:" in l), "")
         assert sym in line.split(), out
     # kin_forward is defined by librobot.a, one of the archives checked together

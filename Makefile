@@ -69,7 +69,7 @@ run: $(SETUP) binaries
 	$(BUILD)/bin/delta demo
 	$(BUILD)/bin/plc run --config plc_runtime/examples/load.cfg --emulate x20cp1486 --duration 10
 
-test: $(SETUP) check-boundaries binaries $(TEST_BINS)
+test: $(SETUP) check-boundaries check-vectors binaries $(TEST_BINS)
 	BUILD=$(BUILD) ./tests/run_tests.sh
 
 bench: $(SETUP) binaries $(BENCH_TARGETS)

@@ -9,7 +9,7 @@ export BUILD
 export DELTA_BIN="$PWD/$BUILD/bin/delta"
 
 # The MODEL.md test vectors: the spec's own file beside the repository when it is there,
-# else the copy committed with the tests (tests/cli/test_vectors_copy.py keeps the two
+# else the copy committed with the tests (`make check-vectors`, run by `make test`, keeps the two
 # equal), so a clean clone on a machine without ../shared runs every test as well.
 if [ -z "${MODEL_VECTORS:-}" ]; then
     if [ -f ../shared/vectors/model-vectors.json ]; then

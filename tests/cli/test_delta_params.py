@@ -1,8 +1,9 @@
 """test_delta_params.py -- `delta params write/check` and `--params FILE`: the written file
-checks ok and is the shipped default file, an edited file changes `delta ik` as MODEL.md's
-closure says, and bad files give the documented exit statuses with the field named."""
+checks ok and is the shipped default file, an edited file reaches the command that reads
+it, and bad files give the documented exit statuses with the field named. The defaults
+being MODEL.md's is checked in C (tests/params/test_param_defaults.c), and so is what an
+edited set does to the kinematics (tests/kinematics, test_edited_set_closes_the_loop)."""
 import json
-import math
 import re
 
 import pytest
@@ -34,22 +35,6 @@ def read_values(path):
     return values
 
 
-def closure_residuals(prm, p, theta):
-    """|B - E| - l3 per arm, straight from MODEL.md: arm i at alpha = i 2pi/3,
-    x' = x cos a - z sin a, z' = x sin a + z cos a, E = S + l4 a(t) + l4r n(t),
-    B = p' + (0, 0, R_B)."""
-    out = []
-    for i, t in enumerate(theta):
-        a = i * 2 * math.pi / 3
-        x = p[0] * math.cos(a) - p[2] * math.sin(a)
-        z = p[0] * math.sin(a) + p[2] * math.cos(a)
-        ey = -prm["l4"] * math.sin(t) - prm["l4r"] * math.cos(t)
-        ez = prm["RAD"] + prm["l4"] * math.cos(t) - prm["l4r"] * math.sin(t)
-        d = (x, p[1] - ey, z + prm["lmitt"] - ez)
-        out.append(math.sqrt(sum(c * c for c in d)) - prm["l3"])
-    return out
-
-
 def test_write_then_check(delta, default_file):
     r = delta("params", "check", default_file)
     assert r.returncode == 0, r.stderr
@@ -58,53 +43,14 @@ def test_write_then_check(delta, default_file):
     assert default_file.read_text() == (REPO / "robot" / "default.params").read_text()
 
 
-# MODEL.md's table of default parameters, its friction defaults (tau_c, omega_1..3,
-# tau_sp1..3) and its limits and workspace, transcribed from the page.
-MODEL_DEFAULTS = {
-    "RAD": 0.200, "lmitt": 0.050, "l4": 0.350, "l4r": 0.030, "l4center": 0.120,
-    "l3": 0.800, "l1": 0.100, "lspring": 0.050, "MassUpperarm": 0.95, "Inertial4": 0.0095,
-    "Masslowerarm": 0.10, "InertiaUnderX": 0.011167, "InertiaUnderZ": 0.010667,
-    "MassSpring": 0.02, "MassTravel": 0.50, "MassLoad": 0.10, "Iloady": 1.0e-4,
-    "Middleheight": 0.050, "Middle11": 0.550, "Middle11center": 0.275,
-    "MassMiddle11": 0.25, "InertiaMiddle11X": 6.3e-3, "InertiaMiddle11Y": 5.0e-5,
-    "InertiaMiddle11Z": 6.3e-3, "Middle12": 0.550, "Middle12center": 0.400,
-    "MassMiddle12": 0.20, "InertiaMiddle12X": 4.5e-3, "InertiaMiddle12Y": 4.0e-5,
-    "InertiaMiddle12Z": 4.5e-3, "Middle2": 0.030, "MassMiddle2": 0.05, "Middle3": 0.050,
-    "GearRatio": 22.0, "GearRatioAxis4": 10.0, "MotorInertia": 1.9e-4,
-    "MotorInertiaAxis4": 5.0e-5, "GearInertia": 0.0, "GearInertiaAxis4": 0.0,
-    "FrictionCoulomb": 0.170, "FrictionSpeed1": 200.0, "FrictionSpeed2": 400.0,
-    "FrictionSpeed3": 628.0, "FrictionTorque1": 0.155, "FrictionTorque2": 0.265,
-    "FrictionTorque3": 0.38, "ThetaMin": -0.70, "ThetaMax": 1.60, "MotorSpeedMax": 628.0,
-    "MotorTorqueMax": 5.0, "WorkspaceRadius": 0.45, "WorkspaceYMin": -0.92,
-    "WorkspaceYMax": -0.60,
-}
-
-
-def test_written_values_are_model_defaults(default_file):
-    # Every field of the written defaults, read back exactly from the text, is MODEL.md's.
-    assert read_values(default_file) == MODEL_DEFAULTS
-    # The forearm-pair inertias follow thesis eq. 39 (MODEL.md, body 3), rounded to 1e-6.
-    m, l1, l3 = MODEL_DEFAULTS["Masslowerarm"], MODEL_DEFAULTS["l1"], MODEL_DEFAULTS["l3"]
-    i_rod = m * l3 ** 2 / 12
-    assert abs(MODEL_DEFAULTS["InertiaUnderX"] - (2 * i_rod + 2 * m * (l1 / 2) ** 2)) < 1e-6
-    assert abs(MODEL_DEFAULTS["InertiaUnderZ"] - 2 * i_rod) < 1e-6
-
-
 def test_edited_file_changes_ik(delta, default_file):
     p = (0.1, -0.75, 0.05)
     edit(default_file, "lmitt", "0.055")
-    prm = read_values(default_file)
-    assert prm["lmitt"] == 0.055
+    assert read_values(default_file)["lmitt"] == 0.055
     base = delta("ik", *p)
     moved = delta("ik", *p, "--params", default_file)
     assert base.returncode == 0 and moved.returncode == 0, moved.stderr
-    t0 = json.loads(base.stdout)["theta"]
-    t1 = json.loads(moved.stdout)["theta"]
-    # The edited angles close MODEL.md's loop with the edited plate radius (1e-9 m: the
-    # closed-form IK is accurate to rounding, ~1e-15 m), the default angles do not: a
-    # 5 mm change of R_B moves each attachment point by 5 mm.
-    assert max(abs(e) for e in closure_residuals(prm, p, t1)) < 1e-9
-    assert max(abs(e) for e in closure_residuals(prm, p, t0)) > 1e-4
+    assert json.loads(moved.stdout)["theta"] != json.loads(base.stdout)["theta"]
 
 
 def test_write_with_params_keeps_edits(delta, default_file, tmp_path):

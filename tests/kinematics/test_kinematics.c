@@ -155,6 +155,38 @@ static void test_passive_angles(void **state)
     }
 }
 
+/* |B - E| - l3 of arm i straight from MODEL.md, independent of kin_elbow/kin_to_arm: arm
+ * i at alpha = i 2pi/3, x' = x cos a - z sin a, z' = x sin a + z cos a,
+ * E = (0, -l4 sin t - l4r cos t, RAD + l4 cos t - l4r sin t), B = (x', y, z' + lmitt). */
+static double closure_residual(const RobotParameter *Q, int i, const double p[3], double t)
+{
+    double a = i * 2.0 * acos(-1.0) / 3.0;
+    double x = p[0] * cos(a) - p[2] * sin(a), z = p[0] * sin(a) + p[2] * cos(a);
+    double ey = -Q->l4 * sin(t) - Q->l4r * cos(t), ez = Q->RAD + Q->l4 * cos(t) - Q->l4r * sin(t);
+    double d[3] = {x, p[1] - ey, z + Q->lmitt - ez};
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - Q->l3;
+}
+
+/* An edited set is the set the kinematics use: with the plate radius lmitt 5 mm larger,
+ * IK's angles close MODEL.md's loop with the edited radius (1e-9 m: the closed form is
+ * exact to rounding, ~1e-15 m) and the default set's angles do not (each attachment
+ * point moves by 5 mm, far above 1e-4 m). */
+static void test_edited_set_closes_the_loop(void **state)
+{
+    const double p[3] = {0.1, -0.75, 0.05};
+    RobotParameter Q = P;
+    double t_edit[3], t_def[3];
+    int i;
+    (void)state;
+    Q.lmitt = 0.055;
+    assert_int_equal(kin_inverse(&Q, p, t_edit, NULL), KIN_OK);
+    assert_int_equal(kin_inverse(&P, p, t_def, NULL), KIN_OK);
+    for (i = 0; i < 3; i++) {
+        assert_true(fabs(closure_residual(&Q, i, p, t_edit[i])) < 1e-9);
+        assert_true(fabs(closure_residual(&Q, i, p, t_def[i])) > 1e-4);
+    }
+}
+
 /* A smooth path inside the workspace: p(t) = c + A sin(w t + phi), per axis. */
 static void path_at(int seed, double t, double p[3], double v[3], double a[3])
 {
@@ -461,6 +493,7 @@ int main(void)
         cmocka_unit_test(test_fk_ik_round_trip_workspace),
         cmocka_unit_test(test_ik_fk_round_trip_joint_box),
         cmocka_unit_test(test_passive_angles),
+        cmocka_unit_test(test_edited_set_closes_the_loop),
         cmocka_unit_test(test_jacobian_vs_finite_differences),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_huge_inputs),

@@ -7,6 +7,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include "robot/kinematics.h"
+#include "tests/support/reference.h"
 
 /* shared/vectors/model-vectors.json, "kinematics": independent implementation of
  * MODEL.md with the default parameters; MODEL.md says a correct one matches to 1e-9. */
@@ -42,8 +43,9 @@ static void test_home(void **state)
     KinInfo info;
     (void)state;
     assert_int_equal(kin_forward(&P, theta, p, &info), KIN_OK);
-    /* MODEL.md: home is (0, -0.6545, 0) (rounded to 1e-4); the vectors give it to 1e-9 */
-    assert_true(fabs(p[0]) < 1e-4 && fabs(p[1] + 0.6545) < 1e-4 && fabs(p[2]) < 1e-4);
+    /* MODEL.md: home is (0, -0.6545, 0) to 4 decimals; the vectors give it to 1e-9 */
+    assert_true(fabs(p[0]) < REF_HOME_ROUNDING_M && fabs(p[2]) < REF_HOME_ROUNDING_M);
+    assert_true(fabs(p[1] - REF_HOME_Y_MODEL_M) < REF_HOME_ROUNDING_M);
     assert_true(fabs(p[1] - (-0.6544997998398399)) < 1e-9);
     /* closed form: virtual elbow at radius RAD+l4-lmitt, height -l4r */
     assert_true(fabs(p[1] - (-P.l4r - sqrt(P.l3 * P.l3 - 0.5 * 0.5))) < 1e-12);

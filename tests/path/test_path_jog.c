@@ -2,6 +2,7 @@
  * quintic, the line jog and the circle jog in the zx-plane (thesis 5.3), the speed
  * change from a running jog, and every error status of these functions. */
 #include "tests/path/path_check.h"
+#include "tests/support/reference.h"
 
 static const PathProfile profiles[] = {PATH_PROFILE_CUBIC, PATH_PROFILE_QUINTIC};
 
@@ -283,8 +284,10 @@ static void test_circle_jog(void **state)
     const struct {
         double c[3], r, phi0, ws, wf, acc;
     } cases[] = {
-        {{0.0, -0.7, 0.0}, 0.2, 0.0, 0.0, 16.0, 800.0},
-        {{0.0, -0.7, 0.0}, 0.2, 0.0, 16.0, 0.0, 800.0},
+        {REF_CIRCLE_CENTRE, REF_CIRCLE_RADIUS_M, 0.0, 0.0, REF_CIRCLE_SPEED_RADPS,
+         REF_CIRCLE_ACC_RADPS2},
+        {REF_CIRCLE_CENTRE, REF_CIRCLE_RADIUS_M, 0.0, REF_CIRCLE_SPEED_RADPS, 0.0,
+         REF_CIRCLE_ACC_RADPS2},
         {{0.05, -0.8, -0.1}, 0.15, 2.0, -3.0, 5.0, 40.0},
         {{0.0, -0.7, 0.0}, 0.3, -1.0, 4.0, 4.0, 10.0},
     };
@@ -388,7 +391,6 @@ static void test_circle_orientation(void **state)
  * wrapped into [-π, π] but the position and angular speed continue. */
 static void test_circle_jog_change(void **state)
 {
-    const double c[3] = {0.0, -0.7, 0.0};
     int p;
     (void)state;
     for (p = 0; p < 2; p++) {
@@ -396,11 +398,13 @@ static void test_circle_jog_change(void **state)
         PathSample before, after, end;
         PathScalar ph, ph_end;
         double t = 2.345;
-        assert_status(path_circle_jog_init(&j, c, 0.2, 0.0, 0.0, 16.0, 800.0, profiles[p]),
+        assert_status(path_circle_jog_init(&j, ref_circle_centre, REF_CIRCLE_RADIUS_M, 0.0,
+                                           0.0, REF_CIRCLE_SPEED_RADPS,
+                                           REF_CIRCLE_ACC_RADPS2, profiles[p]),
                       PATH_OK);
         old = j;
         assert_status(path_circle_jog_eval(&old, t, &before), PATH_OK);
-        assert_status(path_circle_jog_change(&j, t, 0.0, 800.0), PATH_OK);
+        assert_status(path_circle_jog_change(&j, t, 0.0, REF_CIRCLE_ACC_RADPS2), PATH_OK);
         assert_true(j.phi0 >= -acos(-1.0) && j.phi0 <= acos(-1.0));
         assert_status(path_circle_jog_eval(&j, 0.0, &after), PATH_OK);
         assert_close(after.p[0], before.p[0], 1e-13);
@@ -408,11 +412,11 @@ static void test_circle_jog_change(void **state)
         assert_close(after.v[0], before.v[0], 1e-12);
         assert_close(after.v[2], before.v[2], 1e-12);
         assert_status(path_circle_jog_polar(&j, 0.0, &ph), PATH_OK);
-        assert_true(ph.v == 16.0);
+        assert_true(ph.v == REF_CIRCLE_SPEED_RADPS);
         assert_status(path_circle_jog_polar(&j, j.vc.tf, &ph_end), PATH_OK);
         assert_true(ph_end.v == 0.0 && ph_end.a == 0.0);
-        /* the stop covers tf·16/2 rad */
-        assert_close(ph_end.s - ph.s, j.vc.tf * 8.0, 1e-14);
+        /* the stop covers tf·ω/2 rad (either profile is symmetric about its middle) */
+        assert_close(ph_end.s - ph.s, j.vc.tf * REF_CIRCLE_SPEED_RADPS / 2.0, 1e-14);
         assert_status(path_circle_jog_eval(&j, j.vc.tf + 1.0, &end), PATH_OK);
         assert_true(end.v[0] == 0.0 && end.v[2] == 0.0);
     }

@@ -2,6 +2,7 @@
  * time-optimal end time, the peak acceleration, boundary conditions, velocity and
  * acceleration as derivatives, the straight line, and every error status. */
 #include "tests/path/path_check.h"
+#include "tests/support/reference.h"
 
 typedef struct Move {
     double p0[3], p1[3], acc;
@@ -9,8 +10,8 @@ typedef struct Move {
 
 /* The thesis reference moves (MODEL.md), a general one, a tiny and a huge one. */
 static const Move moves[] = {
-    {{0.0, -0.6545, 0.0}, {-0.1, -0.75, 0.3}, 80.0},
-    {{0.0, -0.6545, 0.0}, {0.3, -0.8, 0.0}, 160.0},
+    {REF_HOME_MODEL, REF_TARGET1, REF_ACC1_MPS2},
+    {REF_HOME_MODEL, REF_TARGET2, REF_ACC2_MPS2},
     {{0.2, -0.9, -0.1}, {-0.25, -0.61, 0.35}, 5.0},
     {{1.0, 2.0, 3.0}, {1.000001, 2.0, 3.0}, 1.0},
     {{-300.0, 100.0, 40.0}, {500.0, -200.0, -100.0}, 1000.0},
@@ -227,7 +228,7 @@ static void test_tiny_move(void **state)
 
 static void test_errors(void **state)
 {
-    const double p0[3] = {0.0, -0.6545, 0.0}, p1[3] = {-0.1, -0.75, 0.3};
+    const double *p0 = ref_home_model, *p1 = ref_target1;
     const double nan3[3] = {0.0, NAN, 0.0}, inf3[3] = {INFINITY, 0.0, 0.0};
     const double big0[3] = {-1e308, 0.0, 0.0}, big1[3] = {1e308, 0.0, 0.0};
     const double bad_acc[] = {0.0, -1.0, -0.0, NAN, INFINITY, -INFINITY};

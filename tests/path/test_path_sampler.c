@@ -1,6 +1,7 @@
 /* test_path_sampler.c -- the sampler (rows at t = k·dt, the last one exactly at the end
  * time), the PathSegment dispatch, the status texts, and their error statuses. */
 #include "tests/path/path_check.h"
+#include "tests/support/reference.h"
 
 static PathSegment ptp_segment(const double p0[3], const double p1[3], double acc)
 {
@@ -34,9 +35,8 @@ static long long run(PathSampler *smp, double dt, double t_end, double *last_t)
  * tf exactly, at p1 exactly. */
 static void test_reference_move(void **state)
 {
-    const double home[3] = {0.0, -0.6545, 0.0}, target[3] = {-0.1, -0.75, 0.3};
-    const double dts[] = {4e-4, 1e-3, 2e-3, 0.0123, 1.0};
-    PathSegment seg = ptp_segment(home, target, 80.0);
+    const double dts[] = {REF_CYCLE_S, 1e-3, 2e-3, 0.0123, 1.0};
+    PathSegment seg = ptp_segment(ref_home_model, ref_target1, REF_ACC1_MPS2);
     size_t i;
     (void)state;
     for (i = 0; i < sizeof(dts) / sizeof(dts[0]); i++) {
@@ -52,7 +52,7 @@ static void test_reference_move(void **state)
         assert_int_equal(n, path_sampler_count(&smp));
         assert_true(last == tf);
         assert_status(path_eval(&seg, tf, &s), PATH_OK);
-        assert_true(s.p[0] == target[0] && s.p[1] == target[1] && s.p[2] == target[2]);
+        assert_true(memcmp(s.p, ref_target1, sizeof s.p) == 0);
     }
 }
 
@@ -119,27 +119,28 @@ static void test_grid_edges(void **state)
 /* The sampler keeps its own copy of the segment. */
 static void test_copy(void **state)
 {
-    const double c[3] = {0.0, -0.7, 0.0};
     PathSegment seg;
     PathSampler smp;
     PathSample s;
     (void)state;
     seg.kind = PATH_KIND_CIRCLE_JOG;
-    assert_status(path_circle_jog_init(&seg.u.circle, c, 0.2, 0.0, 0.0, 16.0, 800.0,
-                                       PATH_PROFILE_QUINTIC),
+    assert_status(path_circle_jog_init(&seg.u.circle, ref_circle_centre, REF_CIRCLE_RADIUS_M,
+                                       0.0, 0.0, REF_CIRCLE_SPEED_RADPS,
+                                       REF_CIRCLE_ACC_RADPS2, PATH_PROFILE_QUINTIC),
                   PATH_OK);
-    assert_status(path_sampler_init(&smp, &seg, 4e-4), PATH_OK);
+    assert_status(path_sampler_init(&smp, &seg, REF_CYCLE_S), PATH_OK);
     memset(&seg, 0xff, sizeof seg);
-    assert_int_equal(path_sampler_count(&smp), (long long)ceil(0.0375 / 4e-4 - 1e-9) + 1);
+    /* quintic ramp: tf = 15·Δω/(8·acc) = 0.0375 s */
+    assert_int_equal(path_sampler_count(&smp),
+                     (long long)ceil(0.0375 / REF_CYCLE_S - 1e-9) + 1);
     while (path_sampler_next(&smp, &s))
-        assert_close(hypot(s.p[0], s.p[2]), 0.2, 4 * EPS);
-    assert_true(s.t == 15.0 * 16.0 / (8.0 * 800.0));
+        assert_close(hypot(s.p[0], s.p[2]), REF_CIRCLE_RADIUS_M, 4 * EPS);
+    assert_true(s.t == 15.0 * REF_CIRCLE_SPEED_RADPS / (8.0 * REF_CIRCLE_ACC_RADPS2));
 }
 
 static void test_errors(void **state)
 {
-    const double p0[3] = {0.0, -0.6545, 0.0}, p1[3] = {0.3, -0.8, 0.0};
-    PathSegment seg = ptp_segment(p0, p1, 160.0), bad = seg;
+    PathSegment seg = ptp_segment(ref_home_model, ref_target2, REF_ACC2_MPS2), bad = seg;
     PathSampler smp;
     PathSample s;
     double tf = 7.0;

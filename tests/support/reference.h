@@ -15,11 +15,15 @@
  * home is ref_home() below, from the kinematics. */
 #define REF_HOME_Y_MODEL_M (-0.6545)
 #define REF_HOME_ROUNDING_M 5e-5
-static const double ref_home_model[3] = {0.0, REF_HOME_Y_MODEL_M, 0.0};
+#define REF_HOME_MODEL {0.0, REF_HOME_Y_MODEL_M, 0.0}
 
-/* The two reference targets of the point-to-point moves from home [m]. */
-static const double ref_target1[3] = {-0.1, -0.75, 0.3};
-static const double ref_target2[3] = {0.3, -0.8, 0.0};
+/* The two reference targets of the point-to-point moves from home [m]. The brace forms
+ * are for tables of moves (an initialiser cannot copy an array). */
+#define REF_TARGET1 {-0.1, -0.75, 0.3}
+#define REF_TARGET2 {0.3, -0.8, 0.0}
+static const double ref_home_model[3] = REF_HOME_MODEL;
+static const double ref_target1[3] = REF_TARGET1;
+static const double ref_target2[3] = REF_TARGET2;
 
 /* Maximum accelerations of the reference moves [m/s²]: target 1 at 80 and at 100,
  * target 2 at 160. */
@@ -29,7 +33,8 @@ static const double ref_target2[3] = {0.3, -0.8, 0.0};
 
 /* The reference circle jog: centre (0, -0.7, 0) m, radius 0.2 m in the zx-plane, from
  * rest at φ = 0 up to 16 rad/s with 800 rad/s². */
-static const double ref_circle_centre[3] = {0.0, -0.7, 0.0};
+#define REF_CIRCLE_CENTRE {0.0, -0.7, 0.0}
+static const double ref_circle_centre[3] = REF_CIRCLE_CENTRE;
 #define REF_CIRCLE_RADIUS_M 0.2
 #define REF_CIRCLE_SPEED_RADPS 16.0
 #define REF_CIRCLE_ACC_RADPS2 800.0

@@ -334,22 +334,33 @@ static double shoulder_to_attachment(int i, const double p[3])
     return sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
 }
 
+/* 1.5 m out along +z: beyond arm 1's reach |B - S| <= L + l3 ~ 1.15 m, and arm 1 is
+ * checked first; forearms shorter than the virtual elbows' circumradius (0.5 m at home):
+ * the three spheres do not meet, which is no one arm's fault. */
 static void test_unreachable(void **state)
 {
-    double far[3] = {0.0, -0.7, 1.5}, theta[3], p[3], v[3] = {0, 0, 0}, dth[3], ddth[3];
-    double home[3] = {0, 0, 0}, L = hypot(P.l4, P.l4r);
+    double far[3] = {0.0, -0.7, 1.5}, theta[3], p[3], v[3] = {0, 0, 0}, dth[3];
+    double home[3] = {0, 0, 0};
     RobotParameter shortarm = P;
     KinInfo info;
-    int k, i;
     (void)state;
-    /* 1.5 m out along +z: beyond arm 1's reach |B - S| <= L + l3 ~ 1.15 m, and arm 1 is
-     * checked first */
     assert_int_equal(kin_inverse(&P, far, theta, &info), KIN_UNREACHABLE);
     assert_int_equal(info.arm, 1);
     assert_int_equal(kin_joint_velocity(&P, far, v, theta, dth, &info), KIN_UNREACHABLE);
-    /* Each arm named on its own: 0.6 m behind arm k at y = -0.9 its attachment is
-     * hypot(0.9, 0.75) = 1.17 m from its shoulder, beyond l3 + L = 1.151 m, while the
-     * other two arms see hypot(0.52, 0.9, 0.15) = 1.05 m, within their reach. */
+    shortarm.l3 = 0.3;
+    assert_int_equal(kin_forward(&shortarm, home, p, &info), KIN_UNREACHABLE);
+    assert_int_equal(info.arm, 0);
+}
+
+/* Each arm named on its own: 0.6 m behind arm k at y = -0.9 its attachment is
+ * hypot(0.9, 0.75) = 1.17 m from its shoulder, beyond l3 + L = 1.151 m, while the other
+ * two arms see hypot(0.52, 0.9, 0.15) = 1.05 m, within their reach. */
+static void test_unreachable_names_each_arm(void **state)
+{
+    double theta[3], p[3], v[3] = {0, 0, 0}, dth[3], ddth[3], L = hypot(P.l4, P.l4r);
+    KinInfo info;
+    int k, i;
+    (void)state;
     for (k = 1; k <= 3; k++) {
         behind_arm(k, 0.6, -0.9, p);
         for (i = 0; i < 3; i++) {
@@ -370,11 +381,6 @@ static void test_unreachable(void **state)
                          KIN_UNREACHABLE);
         assert_int_equal(info.arm, k);
     }
-    /* forearms shorter than the virtual elbows' circumradius (0.5 m at home): the three
-     * spheres do not meet */
-    shortarm.l3 = 0.3;
-    assert_int_equal(kin_forward(&shortarm, home, p, &info), KIN_UNREACHABLE);
-    assert_int_equal(info.arm, 0); /* not one arm's fault */
 }
 
 static void test_outside_limits(void **state)
@@ -407,14 +413,12 @@ static void test_outside_limits(void **state)
     }
 }
 
+/* Stretched symmetric pose: every forearm in line with its upper arm, so s.E' = 0.
+ * In arm coordinates B - S = (0, y, lmitt - RAD) has length L + l3. */
 static void test_singular(void **state)
 {
-    /* Stretched symmetric pose: every forearm in line with its upper arm, so s.E' = 0.
-     * In arm coordinates B - S = (0, y, lmitt - RAD) has length L + l3. */
     double L = sqrt(P.l4 * P.l4 + P.l4r * P.l4r), dz = P.lmitt - P.RAD;
     double p[3] = {0, 0, 0}, v[3] = {0, -0.1, 0}, th[3], dth[3];
-    RobotParameter flat = P;
-    double up[3] = {1.5707963267948966, 1.5707963267948966, 1.5707963267948966}, q[3];
     KinInfo info;
     KinStatus st;
     (void)state;
@@ -426,46 +430,65 @@ static void test_singular(void **state)
     }
     assert_int_equal(st, KIN_SINGULAR);
     assert_int_equal(info.arm, 1);
-    /* Each arm named on its own: 0.5 m behind arm k, at the depth where its B - S =
-     * (0, y, -0.5 + lmitt - RAD) is L + l3 long, only arm k is stretched; the other two
-     * see |B - S| ~ 1.05 m, inside their reach. */
-    {
-        int k, n;
-        for (k = 1; k <= 3; k++) {
-            double r = 0.5, y = -sqrt((L + P.l3) * (L + P.l3) - (r - dz) * (r - dz));
-            for (n = 0; n < 4; n++) { /* nudge inside until rounding lets the arm reach */
-                behind_arm(k, r, y + 1e-15 + n * 1e-14, p);
-                info.arm = -1;
-                st = kin_joint_velocity(&P, p, v, th, dth, &info);
-                if (st != KIN_UNREACHABLE)
-                    break;
-            }
-            assert_int_equal(st, KIN_SINGULAR);
-            assert_int_equal(info.arm, k);
+}
+
+/* Each arm named on its own: 0.5 m behind arm k, at the depth where its B - S =
+ * (0, y, -0.5 + lmitt - RAD) is L + l3 long, only arm k is stretched; the other two see
+ * |B - S| ~ 1.05 m, inside their reach. */
+static void test_singular_names_each_arm(void **state)
+{
+    double L = sqrt(P.l4 * P.l4 + P.l4r * P.l4r), dz = P.lmitt - P.RAD;
+    double p[3], v[3] = {0, -0.1, 0}, th[3], dth[3];
+    KinInfo info;
+    KinStatus st = KIN_OK;
+    int k, n;
+    (void)state;
+    for (k = 1; k <= 3; k++) {
+        double r = 0.5, y = -sqrt((L + P.l3) * (L + P.l3) - (r - dz) * (r - dz));
+        for (n = 0; n < 4; n++) { /* nudge inside until rounding lets the arm reach */
+            behind_arm(k, r, y + 1e-15 + n * 1e-14, p);
+            info.arm = -1;
+            st = kin_joint_velocity(&P, p, v, th, dth, &info);
+            if (st != KIN_UNREACHABLE)
+                break;
         }
+        assert_int_equal(st, KIN_SINGULAR);
+        assert_int_equal(info.arm, k);
     }
-    /* FK with coincident virtual elbows: RAD = lmitt, no offset, all arms straight down */
+}
+
+/* FK with coincident virtual elbows: RAD = lmitt, no offset, all arms straight down. */
+static void test_fk_singular_coincident_elbows(void **state)
+{
+    RobotParameter flat = P;
+    double up[3] = {1.5707963267948966, 1.5707963267948966, 1.5707963267948966}, q[3];
+    KinInfo info;
+    (void)state;
     flat.lmitt = flat.RAD;
     flat.l4r = 0.0;
     assert_int_equal(kin_forward(&flat, up, q, &info), KIN_SINGULAR);
-    /* FK with three distinct but collinear virtual elbows. In arm coordinates a virtual
-     * elbow is (0, -L sin u, c + L cos u), u = theta + phi, c = RAD - lmitt. With arms 2
-     * and 3 at the same u, theirs lie on the line z = -(c + L cos u)/2 at height
-     * -L sin u (base frame); arm 1 at u1 = pi - u has that height and lies on the line when
-     * c - L cos u = -(c + L cos u)/2, i.e. cos u = 3c/L. c = 0.1 m makes that possible. */
-    {
-        RobotParameter line = P;
-        double phi = atan2(P.l4r, P.l4), u, th[3];
-        line.lmitt = P.RAD - 0.1;
-        u = acos(3.0 * 0.1 / L);
-        th[0] = 3.14159265358979323846 - u - phi;
-        th[1] = th[2] = u - phi;
-        assert_int_equal(kin_forward(&line, th, q, &info), KIN_SINGULAR);
-        /* Just off the line the elbows' circumcircle is far wider than l3: no solution,
-         * which is a different failure from the undefined plane of a collinear set. */
-        th[0] += 0.01;
-        assert_int_equal(kin_forward(&line, th, q, &info), KIN_UNREACHABLE);
-    }
+}
+
+/* FK with three distinct but collinear virtual elbows. In arm coordinates a virtual elbow
+ * is (0, -L sin u, c + L cos u), u = theta + phi, c = RAD - lmitt. With arms 2 and 3 at the
+ * same u, theirs lie on the line z = -(c + L cos u)/2 at height -L sin u (base frame); arm
+ * 1 at u1 = pi - u has that height and lies on the line when c - L cos u = -(c + L cos
+ * u)/2, i.e. cos u = 3c/L. c = 0.1 m makes that possible. */
+static void test_fk_singular_collinear_elbows(void **state)
+{
+    RobotParameter line = P;
+    double L = sqrt(P.l4 * P.l4 + P.l4r * P.l4r), phi = atan2(P.l4r, P.l4), u, th[3], q[3];
+    KinInfo info;
+    (void)state;
+    line.lmitt = P.RAD - 0.1;
+    u = acos(3.0 * 0.1 / L);
+    th[0] = 3.14159265358979323846 - u - phi;
+    th[1] = th[2] = u - phi;
+    assert_int_equal(kin_forward(&line, th, q, &info), KIN_SINGULAR);
+    /* Just off the line the elbows' circumcircle is far wider than l3: no solution,
+     * which is a different failure from the undefined plane of a collinear set. */
+    th[0] += 0.01;
+    assert_int_equal(kin_forward(&line, th, q, &info), KIN_UNREACHABLE);
 }
 
 static void test_workspace(void **state)
@@ -501,8 +524,12 @@ int main(void)
         cmocka_unit_test(test_huge_inputs),
         cmocka_unit_test(test_passive_inconsistent),
         cmocka_unit_test(test_unreachable),
+        cmocka_unit_test(test_unreachable_names_each_arm),
         cmocka_unit_test(test_outside_limits),
         cmocka_unit_test(test_singular),
+        cmocka_unit_test(test_singular_names_each_arm),
+        cmocka_unit_test(test_fk_singular_coincident_elbows),
+        cmocka_unit_test(test_fk_singular_collinear_elbows),
         cmocka_unit_test(test_workspace),
         cmocka_unit_test(test_status_strings),
     };

@@ -175,71 +175,82 @@ static void test_jerk_continuity(void **state)
 /* Line jog: p = p0 + u·s(t) with u the normalised direction; v along u at speed V,
  * |a| <= Acc; constant speed after the ramp; a stop ends at rest; negative speed goes
  * against u. */
+/* One line jog (profile p, direction d, change k): the unit direction, then at 401 times
+ * over the ramp and beyond p = p0 + u·s(t), v = u·V, a = u·A of the velocity change, |a|
+ * within Acc, and v the derivative of p. */
+static void check_line_jog(int p, int d, int k)
+{
+    static const double p0[3] = {0.1, -0.7, -0.05};
+    static const double dirs[][3] = {{2.0, 0.0, 0.0}, {1.0, -2.0, 2.0}, {0.0, 1e-300, 0.0},
+                                     {3e307, 4e307, 0.0}};
+    static const double unit[][3] = {{1.0, 0.0, 0.0}, {1.0 / 3, -2.0 / 3, 2.0 / 3},
+                                     {0.0, 1.0, 0.0}, {0.6, 0.8, 0.0}};
+    PathLineJog j;
+    PathVelocityChange vc = vchange(k, profiles[p]);
+    double acc = changes[k][2], tf, h, vmax, tol;
+    int i, c;
+
+    assert_status(path_line_jog_init(&j, p0, dirs[d], changes[k][0], changes[k][1], acc,
+                                     profiles[p]),
+                  PATH_OK);
+    for (c = 0; c < 3; c++)
+        assert_close(j.u[c], unit[d][c], 2 * EPS);
+    tf = j.vc.tf;
+    assert_true(tf == vc.tf);
+    h = 1e-6 * fmax(tf, 1e-3);
+    vmax = fmax(fabs(changes[k][0]), fabs(changes[k][1]));
+    /* h²/6·sup|V''| (<= 6|Δv|/tf²) + rounding of p (~1 m). */
+    tol = h * h * fabs(changes[k][1] - changes[k][0]) / (tf > 0 ? tf * tf : 1) +
+          8 * EPS * (1 + vmax) / h;
+    for (i = 0; i <= 400; i++) {
+        double t = (tf + 0.01) * i / 400.0; /* ramp and constant speed */
+        PathSample s, sp, sm;
+        PathScalar sc = vat(&vc, t);
+        assert_status(path_line_jog_eval(&j, t, &s), PATH_OK);
+        assert_true(s.t == t);
+        for (c = 0; c < 3; c++) {
+            assert_close(s.p[c], p0[c] + j.u[c] * sc.s, 4 * EPS * (1 + fabs(sc.s)));
+            assert_close(s.v[c], j.u[c] * sc.v, 2 * EPS * vmax);
+            assert_close(s.a[c], j.u[c] * sc.a, 2 * EPS * acc);
+        }
+        assert_true(norm3(s.a) <= acc * (1 + 16 * EPS));
+        assert_close(norm3(s.v), fabs(sc.v), 4 * EPS * vmax);
+        if (t < h)
+            continue;
+        assert_status(path_line_jog_eval(&j, t + h, &sp), PATH_OK);
+        assert_status(path_line_jog_eval(&j, t - h, &sm), PATH_OK);
+        for (c = 0; c < 3; c++)
+            assert_close((sp.p[c] - sm.p[c]) / (2 * h), s.v[c], tol);
+    }
+}
+
 static void test_line_jog(void **state)
 {
-    const double p0[3] = {0.1, -0.7, -0.05};
-    const double dirs[][3] = {{2.0, 0.0, 0.0}, {1.0, -2.0, 2.0}, {0.0, 1e-300, 0.0},
-                              {3e307, 4e307, 0.0}};
-    const double unit[][3] = {{1.0, 0.0, 0.0}, {1.0 / 3, -2.0 / 3, 2.0 / 3},
-                              {0.0, 1.0, 0.0}, {0.6, 0.8, 0.0}};
-    int p, k, d, i, c;
+    int p, d, k;
     (void)state;
     for (p = 0; p < 2; p++)
         for (d = 0; d < 4; d++)
-            for (k = 0; k < NCHANGES; k++) {
-                PathLineJog j;
-                PathVelocityChange vc = vchange(k, profiles[p]);
-                double acc = changes[k][2], tf, h, vmax, tol;
-                assert_status(path_line_jog_init(&j, p0, dirs[d], changes[k][0],
-                                                 changes[k][1], acc, profiles[p]),
-                              PATH_OK);
-                for (c = 0; c < 3; c++)
-                    assert_close(j.u[c], unit[d][c], 2 * EPS);
-                tf = j.vc.tf;
-                assert_true(tf == vc.tf);
-                h = 1e-6 * fmax(tf, 1e-3);
-                vmax = fmax(fabs(changes[k][0]), fabs(changes[k][1]));
-                for (i = 0; i <= 400; i++) {
-                    double t = (tf + 0.01) * i / 400.0; /* ramp and constant speed */
-                    PathSample s, sp, sm;
-                    PathScalar sc = vat(&vc, t);
-                    assert_status(path_line_jog_eval(&j, t, &s), PATH_OK);
-                    assert_true(s.t == t);
-                    for (c = 0; c < 3; c++) {
-                        assert_close(s.p[c], p0[c] + j.u[c] * sc.s,
-                                     4 * EPS * (1 + fabs(sc.s)));
-                        assert_close(s.v[c], j.u[c] * sc.v, 2 * EPS * vmax);
-                        assert_close(s.a[c], j.u[c] * sc.a, 2 * EPS * acc);
-                    }
-                    assert_true(norm3(s.a) <= acc * (1 + 16 * EPS));
-                    assert_close(norm3(s.v), fabs(sc.v), 4 * EPS * vmax);
-                    if (t >= h) {
-                        assert_status(path_line_jog_eval(&j, t + h, &sp), PATH_OK);
-                        assert_status(path_line_jog_eval(&j, t - h, &sm), PATH_OK);
-                        /* h²/6·sup|V''| (<= 6|Δv|/tf²) + rounding of p (~1 m). */
-                        tol = h * h * fabs(changes[k][1] - changes[k][0]) /
-                                  (tf > 0 ? tf * tf : 1) + 8 * EPS * (1 + vmax) / h;
-                        for (c = 0; c < 3; c++)
-                            assert_close((sp.p[c] - sm.p[c]) / (2 * h), s.v[c], tol);
-                    }
-                }
-            }
-    /* A stop: at rest after tf at p0 + u·tf·vs/2; a negative speed moves against u. */
-    {
-        PathLineJog j;
-        PathSample s;
-        const double dir[3] = {0.0, 0.0, 1.0};
-        assert_status(path_line_jog_init(&j, p0, dir, 0.5, 0.0, 10.0, PATH_PROFILE_QUINTIC),
-                      PATH_OK);
-        assert_status(path_line_jog_eval(&j, j.vc.tf + 5.0, &s), PATH_OK);
-        assert_close(s.p[2], p0[2] + j.vc.tf * 0.25, 4 * EPS);
-        assert_true(s.v[0] == 0.0 && s.v[1] == 0.0 && s.v[2] == 0.0);
-        assert_true(s.a[0] == 0.0 && s.a[1] == 0.0 && s.a[2] == 0.0);
-        assert_status(path_line_jog_init(&j, p0, dir, 0.0, -0.2, 10.0, PATH_PROFILE_CUBIC),
-                      PATH_OK);
-        assert_status(path_line_jog_eval(&j, 1.0, &s), PATH_OK);
-        assert_true(s.p[2] < p0[2] && s.v[2] == -0.2);
-    }
+            for (k = 0; k < NCHANGES; k++)
+                check_line_jog(p, d, k);
+}
+
+/* A stop: at rest after tf at p0 + u·tf·vs/2; a negative speed moves against u. */
+static void test_line_jog_stop_and_reverse(void **state)
+{
+    const double p0[3] = {0.1, -0.7, -0.05}, dir[3] = {0.0, 0.0, 1.0};
+    PathLineJog j;
+    PathSample s;
+    (void)state;
+    assert_status(path_line_jog_init(&j, p0, dir, 0.5, 0.0, 10.0, PATH_PROFILE_QUINTIC),
+                  PATH_OK);
+    assert_status(path_line_jog_eval(&j, j.vc.tf + 5.0, &s), PATH_OK);
+    assert_close(s.p[2], p0[2] + j.vc.tf * 0.25, 4 * EPS);
+    assert_true(s.v[0] == 0.0 && s.v[1] == 0.0 && s.v[2] == 0.0);
+    assert_true(s.a[0] == 0.0 && s.a[1] == 0.0 && s.a[2] == 0.0);
+    assert_status(path_line_jog_init(&j, p0, dir, 0.0, -0.2, 10.0, PATH_PROFILE_CUBIC),
+                  PATH_OK);
+    assert_status(path_line_jog_eval(&j, 1.0, &s), PATH_OK);
+    assert_true(s.p[2] < p0[2] && s.v[2] == -0.2);
 }
 
 /* A new target speed from a running jog (STATE_REF_CHANGE), at constant speed and in
@@ -275,95 +286,120 @@ static void test_line_jog_change(void **state)
         }
 }
 
-/* Circle jog: the thesis' circle around (0, -0.7, 0), r = 0.2, up to 16 rad/s at
- * 800 rad/s², and a general one. On the circle in the plane y = c_y at every t,
- * starting at angle φ0 from the z-axis; speed = |ω|·r; a = α·r·t̂ - ω²·r·r̂ (the
- * centripetal term); v and a are the derivatives of p and v. */
+typedef struct CircleCase {
+    double c[3], r, phi0, ws, wf, acc;
+} CircleCase;
+
+/* The thesis' circle around (0, -0.7, 0), r = 0.2, up to 16 rad/s at 800 rad/s² and back,
+ * and two general ones. */
+static const CircleCase circle_cases[] = {
+    {REF_CIRCLE_CENTRE, REF_CIRCLE_RADIUS_M, 0.0, 0.0, REF_CIRCLE_SPEED_RADPS,
+     REF_CIRCLE_ACC_RADPS2},
+    {REF_CIRCLE_CENTRE, REF_CIRCLE_RADIUS_M, 0.0, REF_CIRCLE_SPEED_RADPS, 0.0,
+     REF_CIRCLE_ACC_RADPS2},
+    {{0.05, -0.8, -0.1}, 0.15, 2.0, -3.0, 5.0, 40.0},
+    {{0.0, -0.7, 0.0}, 0.3, -1.0, 4.0, 4.0, 10.0},
+};
+#define NCIRCLES ((int)(sizeof(circle_cases) / sizeof(circle_cases[0])))
+
+/* Central differences of step h over [0, span]: |(f(t+h) - f(t-h))/(2h) - f'| <=
+ * h²/6·sup|f'''| + rounding. With p - c = r·e^{iφ} in the zx-plane: |p'''| <= r(|φ'''| +
+ * 3|ω||α| + |ω|³), |p''''| <= r(|φ''''| + 4|ω||φ'''| + 3α² + 6ω²|α| + ω⁴); on the ramp
+ * |φ'''| <= 6|Δω|/tf² (cubic), 60·(√3/18)|Δω|/tf² (quintic), |φ''''| <= 12|Δω|/tf³,
+ * 60|Δω|/tf³. Rounding: p and v to a few ulp, and t ± h rounded by ulp(t)/2 <= eps·span.
+ * Gives the bounds for v (from p) and a (from v), and the scale |a| of the accelerations. */
+static void circle_tolerances(const CircleCase *cc, int p, double tf, double h, double span,
+                              double *tol_v, double *tol_a, double *aabs)
+{
+    double wmax = fmax(fabs(cc->ws), fabs(cc->wf)), r = cc->r;
+    double dw = fabs(cc->wf - cc->ws), al = cc->acc;
+    double j3 = tf > 0 ? (p == 0 ? 6.0 : 60.0 * sqrt(3.0) / 18.0) * dw / (tf * tf) : 0;
+    double j4 = tf > 0 ? (p == 0 ? 12.0 : 60.0) * dw / (tf * tf * tf) : 0;
+    double p3 = r * (j3 + 3 * wmax * al + wmax * wmax * wmax);
+    double p4 = r * (j4 + 4 * wmax * j3 + 3 * al * al + 6 * wmax * wmax * al +
+                     wmax * wmax * wmax * wmax);
+    double pabs = norm3(cc->c) + r, vabs = wmax * r;
+    *aabs = r * (al + wmax * wmax);
+    *tol_v = h * h / 6 * p3 + 4 * EPS * (pabs + vabs * span) / h;
+    *tol_a = h * h / 6 * p4 + 4 * EPS * (vabs + *aabs * span) / h;
+}
+
+/* One sample: on the circle in the plane y = c_y, at angle φ from the z-axis; speed
+ * |ω|·r; tangential acceleration α·r, radial -ω²·r (the centripetal term); |α| <= Acc. */
+static void check_circle_sample(const CircleCase *cc, const PathSample *s,
+                                const PathScalar *ph, double aabs)
+{
+    double r = cc->r, wmax = fmax(fabs(cc->ws), fabs(cc->wf));
+    double rx = s->p[0] - cc->c[0], rz = s->p[2] - cc->c[2];
+    double ar = s->a[0] * sin(ph->s) + s->a[2] * cos(ph->s);
+    double at = s->a[0] * cos(ph->s) - s->a[2] * sin(ph->s);
+    assert_close(sqrt(rx * rx + rz * rz), r, 4 * EPS);
+    assert_true(s->p[1] == cc->c[1] && s->v[1] == 0.0 && s->a[1] == 0.0);
+    assert_close(rz, r * cos(ph->s), 4 * EPS);
+    assert_close(rx, r * sin(ph->s), 4 * EPS);
+    assert_close(norm3(s->v), fabs(ph->v) * r, 8 * EPS * wmax * r);
+    assert_close(ar, -ph->v * ph->v * r, 8 * EPS * aabs);
+    assert_close(at, ph->a * r, 8 * EPS * aabs);
+    assert_true(fabs(ph->a) <= cc->acc * (1 + 16 * EPS));
+}
+
+/* One circle jog at 1001 times over its ramp and 0.5 s beyond: every sample as above,
+ * and v, a the derivatives of p, v by central differences, h = 1e-6 s (bounds above). */
+static void check_circle_jog(int p, const CircleCase *cc)
+{
+    PathCircleJog j;
+    double tf, h = 1e-6, span, tol_v, tol_a, aabs;
+    int i, c;
+    assert_status(path_circle_jog_init(&j, cc->c, cc->r, cc->phi0, cc->ws, cc->wf, cc->acc,
+                                       profiles[p]),
+                  PATH_OK);
+    tf = j.vc.tf;
+    span = tf + 0.5;
+    circle_tolerances(cc, p, tf, h, span, &tol_v, &tol_a, &aabs);
+    for (i = 0; i <= 1000; i++) {
+        double t = span * i / 1000.0;
+        PathSample s, sp, sm;
+        PathScalar ph;
+        assert_status(path_circle_jog_eval(&j, t, &s), PATH_OK);
+        assert_status(path_circle_jog_polar(&j, t, &ph), PATH_OK);
+        check_circle_sample(cc, &s, &ph, aabs);
+        if (t < h)
+            continue;
+        assert_status(path_circle_jog_eval(&j, t + h, &sp), PATH_OK);
+        assert_status(path_circle_jog_eval(&j, t - h, &sm), PATH_OK);
+        for (c = 0; c < 3; c += 2) {
+            assert_close((sp.p[c] - sm.p[c]) / (2 * h), s.v[c], tol_v);
+            /* v''' has the cubic's jerk jumps at 0 and tf: not across them */
+            if (p == 1 || fabs(t - tf) > 2 * h)
+                assert_close((sp.v[c] - sm.v[c]) / (2 * h), s.a[c], tol_a);
+        }
+    }
+}
+
 static void test_circle_jog(void **state)
 {
-    const struct {
-        double c[3], r, phi0, ws, wf, acc;
-    } cases[] = {
-        {REF_CIRCLE_CENTRE, REF_CIRCLE_RADIUS_M, 0.0, 0.0, REF_CIRCLE_SPEED_RADPS,
-         REF_CIRCLE_ACC_RADPS2},
-        {REF_CIRCLE_CENTRE, REF_CIRCLE_RADIUS_M, 0.0, REF_CIRCLE_SPEED_RADPS, 0.0,
-         REF_CIRCLE_ACC_RADPS2},
-        {{0.05, -0.8, -0.1}, 0.15, 2.0, -3.0, 5.0, 40.0},
-        {{0.0, -0.7, 0.0}, 0.3, -1.0, 4.0, 4.0, 10.0},
-    };
-    int p, k, i, c;
+    int p, k;
     (void)state;
     for (p = 0; p < 2; p++)
-        for (k = 0; k < 4; k++) {
-            PathCircleJog j;
-            double r = cases[k].r, tf, h, wmax, span, tol_v, tol_a, aabs;
-            assert_status(path_circle_jog_init(&j, cases[k].c, r, cases[k].phi0, cases[k].ws,
-                                               cases[k].wf, cases[k].acc, profiles[p]),
-                          PATH_OK);
-            tf = j.vc.tf;
-            wmax = fmax(fabs(cases[k].ws), fabs(cases[k].wf));
-            span = tf + 0.5;
-            h = 1e-6;
-            {
-                /* |(f(t+h) - f(t-h))/(2h) - f'| <= h²/6·sup|f'''| + rounding. With
-                 * p - c = r·e^{iφ} in the zx-plane: |p'''| <= r(|φ'''| + 3|ω||α| + |ω|³),
-                 * |p''''| <= r(|φ''''| + 4|ω||φ'''| + 3α² + 6ω²|α| + ω⁴); on the ramp
-                 * |φ'''| <= 6|Δω|/tf² (cubic), 60·(√3/18)|Δω|/tf² (quintic), |φ''''| <=
-                 * 12|Δω|/tf³, 60|Δω|/tf³. Rounding: p and v to a few ulp, and t ± h
-                 * rounded by ulp(t)/2 <= eps·span. */
-                double dw = fabs(cases[k].wf - cases[k].ws), al = cases[k].acc;
-                double j3 = tf > 0 ? (p == 0 ? 6.0 : 60.0 * sqrt(3.0) / 18.0) * dw / (tf * tf)
-                                   : 0;
-                double j4 = tf > 0 ? (p == 0 ? 12.0 : 60.0) * dw / (tf * tf * tf) : 0;
-                double p3 = r * (j3 + 3 * wmax * al + wmax * wmax * wmax);
-                double p4 = r * (j4 + 4 * wmax * j3 + 3 * al * al + 6 * wmax * wmax * al +
-                                 wmax * wmax * wmax * wmax);
-                double pabs = norm3(cases[k].c) + r, vabs = wmax * r;
-                aabs = r * (al + wmax * wmax);
-                tol_v = h * h / 6 * p3 + 4 * EPS * (pabs + vabs * span) / h;
-                tol_a = h * h / 6 * p4 + 4 * EPS * (vabs + aabs * span) / h;
-            }
-            for (i = 0; i <= 1000; i++) {
-                double t = span * i / 1000.0, rx, rz, rhat[3], that[3], ar, at_;
-                PathSample s, sp, sm;
-                PathScalar ph;
-                assert_status(path_circle_jog_eval(&j, t, &s), PATH_OK);
-                assert_status(path_circle_jog_polar(&j, t, &ph), PATH_OK);
-                rx = s.p[0] - cases[k].c[0];
-                rz = s.p[2] - cases[k].c[2];
-                /* radius stays r, plane stays y = c_y, angle measured from z */
-                assert_close(sqrt(rx * rx + rz * rz), r, 4 * EPS);
-                assert_true(s.p[1] == cases[k].c[1] && s.v[1] == 0.0 && s.a[1] == 0.0);
-                assert_close(rz, r * cos(ph.s), 4 * EPS);
-                assert_close(rx, r * sin(ph.s), 4 * EPS);
-                /* speed = |ω|·r; acceleration: tangential α·r, radial -ω²·r */
-                assert_close(norm3(s.v), fabs(ph.v) * r, 8 * EPS * wmax * r);
-                rhat[0] = sin(ph.s); rhat[1] = 0.0; rhat[2] = cos(ph.s);
-                that[0] = cos(ph.s); that[1] = 0.0; that[2] = -sin(ph.s);
-                ar = s.a[0] * rhat[0] + s.a[2] * rhat[2];
-                at_ = s.a[0] * that[0] + s.a[2] * that[2];
-                assert_close(ar, -ph.v * ph.v * r, 8 * EPS * aabs);
-                assert_close(at_, ph.a * r, 8 * EPS * aabs);
-                assert_true(fabs(ph.a) <= cases[k].acc * (1 + 16 * EPS));
-                /* derivatives by central differences, h = 1e-6 s (bounds above) */
-                if (t >= h) {
-                    assert_status(path_circle_jog_eval(&j, t + h, &sp), PATH_OK);
-                    assert_status(path_circle_jog_eval(&j, t - h, &sm), PATH_OK);
-                    for (c = 0; c < 3; c += 2) {
-                        assert_close((sp.p[c] - sm.p[c]) / (2 * h), s.v[c], tol_v);
-                        /* v''' has the cubic's jerk jumps at 0 and tf: not across them */
-                        if (p == 1 || fabs(t - tf) > 2 * h)
-                            assert_close((sp.v[c] - sm.v[c]) / (2 * h), s.a[c], tol_a);
-                    }
-                }
-            }
-            /* start point: the thesis circle starts at (0, -0.7, 0.2) */
-            if (k == 0) {
-                PathSample s;
-                assert_status(path_circle_jog_eval(&j, 0.0, &s), PATH_OK);
-                assert_true(s.p[0] == 0.0 && s.p[1] == -0.7 && s.p[2] == 0.2);
-            }
-        }
+        for (k = 0; k < NCIRCLES; k++)
+            check_circle_jog(p, &circle_cases[k]);
+}
+
+/* The thesis circle starts at φ = 0, on the z-axis side: (0, -0.7, 0.2). */
+static void test_circle_jog_start(void **state)
+{
+    const CircleCase *cc = &circle_cases[0];
+    PathCircleJog j;
+    PathSample s;
+    int p;
+    (void)state;
+    for (p = 0; p < 2; p++) {
+        assert_status(path_circle_jog_init(&j, cc->c, cc->r, cc->phi0, cc->ws, cc->wf,
+                                           cc->acc, profiles[p]),
+                      PATH_OK);
+        assert_status(path_circle_jog_eval(&j, 0.0, &s), PATH_OK);
+        assert_true(s.p[0] == 0.0 && s.p[1] == -0.7 && s.p[2] == 0.2);
+    }
 }
 
 /* Angle φ0 = π/2 starts on the x-axis and positive ω runs from z towards x. */
@@ -422,159 +458,228 @@ static void test_circle_jog_change(void **state)
     }
 }
 
-static void test_errors(void **state)
+/* The error tests below share these inputs; each checks that a rejected init leaves its
+ * output untouched (filled with a marker first). */
+static const double e_p0[3] = {0.0, -0.7, 0.0}, e_dir[3] = {1.0, 0.0, 0.0};
+static const double e_nan3[3] = {NAN, 0.0, 0.0}, e_inf3[3] = {0.0, 0.0, -INFINITY};
+static const double e_bad_acc[] = {0.0, -0.0, -2.0, NAN, INFINITY};
+
+typedef struct JogOut {
+    PathVelocityChange vc;
+    PathLineJog lj;
+    PathCircleJog cj;
+} JogOut;
+
+static void jog_out_mark(JogOut *o)
 {
-    const double p0[3] = {0.0, -0.7, 0.0}, dir[3] = {1.0, 0.0, 0.0}, zero[3] = {0, 0, 0};
-    const double nan3[3] = {NAN, 0.0, 0.0}, inf3[3] = {0.0, 0.0, -INFINITY};
-    const double bad_acc[] = {0.0, -0.0, -2.0, NAN, INFINITY};
-    const double bad_r[] = {0.0, -0.0, -0.2, NAN, INFINITY};
-    PathVelocityChange vc, vgood;
-    PathLineJog lj, lgood;
-    PathCircleJog cj, cgood;
-    PathScalar sc;
-    PathSample s;
-    size_t i;
+    fill_marker(o, sizeof *o);
+}
+
+static void jog_out_untouched(const JogOut *o)
+{
+    assert_true(is_marker(&o->vc, sizeof o->vc));
+    assert_true(is_marker(&o->lj, sizeof o->lj));
+    assert_true(is_marker(&o->cj, sizeof o->cj));
+}
+
+/* PATH_BAD_INPUT: a non-finite value or a NULL pointer, for each init. */
+static void test_init_bad_input(void **state)
+{
+    const double *p0 = e_p0, *dir = e_dir;
+    JogOut o;
     (void)state;
-
-    fill_marker(&vc, sizeof vc);
-    fill_marker(&lj, sizeof lj);
-    fill_marker(&cj, sizeof cj);
-
-    /* PATH_BAD_INPUT */
-    assert_status(path_velocity_change_init(&vc, NAN, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    jog_out_mark(&o);
+    assert_status(path_velocity_change_init(&o.vc, NAN, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_velocity_change_init(&vc, 0.0, INFINITY, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_velocity_change_init(&o.vc, 0.0, INFINITY, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_velocity_change_init(&vc, -1e308, 1e308, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_velocity_change_init(&o.vc, -1e308, 1e308, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
     assert_status(path_velocity_change_init(NULL, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_line_jog_init(&lj, nan3, dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_line_jog_init(&o.lj, e_nan3, dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_line_jog_init(&lj, p0, inf3, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_line_jog_init(&o.lj, p0, e_inf3, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_line_jog_init(&lj, p0, dir, NAN, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_line_jog_init(&o.lj, p0, dir, NAN, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_line_jog_init(&lj, NULL, dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_line_jog_init(&o.lj, NULL, dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_line_jog_init(&lj, p0, NULL, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_line_jog_init(&o.lj, p0, NULL, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
     assert_status(path_line_jog_init(NULL, p0, dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_circle_jog_init(&cj, inf3, 0.2, 0.0, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_circle_jog_init(&o.cj, e_inf3, 0.2, 0.0, 0.0, 1.0, 1.0,
+                                       PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_circle_jog_init(&cj, p0, 0.2, NAN, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_circle_jog_init(&o.cj, p0, 0.2, NAN, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_circle_jog_init(&cj, p0, 0.2, 0.0, 0.0, NAN, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_circle_jog_init(&o.cj, p0, 0.2, 0.0, 0.0, NAN, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_circle_jog_init(&cj, NULL, 0.2, 0.0, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_circle_jog_init(&o.cj, NULL, 0.2, 0.0, 0.0, 1.0, 1.0,
+                                       PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
     assert_status(path_circle_jog_init(NULL, p0, 0.2, 0.0, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
+    jog_out_untouched(&o);
+}
 
-    /* PATH_BAD_DIRECTION */
-    assert_status(path_line_jog_init(&lj, p0, zero, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+/* PATH_BAD_DIRECTION (a zero direction) and PATH_BAD_RADIUS (not finite and > 0). */
+static void test_init_bad_direction_and_radius(void **state)
+{
+    const double zero[3] = {0, 0, 0}, bad_r[] = {0.0, -0.0, -0.2, NAN, INFINITY};
+    JogOut o;
+    size_t i;
+    (void)state;
+    jog_out_mark(&o);
+    assert_status(path_line_jog_init(&o.lj, e_p0, zero, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_DIRECTION);
-
-    /* PATH_BAD_RADIUS */
     for (i = 0; i < sizeof(bad_r) / sizeof(bad_r[0]); i++)
-        assert_status(path_circle_jog_init(&cj, p0, bad_r[i], 0.0, 0.0, 1.0, 1.0,
+        assert_status(path_circle_jog_init(&o.cj, e_p0, bad_r[i], 0.0, 0.0, 1.0, 1.0,
                                            PATH_PROFILE_CUBIC),
                       PATH_BAD_RADIUS);
+    jog_out_untouched(&o);
+}
 
-    /* PATH_BAD_ACCEL (also for a zero change, and for a change that would never end) */
-    for (i = 0; i < sizeof(bad_acc) / sizeof(bad_acc[0]); i++) {
-        assert_status(path_velocity_change_init(&vc, 0.0, 1.0, bad_acc[i], PATH_PROFILE_QUINTIC),
+/* PATH_BAD_ACCEL, also for a zero change, and for a change that would never end. */
+static void test_init_bad_accel(void **state)
+{
+    JogOut o;
+    size_t i;
+    (void)state;
+    jog_out_mark(&o);
+    for (i = 0; i < sizeof(e_bad_acc) / sizeof(e_bad_acc[0]); i++) {
+        double acc = e_bad_acc[i];
+        assert_status(path_velocity_change_init(&o.vc, 0.0, 1.0, acc, PATH_PROFILE_QUINTIC),
                       PATH_BAD_ACCEL);
-        assert_status(path_velocity_change_init(&vc, 1.0, 1.0, bad_acc[i], PATH_PROFILE_CUBIC),
+        assert_status(path_velocity_change_init(&o.vc, 1.0, 1.0, acc, PATH_PROFILE_CUBIC),
                       PATH_BAD_ACCEL);
-        assert_status(path_line_jog_init(&lj, p0, dir, 0.0, 1.0, bad_acc[i], PATH_PROFILE_CUBIC),
+        assert_status(path_line_jog_init(&o.lj, e_p0, e_dir, 0.0, 1.0, acc, PATH_PROFILE_CUBIC),
                       PATH_BAD_ACCEL);
-        assert_status(path_circle_jog_init(&cj, p0, 0.2, 0.0, 0.0, 1.0, bad_acc[i], PATH_PROFILE_CUBIC),
+        assert_status(path_circle_jog_init(&o.cj, e_p0, 0.2, 0.0, 0.0, 1.0, acc,
+                                           PATH_PROFILE_CUBIC),
                       PATH_BAD_ACCEL);
     }
-    assert_status(path_velocity_change_init(&vc, 0.0, 1e300, 1e-300, PATH_PROFILE_CUBIC),
+    assert_status(path_velocity_change_init(&o.vc, 0.0, 1e300, 1e-300, PATH_PROFILE_CUBIC),
                   PATH_BAD_ACCEL);
+    jog_out_untouched(&o);
+}
 
-    /* PATH_BAD_INPUT for finite values whose path would overflow: a change of 1e-300 m/s
-     * at 1 m/s² (tf = 1.5e-300 s, whose square underflows: the jerk would be inf or NaN),
-     * a circle of 1e300 m at 1e10 rad/s (speed r·ω = 1e310 m/s), and one of 1e150 m at
-     * 1e150 rad/s (speed 1e300 m/s, but centripetal r·ω² = 1e450 m/s²) */
-    assert_status(path_velocity_change_init(&vc, 0.0, 1e-300, 1.0, PATH_PROFILE_QUINTIC),
+/* PATH_BAD_INPUT for finite values whose path would overflow: a change of 1e-300 m/s at
+ * 1 m/s² (tf = 1.5e-300 s, whose square underflows: the jerk would be inf or NaN), a
+ * circle of 1e300 m at 1e10 rad/s (speed r·ω = 1e310 m/s), and one of 1e150 m at
+ * 1e150 rad/s (speed 1e300 m/s, but centripetal r·ω² = 1e450 m/s²). */
+static void test_init_overflow(void **state)
+{
+    JogOut o;
+    (void)state;
+    jog_out_mark(&o);
+    assert_status(path_velocity_change_init(&o.vc, 0.0, 1e-300, 1.0, PATH_PROFILE_QUINTIC),
                   PATH_BAD_INPUT);
-    assert_status(path_line_jog_init(&lj, p0, dir, 0.0, 1e-300, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_line_jog_init(&o.lj, e_p0, e_dir, 0.0, 1e-300, 1.0, PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_circle_jog_init(&cj, p0, 1e300, 0.0, 0.0, 1e10, 1e10,
+    assert_status(path_circle_jog_init(&o.cj, e_p0, 1e300, 0.0, 0.0, 1e10, 1e10,
                                        PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
-    assert_status(path_circle_jog_init(&cj, p0, 1e150, 0.0, 0.0, 1e150, 1e160,
+    assert_status(path_circle_jog_init(&o.cj, e_p0, 1e150, 0.0, 0.0, 1e150, 1e160,
                                        PATH_PROFILE_CUBIC),
                   PATH_BAD_INPUT);
+    jog_out_untouched(&o);
+}
 
-    /* PATH_BAD_PROFILE */
-    assert_status(path_velocity_change_init(&vc, 0.0, 1.0, 1.0, (PathProfile)7),
+static void test_init_bad_profile(void **state)
+{
+    JogOut o;
+    (void)state;
+    jog_out_mark(&o);
+    assert_status(path_velocity_change_init(&o.vc, 0.0, 1.0, 1.0, (PathProfile)7),
                   PATH_BAD_PROFILE);
-    assert_status(path_line_jog_init(&lj, p0, dir, 0.0, 1.0, 1.0, (PathProfile)-1),
+    assert_status(path_line_jog_init(&o.lj, e_p0, e_dir, 0.0, 1.0, 1.0, (PathProfile)-1),
                   PATH_BAD_PROFILE);
-    assert_status(path_circle_jog_init(&cj, p0, 0.2, 0.0, 0.0, 1.0, 1.0, (PathProfile)2),
+    assert_status(path_circle_jog_init(&o.cj, e_p0, 0.2, 0.0, 0.0, 1.0, 1.0, (PathProfile)2),
                   PATH_BAD_PROFILE);
+    jog_out_untouched(&o);
     assert_true(path_profile_name((PathProfile)2) == NULL);
     assert_string_equal(path_profile_name(PATH_PROFILE_CUBIC), "cubic");
     assert_string_equal(path_profile_name(PATH_PROFILE_QUINTIC), "quintic");
+}
 
-    /* rejected inits left their outputs untouched */
-    assert_true(is_marker(&vc, sizeof vc));
-    assert_true(is_marker(&lj, sizeof lj));
-    assert_true(is_marker(&cj, sizeof cj));
-
-    /* evaluation: PATH_BAD_TIME before the start, PATH_BAD_INPUT non-finite t, NULLs */
-    assert_status(path_velocity_change_init(&vgood, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+/* Evaluation: PATH_BAD_TIME before the start, PATH_BAD_INPUT for a non-finite t or NULL. */
+static void test_eval_errors(void **state)
+{
+    PathVelocityChange vc;
+    PathLineJog lj;
+    PathCircleJog cj;
+    PathScalar sc;
+    PathSample s;
+    (void)state;
+    assert_status(path_velocity_change_init(&vc, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC), PATH_OK);
+    assert_status(path_line_jog_init(&lj, e_p0, e_dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_OK);
-    assert_status(path_line_jog_init(&lgood, p0, dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
-                  PATH_OK);
-    assert_status(path_circle_jog_init(&cgood, p0, 0.2, 0.0, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_circle_jog_init(&cj, e_p0, 0.2, 0.0, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_OK);
     fill_marker(&sc, sizeof sc);
     fill_marker(&s, sizeof s);
-    assert_status(path_velocity_change_eval(&vgood, -0.5, &sc), PATH_BAD_TIME);
-    assert_status(path_velocity_change_eval(&vgood, NAN, &sc), PATH_BAD_INPUT);
+    assert_status(path_velocity_change_eval(&vc, -0.5, &sc), PATH_BAD_TIME);
+    assert_status(path_velocity_change_eval(&vc, NAN, &sc), PATH_BAD_INPUT);
     assert_status(path_velocity_change_eval(NULL, 0.0, &sc), PATH_BAD_INPUT);
-    assert_status(path_velocity_change_eval(&vgood, 0.0, NULL), PATH_BAD_INPUT);
-    assert_status(path_line_jog_eval(&lgood, -1e-12, &s), PATH_BAD_TIME);
-    assert_status(path_line_jog_eval(&lgood, INFINITY, &s), PATH_BAD_INPUT);
+    assert_status(path_velocity_change_eval(&vc, 0.0, NULL), PATH_BAD_INPUT);
+    assert_status(path_line_jog_eval(&lj, -1e-12, &s), PATH_BAD_TIME);
+    assert_status(path_line_jog_eval(&lj, INFINITY, &s), PATH_BAD_INPUT);
     assert_status(path_line_jog_eval(NULL, 0.0, &s), PATH_BAD_INPUT);
-    assert_status(path_line_jog_eval(&lgood, 0.0, NULL), PATH_BAD_INPUT);
-    assert_status(path_circle_jog_eval(&cgood, -3.0, &s), PATH_BAD_TIME);
-    assert_status(path_circle_jog_eval(&cgood, NAN, &s), PATH_BAD_INPUT);
+    assert_status(path_line_jog_eval(&lj, 0.0, NULL), PATH_BAD_INPUT);
+    assert_status(path_circle_jog_eval(&cj, -3.0, &s), PATH_BAD_TIME);
+    assert_status(path_circle_jog_eval(&cj, NAN, &s), PATH_BAD_INPUT);
     assert_status(path_circle_jog_eval(NULL, 0.0, &s), PATH_BAD_INPUT);
-    assert_status(path_circle_jog_eval(&cgood, 0.0, NULL), PATH_BAD_INPUT);
-    assert_status(path_circle_jog_polar(&cgood, -3.0, &sc), PATH_BAD_TIME);
+    assert_status(path_circle_jog_eval(&cj, 0.0, NULL), PATH_BAD_INPUT);
+    assert_status(path_circle_jog_polar(&cj, -3.0, &sc), PATH_BAD_TIME);
     assert_status(path_circle_jog_polar(NULL, 0.0, &sc), PATH_BAD_INPUT);
-    assert_status(path_circle_jog_polar(&cgood, 0.0, NULL), PATH_BAD_INPUT);
-    /* a time so late that the distance (10 m/s · 1e308 s) or the angle overflows */
-    assert_status(path_velocity_change_eval(&vgood, 1e308, &sc), PATH_OK); /* 1 m/s */
-    fill_marker(&sc, sizeof sc);
-    assert_status(path_line_jog_init(&lgood, p0, dir, 0.0, 10.0, 1.0, PATH_PROFILE_CUBIC),
+    assert_status(path_circle_jog_polar(&cj, 0.0, NULL), PATH_BAD_INPUT);
+    assert_true(is_marker(&sc, sizeof sc));
+    assert_true(is_marker(&s, sizeof s));
+}
+
+/* A time so late that the distance (10 m/s · 1e308 s) or the angle overflows:
+ * PATH_BAD_TIME, output and jog untouched. At 1 m/s the velocity itself is still fine. */
+static void test_eval_too_late(void **state)
+{
+    PathVelocityChange vc;
+    PathLineJog lj, lgood;
+    PathCircleJog cj;
+    PathScalar sc;
+    PathSample s;
+    (void)state;
+    assert_status(path_velocity_change_init(&vc, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC), PATH_OK);
+    assert_status(path_velocity_change_eval(&vc, 1e308, &sc), PATH_OK); /* 1 m/s */
+    assert_status(path_line_jog_init(&lgood, e_p0, e_dir, 0.0, 10.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_OK);
-    assert_status(path_circle_jog_init(&cgood, p0, 0.2, 0.0, 0.0, 10.0, 1.0,
+    assert_status(path_circle_jog_init(&cj, e_p0, 0.2, 0.0, 0.0, 10.0, 1.0,
                                        PATH_PROFILE_CUBIC),
                   PATH_OK);
+    fill_marker(&sc, sizeof sc);
+    fill_marker(&s, sizeof s);
     assert_status(path_velocity_change_eval(&lgood.vc, 1e308, &sc), PATH_BAD_TIME);
     assert_status(path_line_jog_eval(&lgood, 1e308, &s), PATH_BAD_TIME);
-    assert_status(path_circle_jog_eval(&cgood, 1e308, &s), PATH_BAD_TIME);
-    assert_status(path_circle_jog_polar(&cgood, 1e308, &sc), PATH_BAD_TIME);
+    assert_status(path_circle_jog_eval(&cj, 1e308, &s), PATH_BAD_TIME);
+    assert_status(path_circle_jog_polar(&cj, 1e308, &sc), PATH_BAD_TIME);
     assert_true(is_marker(&sc, sizeof sc));
     assert_true(is_marker(&s, sizeof s));
     lj = lgood;
     assert_status(path_line_jog_change(&lj, 1e308, 0.0, 1.0), PATH_BAD_TIME);
     assert_true(memcmp(&lj, &lgood, sizeof lj) == 0);
-    assert_status(path_line_jog_init(&lgood, p0, dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
+}
+
+/* change: every status of eval and init; the jog is untouched on error. */
+static void test_change_errors(void **state)
+{
+    PathLineJog lj, lgood;
+    PathCircleJog cj, cgood;
+    (void)state;
+    assert_status(path_line_jog_init(&lgood, e_p0, e_dir, 0.0, 1.0, 1.0, PATH_PROFILE_CUBIC),
                   PATH_OK);
-    assert_status(path_circle_jog_init(&cgood, p0, 0.2, 0.0, 0.0, 1.0, 1.0,
+    assert_status(path_circle_jog_init(&cgood, e_p0, 0.2, 0.0, 0.0, 1.0, 1.0,
                                        PATH_PROFILE_CUBIC),
                   PATH_OK);
-
-    /* change: every status of eval and init; the jog is untouched on error */
     lj = lgood;
     cj = cgood;
     assert_status(path_line_jog_change(&lj, -1.0, 0.0, 1.0), PATH_BAD_TIME);
@@ -603,11 +708,20 @@ int main(void)
         cmocka_unit_test(test_velocity_change_integral_and_derivatives),
         cmocka_unit_test(test_jerk_continuity),
         cmocka_unit_test(test_line_jog),
+        cmocka_unit_test(test_line_jog_stop_and_reverse),
         cmocka_unit_test(test_line_jog_change),
         cmocka_unit_test(test_circle_jog),
+        cmocka_unit_test(test_circle_jog_start),
         cmocka_unit_test(test_circle_orientation),
         cmocka_unit_test(test_circle_jog_change),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_init_bad_input),
+        cmocka_unit_test(test_init_bad_direction_and_radius),
+        cmocka_unit_test(test_init_bad_accel),
+        cmocka_unit_test(test_init_overflow),
+        cmocka_unit_test(test_init_bad_profile),
+        cmocka_unit_test(test_eval_errors),
+        cmocka_unit_test(test_eval_too_late),
+        cmocka_unit_test(test_change_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -226,19 +226,18 @@ static void test_tiny_move(void **state)
     assert_true(isfinite(s.v[2]) && isfinite(s.p[2]));
 }
 
-static void test_errors(void **state)
+/* PATH_BAD_INPUT: non-finite points, a distance that overflows, NULLs; a move so short
+ * for its acceleration that 1/tf² overflows (1e-310 m at 1 m/s²: tf = 2.4e-155 s) would
+ * give an infinite acceleration: refused. Outputs untouched. */
+static void test_init_bad_input(void **state)
 {
     const double *p0 = ref_home_model, *p1 = ref_target1;
     const double nan3[3] = {0.0, NAN, 0.0}, inf3[3] = {INFINITY, 0.0, 0.0};
     const double big0[3] = {-1e308, 0.0, 0.0}, big1[3] = {1e308, 0.0, 0.0};
-    const double bad_acc[] = {0.0, -1.0, -0.0, NAN, INFINITY, -INFINITY};
-    PathPtp m, good;
-    PathSample s;
+    const double orig[3] = {0.0, 0.0, 0.0}, tiny[3] = {0.0, 0.0, 1e-310};
+    PathPtp m;
     double tf = 42.0;
-    size_t i;
     (void)state;
-
-    /* PATH_BAD_INPUT: non-finite points, a distance that overflows, NULLs. */
     fill_marker(&m, sizeof m);
     assert_status(path_ptp_init(&m, nan3, p1, 80.0), PATH_BAD_INPUT);
     assert_status(path_ptp_init(&m, p0, nan3, 80.0), PATH_BAD_INPUT);
@@ -248,30 +247,43 @@ static void test_errors(void **state)
     assert_status(path_ptp_init(&m, NULL, p1, 80.0), PATH_BAD_INPUT);
     assert_status(path_ptp_init(&m, p0, NULL, 80.0), PATH_BAD_INPUT);
     assert_status(path_ptp_init(NULL, p0, p1, 80.0), PATH_BAD_INPUT);
+    assert_status(path_ptp_init(&m, orig, tiny, 1.0), PATH_BAD_INPUT);
     assert_status(path_ptp_end_time(-1.0, 80.0, &tf), PATH_BAD_INPUT);
     assert_status(path_ptp_end_time(NAN, 80.0, &tf), PATH_BAD_INPUT);
     assert_status(path_ptp_end_time(INFINITY, 80.0, &tf), PATH_BAD_INPUT);
     assert_status(path_ptp_end_time(1.0, 80.0, NULL), PATH_BAD_INPUT);
+    assert_true(is_marker(&m, sizeof m));
+    assert_true(tf == 42.0);
+}
 
-    /* PATH_BAD_ACCEL: Acc <= 0 or non-finite, or so small that tf overflows. */
+/* PATH_BAD_ACCEL: Acc <= 0 or non-finite, or so small that tf overflows. */
+static void test_init_bad_accel(void **state)
+{
+    const double *p0 = ref_home_model, *p1 = ref_target1;
+    const double bad_acc[] = {0.0, -1.0, -0.0, NAN, INFINITY, -INFINITY};
+    PathPtp m;
+    double tf = 42.0;
+    size_t i;
+    (void)state;
+    fill_marker(&m, sizeof m);
     for (i = 0; i < sizeof(bad_acc) / sizeof(bad_acc[0]); i++) {
         assert_status(path_ptp_init(&m, p0, p1, bad_acc[i]), PATH_BAD_ACCEL);
         assert_status(path_ptp_init(&m, p0, p0, bad_acc[i]), PATH_BAD_ACCEL);
         assert_status(path_ptp_end_time(0.1, bad_acc[i], &tf), PATH_BAD_ACCEL);
     }
     assert_status(path_ptp_init(&m, p0, p1, 1e-320), PATH_BAD_ACCEL);
-    /* A move so short for its acceleration that 1/tf² overflows (1e-310 m at 1 m/s²:
-     * tf = 2.4e-155 s) would give an infinite acceleration: refused. */
-    {
-        const double orig[3] = {0.0, 0.0, 0.0}, tiny[3] = {0.0, 0.0, 1e-310};
-        assert_status(path_ptp_init(&m, orig, tiny, 1.0), PATH_BAD_INPUT);
-    }
-    assert_true(is_marker(&m, sizeof m)); /* rejected init: untouched */
+    assert_true(is_marker(&m, sizeof m));
     assert_true(tf == 42.0);
+}
 
-    /* Evaluation: PATH_BAD_TIME before the start, PATH_BAD_INPUT for non-finite t and
-     * NULLs; *out untouched. */
-    assert_status(path_ptp_init(&good, p0, p1, 80.0), PATH_OK);
+/* Evaluation: PATH_BAD_TIME before the start, PATH_BAD_INPUT for non-finite t and NULLs;
+ * *out untouched. */
+static void test_eval_errors(void **state)
+{
+    PathPtp good;
+    PathSample s;
+    (void)state;
+    assert_status(path_ptp_init(&good, ref_home_model, ref_target1, REF_ACC1_MPS2), PATH_OK);
     fill_marker(&s, sizeof s);
     assert_status(path_ptp_eval(&good, -1e-9, &s), PATH_BAD_TIME);
     assert_status(path_ptp_eval(&good, -INFINITY, &s), PATH_BAD_INPUT);
@@ -292,7 +304,9 @@ int main(void)
         cmocka_unit_test(test_straight_line),
         cmocka_unit_test(test_zero_length),
         cmocka_unit_test(test_tiny_move),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_init_bad_input),
+        cmocka_unit_test(test_init_bad_accel),
+        cmocka_unit_test(test_eval_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

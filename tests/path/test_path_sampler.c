@@ -56,59 +56,70 @@ static void test_reference_move(void **state)
     }
 }
 
-/* An end time that is a multiple of dt gets no extra row; one within rounding of a
- * multiple neither; a zero-length move gives one row. */
-static void test_grid_edges(void **state)
+/* A line jog 0 -> 1 m/s at 1.5 m/s² (cubic): tf = 1 s exactly. */
+static PathSegment unit_jog(void)
 {
-    PathSegment seg;
-    PathSampler smp;
-    PathSample s;
-    double last;
     const double p[3] = {0.0, -0.7, 0.0}, dir[3] = {1.0, 0.0, 0.0};
-    (void)state;
-
-    /* 0 -> 1 m/s at 1.5 m/s² (cubic): tf = 1 s exactly; dt = 0.25: 5 rows */
+    PathSegment seg;
     seg.kind = PATH_KIND_LINE_JOG;
     assert_status(path_line_jog_init(&seg.u.line, p, dir, 0.0, 1.0, 1.5, PATH_PROFILE_CUBIC),
                   PATH_OK);
     assert_true(seg.u.line.vc.tf == 1.0);
+    return seg;
+}
+
+/* The rows of [0, span] at dt: `rows` of them, the last exactly at span. */
+static void expect_rows(const PathSegment *seg, double dt, double span, long long rows)
+{
+    PathSampler smp;
+    double last;
+    assert_status(path_sampler_init_span(&smp, seg, dt, span), PATH_OK);
+    assert_int_equal(path_sampler_count(&smp), rows);
+    assert_int_equal(run(&smp, dt, span, &last), rows);
+    assert_true(last == span);
+}
+
+/* An end time that is a multiple of dt gets no extra row; one within rounding of a
+ * multiple neither. */
+static void test_grid_edges(void **state)
+{
+    PathSegment seg = unit_jog();
+    PathSampler smp;
+    double last;
+    (void)state;
+    /* tf = 1 s, dt = 0.25: 5 rows */
     assert_status(path_sampler_init(&smp, &seg, 0.25), PATH_OK);
     assert_int_equal(path_sampler_count(&smp), 5);
     assert_int_equal(run(&smp, 0.25, 1.0, &last), 5);
     assert_true(last == 1.0);
-
     /* 0.9/0.03 = 30.000000000000004 in doubles: 31 rows (0 .. 0.87, then 0.9), not 32 */
     assert_true(0.9 / 0.03 > 30.0);
-    assert_status(path_sampler_init_span(&smp, &seg, 0.03, 0.9), PATH_OK);
-    assert_int_equal(path_sampler_count(&smp), 31);
-    assert_int_equal(run(&smp, 0.03, 0.9, &last), 31);
-    assert_true(last == 0.9);
-
+    expect_rows(&seg, 0.03, 0.9, 31);
     /* 0.3/0.1 = 2.9999999999999996: 4 rows 0, 0.1, 0.2, 0.3 */
-    assert_status(path_sampler_init_span(&smp, &seg, 0.1, 0.3), PATH_OK);
-    assert_int_equal(path_sampler_count(&smp), 4);
-    assert_int_equal(run(&smp, 0.1, 0.3, &last), 4);
-    assert_true(last == 0.3);
+    expect_rows(&seg, 0.1, 0.3, 4);
+    /* a jog sampled past its ramp, at constant speed: 0, 0.4, ..., 2.8, 3.0 */
+    expect_rows(&seg, 0.4, 3.0, 9);
+}
 
-    /* a jog sampled past its ramp, at constant speed */
-    assert_status(path_sampler_init_span(&smp, &seg, 0.4, 3.0), PATH_OK);
-    assert_int_equal(path_sampler_count(&smp), 9); /* 0, 0.4, ..., 2.8, 3.0 */
-    assert_int_equal(run(&smp, 0.4, 3.0, &last), 9);
-    assert_true(last == 3.0);
-
-    /* zero-length move: one row at t = 0 */
-    seg = ptp_segment(p, p, 80.0);
-    assert_status(path_sampler_init(&smp, &seg, 4e-4), PATH_OK);
+/* A zero-length move gives one row at t = 0; so does a span of 0 on any path; a dt larger
+ * than the end time gives the rows at 0 and tf. */
+static void test_short_spans(void **state)
+{
+    const double p[3] = {0.0, -0.7, 0.0}, dir[3] = {1.0, 0.0, 0.0};
+    PathSegment seg = ptp_segment(p, p, 80.0);
+    PathSampler smp;
+    PathSample s;
+    double last;
+    (void)state;
+    assert_status(path_sampler_init(&smp, &seg, REF_CYCLE_S), PATH_OK);
     assert_int_equal(path_sampler_count(&smp), 1);
     assert_int_equal(path_sampler_next(&smp, &s), 1);
     assert_true(s.t == 0.0 && s.p[0] == p[0] && s.p[1] == p[1] && s.p[2] == p[2]);
     assert_int_equal(path_sampler_next(&smp, &s), 0);
 
-    /* a span of 0 on any path: one row */
     assert_status(path_sampler_init_span(&smp, &seg, 1.0, 0.0), PATH_OK);
     assert_int_equal(path_sampler_count(&smp), 1);
 
-    /* dt larger than the end time: rows at 0 and tf */
     seg = ptp_segment(p, dir, 80.0);
     assert_status(path_sampler_init(&smp, &seg, 10.0), PATH_OK);
     assert_int_equal(path_sampler_count(&smp), 2);
@@ -138,54 +149,57 @@ static void test_copy(void **state)
     assert_true(s.t == 15.0 * REF_CIRCLE_SPEED_RADPS / (8.0 * REF_CIRCLE_ACC_RADPS2));
 }
 
-static void test_errors(void **state)
+/* Every refused init leaves the sampler untouched: PATH_BAD_INPUT (NULLs, an unknown
+ * kind, a non-finite span), PATH_BAD_DT, PATH_BAD_TIME (a span ending before the start,
+ * or so long that the path overflows at its end: 10 m/s for 1e308 s), PATH_TOO_MANY_STEPS
+ * (more than 2^52 cycles, or a cycle time that underflows). */
+static void test_init_errors(void **state)
+{
+    PathSegment seg = ptp_segment(ref_home_model, ref_target2, REF_ACC2_MPS2), bad = seg, jog;
+    const double c[3] = {0.0, -0.7, 0.0}, dir[3] = {1.0, 0.0, 0.0};
+    const double bad_dt[] = {0.0, -0.0, -4e-4, NAN, INFINITY, -INFINITY};
+    PathSampler smp;
+    size_t i;
+    (void)state;
+    bad.kind = (PathKind)42;
+    jog.kind = PATH_KIND_LINE_JOG;
+    assert_status(path_line_jog_init(&jog.u.line, c, dir, 0.0, 10.0, 100.0, PATH_PROFILE_CUBIC),
+                  PATH_OK);
+    fill_marker(&smp, sizeof smp);
+    assert_status(path_sampler_init(NULL, &seg, 4e-4), PATH_BAD_INPUT);
+    assert_status(path_sampler_init(&smp, NULL, 4e-4), PATH_BAD_INPUT);
+    assert_status(path_sampler_init(&smp, &bad, 4e-4), PATH_BAD_INPUT);
+    assert_status(path_sampler_init_span(&smp, &bad, 4e-4, 1.0), PATH_BAD_INPUT);
+    assert_status(path_sampler_init_span(&smp, &seg, 4e-4, NAN), PATH_BAD_INPUT);
+    assert_status(path_sampler_init_span(&smp, &seg, 4e-4, INFINITY), PATH_BAD_INPUT);
+    for (i = 0; i < sizeof(bad_dt) / sizeof(bad_dt[0]); i++) {
+        assert_status(path_sampler_init(&smp, &seg, bad_dt[i]), PATH_BAD_DT);
+        assert_status(path_sampler_init_span(&smp, &seg, bad_dt[i], 1.0), PATH_BAD_DT);
+    }
+    assert_status(path_sampler_init_span(&smp, &seg, 4e-4, -1.0), PATH_BAD_TIME);
+    assert_status(path_sampler_init_span(&smp, &jog, 1e300, 1e308), PATH_BAD_TIME);
+    assert_status(path_sampler_init_span(&smp, &seg, 1e-12, 1e6), PATH_TOO_MANY_STEPS);
+    assert_status(path_sampler_init(&smp, &seg, 1e-310), PATH_TOO_MANY_STEPS);
+    assert_true(is_marker(&smp, sizeof smp));
+    /* exactly 2^52 cycles still count exactly */
+    assert_status(path_sampler_init_span(&smp, &seg, 1.0, PATH_SAMPLER_MAX_STEPS), PATH_OK);
+    assert_int_equal(path_sampler_count(&smp), (long long)PATH_SAMPLER_MAX_STEPS + 1);
+}
+
+/* next / count on nothing; the dispatch (path_eval, path_end_time) on NULLs and an
+ * unknown kind, outputs untouched. */
+static void test_next_and_dispatch_errors(void **state)
 {
     PathSegment seg = ptp_segment(ref_home_model, ref_target2, REF_ACC2_MPS2), bad = seg;
     PathSampler smp;
     PathSample s;
     double tf = 7.0;
-    const double bad_dt[] = {0.0, -0.0, -4e-4, NAN, INFINITY, -INFINITY};
-    size_t i;
     (void)state;
-
-    fill_marker(&smp, sizeof smp);
-    /* PATH_BAD_INPUT: NULLs, an unknown kind, a non-finite span */
-    assert_status(path_sampler_init(NULL, &seg, 4e-4), PATH_BAD_INPUT);
-    assert_status(path_sampler_init(&smp, NULL, 4e-4), PATH_BAD_INPUT);
     bad.kind = (PathKind)42;
-    assert_status(path_sampler_init(&smp, &bad, 4e-4), PATH_BAD_INPUT);
-    assert_status(path_sampler_init_span(&smp, &bad, 4e-4, 1.0), PATH_BAD_INPUT);
-    assert_status(path_sampler_init_span(&smp, &seg, 4e-4, NAN), PATH_BAD_INPUT);
-    assert_status(path_sampler_init_span(&smp, &seg, 4e-4, INFINITY), PATH_BAD_INPUT);
-    /* PATH_BAD_DT */
-    for (i = 0; i < sizeof(bad_dt) / sizeof(bad_dt[0]); i++) {
-        assert_status(path_sampler_init(&smp, &seg, bad_dt[i]), PATH_BAD_DT);
-        assert_status(path_sampler_init_span(&smp, &seg, bad_dt[i], 1.0), PATH_BAD_DT);
-    }
-    /* PATH_BAD_TIME: a span ending before the start */
-    assert_status(path_sampler_init_span(&smp, &seg, 4e-4, -1.0), PATH_BAD_TIME);
-    /* ... or a span so long that the path overflows at its end: 10 m/s for 1e308 s */
-    {
-        PathSegment jog;
-        const double c[3] = {0.0, -0.7, 0.0}, dir[3] = {1.0, 0.0, 0.0};
-        jog.kind = PATH_KIND_LINE_JOG;
-        assert_status(path_line_jog_init(&jog.u.line, c, dir, 0.0, 10.0, 100.0,
-                                         PATH_PROFILE_CUBIC),
-                      PATH_OK);
-        assert_status(path_sampler_init_span(&smp, &jog, 1e300, 1e308), PATH_BAD_TIME);
-    }
-    /* PATH_TOO_MANY_STEPS: more than 2^52 cycles, or a cycle time that underflows */
-    assert_status(path_sampler_init_span(&smp, &seg, 1e-12, 1e6), PATH_TOO_MANY_STEPS);
-    assert_status(path_sampler_init(&smp, &seg, 1e-310), PATH_TOO_MANY_STEPS);
-    assert_true(is_marker(&smp, sizeof smp)); /* rejected init: untouched */
-    assert_status(path_sampler_init_span(&smp, &seg, 1.0, PATH_SAMPLER_MAX_STEPS), PATH_OK);
-    assert_int_equal(path_sampler_count(&smp), (long long)PATH_SAMPLER_MAX_STEPS + 1);
-    /* next / count on nothing */
+    assert_status(path_sampler_init(&smp, &seg, REF_CYCLE_S), PATH_OK);
     assert_int_equal(path_sampler_next(NULL, &s), 0);
     assert_int_equal(path_sampler_next(&smp, NULL), 0);
     assert_int_equal(path_sampler_count(NULL), 0);
-
-    /* dispatch: NULLs and an unknown kind */
     fill_marker(&s, sizeof s);
     assert_status(path_eval(NULL, 0.0, &s), PATH_BAD_INPUT);
     assert_status(path_eval(&bad, 0.0, &s), PATH_BAD_INPUT);
@@ -219,8 +233,10 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reference_move),
         cmocka_unit_test(test_grid_edges),
+        cmocka_unit_test(test_short_spans),
         cmocka_unit_test(test_copy),
-        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_init_errors),
+        cmocka_unit_test(test_next_and_dispatch_errors),
         cmocka_unit_test(test_status_text),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

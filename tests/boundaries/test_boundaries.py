@@ -126,3 +126,32 @@ def test_tasks_compile_with_only_their_include_root(tmp_path):
                 '"params/param_file.h"', '"cli/cli_common.h"', '"tests/support/reference.h"',
                 '"tests/support/ida_reference.h"'):
         assert not compiles(bad), bad
+
+
+def test_tasks_rule_builds_with_the_staged_root(tmp_path):
+    # The make rule itself, on a copy of the tree with two temporary programs in tasks/:
+    # one that includes what a program may (it compiles into build/obj/tasks/) and one
+    # that reaches for the runtime's internals (it does not).
+    tree = tmp_path / "tree"
+    shutil.copytree(REPO, tree, symlinks=True,
+                    ignore=shutil.ignore_patterns("build", "build-*", ".venv", ".git",
+                                                  "__pycache__"))
+    (tree / "tasks").mkdir(exist_ok=True)
+    (tree / "tasks" / "probe_ok.c").write_text(
+        '#include "plc_runtime/plc_api.h"\n#include "robot/path_workspace.h"\n'
+        '#include "generated/delta_model.h"\nint probe_ok(void) { return 0; }\n')
+    (tree / "tasks" / "probe_bad.c").write_text(
+        '#include "plc_runtime/plc_runtime.h"\nint probe_bad(void) { return 0; }\n')
+    env = {k: v for k, v in os.environ.items() if not k.startswith("MAKE")}
+
+    def build(obj):
+        return subprocess.run(["make", "-s", "--no-print-directory", "-C", str(tree),
+                               "BUILD=build", "SETUP_DEB=", obj],
+                              capture_output=True, text=True, timeout=300, env=env)
+
+    r = build("build/obj/tasks/probe_ok.o")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (tree / "build" / "obj" / "tasks" / "probe_ok.o").exists()
+    r = build("build/obj/tasks/probe_bad.o")
+    assert r.returncode != 0
+    assert "plc_runtime/plc_runtime.h" in r.stderr

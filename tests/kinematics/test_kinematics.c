@@ -46,7 +46,7 @@ static void test_home(void **state)
     /* MODEL.md: home is (0, -0.6545, 0) to 4 decimals; the vectors give it to 1e-9 */
     assert_true(fabs(p[0]) < REF_HOME_ROUNDING_M && fabs(p[2]) < REF_HOME_ROUNDING_M);
     assert_true(fabs(p[1] - REF_HOME_Y_MODEL_M) < REF_HOME_ROUNDING_M);
-    assert_true(fabs(p[1] - (-0.6544997998398399)) < 1e-9);
+    assert_true(fabs(p[1] - (-0.6544997998398399)) < REF_VECTOR_TOL);
     /* closed form: virtual elbow at radius RAD+l4-lmitt, height -l4r */
     assert_true(fabs(p[1] - (-P.l4r - sqrt(P.l3 * P.l3 - 0.5 * 0.5))) < 1e-12);
 }
@@ -61,8 +61,8 @@ static void test_vectors(void **state)
         assert_int_equal(kin_inverse(&P, vec_p[k], theta, &info), KIN_OK);
         assert_int_equal(kin_forward(&P, vec_theta[k], p, &info), KIN_OK);
         for (i = 0; i < 3; i++) {
-            assert_true(fabs(theta[i] - vec_theta[k][i]) < 1e-9);
-            assert_true(fabs(p[i] - vec_p[k][i]) < 1e-9);
+            assert_true(fabs(theta[i] - vec_theta[k][i]) < REF_VECTOR_TOL);
+            assert_true(fabs(p[i] - vec_p[k][i]) < REF_VECTOR_TOL);
         }
     }
 }

@@ -7,6 +7,11 @@
 #include "robot/kinematics.h"
 #include "robot/robot_param.h"
 
+/* MODEL.md: an implementation of the model matches its test vectors
+ * (shared/vectors/model-vectors.json) to 1e-9 (absolute for kinematics, relative to the
+ * largest torque for the inverse dynamics). */
+#define REF_VECTOR_TOL 1e-9
+
 /* s, the cycle time of task class #1 on the X20CP1486 (thesis 8.2, Figure 8.1). */
 #define REF_CYCLE_S 4e-4
 

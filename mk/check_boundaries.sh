@@ -9,14 +9,21 @@
 set -u
 set -f  # the matrix holds a literal *: no globbing
 
-# Project folders: an include whose first component is one of these is a project header
-# (also in <...>, so angle brackets do not get round the check).
-PROJECT_DIRS="cli codegen generated params plc_runtime robot tasks tests"
+# Project folders: ROOT's top-level folders and the matrix's. An include whose first
+# component is one of them is a project header (also in <...>, so angle brackets do not
+# get round the check); a new folder is covered the day it appears.
+project_dirs() {  # $1 = root, $2 = matrix
+    { find "$1" -mindepth 1 -maxdepth 1 -type d ! -name '.*' ! -name build ! -name 'build-*' \
+          -printf '%f\n'
+      sed -n 's|^\([^#[:space:]][^/[:space:]]*\)/.*|\1|p' "$2"; } | sort -u | tr '\n' ' '
+}
 
 includes() {
     local root=$1 matrix=${2:-$1/mk/boundaries.txt} bad=0 files=0 f dir rule allowed
     local -A allow=()
     [ -f "$matrix" ] || { echo "check_boundaries: no matrix $matrix"; return 1; }
+    local PROJECT_DIRS
+    PROJECT_DIRS=$(project_dirs "$root" "$matrix")
     while read -r dir rule; do
         [ -z "$dir" ] || [ "${dir#\#}" != "$dir" ] && continue
         allow[$dir]=$rule

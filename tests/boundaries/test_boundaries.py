@@ -60,12 +60,13 @@ def test_include_violations_fail_and_are_named(tmp_path):
     write(tmp_path, "cli/bad.c", '"plc_runtime/plc_api.h"')
     write(tmp_path, "robot/short.c", '"kinematics.h"')
     write(tmp_path, "newfolder/x.c", "<stdio.h>")
+    write(tmp_path, "robot/new.c", '"newfolder/x.h"')  # a folder the matrix does not know
     r = check("includes", tmp_path)
     assert r.returncode == 1
     named = sorted(line.split(": ")[0] for line in r.stdout.splitlines())
     assert named == sorted([
         "cli/bad.c:2", "generated/bad.c:2", "newfolder/x.c", "plc_runtime/bad.c:3",
-        "robot/bad.c:3", "robot/bad.c:4", "robot/short.c:2", "tasks/bad.c:2",
+        "robot/bad.c:3", "robot/bad.c:4", "robot/new.c:2", "robot/short.c:2", "tasks/bad.c:2",
         "tasks/bad.c:3"]), r.stdout
     assert 'includes "plc_runtime/plc_api.h", but robot/ may include only: robot/ generated/' \
         in r.stdout

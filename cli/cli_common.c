@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "cli/cli_common.h"
-#include "robot/param_file.h"
+#include "params/param_file.h"
 
 const char *cli_param_error_text(const ParseError *err, char *buf, size_t n)
 {

@@ -87,7 +87,7 @@ typedef struct RobotParameter {
     double WorkspaceYMax;     /* [m] highest plate y */
 } RobotParameter;
 
-/* What a field holds: its unit and the validator's rule (robot/param_validate.c). */
+/* What a field holds: its unit and the validator's rule (params/param_validate.c). */
 typedef enum RobotParamKind {
     PARAM_LENGTH, /* m, must be > 0 */
     PARAM_OFFSET, /* m, any finite value (may be 0 or negative) */

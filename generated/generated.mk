@@ -5,14 +5,15 @@ GENERATED_SRC := $(wildcard generated/*.c)
 GENERATED_OBJ := $(GENERATED_SRC:%.c=$(BUILD)/obj/%.o)
 GENERATED_LIB := $(BUILD)/lib/libgenerated.a
 LIBS += $(GENERATED_LIB)
-CLI_LIBS += $(GENERATED_LIB)
+# Link needs: libgenerated.a calls libm only (math.h).
+GENERATED_LDLIBS = -lm
 
 $(GENERATED_OBJ): CSTD = -std=c99 -pedantic
 
-$(GENERATED_LIB): $(GENERATED_OBJ)
+$(GENERATED_LIB): $(GENERATED_OBJ) generated
 	@mkdir -p $(@D)
 	rm -f $@
-	$(AR) rcs $@ $^
+	$(AR) rcs $@ $(filter %.o,$^)
 
 # A stale generated/ stops the build: codegen/generate.py writes the sha256 of each of its
 # inputs into generated/delta_sources.sha256 (the same patterns, byte order); here

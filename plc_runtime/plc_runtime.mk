@@ -7,13 +7,15 @@ PLC_BIN := $(BUILD)/bin/plc
 LIBS += $(PLC_LIB)
 BINS += $(PLC_BIN)
 
-TEST_LDLIBS += -lpthread
+# Link needs: libplc.a calls POSIX threads, libinih (the task-table reader) and libm.
+PLC_LDLIBS = -lpthread -linih -lm
 # The application (tasks/tasks.mk, included before this file): PLC_APP_OBJS, the objects
-# that define plc_app_register() (plc_runtime/plc_app.h), PLC_APP_LIBS its archives, and
-# PLC_APP_CONFIG / PLC_DEFAULT_CONFIG its task table in the source tree.
+# that define plc_app_register() (plc_runtime/plc_app.h), PLC_APP_LIBS its archives,
+# PLC_APP_LDLIBS their link needs, and PLC_APP_CONFIG / PLC_DEFAULT_CONFIG its task table
+# in the source tree.
 PLC_APP_OBJS ?=
 PLC_APP_LIBS ?=
-PLC_LDLIBS = -lpthread -linih $(LDLIBS_BASE)
+PLC_APP_LDLIBS ?=
 
 $(PLC_LIB): $(PLC_OBJ)
 	@mkdir -p $(@D)
@@ -33,8 +35,8 @@ $(BUILD)/obj/plc_runtime/plc_main.config-path: plc-path-force
 
 $(PLC_BIN): $(PLC_MAIN_OBJ) $(PLC_APP_OBJS) $(PLC_LIB) $(PLC_APP_LIBS)
 	@mkdir -p $(@D)
-	$(CC) $(ALL_CFLAGS) -o $@ $(PLC_MAIN_OBJ) $(PLC_APP_OBJS) \
-	    -Wl,--start-group $(PLC_APP_LIBS) $(PLC_LIB) -Wl,--end-group $(PLC_LDLIBS)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $(PLC_MAIN_OBJ) $(PLC_APP_OBJS) \
+	    $(PLC_APP_LIBS) $(PLC_LIB) $(PLC_APP_LDLIBS) $(PLC_LDLIBS)
 
 # make bench: cyclictest vs class #1, and the emulation speed (PLC_BENCH_SECONDS per run).
 PLC_BENCH_SECONDS ?= 5
@@ -59,8 +61,8 @@ $(PLC_INSTALL_DIR)/plc_main.config-path: plc-path-force
 $(PLC_INSTALL_DIR)/plc_main.o: plc_runtime/plc_main.c $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
 	$(CC) $(CPPFLAGS) -DPLC_DEFAULT_CONFIG='"$(PLC_INSTALL_CONFIG)"' $(ALL_CFLAGS) -c $< -o $@
 $(PLC_INSTALL_DIR)/plc: $(PLC_INSTALL_DIR)/plc_main.o $(PLC_APP_OBJS) $(PLC_LIB) $(PLC_APP_LIBS)
-	$(CC) $(ALL_CFLAGS) -o $@ $< $(PLC_APP_OBJS) \
-	    -Wl,--start-group $(PLC_APP_LIBS) $(PLC_LIB) -Wl,--end-group $(PLC_LDLIBS)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(PLC_APP_OBJS) \
+	    $(PLC_APP_LIBS) $(PLC_LIB) $(PLC_APP_LDLIBS) $(PLC_LDLIBS)
 install: plc-install
 .PHONY: plc-install
 plc-install: $(PLC_INSTALL_DIR)/plc

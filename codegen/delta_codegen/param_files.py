@@ -59,7 +59,7 @@ def header():
         "/* fields of RobotParameter (= robot_param_field_count) */",
         "#define DELTA_PARAM_COUNT %d" % len(SCHEMA_FIELDS), ""]
     out += _struct()
-    out += ["", "/* What a field holds: its unit and the validator's rule (robot/param_validate.c). */",
+    out += ["", "/* What a field holds: its unit and the validator's rule (params/param_validate.c). */",
             "typedef enum RobotParamKind {"]
     for k, kind in enumerate(KINDS):
         out.append("    PARAM_%s%s /* %s */" % (kind.name, "," if k + 1 < len(KINDS) else "",

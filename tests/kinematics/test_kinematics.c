@@ -7,6 +7,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include "robot/kinematics.h"
+#include "tests/support/reference.h"
 
 /* shared/vectors/model-vectors.json, "kinematics": independent implementation of
  * MODEL.md with the default parameters; MODEL.md says a correct one matches to 1e-9. */
@@ -42,9 +43,10 @@ static void test_home(void **state)
     KinInfo info;
     (void)state;
     assert_int_equal(kin_forward(&P, theta, p, &info), KIN_OK);
-    /* MODEL.md: home is (0, -0.6545, 0) (rounded to 1e-4); the vectors give it to 1e-9 */
-    assert_true(fabs(p[0]) < 1e-4 && fabs(p[1] + 0.6545) < 1e-4 && fabs(p[2]) < 1e-4);
-    assert_true(fabs(p[1] - (-0.6544997998398399)) < 1e-9);
+    /* MODEL.md: home is (0, -0.6545, 0) to 4 decimals; the vectors give it to 1e-9 */
+    assert_true(fabs(p[0]) < REF_HOME_ROUNDING_M && fabs(p[2]) < REF_HOME_ROUNDING_M);
+    assert_true(fabs(p[1] - REF_HOME_Y_MODEL_M) < REF_HOME_ROUNDING_M);
+    assert_true(fabs(p[1] - (-0.6544997998398399)) < REF_VECTOR_TOL);
     /* closed form: virtual elbow at radius RAD+l4-lmitt, height -l4r */
     assert_true(fabs(p[1] - (-P.l4r - sqrt(P.l3 * P.l3 - 0.5 * 0.5))) < 1e-12);
 }
@@ -59,8 +61,8 @@ static void test_vectors(void **state)
         assert_int_equal(kin_inverse(&P, vec_p[k], theta, &info), KIN_OK);
         assert_int_equal(kin_forward(&P, vec_theta[k], p, &info), KIN_OK);
         for (i = 0; i < 3; i++) {
-            assert_true(fabs(theta[i] - vec_theta[k][i]) < 1e-9);
-            assert_true(fabs(p[i] - vec_p[k][i]) < 1e-9);
+            assert_true(fabs(theta[i] - vec_theta[k][i]) < REF_VECTOR_TOL);
+            assert_true(fabs(p[i] - vec_p[k][i]) < REF_VECTOR_TOL);
         }
     }
 }
@@ -152,6 +154,38 @@ static void test_passive_angles(void **state)
             assert_true(fabs(E[2] + d[2] - B[2]) < 1e-9);
             assert_true(fabs(pa[k].beta2 - (pa[k].psi - vec_theta[i][k])) < 1e-15);
         }
+    }
+}
+
+/* |B - E| - l3 of arm i straight from MODEL.md, independent of kin_elbow/kin_to_arm: arm
+ * i at alpha = i 2pi/3, x' = x cos a - z sin a, z' = x sin a + z cos a,
+ * E = (0, -l4 sin t - l4r cos t, RAD + l4 cos t - l4r sin t), B = (x', y, z' + lmitt). */
+static double closure_residual(const RobotParameter *Q, int i, const double p[3], double t)
+{
+    double a = i * 2.0 * acos(-1.0) / 3.0;
+    double x = p[0] * cos(a) - p[2] * sin(a), z = p[0] * sin(a) + p[2] * cos(a);
+    double ey = -Q->l4 * sin(t) - Q->l4r * cos(t), ez = Q->RAD + Q->l4 * cos(t) - Q->l4r * sin(t);
+    double d[3] = {x, p[1] - ey, z + Q->lmitt - ez};
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - Q->l3;
+}
+
+/* An edited set is the set the kinematics use: with the plate radius lmitt 5 mm larger,
+ * IK's angles close MODEL.md's loop with the edited radius (1e-9 m: the closed form is
+ * exact to rounding, ~1e-15 m) and the default set's angles do not (each attachment
+ * point moves by 5 mm, far above 1e-4 m). */
+static void test_edited_set_closes_the_loop(void **state)
+{
+    const double p[3] = {0.1, -0.75, 0.05};
+    RobotParameter Q = P;
+    double t_edit[3], t_def[3];
+    int i;
+    (void)state;
+    Q.lmitt = 0.055;
+    assert_int_equal(kin_inverse(&Q, p, t_edit, NULL), KIN_OK);
+    assert_int_equal(kin_inverse(&P, p, t_def, NULL), KIN_OK);
+    for (i = 0; i < 3; i++) {
+        assert_true(fabs(closure_residual(&Q, i, p, t_edit[i])) < 1e-9);
+        assert_true(fabs(closure_residual(&Q, i, p, t_def[i])) > 1e-4);
     }
 }
 
@@ -300,22 +334,33 @@ static double shoulder_to_attachment(int i, const double p[3])
     return sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
 }
 
+/* 1.5 m out along +z: beyond arm 1's reach |B - S| <= L + l3 ~ 1.15 m, and arm 1 is
+ * checked first; forearms shorter than the virtual elbows' circumradius (0.5 m at home):
+ * the three spheres do not meet, which is no one arm's fault. */
 static void test_unreachable(void **state)
 {
-    double far[3] = {0.0, -0.7, 1.5}, theta[3], p[3], v[3] = {0, 0, 0}, dth[3], ddth[3];
-    double home[3] = {0, 0, 0}, L = hypot(P.l4, P.l4r);
+    double far[3] = {0.0, -0.7, 1.5}, theta[3], p[3], v[3] = {0, 0, 0}, dth[3];
+    double home[3] = {0, 0, 0};
     RobotParameter shortarm = P;
     KinInfo info;
-    int k, i;
     (void)state;
-    /* 1.5 m out along +z: beyond arm 1's reach |B - S| <= L + l3 ~ 1.15 m, and arm 1 is
-     * checked first */
     assert_int_equal(kin_inverse(&P, far, theta, &info), KIN_UNREACHABLE);
     assert_int_equal(info.arm, 1);
     assert_int_equal(kin_joint_velocity(&P, far, v, theta, dth, &info), KIN_UNREACHABLE);
-    /* Each arm named on its own: 0.6 m behind arm k at y = -0.9 its attachment is
-     * hypot(0.9, 0.75) = 1.17 m from its shoulder, beyond l3 + L = 1.151 m, while the
-     * other two arms see hypot(0.52, 0.9, 0.15) = 1.05 m, within their reach. */
+    shortarm.l3 = 0.3;
+    assert_int_equal(kin_forward(&shortarm, home, p, &info), KIN_UNREACHABLE);
+    assert_int_equal(info.arm, 0);
+}
+
+/* Each arm named on its own: 0.6 m behind arm k at y = -0.9 its attachment is
+ * hypot(0.9, 0.75) = 1.17 m from its shoulder, beyond l3 + L = 1.151 m, while the other
+ * two arms see hypot(0.52, 0.9, 0.15) = 1.05 m, within their reach. */
+static void test_unreachable_names_each_arm(void **state)
+{
+    double theta[3], p[3], v[3] = {0, 0, 0}, dth[3], ddth[3], L = hypot(P.l4, P.l4r);
+    KinInfo info;
+    int k, i;
+    (void)state;
     for (k = 1; k <= 3; k++) {
         behind_arm(k, 0.6, -0.9, p);
         for (i = 0; i < 3; i++) {
@@ -336,11 +381,6 @@ static void test_unreachable(void **state)
                          KIN_UNREACHABLE);
         assert_int_equal(info.arm, k);
     }
-    /* forearms shorter than the virtual elbows' circumradius (0.5 m at home): the three
-     * spheres do not meet */
-    shortarm.l3 = 0.3;
-    assert_int_equal(kin_forward(&shortarm, home, p, &info), KIN_UNREACHABLE);
-    assert_int_equal(info.arm, 0); /* not one arm's fault */
 }
 
 static void test_outside_limits(void **state)
@@ -373,14 +413,12 @@ static void test_outside_limits(void **state)
     }
 }
 
+/* Stretched symmetric pose: every forearm in line with its upper arm, so s.E' = 0.
+ * In arm coordinates B - S = (0, y, lmitt - RAD) has length L + l3. */
 static void test_singular(void **state)
 {
-    /* Stretched symmetric pose: every forearm in line with its upper arm, so s.E' = 0.
-     * In arm coordinates B - S = (0, y, lmitt - RAD) has length L + l3. */
     double L = sqrt(P.l4 * P.l4 + P.l4r * P.l4r), dz = P.lmitt - P.RAD;
     double p[3] = {0, 0, 0}, v[3] = {0, -0.1, 0}, th[3], dth[3];
-    RobotParameter flat = P;
-    double up[3] = {1.5707963267948966, 1.5707963267948966, 1.5707963267948966}, q[3];
     KinInfo info;
     KinStatus st;
     (void)state;
@@ -392,46 +430,65 @@ static void test_singular(void **state)
     }
     assert_int_equal(st, KIN_SINGULAR);
     assert_int_equal(info.arm, 1);
-    /* Each arm named on its own: 0.5 m behind arm k, at the depth where its B - S =
-     * (0, y, -0.5 + lmitt - RAD) is L + l3 long, only arm k is stretched; the other two
-     * see |B - S| ~ 1.05 m, inside their reach. */
-    {
-        int k, n;
-        for (k = 1; k <= 3; k++) {
-            double r = 0.5, y = -sqrt((L + P.l3) * (L + P.l3) - (r - dz) * (r - dz));
-            for (n = 0; n < 4; n++) { /* nudge inside until rounding lets the arm reach */
-                behind_arm(k, r, y + 1e-15 + n * 1e-14, p);
-                info.arm = -1;
-                st = kin_joint_velocity(&P, p, v, th, dth, &info);
-                if (st != KIN_UNREACHABLE)
-                    break;
-            }
-            assert_int_equal(st, KIN_SINGULAR);
-            assert_int_equal(info.arm, k);
+}
+
+/* Each arm named on its own: 0.5 m behind arm k, at the depth where its B - S =
+ * (0, y, -0.5 + lmitt - RAD) is L + l3 long, only arm k is stretched; the other two see
+ * |B - S| ~ 1.05 m, inside their reach. */
+static void test_singular_names_each_arm(void **state)
+{
+    double L = sqrt(P.l4 * P.l4 + P.l4r * P.l4r), dz = P.lmitt - P.RAD;
+    double p[3], v[3] = {0, -0.1, 0}, th[3], dth[3];
+    KinInfo info;
+    KinStatus st = KIN_OK;
+    int k, n;
+    (void)state;
+    for (k = 1; k <= 3; k++) {
+        double r = 0.5, y = -sqrt((L + P.l3) * (L + P.l3) - (r - dz) * (r - dz));
+        for (n = 0; n < 4; n++) { /* nudge inside until rounding lets the arm reach */
+            behind_arm(k, r, y + 1e-15 + n * 1e-14, p);
+            info.arm = -1;
+            st = kin_joint_velocity(&P, p, v, th, dth, &info);
+            if (st != KIN_UNREACHABLE)
+                break;
         }
+        assert_int_equal(st, KIN_SINGULAR);
+        assert_int_equal(info.arm, k);
     }
-    /* FK with coincident virtual elbows: RAD = lmitt, no offset, all arms straight down */
+}
+
+/* FK with coincident virtual elbows: RAD = lmitt, no offset, all arms straight down. */
+static void test_fk_singular_coincident_elbows(void **state)
+{
+    RobotParameter flat = P;
+    double up[3] = {1.5707963267948966, 1.5707963267948966, 1.5707963267948966}, q[3];
+    KinInfo info;
+    (void)state;
     flat.lmitt = flat.RAD;
     flat.l4r = 0.0;
     assert_int_equal(kin_forward(&flat, up, q, &info), KIN_SINGULAR);
-    /* FK with three distinct but collinear virtual elbows. In arm coordinates a virtual
-     * elbow is (0, -L sin u, c + L cos u), u = theta + phi, c = RAD - lmitt. With arms 2
-     * and 3 at the same u, theirs lie on the line z = -(c + L cos u)/2 at height
-     * -L sin u (base frame); arm 1 at u1 = pi - u has that height and lies on the line when
-     * c - L cos u = -(c + L cos u)/2, i.e. cos u = 3c/L. c = 0.1 m makes that possible. */
-    {
-        RobotParameter line = P;
-        double phi = atan2(P.l4r, P.l4), u, th[3];
-        line.lmitt = P.RAD - 0.1;
-        u = acos(3.0 * 0.1 / L);
-        th[0] = 3.14159265358979323846 - u - phi;
-        th[1] = th[2] = u - phi;
-        assert_int_equal(kin_forward(&line, th, q, &info), KIN_SINGULAR);
-        /* Just off the line the elbows' circumcircle is far wider than l3: no solution,
-         * which is a different failure from the undefined plane of a collinear set. */
-        th[0] += 0.01;
-        assert_int_equal(kin_forward(&line, th, q, &info), KIN_UNREACHABLE);
-    }
+}
+
+/* FK with three distinct but collinear virtual elbows. In arm coordinates a virtual elbow
+ * is (0, -L sin u, c + L cos u), u = theta + phi, c = RAD - lmitt. With arms 2 and 3 at the
+ * same u, theirs lie on the line z = -(c + L cos u)/2 at height -L sin u (base frame); arm
+ * 1 at u1 = pi - u has that height and lies on the line when c - L cos u = -(c + L cos
+ * u)/2, i.e. cos u = 3c/L. c = 0.1 m makes that possible. */
+static void test_fk_singular_collinear_elbows(void **state)
+{
+    RobotParameter line = P;
+    double L = sqrt(P.l4 * P.l4 + P.l4r * P.l4r), phi = atan2(P.l4r, P.l4), u, th[3], q[3];
+    KinInfo info;
+    (void)state;
+    line.lmitt = P.RAD - 0.1;
+    u = acos(3.0 * 0.1 / L);
+    th[0] = 3.14159265358979323846 - u - phi;
+    th[1] = th[2] = u - phi;
+    assert_int_equal(kin_forward(&line, th, q, &info), KIN_SINGULAR);
+    /* Just off the line the elbows' circumcircle is far wider than l3: no solution,
+     * which is a different failure from the undefined plane of a collinear set. */
+    th[0] += 0.01;
+    assert_int_equal(kin_forward(&line, th, q, &info), KIN_UNREACHABLE);
 }
 
 static void test_workspace(void **state)
@@ -461,13 +518,18 @@ int main(void)
         cmocka_unit_test(test_fk_ik_round_trip_workspace),
         cmocka_unit_test(test_ik_fk_round_trip_joint_box),
         cmocka_unit_test(test_passive_angles),
+        cmocka_unit_test(test_edited_set_closes_the_loop),
         cmocka_unit_test(test_jacobian_vs_finite_differences),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_huge_inputs),
         cmocka_unit_test(test_passive_inconsistent),
         cmocka_unit_test(test_unreachable),
+        cmocka_unit_test(test_unreachable_names_each_arm),
         cmocka_unit_test(test_outside_limits),
         cmocka_unit_test(test_singular),
+        cmocka_unit_test(test_singular_names_each_arm),
+        cmocka_unit_test(test_fk_singular_coincident_elbows),
+        cmocka_unit_test(test_fk_singular_collinear_elbows),
         cmocka_unit_test(test_workspace),
         cmocka_unit_test(test_status_strings),
     };

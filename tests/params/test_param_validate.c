@@ -9,7 +9,7 @@
 #include <time.h>
 #include <cmocka.h>
 #include <valgrind/valgrind.h>
-#include "robot/param_file.h"
+#include "params/param_file.h"
 
 /* Rejects P naming field "section.key" (err.section, err.key) with a reason containing
  * `reason`; a validator error has no file and no line (the loader adds them). The code:

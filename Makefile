@@ -37,6 +37,7 @@ include robot/robot.mk
 include cli/cli.mk
 include tests/tests.mk
 -include robot/dynmodel.mk
+include tests/sanitize.mk tests/fuzz/fuzz.mk
 
 .PHONY: binaries
 binaries: $(LIBS) $(BINS)

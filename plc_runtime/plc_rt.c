@@ -62,9 +62,9 @@ static int sleep_until(Rt *r, int64_t abs_ns)
 {
     struct timespec ts = to_ts(abs_ns);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR)
-        if (r->stop)
+        if (__atomic_load_n(&r->stop, __ATOMIC_ACQUIRE))
             return -1;
-    return r->stop ? -1 : 0;
+    return __atomic_load_n(&r->stop, __ATOMIC_ACQUIRE) ? -1 : 0;
 }
 
 /* Ctrl-C / SIGTERM are the supervisor's business: the PLC threads never take them. */
@@ -126,8 +126,9 @@ static void run_cycle(Rt *r, RtClass *k, uint64_t cycle, int64_t release, int64_
     const PlcClassCfg *kc = &rt->cfg.cls[k->c];
     int64_t start = plc_mono_ns() - epoch;
     int64_t cpu0 = plc_thread_cpu_ns();
-    k->release = release;
-    k->start = start;
+    /* Atomic, as every field the watchdog reads while this class runs (ThreadSanitizer). */
+    __atomic_store_n(&k->release, release, __ATOMIC_RELAXED);
+    __atomic_store_n(&k->start, start, __ATOMIC_RELAXED);
     __atomic_store_n(&k->cycle, cycle, __ATOMIC_RELEASE);
     __atomic_store_n(&k->running, 1, __ATOMIC_RELEASE);
     plc_class_begin(rt, k->c, cycle, release);
@@ -152,7 +153,8 @@ static void run_cycle(Rt *r, RtClass *k, uint64_t cycle, int64_t release, int64_
         k->events[k->nevents++] = (RtEvent){cycle, -1, start, end};
 
     PlcClassProfile *p = &rt->prof[k->c];
-    p->cycles++;
+    /* Atomic: the supervisor reads the count for --cycles while this class runs on. */
+    __atomic_store_n(&p->cycles, p->cycles + 1, __ATOMIC_RELEASE);
     plc_stat_add(&p->run, end - start);
     plc_stat_add(&p->response, end - release);
     plc_stat_add(&p->latency, start - release);
@@ -172,7 +174,7 @@ static void *class_main(void *arg)
     int64_t epoch = rt->epoch_ns;
     block_stop_signals();
     prefault_stack();
-    for (uint64_t cycle = 1; !r->stop; cycle++) {
+    for (uint64_t cycle = 1; !__atomic_load_n(&r->stop, __ATOMIC_ACQUIRE); cycle++) {
         int64_t release = (int64_t)(cycle - 1) * period;
         if (sleep_until(r, epoch + release) != 0)
             break;
@@ -205,8 +207,9 @@ static void watch_running(Rt *r, RtClass *k, int64_t now)
 {
     const PlcClassCfg *kc = &r->rt->cfg.cls[k->c];
     uint64_t cycle = __atomic_load_n(&k->cycle, __ATOMIC_ACQUIRE);
-    int64_t release = k->release, start = k->start;
-    int cur = r->rt->ctx[k->c].current;
+    int64_t release = __atomic_load_n(&k->release, __ATOMIC_RELAXED);
+    int64_t start = __atomic_load_n(&k->start, __ATOMIC_RELAXED);
+    int cur = __atomic_load_n(&r->rt->ctx[k->c].current, __ATOMIC_RELAXED);
     if (__atomic_load_n(&k->cycle, __ATOMIC_ACQUIRE) != cycle ||
         !__atomic_load_n(&k->running, __ATOMIC_ACQUIRE))
         return; /* the class moved on while we looked */
@@ -238,7 +241,7 @@ static void *watchdog_main(void *arg)
     int64_t period = rt->cfg.tick_ns, epoch = rt->epoch_ns;
     block_stop_signals();
     prefault_stack();
-    for (int64_t t = epoch + period / 2; !r->stop; t += period) {
+    for (int64_t t = epoch + period / 2; !__atomic_load_n(&r->stop, __ATOMIC_ACQUIRE); t += period) {
         if (sleep_until(r, t) != 0)
             break;
         int64_t now = plc_mono_ns() - epoch;
@@ -322,14 +325,14 @@ static void write_trace(Rt *r, PlcTrace *trace)
 static int limits_reached(Rt *r, const PlcRunLimits *lim, int counted, int64_t now)
 {
     PlcRuntime *rt = r->rt;
-    if (lim->stop && *lim->stop)
+    if (lim->stop && __atomic_load_n(lim->stop, __ATOMIC_ACQUIRE))
         return 1;
     if (lim->duration_ns > 0 && now >= lim->duration_ns)
         return 1;
     if (lim->cycles && counted >= 0) {
-        if (rt->prof[counted].cycles >= lim->cycles)
+        if (__atomic_load_n(&rt->prof[counted].cycles, __ATOMIC_ACQUIRE) >= lim->cycles)
             return 1;
-        if (rt->service_mode)
+        if (__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE))
             return 1; /* the counted class will not cycle again */
     }
     return 0;
@@ -354,7 +357,7 @@ static void join_waking(pthread_t th)
 
 static void stop_threads(Rt *r)
 {
-    r->stop = 1;
+    __atomic_store_n(&r->stop, 1, __ATOMIC_RELEASE);
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
         if (r->cls[c].created)
             pthread_kill(r->cls[c].thread, SIGUSR2);

@@ -212,7 +212,7 @@ int64_t plc_class_run_program(PlcRuntime *rt, int c, int slot)
     int measure = !rt->emulated || rt->cfg.cost_model == PLC_COST_MEASURED;
     int64_t t0 = measure ? plc_mono_ns() : 0;
     int64_t cost;
-    ctx->current = slot;
+    __atomic_store_n(&ctx->current, slot, __ATOMIC_RELAXED); /* the watchdog names it */
     in->reported = 0;
     if (in->prog.cyclic)
         in->prog.cyclic(ctx, in->prog.user);
@@ -226,7 +226,7 @@ int64_t plc_class_run_program(PlcRuntime *rt, int c, int slot)
     } else {
         cost = fixed_cost_ns(rt, pi) + extra;
     }
-    ctx->current = -1;
+    __atomic_store_n(&ctx->current, -1, __ATOMIC_RELAXED);
     plc_stat_add(&in->run, cost);
     if (rt->emulated)
         plc_stat_add(&in->net, cost); /* real time: the caller adds the CPU time */

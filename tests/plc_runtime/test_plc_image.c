@@ -54,7 +54,7 @@ static void *writer(void *arg)
 {
     (void)arg;
     static double img[PLC_PV_MAX];
-    for (uint64_t k = 1; !stop; k++) {
+    for (uint64_t k = 1; !__atomic_load_n(&stop, __ATOMIC_ACQUIRE); k++) {
         for (int i = 0; i < NVARS; i++)
             img[i] = (double)k;
         plc_pv_publish(&table, 1, img);
@@ -67,7 +67,7 @@ static void *reader(void *arg)
     (void)arg;
     static double img[PLC_PV_MAX];
     double last = 0;
-    while (!stop) {
+    while (!__atomic_load_n(&stop, __ATOMIC_ACQUIRE)) {
         plc_pv_latch(&table, 0, img);
         reads++;
         for (int i = 1; i < NVARS; i++)
@@ -109,7 +109,7 @@ static void test_no_torn_copy_under_contention(void **state)
     pin(r, 1);
     struct timespec ts = {0, 400000000L};
     nanosleep(&ts, NULL);
-    stop = 1;
+    __atomic_store_n(&stop, 1, __ATOMIC_RELEASE);
     pthread_join(w, NULL);
     pthread_join(r, NULL);
     print_message("%llu copies, %llu kept the previous copy (overtaken), %llu torn\n",

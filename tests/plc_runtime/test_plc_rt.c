@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -284,14 +285,20 @@ static void test_rt_cycles_kept_from_starting(void **state)
 
 static volatile uint64_t fast_cycles;
 static uint64_t during_burn;
-static void fast_cyclic(PlcContext *ctx, void *u) { (void)ctx; (void)u; fast_cycles++; }
+/* Atomic: class #2 reads the count while class #1 adds to it. */
+static void fast_cyclic(PlcContext *ctx, void *u)
+{
+    (void)ctx;
+    (void)u;
+    __atomic_add_fetch(&fast_cycles, 1, __ATOMIC_RELAXED);
+}
 static void slow_cyclic(PlcContext *ctx, void *u)
 {
     (void)ctx;
     (void)u;
-    uint64_t before = fast_cycles;
+    uint64_t before = __atomic_load_n(&fast_cycles, __ATOMIC_RELAXED);
     plc_burn_cpu_ns(60 * MS);
-    during_burn = fast_cycles - before;
+    during_burn = __atomic_load_n(&fast_cycles, __ATOMIC_RELAXED) - before;
 }
 
 static void test_rt_preemption(void **state)
@@ -331,7 +338,7 @@ static void *raise_stop_after_100ms(void *arg)
     (void)arg;
     struct timespec ts = {0, 100000000L};
     nanosleep(&ts, NULL);
-    stop_flag = 1;
+    __atomic_store_n(&stop_flag, 1, __ATOMIC_RELEASE); /* from a thread, not a handler */
     return NULL;
 }
 
@@ -376,6 +383,28 @@ static int drop_capabilities(uint32_t mask)
     return syscall(SYS_capset, &hdr, data) == 0 ? 0 : -1;
 }
 
+static int rights_dropped; /* set in the child by drop_realtime_rights */
+
+/* ASan, LSan and TSan replace mlockall by a no-op that reports success (locking their
+ * terabytes of shadow memory could hang the kernel), so under them the child below would
+ * see its memory "locked". In those builds the runtime's call binds to this program's own
+ * mlockall instead: the sanitizers' no-op as long as the rights are there, and the real
+ * system call once the child has dropped them, which the kernel then refuses at once
+ * (no CAP_IPC_LOCK and RLIMIT_MEMLOCK below the process size) before it touches a page. */
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define PLC_TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define PLC_TEST_SANITIZED 1
+#endif
+#endif
+#ifdef PLC_TEST_SANITIZED
+int mlockall(int flags)
+{
+    return rights_dropped ? (int)syscall(SYS_mlockall, flags) : 0;
+}
+#endif
+
 /* In a child: no CAP_SYS_NICE / CAP_IPC_LOCK and no rlimits that would allow SCHED_FIFO or
  * mlockall without them, as for an ordinary user. 0 on success. */
 static int drop_realtime_rights(void)
@@ -384,6 +413,7 @@ static int drop_realtime_rights(void)
     if (drop_capabilities((1u << CAP_SYS_NICE) | (1u << CAP_IPC_LOCK)) != 0 ||
         setrlimit(RLIMIT_RTPRIO, &none) != 0 || setrlimit(RLIMIT_MEMLOCK, &small) != 0)
         return -1;
+    rights_dropped = 1;
     return 0;
 }
 

@@ -1,0 +1,1 @@
+# fuzz.mk -- placeholder, filled in below

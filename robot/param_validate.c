@@ -7,6 +7,7 @@
 #include <string.h>
 #include "robot/kinematics.h"
 #include "robot/param_file.h"
+#include "robot/param_ranges.h"
 
 #define PV_PI 3.14159265358979323846
 
@@ -425,7 +426,7 @@ static int check_workspace(const RobotParameter *P, ParamError *err)
 
 int robot_param_validate(const RobotParameter *param, ParamError *err)
 {
-    if (check_fields(param, err) || check_orderings(param, err) ||
+    if (check_fields(param, err) || param_ranges_check(param, err) || check_orderings(param, err) ||
         check_geometry(param, err) || check_home(param, err) || check_workspace(param, err) ||
         check_shaft(param, err))
         return -1;

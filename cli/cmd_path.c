@@ -8,7 +8,9 @@
  * both end points must lie in the workspace and be reachable within the arm limits, and
  * so must every sampled point of the line between them. Refused: exit status 2 and one
  * line on stderr naming the point and the reason. */
+#include <errno.h>
 #include <stdio.h>
+#include <string.h>
 #include "cli/cli_common.h"
 #include "cli/delta_commands.h"
 #include "robot/kinematics.h"
@@ -84,10 +86,10 @@ static int print_move(const PathSegment *seg, double dt)
 
     path_sampler_init(&smp, seg, dt); /* accepted by the caller */
     printf("t,x,y,z,vx,vy,vz,ax,ay,az\n");
-    while (path_sampler_next(&smp, &s))
+    while (!ferror(stdout) && path_sampler_next(&smp, &s)) /* stop at a closed pipe */
         print_row(&s);
     if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "delta: path: writing the output failed\n");
+        fprintf(stderr, "delta: path: writing the output failed: %s\n", strerror(errno));
         return CLI_EXIT_FAILED;
     }
     return CLI_EXIT_OK;
@@ -101,6 +103,33 @@ static int check_positive(const char *name, double v, const char *text, const ch
     fprintf(stderr, "delta: %s: '%s' must be > 0 (%s)\n", name, text, what);
     cli_usage(usage);
     return CLI_EXIT_USAGE;
+}
+
+/* Before any computation: end points outside the workspace are a valid request without an
+ * answer (exit 2, as the full check below would say, but also for 1e100, whose move has too
+ * many cycles to sample), and a move of more than PATH_MAX_ROWS rows (a cycle time of
+ * 1e-9 s, an acceleration of 1e-12 m/s^2) is refused as bad arguments instead of being
+ * computed for hours: 10^6 rows are 400 s at the PLC's 0.4 ms. */
+#define PATH_MAX_ROWS 1e6
+
+static int check_request(const RobotParameter *P, const double in[8], const PathPtp *ptp)
+{
+    KinStatus st;
+    int i;
+    for (i = 0; i < 2; i++)
+        if ((st = kin_workspace_check(P, in + 3 * i)) != KIN_OK) {
+            char why[160];
+            snprintf(why, sizeof why, "%s (radius %g m, y in [%g, %g] m)", kin_status_str(st),
+                     P->WorkspaceRadius, P->WorkspaceYMin, P->WorkspaceYMax);
+            return refuse(i ? "end point" : "start point", in + 3 * i, why, 0);
+        }
+    if (ptp && !(ptp->tf / in[7] <= PATH_MAX_ROWS)) {
+        fprintf(stderr, "delta: path: the move takes %g s, %.3g rows at DT = %g s: more than "
+                "%.0f (a larger DT or ACC)\n", ptp->tf, ptp->tf / in[7], in[7], PATH_MAX_ROWS);
+        cli_usage(usage);
+        return CLI_EXIT_USAGE;
+    }
+    return CLI_EXIT_OK;
 }
 
 int cmd_path(int argc, char **argv)
@@ -117,10 +146,14 @@ int cmd_path(int argc, char **argv)
         (rc = cli_no_friction(&a, usage)) != 0 ||
         (rc = cli_numbers(&a, 8, in, names, usage)) != 0 ||
         (rc = check_positive("ACC", in[6], a.argv[6], "maximum acceleration, m/s^2")) ||
-        (rc = check_positive("DT", in[7], a.argv[7], "cycle time, s")))
+        (rc = check_positive("DT", in[7], a.argv[7], "cycle time, s")) ||
+        (rc = check_request(&a.param, in, NULL)))
         return rc;
     seg.kind = PATH_KIND_PTP;
-    if ((st = path_ptp_init(&seg.u.ptp, in, in + 3, in[6])) != PATH_OK ||
+    if ((st = path_ptp_init(&seg.u.ptp, in, in + 3, in[6])) == PATH_OK &&
+        (rc = check_request(&a.param, in, &seg.u.ptp)))
+        return rc;
+    if (st != PATH_OK ||
         (st = path_sampler_init(&smp, &seg, in[7])) != PATH_OK) {
         fprintf(stderr, "delta: path: %s\n", path_status_str(st));
         cli_usage(usage);

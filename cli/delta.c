@@ -1,5 +1,6 @@
 /* delta.c -- build/bin/delta, the engineers' command-line tool: kinematics, paths and
  * dynamics of the Delta robot on the same C code the PLC tasks run. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 #include "cli/cli_common.h"
@@ -32,6 +33,9 @@ static void usage(void)
 int main(int argc, char **argv)
 {
     size_t i;
+    /* A closed output pipe (`delta path ... | head -1`) makes writes fail with EPIPE, which
+     * the commands report (exit 2), instead of killing the tool (status 141). */
+    signal(SIGPIPE, SIG_IGN);
     if (argc < 2) {
         usage();
         return CLI_EXIT_USAGE;

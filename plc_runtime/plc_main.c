@@ -17,6 +17,9 @@
  * linked without it, the runtime has only the synthetic load programs of the configuration. */
 __attribute__((weak)) int plc_app_register(void) { return 0; }
 
+/* Longest --fault PROGRAM:EXTRA_US:K..L that plc_config_add_fault reads whole. */
+#define PLC_FAULT_SPEC_MAX 127
+
 static volatile sig_atomic_t stop_requested;
 static void on_signal(int sig) { (void)sig; stop_requested = 1; }
 
@@ -42,7 +45,9 @@ static void usage(FILE *f)
           "       plc check [--config FILE] [--stub-missing]\n"
           "       plc config          print the default task configuration (Figure 8.1)\n"
           "       plc programs        list the registered programs\n"
-          "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n",
+          "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n"
+          "SIGINT, SIGTERM, SIGHUP and SIGPIPE end a run as its limit would: exit functions,\n"
+          "profile, status 0 or 2\n",
           f);
 }
 
@@ -72,10 +77,12 @@ static int parse_limit(Options *o, const char *a, const char *v)
     int64_t ns;
     if (end != v && *end == '\0' && s > 0 && s * 1e9 <= (double)PLC_DURATION_MAX_NS)
         o->duration_ns = (int64_t)(s * 1e9 + 0.5);
-    else if (plc_parse_duration(v, &ns) == 0 && ns > 0)
+    else if (plc_parse_duration(v, &ns) == 0 && strtod(v, NULL) > 0)
         o->duration_ns = ns;
     else
         return bad("--duration: '%s' is not a positive number of seconds (at most 10000000)", v);
+    if (o->duration_ns <= 0) /* 0 would mean no limit: a run that never ends */
+        return bad("--duration: '%s' rounds to 0 ns (the shortest run is 1 ns)", v);
     return 0;
 }
 
@@ -97,6 +104,8 @@ static int parse_valued(Options *o, const char *a, const char *v)
     } else if (strcmp(a, "--fault") == 0) {
         if (o->nfaults >= PLC_MAX_FAULTS)
             return bad("too many --fault options%s", "");
+        if (strlen(v) > PLC_FAULT_SPEC_MAX) /* cut, it would name another fault */
+            return bad("--fault '%.40s...' is longer than 127 characters", v);
         o->faults[o->nfaults++] = v;
     } else if (strcmp(a, "--reaction") == 0) {
         if (plc_parse_reaction(v, &o->reaction) != 0)
@@ -254,6 +263,8 @@ static int run_timeline(const Options *o, PlcRuntime *rt, PlcTrace *tp, double *
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);  /* the terminal or the session went away */
+    sigaction(SIGPIPE, &sa, NULL); /* the output pipe closed: writes fail with EPIPE instead */
     PlcRunLimits lim = {o->cycles, o->duration_ns, &stop_requested};
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);

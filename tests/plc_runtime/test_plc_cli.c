@@ -269,6 +269,83 @@ static void test_make_install(void **state)
     assert_int_equal(system("rm -rf /tmp/plc_inst"), 0);
 }
 
+
+/* --- issue 10: bad values refused, every stop signal handled -------------------------- */
+
+/* run() under `timeout 20`: a hang becomes a failure (status 124), not a stuck test. */
+static int run_timeout(const char *args)
+{
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "timeout 20 %s %s 2>&1", plc, args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(out, 1, sizeof out - 1, p);
+    out[n] = '\0';
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* A duration that rounds to 0 ns meant "no limit": the run never ended. */
+static void test_duration_rounding_to_zero_refused(void **state)
+{
+    (void)state;
+    assert_int_equal(run_timeout("run --stub-missing --emulate x20cp1486 --duration 1e-10"), 1);
+    expect_out("--duration: '1e-10' rounds to 0 ns");
+    assert_int_equal(run("run --stub-missing --emulate x20cp1486 --duration '0.4 ns'"), 1);
+    expect_out("--duration: '0.4 ns' rounds to 0 ns");
+}
+
+/* 128 characters whose first 127 are another valid fault (cycle 1 instead of 12). */
+static void test_long_fault_refused(void **state)
+{
+    (void)state;
+    char args[512], spec[160] = "Main1:5:";
+    size_t n = strlen(spec);
+    memset(spec + n, '0', 118);
+    strcpy(spec + n + 118, "12");
+    assert_int_equal(strlen(spec), 128);
+    snprintf(args, sizeof args, "run --stub-missing --emulate x20cp1486 --cycles 20 --fault %s",
+             spec);
+    assert_int_equal(run(args), 1);
+    expect_out("--fault 'Main1:5:000");
+    expect_out("is longer than 127 characters");
+}
+
+static void test_sighup_stops_cleanly(void **state)
+{
+    (void)state;
+    stop_by_signal(SIGHUP);
+}
+
+/* stdout a pipe whose reader is gone before the first line (`plc run ... | head -1` once
+ * head has left): the run ends normally (not status 141), the exit functions ran before the
+ * profile is printed and the --profile file is written whole. */
+static void test_closed_stdout_pipe(void **state)
+{
+    (void)state;
+    int fd[2];
+    assert_int_equal(pipe(fd), 0);
+    close(fd[0]);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        dup2(fd[1], STDOUT_FILENO);
+        freopen("/tmp/plc_cli_pipe_err.txt", "w", stderr);
+        execl(plc, plc, "run", "--config", "plc_runtime/examples/load.cfg", "--emulate",
+              "x20cp1486", "--duration", "1", "--profile", "/tmp/plc_cli_pipe.json", (char *)NULL);
+        _exit(127);
+    }
+    close(fd[1]);
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st)); /* not killed by SIGPIPE */
+    assert_int_equal(WEXITSTATUS(st), 0);
+    slurp("/tmp/plc_cli_pipe.json");
+    expect_out("\"class\":1,\"cycle_us\":400.000,\"tolerance_us\":400.000,\"cycles\":2500,");
+    remove("/tmp/plc_cli_pipe.json");
+    remove("/tmp/plc_cli_pipe_err.txt");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -281,6 +358,10 @@ int main(void)
         cmocka_unit_test(test_ctrl_c_stops_cleanly),
         cmocka_unit_test(test_realtime_trace),
         cmocka_unit_test(test_make_install),
+        cmocka_unit_test(test_duration_rounding_to_zero_refused),
+        cmocka_unit_test(test_long_fault_refused),
+        cmocka_unit_test(test_sighup_stops_cleanly),
+        cmocka_unit_test(test_closed_stdout_pipe),
     };
     plc_rt_lock(); /* it runs plc in real time too */
     return cmocka_run_group_tests(tests, setup, NULL);

@@ -1,0 +1,31 @@
+/* fuzz_harness.h -- the fuzz targets of the project's parsers, one entry per parser, each
+ * taking any bytes and abort()ing when an invariant breaks (a crash or a sanitizer report is
+ * a finding too). Built two ways (tests/fuzz/fuzz.mk): into libFuzzer programs for `make
+ * fuzz`, and into tests/fuzz/test_fuzz_replay, which replays the committed corpus in `make
+ * test`. */
+#ifndef FUZZ_HARNESS_H
+#define FUZZ_HARNESS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* The parameter file (robot/param_file.h): a file with these bytes loaded over the
+ * defaults is either refused, leaving the set untouched, or gives a valid finite set. */
+int fuzz_param_file(const uint8_t *data, size_t size);
+
+/* The task configuration (plc_runtime/plc_config.h): refused with a message, or parsed
+ * into a configuration that plc_config_write writes back into a text that parses again
+ * to the same table. */
+int fuzz_task_config(const uint8_t *data, size_t size);
+
+/* The numeric command-line arguments: delta's cli_numbers (one argument per line) and the
+ * runtime's plc_parse_duration: refused, or a finite number / a duration within
+ * [0, PLC_DURATION_MAX_NS]. */
+int fuzz_cli_numbers(const uint8_t *data, size_t size);
+
+#define FUZZ_CHECK(cond) ((cond) ? (void)0 : fuzz_fail(#cond, __FILE__, __LINE__))
+void fuzz_fail(const char *what, const char *file, int line);
+/* Where fuzz_fail reports (stderr; the replay silences the parsers' own messages). */
+extern int fuzz_report_fd;
+
+#endif

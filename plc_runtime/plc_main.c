@@ -7,7 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
+#include "plc_runtime/plc_doctor.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
@@ -45,6 +47,8 @@ static void usage(FILE *f)
           "       plc check [--config FILE] [--stub-missing]\n"
           "       plc config          print the default task configuration (Figure 8.1)\n"
           "       plc programs        list the registered programs\n"
+          "       plc doctor [--json] [--seconds S] [--cpu N] [--root DIR]\n"
+          "                           real-time readiness of this machine (exit 0 ready, 3 not)\n"
           "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n"
           "SIGINT, SIGTERM, SIGHUP and SIGPIPE end a run as its limit would: exit functions,\n"
           "profile, status 0 or 2\n",
@@ -271,6 +275,12 @@ static int run_timeline(const Options *o, PlcRuntime *rt, PlcTrace *tp, double *
     *wall_s = 0;
     if (!o->emulate) {
         PlcRtReport rep;
+        PlcDoctorReport doc;
+        char why[256];
+        plc_doctor_check("/", rt->cfg.cpu >= 0 ? rt->cfg.cpu : 0, &doc);
+        plc_doctor_summary(&doc, why, sizeof why);
+        if (!o->quiet && why[0])
+            fprintf(stderr, "plc: warning: not real-time ready (%s): see `plc doctor`\n", why);
         int rc = plc_rt_run(rt, &lim, tp, &rep);
         if (!o->quiet)
             fprintf(stderr, "plc: real-time mode: %s, memory %s\n",
@@ -326,6 +336,45 @@ static int cmd_run(const Options *o)
     return status;
 }
 
+/* plc doctor [--json] [--seconds S] [--cpu N] [--root DIR]: the readiness checks and a
+ * latency run of S seconds (default 2, 0: none) at 0.4 ms on the PLC CPU. */
+static int cmd_doctor(int argc, char **argv)
+{
+    const char *root = "/";
+    int json = 0, cpu = sysconf(_SC_NPROCESSORS_ONLN) > 1 ? 1 : 0;
+    double seconds = 2.0;
+    for (int i = 2; i < argc; i++) {
+        char *end;
+        if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+            continue;
+        }
+        if (i + 1 >= argc)
+            return bad("doctor: unknown option or missing value '%s'", argv[i]);
+        const char *v = argv[++i];
+        if (strcmp(argv[i - 1], "--root") == 0) {
+            root = v;
+        } else if (strcmp(argv[i - 1], "--seconds") == 0) {
+            seconds = strtod(v, &end);
+            if (end == v || *end || !(seconds >= 0 && seconds <= 3600))
+                return bad("doctor: --seconds '%s' is not a number of seconds in [0, 3600]", v);
+        } else if (strcmp(argv[i - 1], "--cpu") == 0) {
+            long c = strtol(v, &end, 10);
+            if (end == v || *end || c < 0 || c >= sysconf(_SC_NPROCESSORS_ONLN))
+                return bad("doctor: --cpu '%s' is not an online CPU", v);
+            cpu = (int)c;
+        } else {
+            return bad("doctor: unknown option '%s'", argv[i - 1]);
+        }
+    }
+    PlcDoctorReport r;
+    plc_doctor_check(root, cpu, &r);
+    if (seconds > 0 && plc_doctor_latency(cpu, seconds, 400000, &r) != 0)
+        fprintf(stderr, "plc: doctor: the latency run could not start a thread\n");
+    plc_doctor_print(stdout, &r, json);
+    return plc_doctor_ready(&r) ? PLC_DOCTOR_EXIT_READY : PLC_DOCTOR_EXIT_NOT_READY;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -352,6 +401,8 @@ int main(int argc, char **argv)
             printf("%s\n", plc_registry_at(i)->name);
         return 0;
     }
+    if (strcmp(cmd, "doctor") == 0)
+        return cmd_doctor(argc, argv);
     Options o;
     if (strcmp(cmd, "config") == 0 || strcmp(cmd, "programs") == 0)
         return bad("'%s' takes no options", cmd);

@@ -279,7 +279,7 @@ static int run_timeline(const Options *o, PlcRuntime *rt, PlcTrace *tp, double *
         char why[256];
         plc_doctor_check("/", rt->cfg.cpu >= 0 ? rt->cfg.cpu : 0, &doc);
         plc_doctor_summary(&doc, why, sizeof why);
-        if (!o->quiet && why[0])
+        if (why[0]) /* a warning: said under --quiet too, e.g. into the journal */
             fprintf(stderr, "plc: warning: not real-time ready (%s): see `plc doctor`\n", why);
         int rc = plc_rt_run(rt, &lim, tp, &rep);
         if (!o->quiet)

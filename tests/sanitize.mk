@@ -4,8 +4,9 @@
 # finding stops its program (-fno-sanitize-recover=all, halt_on_error), so it fails the run.
 SAN_BUILD_ASAN = $(BUILD)-asan
 SAN_BUILD_TSAN = $(BUILD)-tsan
-# -O1: the sanitizers' usual level (fast enough, frame pointers for the reports).
-SAN_ASAN_CFLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined \
+# -O1: the sanitizers' usual level (fast enough, frame pointers for the reports). GCC leaves
+# float-cast-overflow (a double too large for its integer) out of "undefined": named here.
+SAN_ASAN_CFLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,float-cast-overflow \
                   -fno-sanitize-recover=all
 SAN_TSAN_CFLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=thread -fno-sanitize-recover=all \
                   -Wno-error=tsan

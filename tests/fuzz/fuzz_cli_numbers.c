@@ -37,8 +37,14 @@ int fuzz_cli_numbers(const uint8_t *data, size_t size)
             FUZZ_CHECK(isfinite(v[i]));
     for (int i = 0; i < argc; i++) {
         int64_t ns = -1;
-        if (plc_parse_duration(argv[i], &ns) == 0)
-            FUZZ_CHECK(ns >= 0 && ns <= PLC_DURATION_MAX_NS);
+        if (plc_parse_duration(argv[i], &ns) != 0)
+            continue;
+        FUZZ_CHECK(ns >= 0 && ns <= PLC_DURATION_MAX_NS);
+        /* The configuration writer's form of it reads back exactly. */
+        char buf[64];
+        int64_t back = -1;
+        FUZZ_CHECK(plc_parse_duration(plc_format_duration(ns, buf, sizeof buf), &back) == 0);
+        FUZZ_CHECK(back == ns);
     }
     free(text);
     return 0;

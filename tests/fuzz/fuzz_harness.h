@@ -14,13 +14,13 @@
 int fuzz_param_file(const uint8_t *data, size_t size);
 
 /* The task configuration (plc_runtime/plc_config.h): refused with a message, or parsed
- * into a configuration that plc_config_write writes back into a text that parses again
- * to the same table. */
+ * into a configuration that plc_config_write writes as a text that parses again and is
+ * written again byte for byte the same. */
 int fuzz_task_config(const uint8_t *data, size_t size);
 
 /* The numeric command-line arguments: delta's cli_numbers (one argument per line) and the
  * runtime's plc_parse_duration: refused, or a finite number / a duration within
- * [0, PLC_DURATION_MAX_NS]. */
+ * [0, PLC_DURATION_MAX_NS] whose plc_format_duration text reads back to it exactly. */
 int fuzz_cli_numbers(const uint8_t *data, size_t size);
 
 #define FUZZ_CHECK(cond) ((cond) ? (void)0 : fuzz_fail(#cond, __FILE__, __LINE__))

@@ -8,23 +8,21 @@
 
 static PlcConfig cfg, again; /* large: not on the stack */
 
-/* The class table of both: what a round trip through the file format must keep. */
-static int same_table(const PlcConfig *a, const PlcConfig *b)
+/* cfg in the file format, as a malloc'd string. */
+static char *written(const PlcConfig *c)
 {
-    if (a->tick_ns != b->tick_ns || a->nprograms != b->nprograms)
-        return 0;
-    for (int c = 0; c < PLC_CLASS_COUNT; c++)
-        if (a->cls[c].defined != b->cls[c].defined || a->cls[c].cycle_ns != b->cls[c].cycle_ns ||
-            a->cls[c].tolerance_ns != b->cls[c].tolerance_ns ||
-            a->cls[c].nprograms != b->cls[c].nprograms)
-            return 0;
-    return 1;
+    char *out = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&out, &len);
+    FUZZ_CHECK(f != NULL);
+    plc_config_write(f, c);
+    FUZZ_CHECK(fclose(f) == 0);
+    return out;
 }
 
 int fuzz_task_config(const uint8_t *data, size_t size)
 {
-    char err[PLC_ERR_MAX + 64], *text = malloc(size + 1), *out = NULL;
-    size_t outlen = 0;
+    char err[PLC_ERR_MAX + 64], *text = malloc(size + 1);
     if (!text)
         return 0;
     memcpy(text, data, size);
@@ -35,15 +33,16 @@ int fuzz_task_config(const uint8_t *data, size_t size)
         free(text);
         return 0;
     }
-    FILE *f = open_memstream(&out, &outlen);
-    FUZZ_CHECK(f != NULL);
-    plc_config_write(f, &cfg);
-    FUZZ_CHECK(fclose(f) == 0);
-    if (plc_config_parse_string(&again, out, "written.cfg", err, sizeof err) != 0) {
+    /* What is accepted is written so that it reads back as the same configuration: the
+     * text written from the re-read one is byte for byte the first text written. */
+    char *out = written(&cfg);
+    if (plc_config_parse_string(&again, out, "fuzz.cfg", err, sizeof err) != 0) {
         fprintf(stderr, "fuzz: written configuration refused: %s\n%s", err, out);
         FUZZ_CHECK(!"the written configuration reads back");
     }
-    FUZZ_CHECK(same_table(&cfg, &again));
+    char *out2 = written(&again);
+    FUZZ_CHECK(strcmp(out, out2) == 0);
+    free(out2);
     free(out);
     free(text);
     return 0;

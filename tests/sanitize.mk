@@ -32,3 +32,8 @@ test-tsan: $(SETUP)
 	$(MAKE) --no-print-directory BUILD=$(SAN_BUILD_TSAN) CFLAGS="$(SAN_TSAN_CFLAGS)" \
 	    $(SAN_BUILD_TSAN)/bin/plc $(SAN_TSAN_TESTS:%=$(SAN_BUILD_TSAN)/%)
 	$(SAN_ENV) BUILD=$(SAN_BUILD_TSAN) ./tests/sanitize.sh $(SAN_TSAN_TESTS:%=$(SAN_BUILD_TSAN)/%)
+
+.PHONY: clean-sanitize
+clean: clean-sanitize
+clean-sanitize:
+	rm -rf $(SAN_BUILD_ASAN) $(SAN_BUILD_TSAN) $(FUZZ_BUILD)

@@ -14,8 +14,8 @@
 int fuzz_param_file(const uint8_t *data, size_t size);
 
 /* The task configuration (plc_runtime/plc_config.h): refused with a message, or parsed
- * into a configuration that plc_config_write writes as a text that parses again and is
- * written again byte for byte the same. */
+ * into a configuration that plc_config_write writes as a text that reads back as the same
+ * configuration, the writer's text a fixed point from the second write on. */
 int fuzz_task_config(const uint8_t *data, size_t size);
 
 /* The numeric command-line arguments: delta's cli_numbers (one argument per line) and the

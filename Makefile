@@ -48,6 +48,7 @@ include codegen/codegen.mk
 include tests/tests.mk
 include tests/bench/dynmodel.mk
 include mk/boundaries.mk
+include tests/sanitize.mk tests/fuzz/fuzz.mk
 
 .PHONY: binaries
 binaries: $(LIBS) $(BINS)

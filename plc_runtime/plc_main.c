@@ -8,8 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "plc_runtime/plc_app.h"
+#include "plc_runtime/plc_doctor.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
@@ -27,6 +29,9 @@ static const char *default_config(void)
     const char *env = getenv("PLC_CONFIG");
     return env && *env ? env : PLC_DEFAULT_CONFIG;
 }
+
+/* Longest --fault PROGRAM:EXTRA_US:K..L that plc_config_add_fault reads whole. */
+#define PLC_FAULT_SPEC_MAX 127
 
 static volatile sig_atomic_t stop_requested;
 static void on_signal(int sig) { (void)sig; stop_requested = 1; }
@@ -54,8 +59,12 @@ static void usage(FILE *f)
           "       plc vars [--config FILE] [--stub-missing]   the process variables after init\n"
           "       plc config          print the task table in force without --config\n"
           "       plc programs        list the registered programs\n"
+          "       plc doctor [--json] [--seconds S] [--cpu N] [--root DIR]\n"
+          "                           real-time readiness of this machine (exit 0 ready, 3 not)\n"
           "without --config: $PLC_CONFIG, else the application's table " PLC_DEFAULT_CONFIG "\n"
-          "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n",
+          "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n"
+          "SIGINT, SIGTERM, SIGHUP and SIGPIPE end a run as its limit would: exit functions,\n"
+          "profile, status 0 or 2\n",
           f);
 }
 
@@ -85,10 +94,12 @@ static int parse_limit(Options *o, const char *a, const char *v)
     int64_t ns;
     if (end != v && *end == '\0' && s > 0 && s * 1e9 <= (double)PLC_DURATION_MAX_NS)
         o->duration_ns = (int64_t)(s * 1e9 + 0.5);
-    else if (plc_parse_duration(v, &ns) == 0 && ns > 0)
+    else if (plc_parse_duration(v, &ns) == 0 && strtod(v, NULL) > 0)
         o->duration_ns = ns;
     else
         return bad("--duration: '%s' is not a positive number of seconds (at most 10000000)", v);
+    if (o->duration_ns <= 0) /* 0 would mean no limit: a run that never ends */
+        return bad("--duration: '%s' rounds to 0 ns (the shortest run is 1 ns)", v);
     return 0;
 }
 
@@ -112,6 +123,8 @@ static int parse_valued(Options *o, const char *a, const char *v)
     } else if (strcmp(a, "--fault") == 0) {
         if (o->nfaults >= PLC_MAX_FAULTS)
             return bad("too many --fault options%s", "");
+        if (strlen(v) > PLC_FAULT_SPEC_MAX) /* cut, it would name another fault */
+            return bad("--fault '%.40s...' is longer than 127 characters", v);
         o->faults[o->nfaults++] = v;
     } else if (strcmp(a, "--reaction") == 0) {
         if (plc_parse_reaction(v, &o->reaction) != 0)
@@ -302,12 +315,20 @@ static int run_timeline(const Options *o, PlcRuntime *rt, PlcTrace *tp, double *
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);  /* the terminal or the session went away */
+    sigaction(SIGPIPE, &sa, NULL); /* the output pipe closed: writes fail with EPIPE instead */
     PlcRunLimits lim = {o->cycles, o->duration_ns, &stop_requested};
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
     *wall_s = 0;
     if (!o->emulate) {
         PlcRtReport rep;
+        PlcDoctorReport doc;
+        char why[256];
+        plc_doctor_check("/", rt->cfg.cpu >= 0 ? rt->cfg.cpu : 0, &doc);
+        plc_doctor_summary(&doc, why, sizeof why);
+        if (why[0]) /* a warning: said under --quiet too, e.g. into the journal */
+            fprintf(stderr, "plc: warning: not real-time ready (%s): see `plc doctor`\n", why);
         int rc = plc_rt_run(rt, &lim, tp, &rep);
         if (!o->quiet)
             fprintf(stderr, "plc: real-time mode: %s, memory %s\n",
@@ -365,6 +386,45 @@ static int cmd_run(const Options *o)
     return status;
 }
 
+/* plc doctor [--json] [--seconds S] [--cpu N] [--root DIR]: the readiness checks and a
+ * latency run of S seconds (default 2, 0: none) at 0.4 ms on the PLC CPU. */
+static int cmd_doctor(int argc, char **argv)
+{
+    const char *root = "/";
+    int json = 0, cpu = sysconf(_SC_NPROCESSORS_ONLN) > 1 ? 1 : 0;
+    double seconds = 2.0;
+    for (int i = 2; i < argc; i++) {
+        char *end;
+        if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+            continue;
+        }
+        if (i + 1 >= argc)
+            return bad("doctor: unknown option or missing value '%s'", argv[i]);
+        const char *v = argv[++i];
+        if (strcmp(argv[i - 1], "--root") == 0) {
+            root = v;
+        } else if (strcmp(argv[i - 1], "--seconds") == 0) {
+            seconds = strtod(v, &end);
+            if (end == v || *end || !(seconds >= 0 && seconds <= 3600))
+                return bad("doctor: --seconds '%s' is not a number of seconds in [0, 3600]", v);
+        } else if (strcmp(argv[i - 1], "--cpu") == 0) {
+            long c = strtol(v, &end, 10);
+            if (end == v || *end || c < 0 || c >= sysconf(_SC_NPROCESSORS_ONLN))
+                return bad("doctor: --cpu '%s' is not an online CPU", v);
+            cpu = (int)c;
+        } else {
+            return bad("doctor: unknown option '%s'", argv[i - 1]);
+        }
+    }
+    PlcDoctorReport r;
+    plc_doctor_check(root, cpu, &r);
+    if (seconds > 0 && plc_doctor_latency(cpu, seconds, 400000, &r) != 0)
+        fprintf(stderr, "plc: doctor: the latency run could not start a thread\n");
+    plc_doctor_print(stdout, &r, json);
+    return plc_doctor_ready(&r) ? PLC_DOCTOR_EXIT_READY : PLC_DOCTOR_EXIT_NOT_READY;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -392,6 +452,8 @@ int main(int argc, char **argv)
             printf("%s\n", plc_registry_at(i)->name);
         return 0;
     }
+    if (strcmp(cmd, "doctor") == 0)
+        return cmd_doctor(argc, argv);
     Options o;
     if (strcmp(cmd, "config") == 0 || strcmp(cmd, "programs") == 0)
         return bad("'%s' takes no options", cmd);

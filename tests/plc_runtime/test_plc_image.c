@@ -133,7 +133,7 @@ static int writer_init(PlcContext *ctx, void *u)
     return pv_axis >= 0 && pv_q >= 0 ? 0 : -1;
 }
 
-static volatile int stop;
+static int stop; /* set by the main thread, read by both workers: atomic (TSan) */
 static uint64_t torn, reads, writes;
 static int64_t latest_seen;
 
@@ -145,7 +145,7 @@ static void *writer_class(void *arg)
     double *q;
     assert_int_equal(plc_pv_edit(ctx, pv_axis, &AXIS_TYPE, (void **)&a), PLC_OK);
     assert_int_equal(plc_pv_edit(ctx, pv_q, &Q_TYPE, (void **)&q), PLC_OK);
-    for (uint64_t k = 1; !stop; k++) {
+    for (uint64_t k = 1; !__atomic_load_n(&stop, __ATOMIC_ACQUIRE); k++) {
         a->position = a->velocity = (double)k;
         a->count = (int64_t)k;
         a->state = (int32_t)k;
@@ -184,7 +184,7 @@ static void *reader_class(void *arg)
     assert_int_equal(plc_pv_view(ctx, pv_axis, &AXIS_TYPE, (const void **)&a), PLC_OK);
     assert_int_equal(plc_pv_view(ctx, pv_q, &Q_TYPE, (const void **)&q), PLC_OK);
     int64_t last = 0;
-    for (uint64_t cycle = 1; !stop; cycle++) {
+    for (uint64_t cycle = 1; !__atomic_load_n(&stop, __ATOMIC_ACQUIRE); cycle++) {
         plc_class_begin(rt, 0, cycle, 0); /* class #1's latch at its cycle start */
         reads++;
         if (!coherent(a, q) || a->count < last)
@@ -207,7 +207,7 @@ static void test_struct_and_array_never_torn_on_two_cpus(void **state)
                                           "[class 2]\ncycle = 2 ms\ntolerance = 0 ms\n"
                                           "programs = Writer\n", 0, 0);
     pthread_t wt, rd;
-    stop = 0;
+    __atomic_store_n(&stop, 0, __ATOMIC_RELEASE);
     torn = reads = writes = 0;
     pthread_create(&wt, NULL, writer_class, rt);
     pthread_create(&rd, NULL, reader_class, rt);
@@ -215,7 +215,7 @@ static void test_struct_and_array_never_torn_on_two_cpus(void **state)
     pv_test_pin(rd, 0);
     struct timespec ts = {0, 500000000L};
     nanosleep(&ts, NULL);
-    stop = 1;
+    __atomic_store_n(&stop, 1, __ATOMIC_RELEASE);
     pthread_join(wt, NULL);
     pthread_join(rd, NULL);
     print_message("%llu publications, %llu latches, %llu kept the previous copy (overtaken), "

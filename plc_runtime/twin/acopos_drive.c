@@ -1,0 +1,278 @@
+/* acopos_drive.c -- one simulated ACOPOS drive: the cascade of thesis Figures 6.1-6.4 run sample
+ * by sample (position 400 us, speed 200 us, current 50 us), its limits and monitoring, the
+ * resolver, the brake and the switch-on / fault state machine (acopos_drive.h says what and why).
+ * Bounded work per sample, no heap, no I/O. */
+#include <math.h>
+#include <string.h>
+#include "plc_runtime/twin/acopos_drive.h"
+
+#define TS_CURRENT (ACOPOS_CURRENT_SAMPLE_NS * 1e-9)
+#define TS_SPEED (ACOPOS_SPEED_SAMPLE_NS * 1e-9)
+#define TS_POSITION (ACOPOS_POSITION_SAMPLE_NS * 1e-9)
+#define TWO_PI 6.283185307179586
+
+static double clampd(double x, double lim, int *clipped)
+{
+    if (x > lim) {
+        *clipped = 1;
+        return lim;
+    }
+    if (x < -lim) {
+        *clipped = 1;
+        return -lim;
+    }
+    return x;
+}
+
+void acopos_init(AcoposDrive *d, const AcoposParams *p)
+{
+    double i_torque;
+    memset(d, 0, sizeof *d);
+    d->p = *p;
+    i_torque = p->torque_constant > 0 ? p->torque_max / p->torque_constant : 0;
+    d->i_lim = i_torque < p->current_max ? i_torque : p->current_max;
+    /* Exact discretisation of the lag with i_ref held over the sample. */
+    d->i_coeff = p->current_tau > 0 ? 1.0 - exp(-TS_CURRENT / p->current_tau) : 1.0;
+    d->v_coeff = 1.0 - exp(-TS_SPEED / ACOPOS_SPEED_FILTER_TAU);
+    d->quantum = p->resolver_counts >= 1 ? TWO_PI / p->resolver_counts : 0;
+    d->brake_samples = (uint32_t)ceil(p->brake_delay / TS_CURRENT - 1e-9);
+    d->fault = DRIVE_ERR_NONE;
+}
+
+static void latch_fault(AcoposDrive *d, int e)
+{
+    if (!d->fault)
+        d->fault = e;
+    d->enabled = 0;
+    d->switching_off = 0;
+    d->enable_blocked = 1;
+    d->i_ctrl = d->i_feed = d->i_act = 0;
+    if (e == DRIVE_ERR_ENCODER)
+        d->homed = 0;
+}
+
+void acopos_fault(AcoposDrive *d, DriveError e)
+{
+    if (e == DRIVE_ERR_NONE)
+        return;
+    latch_fault(d, (int)e);
+    d->cause_samples = ACOPOS_POSITION_DIV;
+}
+
+/* The resolver: a counter of quantum steps (floor, as an incremental count) plus the homing offset. */
+static double resolver(const AcoposDrive *d, double theta)
+{
+    if (d->quantum <= 0)
+        return theta + d->offset;
+    return floor(theta / d->quantum) * d->quantum + d->offset;
+}
+
+static void set_home(AcoposDrive *d, double theta, double home)
+{
+    double counted = resolver(d, theta) - d->offset;
+    double shift = home - (counted + d->offset);
+    d->offset = home - counted;
+    d->s_speed_prev += shift; /* the speed difference does not see the jump */
+    d->s_act = counted + d->offset;
+    d->homed = 1;
+}
+
+static void switch_on(AcoposDrive *d, const DriveCommand *cmd)
+{
+    d->enabled = 1;
+    d->switching_off = 0;
+    d->s_set = d->s_set_prev = isfinite(cmd->s_set) ? cmd->s_set : d->s_act;
+    d->v_feed = d->a_feed = 0;
+    d->pos_int = d->speed_int = 0;
+    d->i_ctrl = d->i_feed = 0;
+    d->v_set = 0;
+}
+
+/* ENABLE, FAULT_RESET, SET_HOME and the switch-off sequence, once per sample. */
+static void state_machine(AcoposDrive *d, const DriveCommand *cmd, double theta)
+{
+    uint32_t rise = cmd->control & ~d->control_prev;
+    int enable = (cmd->control & DRIVE_CTRL_ENABLE) != 0;
+
+    if ((rise & DRIVE_CTRL_FAULT_RESET) && d->fault && d->cause_samples == 0 && !d->input_bad &&
+        fabs(d->v_act) <= d->p.speed_max)
+        d->fault = DRIVE_ERR_NONE;
+    if ((rise & DRIVE_CTRL_SET_HOME) && !d->input_bad) {
+        double before = d->s_act;
+        set_home(d, theta, cmd->home_position);
+        if (d->enabled) { /* the loops' memories move with the counter */
+            d->s_set_prev = isfinite(cmd->s_set) ? cmd->s_set : d->s_set_prev + (d->s_act - before);
+            d->s_set = d->s_set_prev;
+        }
+    }
+    if (!enable)
+        d->enable_blocked = 0;
+    if (enable && !d->fault && !d->enable_blocked) {
+        if (!d->enabled)
+            switch_on(d, cmd);
+        else if (d->switching_off) {
+            d->switching_off = 0;
+            d->s_set_prev = isfinite(cmd->s_set) ? cmd->s_set : d->s_set;
+        }
+    } else if (d->enabled && !d->fault) {
+        if (d->brake_open)
+            d->switching_off = 1; /* hold until the brake has closed */
+        else {
+            d->enabled = 0;
+            d->switching_off = 0;
+        }
+    }
+    d->control_prev = cmd->control;
+}
+
+/* The brake follows its command brake_delay later; a change of mind restarts the count. */
+static void brake(AcoposDrive *d, const DriveCommand *cmd)
+{
+    int want_open = d->enabled && !d->switching_off && (cmd->control & DRIVE_CTRL_BRAKE_RELEASE);
+    if (want_open == d->brake_open) {
+        d->brake_count = 0;
+        return;
+    }
+    if (++d->brake_count >= d->brake_samples) {
+        d->brake_open = want_open;
+        d->brake_count = 0;
+        if (!d->brake_open && d->switching_off) { /* closed: now the controller may go off */
+            d->enabled = 0;
+            d->switching_off = 0;
+            d->i_ctrl = d->i_feed = 0;
+        }
+    }
+}
+
+/* Position controller and feed-forward of Figs. 6.2 and 6.4, every 400 us. */
+static void position_loop(AcoposDrive *d, const DriveCommand *cmd)
+{
+    const AcoposParams *p = &d->p;
+    double s_set = d->s_set, v_feed, e, v;
+    int clamped = 0;
+
+    if (!d->switching_off && isfinite(cmd->s_set))
+        s_set = cmd->s_set; /* switching off, or a bad value: hold the last set position */
+    if (isfinite(cmd->torque_load) && !d->switching_off)
+        d->torque_load = cmd->torque_load;
+    v_feed = (s_set - d->s_set_prev) / TS_POSITION;
+    d->a_feed = (v_feed - d->v_feed) / TS_POSITION;
+    d->v_feed = v_feed;
+    d->s_set_prev = d->s_set = s_set;
+
+    e = s_set - d->s_act;
+    d->lag_error = e;
+    if (fabs(e) > p->lag_limit) {
+        latch_fault(d, DRIVE_ERR_LAG);
+        return;
+    }
+    v = p->pos_kv * (e + d->pos_int) + v_feed;
+    v = clampd(v, p->speed_max, &clamped);
+    if (p->pos_tn > 0 && !clamped) /* conditional integration: no wind-up at the speed limit */
+        d->pos_int += e * TS_POSITION / p->pos_tn;
+    d->v_set = v;
+    d->clamp_mask |= (uint32_t)clamped;
+
+    d->torque_feed = d->torque_load + p->ff_kv_torque * v_feed + p->ff_inertia * d->a_feed +
+                     (v_feed > 0 ? p->ff_torque_pos : v_feed < 0 ? p->ff_torque_neg : 0.0);
+    d->i_feed = d->torque_feed / p->torque_constant;
+}
+
+/* Speed measurement (always) and the PI speed controller of Fig. 6.3, every 200 us. */
+static void speed_loop(AcoposDrive *d, int control)
+{
+    const AcoposParams *p = &d->p;
+    double v_raw = (d->s_act - d->s_speed_prev) / TS_SPEED, e, i;
+    d->s_speed_prev = d->s_act;
+    d->v_act += d->v_coeff * (v_raw - d->v_act);
+    if (fabs(d->v_act) > ACOPOS_OVERSPEED_FACTOR * p->speed_max) {
+        latch_fault(d, DRIVE_ERR_OVERSPEED);
+        return;
+    }
+    if (!control)
+        return;
+    e = d->v_set - d->v_act;
+    i = p->speed_kv * (e + d->speed_int);
+    /* Anti-wind-up: integrate only while the output (with the feed-forward) is inside the limit
+     * or the error pulls it back in. */
+    if (p->speed_tn > 0) {
+        double total = i + d->i_feed;
+        if (fabs(total) < d->i_lim || (total > 0) != (e > 0))
+            d->speed_int += e * TS_SPEED / p->speed_tn;
+    }
+    d->i_ctrl = i;
+}
+
+double acopos_sample(AcoposDrive *d, const DriveCommand *cmd, double theta_m_true, double omega_m_true,
+                     int *brake_closed)
+{
+    int position_sample = d->k == 0, speed_sample = d->k % ACOPOS_SPEED_DIV == 0;
+    int torque_mode = cmd->mode == DRIVE_MODE_TORQUE, clipped = 0;
+    double i_ref = 0;
+
+    d->limit_mask = (d->limit_mask << 1) & 0xFFu;
+    d->clamp_mask = (d->clamp_mask << 1) & 0xFFu;
+    if (d->cause_samples > 0)
+        d->cause_samples--;
+    d->input_bad = !isfinite(theta_m_true) || !isfinite(omega_m_true);
+    if (d->input_bad)
+        latch_fault(d, DRIVE_ERR_ENCODER);
+    else
+        d->s_act = resolver(d, theta_m_true);
+
+    state_machine(d, cmd, theta_m_true);
+    brake(d, cmd);
+    if (d->enabled && torque_mode) {
+        d->lag_error = 0; /* no position control: nothing to monitor */
+        d->v_feed = d->a_feed = 0;
+        d->pos_int = d->speed_int = d->i_ctrl = 0;
+        d->v_set = 0;
+        if (isfinite(cmd->torque_load))
+            d->torque_load = cmd->torque_load;
+        d->torque_feed = d->torque_load;
+        d->i_feed = d->torque_load / d->p.torque_constant;
+        d->s_set = d->s_set_prev = d->s_act; /* position mode resumes from here */
+    } else if (d->enabled && position_sample) {
+        position_loop(d, cmd);
+    }
+    if (speed_sample && !d->input_bad)
+        speed_loop(d, d->enabled && !torque_mode);
+
+    if (d->enabled) {
+        i_ref = clampd(d->i_ctrl + d->i_feed, d->i_lim, &clipped);
+        d->i_act += d->i_coeff * (i_ref - d->i_act);
+    } else {
+        d->i_act = 0; /* power stage off */
+    }
+    d->limit_mask |= (uint32_t)clipped;
+    d->k = (d->k + 1) % ACOPOS_POSITION_DIV;
+    if (brake_closed)
+        *brake_closed = !d->brake_open;
+    return d->i_act;
+}
+
+void acopos_status(const AcoposDrive *d, DriveStatus *st)
+{
+    uint32_t s = 0;
+    if (!d->fault)
+        s |= DRIVE_ST_READY;
+    else
+        s |= DRIVE_ST_FAULT;
+    if (d->enabled)
+        s |= DRIVE_ST_ENABLED;
+    if (d->brake_open)
+        s |= DRIVE_ST_BRAKE_OPEN;
+    if (d->limit_mask)
+        s |= DRIVE_ST_TORQUE_LIMIT | DRIVE_ST_WARNING;
+    if (d->clamp_mask)
+        s |= DRIVE_ST_WARNING;
+    if (d->homed)
+        s |= DRIVE_ST_HOMED;
+    st->status = s;
+    st->error_id = d->fault;
+    st->s_act = d->s_act;
+    st->v_act = d->v_act;
+    st->torque_act = d->p.torque_constant * d->i_act;
+    st->lag_error = d->lag_error;
+    st->torque_feed = d->torque_feed;
+}

@@ -1,0 +1,143 @@
+/* acopos_drive.h -- one simulated B&R ACOPOS servo drive (thesis 2.3.2, chapter 6): the cascade
+ * of Figures 6.1-6.4 (position, speed and current loops, the feed-forward), its limits, lag-error
+ * monitoring, the resolver, the holding brake and the drive's state machine. Motor side, SI units.
+ *
+ * Discrete loops, each at its own sample time (a drive runs them on its own clock):
+ *   current loop   50 us  a first-order lag i' = (i_ref - i)/current_tau, exactly discretised,
+ *                         i_ref clipped to min(current_max, torque_max/torque_constant);
+ *   speed loop    200 us  PI: i_ctrl = speed_kv (e_v + (1/speed_tn) integral e_v), e_v = v_set - v_act,
+ *                         v_act = the resolver position differentiated over 200 us, then filtered
+ *                         by a first-order low pass of ACOPOS_SPEED_FILTER_TAU;
+ *   position loop 400 us  v_set = pos_kv (e + (1/pos_tn) integral e) + v_feed, e = s_set - s_act,
+ *                         clamped to +-speed_max; v_feed = d s_set/dt (backward difference, the
+ *                         speed feed-forward of Fig. 6.1), a_feed = d v_feed/dt;
+ *   feed-forward (Fig. 6.4, at 400 us) torque_feed = torque_load + ff_kv_torque v_feed + ff_inertia
+ *                         a_feed + (ff_torque_pos if v_feed > 0, ff_torque_neg if v_feed < 0), added
+ *                         after the speed controller as i_feed = torque_feed / torque_constant.
+ * Sample k (k = 0, 1, ... since acopos_init) runs the position loop when k % 8 == 0 and the speed
+ * loop when k % 4 == 0, in that order, before the current loop of the same sample: the twin calls
+ * acopos_sample first in each bus cycle with the frame just received, so s_set is taken at once.
+ *
+ * State machine (the drive, not PLCopen):
+ *   - READY while no fault is latched (the twin's power is always on);
+ *   - ENABLE (level) switches the controller on on its rising edge, or when it is high and the drive
+ *     has become ready again after a fault was reset *and* ENABLE was seen low in between (as a real
+ *     drive needs a new switch-on after a fault: a stale s_set never moves the axis);
+ *   - ENABLE low with the brake open: the controller holds the last set position until the brake has
+ *     closed (brake_delay), then switches off; with the brake closed it switches off at once;
+ *   - a fault (lag error, overspeed, an external one) switches the controller off at once (current 0)
+ *     and closes the brake, which holds after brake_delay;
+ *   - BRAKE_RELEASE opens the brake brake_delay after it is asked for, only while enabled;
+ *   - FAULT_RESET's rising edge clears the fault when its cause is gone: no external fault reported
+ *     in the last 8 samples (one bus cycle), finite resolver input, |v_act| <= speed_max;
+ *   - SET_HOME's rising edge offsets the position counter so that s_act = home_position (HOMED);
+ *     allowed while enabled: the loops' position memories move with it (no speed spike), and
+ *     the PLC sends the set position of the new frame in the same command. An encoder fault
+ *     clears HOMED (the reference is lost).
+ * Limits: a clipped current reference sets DRIVE_ST_TORQUE_LIMIT and DRIVE_ST_WARNING (for the
+ * bus cycle it happened in: the last 8 samples), a clamped set speed DRIVE_ST_WARNING: a brief
+ * saturation is a warning, as a drive reports it; only what follows from it (a lag error over
+ * lag_limit) is a fault. |v_act| > ACOPOS_OVERSPEED_FACTOR speed_max is the OVERSPEED fault.
+ * DRIVE_MODE_TORQUE: position and speed loops off, i_ref = torque_load / torque_constant (the
+ * torque-constant experiment of 9.1); limits, brake and monitoring other than the lag error stay.
+ *
+ * Bounded work per sample (no loop), no heap, no I/O: it runs inside the twin's bus cycle. */
+#ifndef ACOPOS_DRIVE_H
+#define ACOPOS_DRIVE_H
+
+#include <stdint.h>
+#include "common/drive_frame.h"
+
+typedef struct AcoposParams {         /* one axis: the ACOPOS parameter table (thesis 2.3.2), SI, motor side */
+    double torque_constant;           /* N m/A the drive assumes (motor data) */
+    double current_max;               /* A */
+    double current_tau;               /* s: the current loop as a first-order lag */
+    double pos_kv;                    /* 1/s: position controller P gain */
+    double pos_tn;                    /* s: its integral time (0: off) */
+    double speed_kv;                  /* A s/rad: speed controller P gain */
+    double speed_tn;                  /* s: its integral time (0: off) */
+    double speed_max;                 /* rad/s */
+    double torque_max;                /* N m */
+    double lag_limit;                 /* rad: lag-error stop limit */
+    double ff_kv_torque;              /* N m s/rad   (Fig. 6.4) */
+    double ff_inertia;                /* kg m^2      (Fig. 6.4) */
+    double ff_torque_pos, ff_torque_neg; /* N m     (Fig. 6.4) */
+    double resolver_counts;           /* counts per motor revolution */
+    double brake_delay;               /* s: brake opening/closing time */
+} AcoposParams;
+
+/* Sample times (documented constants): current loop 50 us, speed loop 200 us, position loop 400 us. */
+#define ACOPOS_CURRENT_SAMPLE_NS 50000
+#define ACOPOS_SPEED_SAMPLE_NS 200000
+#define ACOPOS_POSITION_SAMPLE_NS 400000
+#define ACOPOS_SPEED_DIV 4    /* current samples per speed sample */
+#define ACOPOS_POSITION_DIV 8 /* current samples per position sample = per bus cycle */
+/* s: the speed filter, a first-order low pass on the differentiated resolver position. One speed
+ * sample: it halves the quantisation noise of the 200 us difference (one count over 200 us is
+ * 0.48 rad/s at 65536 counts) at a phase cost the tuning of 9.5 includes (README, Tuning). */
+#define ACOPOS_SPEED_FILTER_TAU 200e-6
+/* The overspeed fault: the measured speed above this multiple of speed_max. The set speed is
+ * clamped at speed_max, so 20 % leaves room for the speed loop's overshoot on a move at the limit. */
+#define ACOPOS_OVERSPEED_FACTOR 1.2
+
+typedef struct AcoposDrive {          /* plain struct, no heap; fields are the drive's own */
+    AcoposParams p;
+    /* derived at init */
+    double i_lim;                     /* A: min(current_max, torque_max / torque_constant) */
+    double i_coeff;                   /* 1 - exp(-50 us / current_tau) */
+    double v_coeff;                   /* 1 - exp(-200 us / ACOPOS_SPEED_FILTER_TAU) */
+    double quantum;                   /* rad: 2 pi / resolver_counts */
+    uint32_t brake_samples;           /* brake_delay in current samples (rounded up) */
+    /* timing and the command's edges */
+    uint32_t k;                       /* sample index mod ACOPOS_POSITION_DIV */
+    uint32_t control_prev;
+    /* state machine */
+    int enabled;                      /* controller on */
+    int switching_off;                /* ENABLE dropped: holding until the brake has closed */
+    int enable_blocked;               /* after a fault: needs ENABLE low before it counts again */
+    int fault;                        /* DriveError latched, 0 = none */
+    uint32_t cause_samples;           /* samples left in which an external cause counts as present */
+    int input_bad;                    /* the last resolver input was not finite */
+    int homed;
+    /* resolver */
+    double offset;                    /* rad: s_act = counts * quantum + offset */
+    double s_act;                     /* rad */
+    double s_speed_prev;              /* rad: s_act at the previous speed sample */
+    double v_act;                     /* rad/s, filtered */
+    /* position loop and feed-forward */
+    double s_set;                     /* rad: the set position in use */
+    double s_set_prev;                /* rad: at the previous position sample */
+    double v_feed, a_feed;            /* rad/s, rad/s^2 */
+    double torque_load;               /* N m: the last valid torque_load received */
+    double pos_int;                   /* rad: the position integrator (integral e dt / pos_tn) */
+    double v_set;                     /* rad/s */
+    double lag_error;                 /* rad */
+    double torque_feed;               /* N m */
+    double i_feed;                    /* A */
+    /* speed loop */
+    double speed_int;                 /* rad/s: integral e_v dt / speed_tn */
+    double i_ctrl;                    /* A: speed controller output, held between its samples */
+    /* current loop */
+    double i_act;                     /* A */
+    uint32_t limit_mask;              /* bit j: current reference clipped j samples ago (8 bits) */
+    uint32_t clamp_mask;              /* bit j: set speed clamped j samples ago */
+    /* brake */
+    int brake_open;                   /* mechanically open */
+    uint32_t brake_count;             /* samples the brake has been asked to change */
+} AcoposDrive;
+
+void acopos_init(AcoposDrive *d, const AcoposParams *p);
+/* One current-loop sample (50 us): cmd as the drive has received it (after the bus delay), the plant's
+ * true motor angle and speed; returns the motor current [A] applied until the next sample (0 when
+ * disabled) and sets *brake_closed. omega_m_true is not used by the loops (the drive's only sensor is
+ * the resolver position, Fig. 6.1); a non-finite angle or speed is the resolver fault ENCODER. */
+double acopos_sample(AcoposDrive *d, const DriveCommand *cmd, double theta_m_true, double omega_m_true,
+                     int *brake_closed);
+void acopos_status(const AcoposDrive *d, DriveStatus *st);   /* what goes on the bus */
+/* External faults: end stop, encoder, plant. Latches e (the first fault stays in error_id) and
+ * switches the controller off at once; the cause counts as present for the next 8 samples, so the
+ * twin reports it every bus cycle while it lasts and FAULT_RESET clears it only once it has gone.
+ * DRIVE_ERR_NONE is ignored. */
+void acopos_fault(AcoposDrive *d, DriveError e);
+
+#endif

@@ -82,7 +82,7 @@ static void switch_on(AcoposDrive *d, const DriveCommand *cmd)
     d->enabled = 1;
     d->switching_off = 0;
     d->s_set = d->s_set_prev = isfinite(cmd->s_set) ? cmd->s_set : d->s_act;
-    d->v_feed = d->a_feed = 0;
+    d->v_feed = d->a_feed = d->v_ff = d->v_ff_f = d->v_pos = 0;
     d->pos_int = d->speed_int = 0;
     d->i_ctrl = d->i_feed = 0;
     d->v_set = 0;
@@ -148,8 +148,7 @@ static void brake(AcoposDrive *d, const DriveCommand *cmd)
 static void position_loop(AcoposDrive *d, const DriveCommand *cmd)
 {
     const AcoposParams *p = &d->p;
-    double s_set = d->s_set, v_feed, e, v;
-    int clamped = 0;
+    double s_set = d->s_set, v_feed, e;
 
     if (!d->switching_off && isfinite(cmd->s_set))
         s_set = cmd->s_set; /* switching off, or a bad value: hold the last set position */
@@ -166,12 +165,12 @@ static void position_loop(AcoposDrive *d, const DriveCommand *cmd)
         latch_fault(d, DRIVE_ERR_LAG);
         return;
     }
-    v = p->pos_kv * (e + d->pos_int) + v_feed;
-    v = clampd(v, p->speed_max, &clamped);
-    if (p->pos_tn > 0 && !clamped) /* conditional integration: no wind-up at the speed limit */
+    if (p->pos_tn > 0 && !(d->clamp_mask & 0xFEu)) /* no wind-up while the set speed is clamped */
         d->pos_int += e * TS_POSITION / p->pos_tn;
-    d->v_set = v;
-    d->clamp_mask |= (uint32_t)clamped;
+    d->v_pos = p->pos_kv * (e + d->pos_int);
+    /* The speed feed-forward as of the instant the measured speed describes (half a speed sample
+     * ago): v_feed is the mean speed over the last position sample, half of it ago. */
+    d->v_ff = v_feed + d->a_feed * 0.5 * (TS_POSITION - TS_SPEED);
 
     d->torque_feed = d->torque_load + p->ff_kv_torque * v_feed + p->ff_inertia * d->a_feed +
                      (v_feed > 0 ? p->ff_torque_pos : v_feed < 0 ? p->ff_torque_neg : 0.0);
@@ -183,14 +182,22 @@ static void speed_loop(AcoposDrive *d, int control)
 {
     const AcoposParams *p = &d->p;
     double v_raw = (d->s_act - d->s_speed_prev) / TS_SPEED, e, i;
+    int clamped = 0;
     d->s_speed_prev = d->s_act;
     d->v_act += d->v_coeff * (v_raw - d->v_act);
     if (fabs(d->v_act) > ACOPOS_OVERSPEED_FACTOR * p->speed_max) {
         latch_fault(d, DRIVE_ERR_OVERSPEED);
         return;
     }
+    /* The speed feed-forward through the measurement's own filter: a drive that follows its set
+     * values exactly sees no speed error from the measurement's delay. */
+    /* Between position samples the set speed moves on at a_feed (the second speed sample of a
+     * position sample is 200 us later than the v_ff it was computed for). */
+    d->v_ff_f += d->v_coeff * (d->v_ff + (d->k != 0 ? d->a_feed * TS_SPEED : 0.0) - d->v_ff_f);
     if (!control)
         return;
+    d->v_set = clampd(d->v_pos + d->v_ff_f, p->speed_max, &clamped);
+    d->clamp_mask |= (uint32_t)clamped;
     e = d->v_set - d->v_act;
     i = p->speed_kv * (e + d->speed_int);
     /* Anti-wind-up: integrate only while the output (with the feed-forward) is inside the limit
@@ -224,7 +231,7 @@ double acopos_sample(AcoposDrive *d, const DriveCommand *cmd, double theta_m_tru
     brake(d, cmd);
     if (d->enabled && torque_mode) {
         d->lag_error = 0; /* no position control: nothing to monitor */
-        d->v_feed = d->a_feed = 0;
+        d->v_feed = d->a_feed = d->v_ff = d->v_ff_f = d->v_pos = 0;
         d->pos_int = d->speed_int = d->i_ctrl = 0;
         d->v_set = 0;
         if (isfinite(cmd->torque_load))

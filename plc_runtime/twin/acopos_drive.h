@@ -8,9 +8,13 @@
  *   speed loop    200 us  PI: i_ctrl = speed_kv (e_v + (1/speed_tn) integral e_v), e_v = v_set - v_act,
  *                         v_act = the resolver position differentiated over 200 us, then filtered
  *                         by a first-order low pass of ACOPOS_SPEED_FILTER_TAU;
- *   position loop 400 us  v_set = pos_kv (e + (1/pos_tn) integral e) + v_feed, e = s_set - s_act,
- *                         clamped to +-speed_max; v_feed = d s_set/dt (backward difference, the
- *                         speed feed-forward of Fig. 6.1), a_feed = d v_feed/dt;
+ *   position loop 400 us  v_set = pos_kv (e + (1/pos_tn) integral e) + v_ff, e = s_set - s_act,
+ *                         clamped to +-speed_max (at the speed loop's rate); v_feed = d s_set/dt
+ *                         (backward difference), a_feed = d v_feed/dt; v_ff, the speed feed-forward
+ *                         of Fig. 6.1, is v_feed timed and filtered like the measured speed (v_feed
+ *                         + a_feed (T_pos - T_speed)/2, then the speed filter), so a drive that
+ *                         follows its set values exactly sees no speed error from its own
+ *                         measurement delay (the ACOPOS's set-value timing does the same);
  *   feed-forward (Fig. 6.4, at 400 us) torque_feed = torque_load + ff_kv_torque v_feed + ff_inertia
  *                         a_feed + (ff_torque_pos if v_feed > 0, ff_torque_neg if v_feed < 0), added
  *                         after the speed controller as i_feed = torque_feed / torque_constant.
@@ -110,7 +114,9 @@ typedef struct AcoposDrive {          /* plain struct, no heap; fields are the d
     double v_feed, a_feed;            /* rad/s, rad/s^2 */
     double torque_load;               /* N m: the last valid torque_load received */
     double pos_int;                   /* rad: the position integrator (integral e dt / pos_tn) */
-    double v_set;                     /* rad/s */
+    double v_pos;                     /* rad/s: the position controller's output */
+    double v_ff, v_ff_f;              /* rad/s: speed feed-forward, timed and filtered like v_act */
+    double v_set;                     /* rad/s: v_pos + v_ff_f, clamped, the speed loop's set value */
     double lag_error;                 /* rad */
     double torque_feed;               /* N m */
     double i_feed;                    /* A */

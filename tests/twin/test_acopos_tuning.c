@@ -14,14 +14,14 @@
 #define PARAMS_FILE "plc_runtime/twin/acopos.params"
 #define GRID 1.1 /* the procedure's search step: gains on a x1.1 grid */
 
-/* "Too much oscillation" (9.5), made measurable: the speed step (P only) may overshoot 10 %, the
- * PI speed step 25 %; the position loop may add 10 points of overshoot to the 0.0009 rad step
+/* "Too much oscillation" (9.5), made measurable: the speed loop's load step (P only) may
+ * overshoot its final deviation by 10 %, with PI swing back past zero by 10 % of its first peak;
+ * the position loop may add 10 points of overshoot to the 0.0009 rad step
  * over what the speed loop alone gives (pos_kv = 10 1/s). */
 #define SPEED_P_OVERSHOOT 0.10
-#define SPEED_PI_OVERSHOOT 0.25
+#define SPEED_PI_OVERSHOOT 0.10
 #define POS_ADDED_OVERSHOOT 0.10
 #define STEP 0.0009 /* rad, motor side (9.5) */
-#define PI 3.141592653589793
 
 static AcoposParams file_params(int axis)
 {
@@ -55,39 +55,60 @@ static AxisPlant axis_plant(int axis, double kt)
     return pl;
 }
 
-/* Speed step with the position controller off (pos_kv = 0): the set speed comes from the set
- * position's slope (the speed feed-forward); 20 rad/s for 100 ms (friction on one side, so the
- * response is linear), then 25 rad/s. Overshoot of the true speed over the step's final change. */
+/* The speed loop's step: a load step on the speed controller (the position controller off,
+ * pos_kv = 0, the axis running at 20 rad/s, friction on one side so the response is linear):
+ * at t = 0.1 s torque_load steps by -1 N m (a deviation of 1.5 rad/s, three speed quanta) (i_feed, added after the speed controller, so the
+ * controller sees a clean disturbance; a set-speed step through s_set would carry the speed
+ * feed-forward's prediction spike). The speed deviation d(t) = w - w(0.1 s):
+ *  - P only (tn = 0): d settles at the loop's offset d_f; returns the overshoot (max d - d_f)/d_f
+ *    and, in *t_rise, the 10-90 % rise time of d;
+ *  - PI: d returns to 0; returns the overswing past 0 over the first peak. */
+#define LOAD_STEP (-1.0)
 static double speed_step(int axis, const AcoposParams *p, double *t_rise)
 {
     AcoposDrive d;
     AxisPlant pl = axis_plant(axis, p->torque_constant);
     DriveCommand c = {DRIVE_CTRL_ENABLE | DRIVE_CTRL_BRAKE_RELEASE, DRIVE_MODE_POSITION, 0, 0, 0};
-    double w0 = 0, w1 = 0, wmax = -1e9, t10 = -1, t90 = -1;
-    int k, n0 = 0, n1 = 0;
+    double w0 = 0, dmax = 0, dmin = 0, dfin = 0, t10 = -1, t90 = -1, dl[6000];
+    int k, n0 = 0, nf = 0, m = 0;
     acopos_init(&d, p);
     for (k = 0; k < 6000; k++) { /* 0.3 s */
         double t = k * TS;
-        if (k % ACOPOS_POSITION_DIV == 0)
-            c.s_set += (t < 0.1 ? 20.0 : 25.0) * ACOPOS_POSITION_SAMPLE_NS * 1e-9;
+        if (k % ACOPOS_POSITION_DIV == 0) {
+            c.s_set += 20.0 * ACOPOS_POSITION_SAMPLE_NS * 1e-9;
+            c.torque_load = t < 0.1 ? 0 : LOAD_STEP;
+        }
         axis_sample(&d, &pl, &c);
         if (t > 0.09 && t < 0.1)
             w0 += pl.omega, n0++;
-        if (t >= 0.1 && pl.omega > wmax)
-            wmax = pl.omega;
-        /* 10 % and 90 % of the 5 rad/s change, from 20 rad/s (the steady speed before) */
-        if (t >= 0.1 && t10 < 0 && pl.omega >= 20.5)
-            t10 = t;
-        if (t >= 0.1 && t90 < 0 && pl.omega >= 24.5)
-            t90 = t;
+        if (t >= 0.1)
+            dl[m++] = pl.omega;
         if (t > 0.25)
-            w1 += pl.omega, n1++;
+            dfin += pl.omega, nf++;
     }
     w0 /= n0;
-    w1 /= n1;
-    if (t_rise)
-        *t_rise = t90 - t10;
-    return (wmax - w1) / (w1 - w0);
+    dfin = dfin / nf - w0;
+    for (k = 0; k < m; k++) {
+        double dv = (dl[k] - w0) / (LOAD_STEP < 0 ? -1 : 1); /* positive first swing */
+        if (dv > dmax)
+            dmax = dv;
+        if (dv < dmin && dmax > 0)
+            dmin = dv;
+    }
+    if (p->speed_tn == 0) {
+        double df = fabs(dfin);
+        for (k = 0; k < m; k++) {
+            double dv = -(dl[k] - w0);
+            if (t10 < 0 && dv >= 0.1 * df)
+                t10 = k * TS;
+            if (t90 < 0 && dv >= 0.9 * df)
+                t90 = k * TS;
+        }
+        if (t_rise)
+            *t_rise = t90 - t10;
+        return (dmax - df) / df;
+    }
+    return -dmin / dmax;
 }
 
 typedef struct StepResponse {
@@ -189,28 +210,63 @@ static void test_tuning_procedure_gives_the_file_gains(void **state)
     tuning_gives_the_file_gains(3);
 }
 
-/* The tuned speed loop (P part, the first step of 9.5) is the second-order loop
- *   kv kt / (J s (1 + s T_sigma)),  T_sigma = current_tau + ACOPOS_SPEED_FILTER_TAU + T_s/2 (the
- *   controller's hold) + T_s/2 (the backward difference measures the speed half a sample ago),
- * closed: w_n^2 = kv kt / (J T_sigma), 2 zeta w_n = 1 / T_sigma; overshoot exp(-pi zeta/sqrt(1-zeta^2)),
- * 10-90 % rise time (1 - 0.4167 zeta + 2.917 zeta^2) / w_n (the standard fit, 2 % for 0.3 < zeta
- * < 0.8). The lumped lag stands for a chain of delays, which respond later but then faster than
- * one lag of the same sum; with the resolver's +-0.5 rad/s noise on a 5 rad/s step that is good
- * to a few points of overshoot and a quarter of the rise time: tolerances 5 points and 30 %. */
+/* The tuned speed loop (P part, the first step of 9.5) as a continuous-time model: the current
+ * lag tau_i i' = i_ref - i, J w' = kt i, the measurement as one lag T_m m' = w - m with
+ * T_m = T_s (1-c)/c (the discrete filter v += c (v_raw - v), c = 1 - exp(-T_s/tau_f), lags a ramp
+ * by that) + T_s/2 (the controller's hold) + T_s/2 (the backward difference is half a sample
+ * old), i_ref = -kv m + D/kt. Closed: the third-order loop
+ *   w/D = (1 + s T_m) / (J s (1 + s tau_i)(1 + s T_m) + kv kt),
+ * near the second-order one of wn^2 = kv kt/(J T_sigma), 2 zeta wn = 1/T_sigma, T_sigma = tau_i + T_m.
+ * Its load-step response is computed here (RK4, 1 us steps: exact to far below the tolerances).
+ * Tolerances: the lags stand for delays and a sampled controller, which respond later but then
+ * faster than lags of the same sum: a few points of overshoot, ~20 % of rise time: 6 points, 30 %. */
+static void analytic_load_step(double J, double kt, double kv, double tau_i, double tm, double *os,
+                               double *tr)
+{
+    double x[3] = {0, 0, 0}, h = 1e-6, ymax = 0, t10 = -1, t90 = -1, yf = -1.0 / (kv * kt) * kt;
+    int n, j;
+    /* x = (i, w, m); D = 1 N m load step, w normalised by its final value -D/(kv kt) * kt/kt */
+    for (n = 0; n < 30000; n++) {
+        double k[4][3], xs[3], y;
+        for (j = 0; j < 4; j++) {
+            int m;
+            for (m = 0; m < 3; m++)
+                xs[m] = x[m] + (j == 0 ? 0 : (j == 3 ? h : h / 2) * k[j - 1][m]);
+            k[j][0] = (-kv * xs[2] + 1.0 / kt - xs[0]) / tau_i;
+            k[j][1] = kt * xs[0] / J;
+            k[j][2] = (xs[1] - xs[2]) / tm;
+        }
+        for (j = 0; j < 3; j++)
+            x[j] += h / 6 * (k[0][j] + 2 * k[1][j] + 2 * k[2][j] + k[3][j]);
+        y = x[1] / (1.0 / (kv * kt)); /* final deviation of w: (1/kt)/kv ... normalised to 1 */
+        if (y > ymax)
+            ymax = y;
+        if (t10 < 0 && y >= 0.1)
+            t10 = (n + 1) * h;
+        if (t90 < 0 && y >= 0.9)
+            t90 = (n + 1) * h;
+    }
+    (void)yf;
+    *os = ymax - 1;
+    *tr = t90 - t10;
+}
+
 static void speed_loop_matches_second_order(int axis)
 {
     AcoposParams f = file_params(axis), p = tuning_params(axis, f.speed_kv, 0, 0);
     AxisPlant pl = axis_plant(axis, f.torque_constant);
     double ts = ACOPOS_SPEED_SAMPLE_NS * 1e-9;
-    double tsig = p.current_tau + ACOPOS_SPEED_FILTER_TAU + ts;
+    double c = 1 - exp(-ts / ACOPOS_SPEED_FILTER_TAU);
+    double tm = ts * (1 - c) / c + ts, tsig = p.current_tau + tm;
     double wn = sqrt(p.speed_kv * p.torque_constant / (pl.J * tsig));
-    double zeta = 1 / (2 * wn * tsig);
-    double os_a = exp(-PI * zeta / sqrt(1 - zeta * zeta));
-    double tr_a = (1 - 0.4167 * zeta + 2.917 * zeta * zeta) / wn, tr;
-    double os = speed_step(axis, &p, &tr);
-    printf("axis %d speed step (kv %.3g, tn off): overshoot %.1f %% (analytic %.1f %%), rise %.2f ms "
+    double zeta = 1 / (2 * wn * tsig), os_a, tr_a, tr;
+    double os;
+    p.resolver_counts = 16777216; /* the linear loop: quantisation is not in the model */
+    os = speed_step(axis, &p, &tr);
+    analytic_load_step(pl.J, p.torque_constant, p.speed_kv, p.current_tau, tm, &os_a, &tr_a);
+    printf("axis %d speed loop load step (kv %.3g, tn off): overshoot %.1f %% (analytic %.1f %%), rise %.2f ms "
            "(analytic %.2f ms), zeta %.2f\n", axis + 1, p.speed_kv, os * 100, os_a * 100, tr * 1e3, tr_a * 1e3, zeta);
-    assert_true(fabs(os - os_a) < 0.05);
+    assert_true(fabs(os - os_a) < 0.06);
     assert_true(fabs(tr - tr_a) < 0.30 * tr_a);
 }
 

@@ -29,8 +29,13 @@ void acopos_init(AcoposDrive *d, const AcoposParams *p)
     double i_torque;
     memset(d, 0, sizeof *d);
     d->p = *p;
-    i_torque = p->torque_constant > 0 ? p->torque_max / p->torque_constant : 0;
+    /* p is meant to have passed drive_params_validate; a torque constant that is not > 0
+     * still gives no current rather than a NaN. */
+    d->kt_inv = p->torque_constant > 0 ? 1.0 / p->torque_constant : 0;
+    i_torque = p->torque_max * d->kt_inv;
     d->i_lim = i_torque < p->current_max ? i_torque : p->current_max;
+    if (!(d->i_lim > 0))
+        d->i_lim = 0;
     /* Exact discretisation of the lag with i_ref held over the sample. */
     d->i_coeff = p->current_tau > 0 ? 1.0 - exp(-TS_CURRENT / p->current_tau) : 1.0;
     d->v_coeff = 1.0 - exp(-TS_SPEED / ACOPOS_SPEED_FILTER_TAU);
@@ -157,6 +162,8 @@ static void position_loop(AcoposDrive *d, const DriveCommand *cmd)
     v_feed = (s_set - d->s_set_prev) / TS_POSITION;
     d->a_feed = (v_feed - d->v_feed) / TS_POSITION;
     d->v_feed = v_feed;
+    if (d->switching_off) /* holding: no set speed, and no prediction from its stop */
+        d->v_feed = d->a_feed = v_feed = 0;
     d->s_set_prev = d->s_set = s_set;
 
     e = s_set - d->s_act;
@@ -174,7 +181,7 @@ static void position_loop(AcoposDrive *d, const DriveCommand *cmd)
 
     d->torque_feed = d->torque_load + p->ff_kv_torque * v_feed + p->ff_inertia * d->a_feed +
                      (v_feed > 0 ? p->ff_torque_pos : v_feed < 0 ? p->ff_torque_neg : 0.0);
-    d->i_feed = d->torque_feed / p->torque_constant;
+    d->i_feed = d->torque_feed * d->kt_inv;
 }
 
 /* Speed measurement (always) and the PI speed controller of Fig. 6.3, every 200 us. */
@@ -237,7 +244,7 @@ double acopos_sample(AcoposDrive *d, const DriveCommand *cmd, double theta_m_tru
         if (isfinite(cmd->torque_load))
             d->torque_load = cmd->torque_load;
         d->torque_feed = d->torque_load;
-        d->i_feed = d->torque_load / d->p.torque_constant;
+        d->i_feed = d->torque_load * d->kt_inv;
         d->s_set = d->s_set_prev = d->s_act; /* position mode resumes from here */
     } else if (d->enabled && position_sample) {
         position_loop(d, cmd);

@@ -88,6 +88,7 @@ typedef struct AcoposDrive {          /* plain struct, no heap; fields are the d
     AcoposParams p;
     /* derived at init */
     double i_lim;                     /* A: min(current_max, torque_max / torque_constant) */
+    double kt_inv;                    /* A/(N m): 1 / torque_constant */
     double i_coeff;                   /* 1 - exp(-50 us / current_tau) */
     double v_coeff;                   /* 1 - exp(-200 us / ACOPOS_SPEED_FILTER_TAU) */
     double quantum;                   /* rad: 2 pi / resolver_counts */
@@ -132,6 +133,7 @@ typedef struct AcoposDrive {          /* plain struct, no heap; fields are the d
     uint32_t brake_count;             /* samples the brake has been asked to change */
 } AcoposDrive;
 
+/* p: one axis of a table that passed drive_params_validate (the drive keeps a copy). */
 void acopos_init(AcoposDrive *d, const AcoposParams *p);
 /* One current-loop sample (50 us): cmd as the drive has received it (after the bus delay), the plant's
  * true motor angle and speed; returns the motor current [A] applied until the next sample (0 when

@@ -224,7 +224,7 @@ static void test_torque_limit_is_a_warning(void **state)
     AxisPlant pl;
     DriveCommand c;
     double i_lim = P.torque_max / P.torque_constant;
-    int k, seen = 0;
+    int k, seen = 0, last_clip = -1, last_flag = -1;
     (void)state;
     start(&d, &pl, &P, &c);
     c.s_set = 0.05;
@@ -233,13 +233,20 @@ static void test_torque_limit_is_a_warning(void **state)
         uint32_t s = status_of(&d);
         assert_true(fabs(i) <= i_lim * (1 + 1e-12));
         assert_int_equal(s & DRIVE_ST_FAULT, 0);
+        if (d.limit_mask & 1u) /* clipped in this sample */
+            last_clip = k;
         if (s & DRIVE_ST_TORQUE_LIMIT) {
             assert_true(s & DRIVE_ST_WARNING);
             seen = 1;
+            last_flag = k;
         }
     }
     assert_true(seen);
+    /* the flag covers the bus cycle of the clip: it ends 7 samples after the last one */
+    assert_int_equal(last_flag - last_clip, ACOPOS_POSITION_DIV - 1);
     assert_int_equal(status_of(&d) & (DRIVE_ST_TORQUE_LIMIT | DRIVE_ST_WARNING), 0);
+    /* and the axis got there: the drive holds s_act = s_set, so the true angle is within the
+     * one count the floor of the resolver leaves, plus one of the speed noise's jitter */
     assert_true(fabs(pl.theta - 0.05) < 2 * 6.283185307179586 / P.resolver_counts);
 }
 
@@ -278,7 +285,8 @@ static void test_lag_error_fault(void **state)
         }
     }
     assert_true(k_fault > 0);
-    /* the brake: one sample after the fault the count starts; closed brake_delay later */
+    /* the brake: it closes brake_delay (brake_samples) after the fault; the count starts in the
+     * sample after the fault's (the fault is found inside the sample), so +-1 sample */
     assert_true(k_brake - k_fault >= (int)d.brake_samples - 1 && k_brake - k_fault <= (int)d.brake_samples + 1);
     assert_true(isfinite(pl.theta) && pl.omega == 0.0);
 }

@@ -286,8 +286,11 @@ static int assemble(LoadState *s, DriveParamSet *out)
                 int k = (int)(f - drive_param_fields);
                 s->err.line = s->set_on_line[a + 1][k] ? s->set_on_line[a + 1][k]
                                                        : s->set_on_line[0][k];
-                if (!s->set_on_line[a + 1][k]) /* the value came from [all]: name that section */
+                if (!s->set_on_line[a + 1][k]) { /* the value came from [all]: name that section */
+                    size_t n = strlen(s->err.reason);
                     snprintf(s->err.section, sizeof s->err.section, "all");
+                    snprintf(s->err.reason + n, sizeof s->err.reason - n, " (set in [all])");
+                }
             }
             return -1;
         }

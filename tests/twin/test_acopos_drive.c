@@ -260,6 +260,7 @@ static void test_lag_error_fault(void **state)
     DriveCommand c;
     DriveStatus st;
     int k, k_fault = -1, k_brake = -1, brake_closed;
+    double lag_before = 0;
     (void)state;
     start(&d, &pl, &P, &c);
     for (k = 0; k < 20000; k++) {
@@ -275,7 +276,9 @@ static void test_lag_error_fault(void **state)
                 k_fault = k;
                 assert_int_equal(st.error_id, DRIVE_ERR_LAG);
                 assert_true(fabs(st.lag_error) > P.lag_limit);
+                assert_true(lag_before <= P.lag_limit); /* not earlier than the limit */
             }
+            lag_before = fabs(st.lag_error);
             if (k_fault >= 0) {
                 assert_true(i == 0);
                 assert_int_equal(st.status & DRIVE_ST_ENABLED, 0);

@@ -156,7 +156,7 @@ static void test_refusals(void **state)
         char all_bad[1024];
         snprintf(all_bad, sizeof all_bad, "%s", ALL);
         memcpy(strstr(all_bad, "pos_kv = 74"), "pos_kv = -7", 11);
-        expect_refusal(all_bad, "", PARSE_ERR_VALUE, 5, "all", "pos_kv", "outside 0..1000");
+        expect_refusal(all_bad, "", PARSE_ERR_VALUE, 5, "all", "pos_kv", "outside 0..1000 (set in [all])");
     }
     /* missing: a field no section gives for an axis */
     expect_refusal("[all]\ntorque_constant = 0.6\n", "", PARSE_ERR_MISSING, 0, "axis1", "current_max",

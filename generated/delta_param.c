@@ -65,7 +65,7 @@ void robot_param_default(RobotParameter *p)
     p->ThetaMin = -0.70;
     p->ThetaMax = 1.60;
     p->MotorSpeedMax = 628.0;
-    p->MotorTorqueMax = 5.0;
+    p->MotorTorqueMax = 8.0;
 
     p->WorkspaceRadius = 0.45;
     p->WorkspaceYMin = -0.92;

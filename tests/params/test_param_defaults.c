@@ -36,7 +36,7 @@ static const ModelDefault model[] = {
     MODEL(FrictionTorque3, 0.38),
     /* limits and workspace */
     MODEL(ThetaMin, -0.70), MODEL(ThetaMax, 1.60), MODEL(MotorSpeedMax, 628.0),
-    MODEL(MotorTorqueMax, 5.0), MODEL(WorkspaceRadius, 0.45), MODEL(WorkspaceYMin, -0.92),
+    MODEL(MotorTorqueMax, 8.0), MODEL(WorkspaceRadius, 0.45), MODEL(WorkspaceYMin, -0.92),
     MODEL(WorkspaceYMax, -0.60),
 };
 

@@ -42,6 +42,7 @@ include robot/robot.mk
 include params/params.mk
 include tasks/tasks.mk
 include plc_runtime/plc_runtime.mk
+include plc_runtime/twin/plant.mk
 include tests/support/support.mk
 include cli/cli.mk
 include codegen/codegen.mk

@@ -24,12 +24,24 @@ typedef struct LoadState {
     int failed;
     ParseError err;
     int set_on_line[PARAM_FILE_MAX_FIELDS]; /* line each field was set on, 0 = not set */
+    const char *const *extra; /* sections skipped for the caller, NULL-terminated */
     RobotParameter work;
 } LoadState;
 
-static int section_known(const char *section)
+static int section_extra(const LoadState *s, const char *section)
+{
+    const char *const *e;
+    for (e = s->extra; e && *e; e++)
+        if (strcmp(*e, section) == 0)
+            return 1;
+    return 0;
+}
+
+static int section_known(const LoadState *s, const char *section)
 {
     int i;
+    if (section_extra(s, section))
+        return 1;
     for (i = 0; i < robot_param_field_count; i++)
         if (strcmp(robot_param_fields[i].section, section) == 0)
             return 1;
@@ -51,7 +63,7 @@ static void check_section_header(LoadState *s, const char *text)
         n = sizeof(name) - 1;
     memcpy(name, text + 1, n);
     name[n] = '\0';
-    if (!section_known(name)) {
+    if (!section_known(s, name)) {
         parse_error_set(&s->err, PARSE_ERR_UNKNOWN, s->path, s->line, name, NULL,
                         "unknown section [%s] (known: geometry, masses, inertias, drives, "
                         "friction, limits, workspace)", name);
@@ -130,6 +142,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
         s->failed = 1;
         return 1;
     }
+    if (section_extra(s, section))
+        return 1; /* the caller's section */
     f = robot_param_find(section, name);
     if (!f) {
         unknown_key(s, section, name);
@@ -190,6 +204,12 @@ static int parse_file(LoadState *s, const char *path)
 
 int robot_param_load(const char *path, RobotParameter *param, ParseError *err)
 {
+    return robot_param_load_sections(path, param, NULL, err);
+}
+
+int robot_param_load_sections(const char *path, RobotParameter *param,
+                              const char *const *extra, ParseError *err)
+{
     LoadState s;
     int rc;
 
@@ -202,6 +222,7 @@ int robot_param_load(const char *path, RobotParameter *param, ParseError *err)
     s.next_line = 1;
     s.path = path;
     s.work = *param;
+    s.extra = extra;
     s.file = fopen(path, "r");
     if (!s.file) {
         parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,

@@ -16,6 +16,12 @@
  * and *param untouched. A validation error names the line the file set its field on. */
 int robot_param_load(const char *path, RobotParameter *param, ParseError *err);
 
+/* The same for a file that carries more than the robot: the sections named in extra
+ * (NULL-terminated; NULL = none) are accepted and skipped, for the caller to read (the
+ * twin's plant file adds [motors]). */
+int robot_param_load_sections(const char *path, RobotParameter *param,
+                              const char *const *extra, ParseError *err);
+
 /* Writes every field, grouped by section, with full double precision. Written to a
  * temporary file that is renamed over PATH, so PATH is never left half-written.
  * Returns 0 or -1 with *err (code PARSE_ERR_IO). */

@@ -1,0 +1,38 @@
+# plant.mk -- libtwin_plant.a, the twin's simulated robot (robot_plant.[ch]: the reduced
+# model integrated by SUNDIALS CVODE, its "true robot" file plant.params), its tests
+# (tests/twin/test_plant_*.c) and its benchmark (`make bench`, target bench-plant).
+TWIN_PLANT_SRC := plc_runtime/twin/robot_plant.c plc_runtime/twin/robot_plant_params.c
+TWIN_PLANT_OBJ := $(TWIN_PLANT_SRC:%.c=$(BUILD)/obj/%.o)
+TWIN_PLANT_LIB := $(BUILD)/lib/libtwin_plant.a
+# Link needs: libtwin_plant.a calls libparams.a, librobot.a, libgenerated.a (link them
+# after this one), SUNDIALS CVODE with the serial vector and the dense matrix and linear
+# solver (Debian libsundials-dev 6.4), libinih and libm.
+TWIN_PLANT_LDLIBS = -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
+                    -lsundials_sunlinsoldense -linih -lm
+LIBS += $(TWIN_PLANT_LIB)
+
+$(TWIN_PLANT_LIB): $(TWIN_PLANT_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+# The plant's tests and bench link the plant and what it calls. More specific than
+# $(BUILD)/tests/% of tests/tests.mk (a shorter stem), so this rule wins for them.
+TWIN_PLANT_TEST_LIBS = $(TWIN_PLANT_LIB) $(PARAMS_LIB) $(ROBOT_LIB) $(GENERATED_LIB)
+TWIN_PLANT_TEST_LDLIBS = $(TWIN_PLANT_LDLIBS) $(PARAMS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS)
+$(BUILD)/tests/twin/test_plant_%: tests/twin/test_plant_%.c $(TWIN_PLANT_TEST_LIBS) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TWIN_PLANT_TEST_LIBS) -lcmocka \
+	    $(TWIN_PLANT_TEST_LDLIBS)
+
+PLANT_BENCH := $(BUILD)/bench/bench_plant
+$(PLANT_BENCH): tests/twin/bench_plant.c $(TWIN_PLANT_TEST_LIBS) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TWIN_PLANT_TEST_LIBS) \
+	    $(TWIN_PLANT_TEST_LDLIBS)
+
+.PHONY: bench-plant
+bench-plant: $(SETUP) $(PLANT_BENCH)
+	$(PLANT_BENCH)
+
+BENCH_TARGETS += bench-plant

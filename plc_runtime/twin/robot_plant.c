@@ -1,0 +1,592 @@
+/* robot_plant.c -- the simulated robot: M_theta ddtheta + b = r (k_t i - tau_f - tau_brake)
+ * per axis, integrated by CVODE (Adams, fixed point), with each axis in one of four modes:
+ * sliding, stuck (Coulomb friction and brake hold it: no creep), or resting against its
+ * lower / upper end stop. Mode changes are found by CVODE's root finding and resolved
+ * exactly at the root, so friction neither chatters nor creeps. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include "plc_runtime/twin/robot_plant.h"
+#include "robot/dynamics.h"
+
+/* Tolerances (arm side). The drive sees the motor angle through a resolver of ~1e-4 rad
+ * (16384 counts per turn, 3.8e-4 rad) and r = 22: 1e-9 rad arm is 2e-8 rad motor, four
+ * decades below a count; rtol 1e-9 keeps the energy of a free swing to ~1e-7 relative
+ * over seconds (tests/twin/test_plant_motion.c). */
+#define PLANT_RTOL 1e-9
+#define PLANT_ATOL_THETA 1e-10 /* rad */
+#define PLANT_ATOL_OMEGA 1e-8  /* rad/s */
+#define PLANT_MAX_STEPS 500    /* CVODE steps per call: bounded work */
+#define PLANT_MAX_EVENTS 16    /* mode changes per call; more is chatter -> PLANT_SOLVER */
+#define NROOTS (3 * PLANT_AXES)
+
+/* Solver choice. The plant is not stiff: its fastest eigenvalues are the viscous friction
+ * r^2 (FrictionTorque1 / FrictionSpeed1) / M_theta ~ 4 1/s and the gravity swing ~ 10 rad/s,
+ * so with steps <= 50 us h |lambda| < 1e-3: Adams-Moulton with fixed-point iteration
+ * converges in one or two sweeps and needs no Jacobian (a dense Newton solver measured 2x
+ * the cost: 8 right-hand sides per Jacobian). The integration continues across calls: the
+ * held current jumps at each call, which the error test sees and handles (smaller step,
+ * lower order) -- measured 2.4 us per step when the currents are smooth against 6 us with a
+ * re-start each call, same accuracy. A re-start (CVodeReInit) follows every mode change,
+ * where the right-hand side itself changes. */
+
+typedef enum AxisMode { MODE_SLIP = 0, MODE_STICK, MODE_STOP_LO, MODE_STOP_HI } AxisMode;
+
+struct RobotPlant {
+    PlantParams pp;
+    double r[PLANT_AXES];        /* gear ratios */
+    double coulomb[PLANT_AXES];  /* N m motor side: FrictionCoulomb axes 1-3, 0 axis 4 */
+    double lo[PLANT_AXES], hi[PLANT_AXES]; /* end stops [rad] */
+    /* inputs held over the step */
+    double tau_m[PLANT_AXES];    /* k_t,true * current [N m] motor side */
+    int brake[PLANT_AXES];
+    /* state */
+    double t;
+    double y[2 * PLANT_AXES];    /* theta [rad], dtheta [rad/s], arm side */
+    AxisMode mode[PLANT_AXES];
+    int dir[PLANT_AXES];         /* sliding direction +-1 (sign of dtheta while sliding) */
+    int dyn_failed;              /* the model refused the last state (RHS error) */
+    int release[PLANT_AXES];     /* a lock's margin root fired: let the axis go */
+    int need_reinit;
+    PlantStats stats;
+    /* CVODE */
+    SUNContext ctx;
+    void *cvode;
+    N_Vector nv_y, nv_abstol;
+    SUNNonlinearSolver NLS;
+};
+
+const char *plant_status_str(PlantStatus s)
+{
+    switch (s) {
+    case PLANT_OK: return "ok";
+    case PLANT_END_STOP: return "end stop reached";
+    case PLANT_SOLVER: return "plant solver failure";
+    case PLANT_BAD_INPUT: return "bad input";
+    }
+    return "unknown status";
+}
+
+/* Static friction limit of axis i, motor side [N m]: Coulomb plus the brake when closed.
+ * Static = kinetic Coulomb level: MODEL.md's law has no Stribeck peak. */
+static double hold_limit(const RobotPlant *pl, int i)
+{
+    return pl->coulomb[i] + (pl->brake[i] ? pl->pp.brake_torque[i] : 0.0);
+}
+
+/* Friction of a sliding axis, motor side [N m], opposing dir: dir * (Coulomb + brake) plus
+ * the speed-dependent part of dyn_friction (odd and linear through 0, so smooth). */
+static double slide_friction(const RobotPlant *pl, int i, double omega_m)
+{
+    double f = pl->dir[i] * hold_limit(pl, i);
+    if (i < 3 && omega_m != 0.0) {
+        const RobotParameter *P = &pl->pp.robot;
+        f += dyn_friction(P, omega_m) - (omega_m > 0.0 ? P->FrictionCoulomb : -P->FrictionCoulomb);
+    }
+    return f;
+}
+
+/* Solves A x = rhs in place for the free axes (mask[i] = 1), A symmetric positive definite
+ * (M_theta restricted to them): Cholesky, n <= 4. Returns -1 if not positive definite. */
+static int solve_free(const double M[16], const int free_ax[PLANT_AXES], double x[PLANT_AXES])
+{
+    int idx[PLANT_AXES], n = 0, i, j, k;
+    double L[16], z[PLANT_AXES];
+    for (i = 0; i < PLANT_AXES; i++)
+        if (free_ax[i])
+            idx[n++] = i;
+    for (i = 0; i < n; i++)
+        for (j = 0; j <= i; j++) {
+            double s = M[4 * idx[i] + idx[j]];
+            for (k = 0; k < j; k++)
+                s -= L[4 * i + k] * L[4 * j + k];
+            if (i == j) {
+                if (!(s > 0.0))
+                    return -1;
+                L[4 * i + i] = sqrt(s);
+            } else {
+                L[4 * i + j] = s / L[4 * j + j];
+            }
+        }
+    for (i = 0; i < n; i++) {
+        double s = x[idx[i]];
+        for (k = 0; k < i; k++)
+            s -= L[4 * i + k] * z[k];
+        z[i] = s / L[4 * i + i];
+    }
+    for (i = n - 1; i >= 0; i--) {
+        double s = z[i];
+        for (k = i + 1; k < n; k++)
+            s -= L[4 * k + i] * z[k];
+        z[i] = s / L[4 * i + i];
+    }
+    for (i = 0; i < PLANT_AXES; i++)
+        if (!free_ax[i])
+            x[i] = 0.0;
+    for (i = 0; i < n; i++)
+        x[idx[i]] = z[i];
+    return 0;
+}
+
+/* The dynamics with the axes of `locked` held at rest: accelerations acc (0 for locked
+ * axes) and, for the locked axes, the torque H [N m arm side] the lock must take up: the
+ * net torque on the axis without its friction and brake (positive pushes theta up).
+ * Sliding axes carry their friction. Returns 0, or -1 when the model refuses the state. */
+static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],
+                    double acc[PLANT_AXES], double H[PLANT_AXES])
+{
+    double M[16], b[4], th[4], dth[4], tau[4];
+    int free_ax[PLANT_AXES], i, j;
+    pl->stats.rhs_evals++;
+    for (i = 0; i < PLANT_AXES; i++) {
+        th[i] = y[i];
+        dth[i] = locked[i] ? 0.0 : y[4 + i];
+        free_ax[i] = !locked[i];
+    }
+    if (dyn_theta_model(&pl->pp.robot, th, dth, M, b) != DYN_OK)
+        return -1;
+    for (i = 0; i < PLANT_AXES; i++) {
+        double fr = locked[i] ? 0.0 : slide_friction(pl, i, pl->r[i] * dth[i]);
+        tau[i] = pl->r[i] * (pl->tau_m[i] - fr);
+        acc[i] = tau[i] - b[i];
+    }
+    if (solve_free(M, free_ax, acc) != 0)
+        return -1;
+    if (H)
+        for (i = 0; i < PLANT_AXES; i++) {
+            double s = 0.0;
+            if (!locked[i]) {
+                H[i] = 0.0;
+                continue;
+            }
+            for (j = 0; j < PLANT_AXES; j++)
+                s += M[4 * i + j] * acc[j];
+            H[i] = tau[i] - b[i] - s;
+        }
+    for (i = 0; i < PLANT_AXES; i++)
+        if (!isfinite(acc[i]) || (H && !isfinite(H[i])))
+            return -1;
+    return 0;
+}
+
+static void locked_mask(const RobotPlant *pl, int locked[PLANT_AXES])
+{
+    int i;
+    for (i = 0; i < PLANT_AXES; i++)
+        locked[i] = pl->mode[i] != MODE_SLIP;
+}
+
+static int rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *user)
+{
+    RobotPlant *pl = user;
+    const double *y = N_VGetArrayPointer(yv);
+    double *yd = N_VGetArrayPointer(ydotv), acc[PLANT_AXES];
+    int locked[PLANT_AXES], i;
+    (void)t;
+    locked_mask(pl, locked);
+    if (dynamics(pl, y, locked, acc, NULL) != 0) {
+        pl->dyn_failed = 1;
+        return 1; /* recoverable: CVODE retries with a smaller step */
+    }
+    for (i = 0; i < PLANT_AXES; i++) {
+        yd[i] = locked[i] ? 0.0 : y[4 + i];
+        yd[4 + i] = acc[i];
+    }
+    return 0;
+}
+
+/* By how much the lock of axis i is exceeded (> 0: it breaks), arm side [N m]. A stop
+ * takes any push into it; it lets go when the pull away exceeds the friction. */
+static double lock_excess(const RobotPlant *pl, int i, double H)
+{
+    double lim = pl->r[i] * hold_limit(pl, i);
+    switch (pl->mode[i]) {
+    case MODE_STOP_LO: return H - lim;
+    case MODE_STOP_HI: return -H - lim;
+    default: return fabs(H) - lim;
+    }
+}
+
+/* Root functions, each falling through zero at its event: sliding axis: dir * dtheta
+ * (comes to rest; only where friction can hold it); stuck / stopped axis: the margin of
+ * its lock; and the distance to each end stop of a sliding axis. */
+static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
+{
+    RobotPlant *pl = user;
+    const double *y = N_VGetArrayPointer(yv);
+    double acc[PLANT_AXES], H[PLANT_AXES];
+    int locked[PLANT_AXES], any = 0, i;
+    (void)t;
+    locked_mask(pl, locked);
+    for (i = 0; i < PLANT_AXES; i++)
+        any |= locked[i];
+    if (any && dynamics(pl, y, locked, acc, H) != 0)
+        return 1;
+    for (i = 0; i < PLANT_AXES; i++) {
+        if (locked[i]) {
+            g[i] = -lock_excess(pl, i, H[i]);
+            g[4 + i] = g[8 + i] = 1.0;
+        } else {
+            g[i] = hold_limit(pl, i) > 0.0 ? pl->dir[i] * y[4 + i] : 1.0;
+            g[4 + i] = y[i] - pl->lo[i];
+            g[8 + i] = pl->hi[i] - y[i];
+        }
+    }
+    return 0;
+}
+
+static int sign_of(double v)
+{
+    return v > 0.0 ? 1 : v < 0.0 ? -1 : 0;
+}
+
+/* Settles the modes at the current state and inputs. Candidates for a lock: axes stuck or
+ * stopped, and sliding axes at rest (dtheta exactly 0) that friction could hold. All are
+ * locked, and the one whose lock is exceeded most is let go, until every lock holds (at
+ * most four rounds: the usual active-set rule for coupled stick-slip). A released axis
+ * slides the way its net torque pushes. Returns 0 or -1 when the model refuses the state. */
+static int resolve_modes(RobotPlant *pl)
+{
+    int locked[PLANT_AXES], round, i;
+    double acc[PLANT_AXES], H[PLANT_AXES];
+    for (i = 0; i < PLANT_AXES; i++) {
+        locked[i] = pl->mode[i] != MODE_SLIP ||
+                    (pl->y[4 + i] == 0.0 && hold_limit(pl, i) > 0.0);
+    }
+    for (round = 0; round <= PLANT_AXES; round++) {
+        int worst = -1, any = 0;
+        double worst_ex = 0.0;
+        for (i = 0; i < PLANT_AXES; i++)
+            any |= locked[i];
+        if (!any)
+            break;
+        if (dynamics(pl, pl->y, locked, acc, H) != 0)
+            return -1;
+        for (i = 0; i < PLANT_AXES; i++) {
+            AxisMode m = pl->mode[i];
+            double ex;
+            if (!locked[i])
+                continue;
+            if (m == MODE_SLIP)
+                pl->mode[i] = MODE_STICK; /* judged as a stick candidate */
+            ex = lock_excess(pl, i, H[i]);
+            pl->mode[i] = m;
+            /* At a margin root the excess is zero to the root tolerance: it breaks. */
+            if (pl->release[i] && !(ex > 0.0))
+                ex = 1e-300;
+            if (ex > worst_ex) {
+                worst_ex = ex;
+                worst = i;
+            }
+        }
+        if (worst < 0)
+            break;
+        locked[worst] = 0;
+        if (pl->mode[worst] != MODE_SLIP) {
+            pl->stats.slip_events++;
+            pl->need_reinit = 1;
+        }
+        pl->mode[worst] = MODE_SLIP;
+        pl->dir[worst] = sign_of(H[worst]) ? sign_of(H[worst]) : 1;
+        pl->y[4 + worst] = 0.0;
+    }
+    for (i = 0; i < PLANT_AXES; i++)
+        pl->release[i] = 0;
+    for (i = 0; i < PLANT_AXES; i++)
+        if (locked[i] && pl->mode[i] == MODE_SLIP) {
+            pl->mode[i] = MODE_STICK;
+            pl->y[4 + i] = 0.0;
+            pl->stats.stick_events++;
+            pl->need_reinit = 1;
+        }
+    return 0;
+}
+
+/* At a root: stop the axes that reached an end stop, bring to rest those that crossed
+ * dtheta = 0, then settle every mode. *hit: the first axis that hit a stop, or kept. */
+static int handle_roots(RobotPlant *pl, const int found[NROOTS], int *hit)
+{
+    int i;
+    for (i = 0; i < PLANT_AXES; i++) {
+        if (pl->mode[i] != MODE_SLIP) {
+            pl->release[i] = found[i] != 0; /* a lock's margin ran out */
+            continue;
+        }
+        if (found[4 + i] || found[8 + i]) {
+            int upper = found[8 + i] != 0;
+            pl->y[i] = upper ? pl->hi[i] : pl->lo[i];
+            pl->y[4 + i] = 0.0;
+            pl->mode[i] = upper ? MODE_STOP_HI : MODE_STOP_LO;
+            pl->stats.end_stop_hits++;
+            if (*hit < 0)
+                *hit = i;
+        } else if (found[i]) {
+            pl->y[4 + i] = 0.0;
+        }
+    }
+    pl->need_reinit = 1;
+    return resolve_modes(pl);
+}
+
+static int reinit(RobotPlant *pl)
+{
+    memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
+    pl->need_reinit = 0;
+    return CVodeReInit(pl->cvode, pl->t, pl->nv_y) == CV_SUCCESS ? 0 : -1;
+}
+
+static int all_locked(const RobotPlant *pl)
+{
+    int i;
+    for (i = 0; i < PLANT_AXES; i++)
+        if (pl->mode[i] == MODE_SLIP)
+            return 0;
+    return 1;
+}
+
+static int inputs_ok(const double current[PLANT_AXES], const int brake[PLANT_AXES], double dt)
+{
+    int i;
+    if (!current || !brake || !(dt > 0.0) || !(dt <= PLANT_DT_MAX))
+        return 0;
+    for (i = 0; i < PLANT_AXES; i++)
+        if (!isfinite(current[i]))
+            return 0;
+    return 1;
+}
+
+/* Integrates from pl->t to tout through the events; 0, or -1 on failure. */
+static int integrate(RobotPlant *pl, double tout, int *hit)
+{
+    int events = 0;
+    if (CVodeSetStopTime(pl->cvode, tout) != CV_SUCCESS)
+        return -1;
+    while (pl->t < tout) {
+        sunrealtype tret;
+        int rc, found[NROOTS];
+        long nst0 = 0, nst1 = 0;
+        if (all_locked(pl)) {
+            pl->t = tout; /* nothing moves and the inputs are held: exact */
+            pl->need_reinit = 1;
+            return 0;
+        }
+        if (pl->need_reinit && reinit(pl) != 0)
+            return -1;
+        CVodeGetNumSteps(pl->cvode, &nst0);
+        pl->dyn_failed = 0;
+        rc = CVode(pl->cvode, tout, pl->nv_y, &tret, CV_NORMAL);
+        CVodeGetNumSteps(pl->cvode, &nst1);
+        pl->stats.solver_steps += nst1 - nst0;
+        if (rc < 0)
+            return -1;
+        memcpy(pl->y, N_VGetArrayPointer(pl->nv_y), sizeof pl->y);
+        pl->t = rc == CV_ROOT_RETURN ? tret : tout;
+        if (rc == CV_ROOT_RETURN) {
+            if (++events > PLANT_MAX_EVENTS)
+                return -1;
+            if (CVodeGetRootInfo(pl->cvode, found) != CV_SUCCESS)
+                return -1;
+            if (handle_roots(pl, found, hit) != 0)
+                return -1;
+        }
+    }
+    return 0;
+}
+
+static int state_finite(const double y[8])
+{
+    int i;
+    for (i = 0; i < 8; i++)
+        if (!isfinite(y[i]))
+            return 0;
+    return 1;
+}
+
+PlantStatus plant_step(RobotPlant *pl, const double current[PLANT_AXES],
+                       const int brake_closed[PLANT_AXES], double dt, int *axis)
+{
+    double y_save[8], t_save;
+    AxisMode mode_save[PLANT_AXES];
+    int dir_save[PLANT_AXES], hit = -1, i;
+    if (axis)
+        *axis = -1;
+    if (!pl || !inputs_ok(current, brake_closed, dt))
+        return PLANT_BAD_INPUT;
+    memcpy(y_save, pl->y, sizeof y_save);
+    memcpy(mode_save, pl->mode, sizeof mode_save);
+    memcpy(dir_save, pl->dir, sizeof dir_save);
+    t_save = pl->t;
+    for (i = 0; i < PLANT_AXES; i++) {
+        pl->tau_m[i] = pl->pp.torque_constant[i] * current[i];
+        pl->brake[i] = brake_closed[i] != 0;
+    }
+    if (resolve_modes(pl) != 0 || integrate(pl, t_save + dt, &hit) != 0 ||
+        !state_finite(pl->y)) {
+        memcpy(pl->y, y_save, sizeof y_save);
+        memcpy(pl->mode, mode_save, sizeof mode_save);
+        memcpy(pl->dir, dir_save, sizeof dir_save);
+        pl->t = t_save;
+        pl->need_reinit = 1;
+        return PLANT_SOLVER;
+    }
+    pl->t = t_save + dt; /* exactly, whatever the events */
+    pl->stats.steps++;
+    if (hit >= 0) {
+        if (axis)
+            *axis = hit;
+        return PLANT_END_STOP;
+    }
+    return PLANT_OK;
+}
+
+void plant_motor_state(const RobotPlant *pl, double theta_m[PLANT_AXES],
+                       double omega_m[PLANT_AXES])
+{
+    int i;
+    for (i = 0; i < PLANT_AXES; i++) {
+        if (theta_m)
+            theta_m[i] = pl->r[i] * pl->y[i];
+        if (omega_m)
+            omega_m[i] = pl->r[i] * pl->y[4 + i];
+    }
+}
+
+void plant_arm_state(const RobotPlant *pl, double theta[PLANT_AXES], double dtheta[PLANT_AXES])
+{
+    int i;
+    for (i = 0; i < PLANT_AXES; i++) {
+        if (theta)
+            theta[i] = pl->y[i];
+        if (dtheta)
+            dtheta[i] = pl->y[4 + i];
+    }
+}
+
+void plant_motor_torque(const RobotPlant *pl, double tau_m[PLANT_AXES])
+{
+    memcpy(tau_m, pl->tau_m, sizeof pl->tau_m);
+}
+
+int plant_end_stop_contact(const RobotPlant *pl, int axis)
+{
+    if (axis < 0 || axis >= PLANT_AXES)
+        return 0;
+    return pl->mode[axis] == MODE_STOP_LO ? -1 : pl->mode[axis] == MODE_STOP_HI ? 1 : 0;
+}
+
+double plant_time(const RobotPlant *pl)
+{
+    return pl->t;
+}
+
+void plant_stats(const RobotPlant *pl, PlantStats *st)
+{
+    *st = pl->stats;
+}
+
+void plant_destroy(RobotPlant *pl)
+{
+    if (!pl)
+        return;
+    if (pl->cvode)
+        CVodeFree(&pl->cvode);
+    if (pl->NLS)
+        SUNNonlinSolFree(pl->NLS);
+    if (pl->nv_y)
+        N_VDestroy(pl->nv_y);
+    if (pl->nv_abstol)
+        N_VDestroy(pl->nv_abstol);
+    if (pl->ctx)
+        SUNContext_Free(&pl->ctx);
+    free(pl);
+}
+
+static int setup_cvode(RobotPlant *pl)
+{
+    int dirs[NROOTS], i;
+    double *atol;
+    if (SUNContext_Create(NULL, &pl->ctx) != 0)
+        return -1;
+    pl->nv_y = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
+    pl->nv_abstol = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
+    if (!pl->nv_y || !pl->nv_abstol)
+        return -1;
+    memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
+    atol = N_VGetArrayPointer(pl->nv_abstol);
+    for (i = 0; i < PLANT_AXES; i++) {
+        atol[i] = PLANT_ATOL_THETA;
+        atol[4 + i] = PLANT_ATOL_OMEGA;
+        dirs[i] = dirs[4 + i] = dirs[8 + i] = -1; /* every event is a fall through zero */
+    }
+    pl->cvode = CVodeCreate(CV_ADAMS, pl->ctx);
+    if (!pl->cvode || CVodeInit(pl->cvode, rhs, 0.0, pl->nv_y) != CV_SUCCESS ||
+        CVodeSVtolerances(pl->cvode, PLANT_RTOL, pl->nv_abstol) != CV_SUCCESS ||
+        CVodeSetUserData(pl->cvode, pl) != CV_SUCCESS)
+        return -1;
+    pl->NLS = SUNNonlinSol_FixedPoint(pl->nv_y, 0, pl->ctx);
+    if (!pl->NLS || CVodeSetNonlinearSolver(pl->cvode, pl->NLS) != CV_SUCCESS ||
+        CVodeSetMaxNumSteps(pl->cvode, PLANT_MAX_STEPS) != CV_SUCCESS ||
+        CVodeSetMaxHnilWarns(pl->cvode, -1) != CV_SUCCESS ||
+        CVodeRootInit(pl->cvode, NROOTS, roots) != CV_SUCCESS ||
+        CVodeSetRootDirection(pl->cvode, dirs) != CV_SUCCESS ||
+        CVodeSetNoInactiveRootWarn(pl->cvode) != CV_SUCCESS)
+        return -1;
+    /* The plant reports failures by status; CVODE's own messages would go to stderr. */
+    CVodeSetErrHandlerFn(pl->cvode, NULL, NULL);
+    return 0;
+}
+
+RobotPlant *plant_create(const PlantParams *pp, const double theta0[PLANT_AXES],
+                         ParseError *err)
+{
+    RobotPlant *pl;
+    double acc[PLANT_AXES];
+    int none[PLANT_AXES] = {0, 0, 0, 0}, i;
+    if (!pp || !theta0) {
+        parse_error_set(err, PARSE_ERR_VALUE, NULL, 0, NULL, NULL, "plant: no parameters or pose");
+        return NULL;
+    }
+    if (plant_params_validate(pp, err) != 0)
+        return NULL;
+    pl = calloc(1, sizeof *pl);
+    if (!pl) {
+        parse_error_set(err, PARSE_ERR_LIMIT, NULL, 0, NULL, NULL, "plant: out of memory");
+        return NULL;
+    }
+    pl->pp = *pp;
+    for (i = 0; i < PLANT_AXES; i++) {
+        pl->r[i] = i < 3 ? pp->robot.GearRatio : pp->robot.GearRatioAxis4;
+        pl->coulomb[i] = i < 3 ? pp->robot.FrictionCoulomb : 0.0;
+        pl->lo[i] = i < 3 ? pp->robot.ThetaMin : -PLANT_THETA4_LIMIT;
+        pl->hi[i] = i < 3 ? pp->robot.ThetaMax : PLANT_THETA4_LIMIT;
+        pl->dir[i] = 1;
+        if (!isfinite(theta0[i]) || theta0[i] < pl->lo[i] || theta0[i] > pl->hi[i]) {
+            parse_error_set(err, PARSE_ERR_VALUE, NULL, 0, NULL, NULL,
+                            "plant: theta0[%d] = %g outside the end stops [%g, %g] rad", i + 1,
+                            theta0[i], pl->lo[i], pl->hi[i]);
+            free(pl);
+            return NULL;
+        }
+        pl->y[i] = theta0[i];
+        pl->mode[i] = theta0[i] == pl->lo[i] ? MODE_STOP_LO
+                      : theta0[i] == pl->hi[i] ? MODE_STOP_HI : MODE_SLIP;
+    }
+    if (dynamics(pl, pl->y, none, acc, NULL) != 0) {
+        parse_error_set(err, PARSE_ERR_VALUE, NULL, 0, NULL, NULL,
+                        "plant: theta0 is not a pose of the model (unreachable, singular or "
+                        "outside the 4th-axis shaft range)");
+        free(pl);
+        return NULL;
+    }
+    pl->stats.rhs_evals = 0;
+    if (setup_cvode(pl) != 0) {
+        parse_error_set(err, PARSE_ERR_LIMIT, NULL, 0, NULL, NULL, "plant: CVODE set-up failed");
+        plant_destroy(pl);
+        return NULL;
+    }
+    pl->need_reinit = 1;
+    return pl;
+}

@@ -285,10 +285,8 @@ static int resolve_modes(RobotPlant *pl)
         if (worst < 0)
             break;
         locked[worst] = 0;
-        if (pl->mode[worst] != MODE_SLIP) {
-            pl->stats.slip_events++;
-            pl->need_reinit = 1;
-        }
+        pl->stats.slip_events++; /* it was at rest: it breaks loose (or turns round) */
+        pl->need_reinit = 1;
         pl->mode[worst] = MODE_SLIP;
         pl->dir[worst] = sign_of(H[worst]) ? sign_of(H[worst]) : 1;
         pl->y[4 + worst] = 0.0;

@@ -36,14 +36,14 @@ typedef struct PlantStats {
     long rhs_evals;        /* right-hand side evaluations (CVODE's and the plant's own) */
     long solver_steps;     /* CVODE internal steps */
     long stick_events;     /* an axis came to rest (slip -> stick) */
-    long slip_events;      /* an axis broke loose (stick -> slip) */
+    long slip_events;      /* an axis at rest broke loose or turned round at zero speed */
     long end_stop_hits;    /* an axis hit an end stop */
 } PlantStats;
 
 /* MODEL.md's robot (robot_param_default), torque constants PLANT_DEFAULT_TORQUE_CONSTANT,
  * brakes PLANT_DEFAULT_BRAKE_TORQUE (axes 1-3) and PLANT_DEFAULT_BRAKE_TORQUE4. */
 #define PLANT_DEFAULT_TORQUE_CONSTANT 0.8 /* N m/A, = the drives' default (acopos.params) */
-#define PLANT_DEFAULT_BRAKE_TORQUE 3.0    /* N m motor side: > the 0.6 N m gravity worst case */
+#define PLANT_DEFAULT_BRAKE_TORQUE 3.0    /* N m motor side: 10x gravity (~0.25 N m, 2 kg payload) */
 #define PLANT_DEFAULT_BRAKE_TORQUE4 1.0   /* N m motor side */
 void plant_params_default(PlantParams *pp);
 

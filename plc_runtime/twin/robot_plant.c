@@ -12,14 +12,14 @@
 #include "plc_runtime/twin/robot_plant.h"
 #include "robot/dynamics.h"
 
-/* Tolerances (arm side). The drive sees the motor angle through a resolver of ~1e-4 rad
- * (16384 counts per turn, 3.8e-4 rad) and r = 22: 1e-9 rad arm is 2e-8 rad motor, four
- * decades below a count; rtol 1e-9 keeps the energy of a free swing to ~1e-7 relative
- * over seconds (tests/twin/test_plant_motion.c). */
+/* Tolerances (arm side). The drive sees the motor angle through a resolver (16384 counts
+ * per turn: 3.8e-4 rad motor side, 1.7e-5 rad arm side with r = 22): atol 1e-10 rad is five
+ * decades below a count; with rtol 1e-9 a free swing keeps its energy to ~1e-14 relative
+ * (tests/twin/test_plant_motion.c) and a driven one stays within 1e-8 rad of RK4. */
 #define PLANT_RTOL 1e-9
 #define PLANT_ATOL_THETA 1e-10 /* rad */
 #define PLANT_ATOL_OMEGA 1e-8  /* rad/s */
-#define PLANT_MAX_STEPS 500    /* CVODE steps per call: bounded work */
+#define PLANT_MAX_STEPS 50     /* CVODE steps per call (at most 6 measured, make bench): bounded work */
 #define PLANT_MAX_EVENTS 16    /* mode changes per call; more is chatter -> PLANT_SOLVER */
 #define NROOTS (3 * PLANT_AXES)
 
@@ -27,11 +27,13 @@
  * r^2 (FrictionTorque1 / FrictionSpeed1) / M_theta ~ 4 1/s and the gravity swing ~ 10 rad/s,
  * so with steps <= 50 us h |lambda| < 1e-3: Adams-Moulton with fixed-point iteration
  * converges in one or two sweeps and needs no Jacobian (a dense Newton solver measured 2x
- * the cost: 8 right-hand sides per Jacobian). The integration continues across calls: the
- * held current jumps at each call, which the error test sees and handles (smaller step,
- * lower order) -- measured 2.4 us per step when the currents are smooth against 6 us with a
- * re-start each call, same accuracy. A re-start (CVodeReInit) follows every mode change,
- * where the right-hand side itself changes. */
+ * the cost: 8 right-hand sides per Jacobian, recomputed after every re-start). A call whose
+ * held currents or brakes differ from the last call's re-starts CVODE (CVodeReInit, order
+ * 1, its own first step): continuing the history across such a jump measured 2.5e-6 rad
+ * off an RK4 reference after 0.2 s, the re-start 6e-9 rad (tests/twin/test_plant_reference.c).
+ * With unchanged inputs it continues: a free swing then keeps its energy to 1e-14 relative
+ * instead of 1e-6 with a re-start per call. Mode changes re-start it too: there the
+ * right-hand side itself changes. */
 
 typedef enum AxisMode { MODE_SLIP = 0, MODE_STICK, MODE_STOP_LO, MODE_STOP_HI } AxisMode;
 
@@ -51,6 +53,7 @@ struct RobotPlant {
     int dyn_failed;              /* the model refused the last state (RHS error) */
     int release[PLANT_AXES];     /* a lock's margin root fired: let the axis go */
     int need_reinit;
+    int failed;                  /* the last call failed from rest; pose and inputs kept */
     PlantStats stats;
     /* CVODE */
     SUNContext ctx;
@@ -188,8 +191,11 @@ static int rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *user)
     (void)t;
     locked_mask(pl, locked);
     if (dynamics(pl, y, locked, acc, NULL) != 0) {
+        /* Unrecoverable: a smaller step would creep up to the edge of the model's range in
+         * hundreds of tiny steps (measured 1.1 ms per call); the call fails at once and the
+         * robot stops at its last good pose (plant_step). */
         pl->dyn_failed = 1;
-        return 1; /* recoverable: CVODE retries with a smaller step */
+        return -1;
     }
     for (i = 0; i < PLANT_AXES; i++) {
         yd[i] = locked[i] ? 0.0 : y[4 + i];
@@ -378,6 +384,8 @@ static int integrate(RobotPlant *pl, double tout, int *hit)
         rc = CVode(pl->cvode, tout, pl->nv_y, &tret, CV_NORMAL);
         CVodeGetNumSteps(pl->cvode, &nst1);
         pl->stats.solver_steps += nst1 - nst0;
+        if (nst1 - nst0 > pl->stats.max_solver_steps)
+            pl->stats.max_solver_steps = nst1 - nst0;
         if (rc < 0)
             return -1;
         memcpy(pl->y, N_VGetArrayPointer(pl->nv_y), sizeof pl->y);
@@ -408,7 +416,7 @@ PlantStatus plant_step(RobotPlant *pl, const double current[PLANT_AXES],
 {
     double y_save[8], t_save;
     AxisMode mode_save[PLANT_AXES];
-    int dir_save[PLANT_AXES], hit = -1, i;
+    int dir_save[PLANT_AXES], hit = -1, changed = 0, i;
     if (axis)
         *axis = -1;
     if (!pl || !inputs_ok(current, brake_closed, dt))
@@ -418,18 +426,38 @@ PlantStatus plant_step(RobotPlant *pl, const double current[PLANT_AXES],
     memcpy(dir_save, pl->dir, sizeof dir_save);
     t_save = pl->t;
     for (i = 0; i < PLANT_AXES; i++) {
-        pl->tau_m[i] = pl->pp.torque_constant[i] * current[i];
-        pl->brake[i] = brake_closed[i] != 0;
+        double tau = pl->pp.torque_constant[i] * current[i];
+        int brake = brake_closed[i] != 0;
+        /* The held inputs jump here: CVODE's history (Nordsieck array) belongs to the old
+         * ones, so it starts afresh (see "Solver choice"). */
+        if (tau != pl->tau_m[i] || brake != pl->brake[i])
+            changed = 1;
+        pl->tau_m[i] = tau;
+        pl->brake[i] = brake;
     }
+    /* The plant is deterministic: a failed call from rest fails again with the same inputs
+     * (so a robot stuck at the edge of the model costs nothing per call). */
+    if (pl->failed && !changed)
+        return PLANT_SOLVER;
+    pl->need_reinit |= changed;
     if (resolve_modes(pl) != 0 || integrate(pl, t_save + dt, &hit) != 0 ||
         !state_finite(pl->y)) {
+        /* The robot stops dead at the last good pose (a crash stop: with its speed kept,
+         * a robot running out of the model's range, e.g. into the 4th-axis shaft's
+         * length stop, would fail again at every call and never get out). */
         memcpy(pl->y, y_save, sizeof y_save);
         memcpy(pl->mode, mode_save, sizeof mode_save);
         memcpy(pl->dir, dir_save, sizeof dir_save);
+        pl->failed = 1; /* the call started at rest: its repeat would fail the same way */
+        for (i = 0; i < PLANT_AXES; i++) {
+            pl->failed &= pl->y[4 + i] == 0.0;
+            pl->y[4 + i] = 0.0;
+        }
         pl->t = t_save;
         pl->need_reinit = 1;
         return PLANT_SOLVER;
     }
+    pl->failed = 0;
     pl->t = t_save + dt; /* exactly, whatever the events */
     pl->stats.steps++;
     if (hit >= 0) {
@@ -502,6 +530,11 @@ void plant_destroy(RobotPlant *pl)
     free(pl);
 }
 
+static void quiet(int code, const char *module, const char *function, char *msg, void *user)
+{
+    (void)code, (void)module, (void)function, (void)msg, (void)user;
+}
+
 static int setup_cvode(RobotPlant *pl)
 {
     int dirs[NROOTS], i;
@@ -533,8 +566,7 @@ static int setup_cvode(RobotPlant *pl)
         CVodeSetNoInactiveRootWarn(pl->cvode) != CV_SUCCESS)
         return -1;
     /* The plant reports failures by status; CVODE's own messages would go to stderr. */
-    CVodeSetErrHandlerFn(pl->cvode, NULL, NULL);
-    return 0;
+    return CVodeSetErrHandlerFn(pl->cvode, quiet, NULL) == CV_SUCCESS ? 0 : -1;
 }
 
 RobotPlant *plant_create(const PlantParams *pp, const double theta0[PLANT_AXES],

@@ -23,7 +23,8 @@ typedef struct PlantParams {
 typedef enum PlantStatus {
     PLANT_OK = 0,
     PLANT_END_STOP = 1,  /* an axis reached its end stop during this step (*axis says which) */
-    PLANT_SOLVER = 2,    /* CVODE failed (or the model left its range): state kept as before */
+    PLANT_SOLVER = 2,    /* CVODE failed or the model left its range (4th-axis shaft length,
+                          * singular pose): the robot stands at its pose before the call */
     PLANT_BAD_INPUT = 3  /* NULL, a non-finite current, dt not in (0, PLANT_DT_MAX] */
 } PlantStatus;
 
@@ -35,6 +36,7 @@ typedef struct PlantStats {
     long frozen_steps;     /* of those, steps with every axis at rest (no integration) */
     long rhs_evals;        /* right-hand side evaluations (CVODE's and the plant's own) */
     long solver_steps;     /* CVODE internal steps */
+    long max_solver_steps; /* the most CVODE steps of one integration (bounded work) */
     long stick_events;     /* an axis came to rest (slip -> stick) */
     long slip_events;      /* an axis at rest broke loose or turned round at zero speed */
     long end_stop_hits;    /* an axis hit an end stop */

@@ -53,8 +53,8 @@ static void run(const char *name, Scenario sc, long n)
         double t = k * DT, s0 = now_s(), s1;
         for (i = 0; i < 4; i++) {
             cur[i] = sc == HOLD_BRAKES ? 0.0 : hold[i];
-            if (sc == MOVE) /* +-1 N m at 2 Hz about the holding torque, phase per axis */
-                cur[i] += sin(2.0 * PI * 2.0 * t + i) / pp.torque_constant[i];
+            if (sc == MOVE) /* +-0.3 N m (axis 4: 0.03) at 2 Hz about the holding torque */
+                cur[i] += (i < 3 ? 0.3 : 0.03) * sin(2.0 * PI * 2.0 * t + i) / pp.torque_constant[i];
             if (sc == REVERSAL && i == 0) /* 1.5 x Coulomb at 0.5 Hz on axis 1 */
                 cur[i] += 1.5 * pp.robot.FrictionCoulomb * sin(2.0 * PI * 0.5 * t) /
                           pp.torque_constant[i];
@@ -67,10 +67,11 @@ static void run(const char *name, Scenario sc, long n)
     }
     t1 = now_s();
     plant_stats(pl, &st);
-    printf("%-28s %8.2f us/step  worst %7.1f us  %5.2f CVODE steps/step  %5.2f rhs/step"
+    printf("%-24s %6.2f us/step  worst %7.1f us  CVODE steps %4.2f/step (max %ld)  %5.2f rhs/step"
            "  stick %ld slip %ld  not-ok %ld\n",
            name, 1e6 * (t1 - t0) / (double)n, 1e6 * worst, (double)st.solver_steps / (double)n,
-           (double)st.rhs_evals / (double)n, st.stick_events, st.slip_events, bad);
+           st.max_solver_steps, (double)st.rhs_evals / (double)n, st.stick_events,
+           st.slip_events, bad);
     plant_destroy(pl);
 }
 

@@ -189,6 +189,44 @@ static void test_end_stop(void **state)
     plant_destroy(pl);
 }
 
+/* All three arms driven up (-1 A each, friction off) from (-0.2, -0.2, -0.2): before
+ * they reach ThetaMin the 4th-axis shaft would get shorter than max(Middle11, Middle12)
+ * (MODEL.md body 6), where the model has no solution. The plant refuses that step with
+ * PLANT_SOLVER, leaves pose and time as they were (finite) and stops the robot there (a
+ * crash stop: with its speed it would run out of range again at every call); it goes on
+ * from there once the currents let it (zero current: it falls back down). */
+static void test_model_range_is_a_solver_status(void **state)
+{
+    PlantParams pp;
+    RobotPlant *pl;
+    double th0[4] = {-0.2, -0.2, -0.2, 0.0}, cur[4] = {-1.0, -1.0, -1.0, 0.0}, zero[4] = {0};
+    double before[4], bdth[4], th[4], dth[4], t_before = 0.0;
+    int brakes[4] = {0, 0, 0, 0}, k, i;
+    PlantStatus st = PLANT_OK;
+    (void)state;
+    frictionless(&pp);
+    pl = plant_create(&pp, th0, NULL);
+    assert_non_null(pl);
+    for (k = 0; k < 20000 && st == PLANT_OK; k++) {
+        plant_arm_state(pl, before, bdth);
+        t_before = plant_time(pl);
+        st = plant_step(pl, cur, brakes, DT, NULL);
+    }
+    assert_int_equal(st, PLANT_SOLVER);
+    plant_arm_state(pl, th, dth);
+    for (i = 0; i < 4; i++) {
+        assert_true(th[i] == before[i] && dth[i] == 0.0);
+        assert_true(isfinite(bdth[i]));
+        assert_true(th[i] > pp.robot.ThetaMin); /* not an end stop */
+    }
+    assert_true(plant_time(pl) == t_before);
+    for (k = 0; k < 2000; k++)
+        assert_int_equal(plant_step(pl, zero, brakes, DT, NULL), PLANT_OK);
+    plant_arm_state(pl, th, NULL);
+    assert_true(th[0] > before[0] + 1e-3);
+    plant_destroy(pl);
+}
+
 static void test_bad_input(void **state)
 {
     PlantParams pp;
@@ -216,6 +254,7 @@ int main(void)
         cmocka_unit_test(test_static_currents_hold),
         cmocka_unit_test(test_torque_constant_mismatch),
         cmocka_unit_test(test_end_stop),
+        cmocka_unit_test(test_model_range_is_a_solver_status),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -31,8 +31,17 @@ $(PLANT_BENCH): tests/twin/bench_plant.c $(TWIN_PLANT_TEST_LIBS) | $(SETUP_DEB)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TWIN_PLANT_TEST_LIBS) \
 	    $(TWIN_PLANT_TEST_LDLIBS)
 
+# Host time (noisy on a shared machine), then instructions per step (callgrind, collection
+# on plant_step only: independent of the load).
 .PHONY: bench-plant
 bench-plant: $(SETUP) $(PLANT_BENCH)
 	$(PLANT_BENCH)
+	@for s in $$($(PLANT_BENCH) --list); do \
+	    n=2000; \
+	    ir=$$(valgrind --tool=callgrind --callgrind-out-file=/dev/null \
+	          --toggle-collect=plant_step $(PLANT_BENCH) $$s $$n 2>&1 >/dev/null | \
+	          sed -n 's/.*Collected : \([0-9]*\).*/\1/p' | tail -1); \
+	    echo "bench_plant: $$s: $$((ir / n)) instructions per plant_step (callgrind, $$n steps)"; \
+	done
 
 BENCH_TARGETS += bench-plant

@@ -50,7 +50,6 @@ struct RobotPlant {
     double y[2 * PLANT_AXES];    /* theta [rad], dtheta [rad/s], arm side */
     AxisMode mode[PLANT_AXES];
     int dir[PLANT_AXES];         /* sliding direction +-1 (sign of dtheta while sliding) */
-    int dyn_failed;              /* the model refused the last state (RHS error) */
     int release[PLANT_AXES];     /* a lock's margin root fired: let the axis go */
     int need_reinit;
     int failed;                  /* the last call failed from rest; pose and inputs kept */
@@ -194,7 +193,6 @@ static int rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *user)
         /* Unrecoverable: a smaller step would creep up to the edge of the model's range in
          * hundreds of tiny steps (measured 1.1 ms per call); the call fails at once and the
          * robot stops at its last good pose (plant_step). */
-        pl->dyn_failed = 1;
         return -1;
     }
     for (i = 0; i < PLANT_AXES; i++) {
@@ -366,8 +364,6 @@ static int inputs_ok(const double current[PLANT_AXES], const int brake[PLANT_AXE
 static int integrate(RobotPlant *pl, double tout, int *hit)
 {
     int events = 0;
-    if (CVodeSetStopTime(pl->cvode, tout) != CV_SUCCESS)
-        return -1;
     while (pl->t < tout) {
         sunrealtype tret;
         int rc, found[NROOTS];
@@ -379,8 +375,10 @@ static int integrate(RobotPlant *pl, double tout, int *hit)
         }
         if (pl->need_reinit && reinit(pl) != 0)
             return -1;
+        /* never past tout: the inputs change there */
+        if (CVodeSetStopTime(pl->cvode, tout) != CV_SUCCESS)
+            return -1;
         CVodeGetNumSteps(pl->cvode, &nst0);
-        pl->dyn_failed = 0;
         rc = CVode(pl->cvode, tout, pl->nv_y, &tret, CV_NORMAL);
         CVodeGetNumSteps(pl->cvode, &nst1);
         pl->stats.solver_steps += nst1 - nst0;

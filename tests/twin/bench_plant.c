@@ -2,7 +2,10 @@
  * host time of plant_step over scenarios the twin runs (holding with brakes, holding on
  * the currents, a move of all axes, a slow reversal through stick-slip), with CVODE's
  * steps and right-hand sides per step. Printed, not asserted: the twin's budget is
- * 400 us per bus cycle for 8 steps, i.e. 50 us per step at most, and 40 us the target. */
+ * 400 us per bus cycle for 8 steps, i.e. 50 us per step at most, and 40 us the target.
+ * `bench_plant SCENARIO STEPS` runs one (for callgrind --toggle-collect=plant_step). */
+#include <stdlib.h>
+#include <string.h>
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
@@ -75,13 +78,29 @@ static void run(const char *name, Scenario sc, long n)
     plant_destroy(pl);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    static const char *const names[] = {"hold-brakes", "hold-current", "move", "reversal"};
+    static const char *const labels[] = {"hold, brakes closed", "hold on the currents",
+                                         "move, 4 axes, 2 Hz", "slow reversal, axis 1"};
+    int s;
+    if (argc == 3) {
+        for (s = 0; s < 4; s++)
+            if (strcmp(argv[1], names[s]) == 0) {
+                run(labels[s], (Scenario)s, atol(argv[2]));
+                return 0;
+            }
+        fprintf(stderr, "bench_plant: unknown scenario %s\n", argv[1]);
+        return 2;
+    }
+    if (argc == 2 && strcmp(argv[1], "--list") == 0) {
+        for (s = 0; s < 4; s++)
+            printf("%s\n", names[s]);
+        return 0;
+    }
     printf("bench_plant: plant_step of %g us, host time (budget 50 us/step, target < 40)\n",
            DT * 1e6);
-    run("hold, brakes closed", HOLD_BRAKES, 20000);
-    run("hold on the currents", HOLD_CURRENT, 20000);
-    run("move, 4 axes, 2 Hz", MOVE, 20000);
-    run("slow reversal, axis 1", REVERSAL, 40000);
+    for (s = 0; s < 4; s++)
+        run(labels[s], (Scenario)s, s == REVERSAL ? 40000 : 20000);
     return 0;
 }

@@ -1,0 +1,74 @@
+/* test_plant_alloc.c -- the plant allocates only in plant_create: malloc, calloc and
+ * realloc are interposed (this program's definitions win over libc's for every library,
+ * SUNDIALS included) and counted over 2 s of steps that go through every path: sliding,
+ * sticking, breaking loose, brakes, an end stop, a model-range failure. */
+#define _GNU_SOURCE
+#include "tests/dynamics/tolerance.h"
+#include "plc_runtime/twin/robot_plant.h"
+
+extern void *__libc_malloc(size_t n);
+extern void *__libc_calloc(size_t a, size_t b);
+extern void *__libc_realloc(void *p, size_t n);
+
+static long allocations;
+
+void *malloc(size_t n)
+{
+    allocations++;
+    return __libc_malloc(n);
+}
+
+void *calloc(size_t a, size_t b)
+{
+    allocations++;
+    return __libc_calloc(a, b);
+}
+
+void *realloc(void *p, size_t n)
+{
+    allocations++;
+    return __libc_realloc(p, n);
+}
+
+static void test_no_allocation_after_create(void **state)
+{
+    PlantParams pp;
+    RobotPlant *pl;
+    double th0[4] = {0.1, 0.2, 0.3, 0.0};
+    int brakes[4] = {0, 0, 0, 0}, k, i;
+    long before, seen[4] = {0, 0, 0, 0};
+    PlantStats st;
+    (void)state;
+    plant_params_default(&pp);
+    before = allocations;
+    pl = plant_create(&pp, th0, NULL);
+    assert_non_null(pl);
+    assert_true(allocations > before); /* the counter works: create does allocate */
+    before = allocations;
+    for (k = 0; k < 40000; k++) {
+        double cur[4];
+        PlantStatus s;
+        for (i = 0; i < 4; i++) /* +-0.4 N m about a lift: slides, sticks, reverses */
+            cur[i] = (-0.17 + 0.4 * sin(1e-3 * k + i)) / pp.torque_constant[i];
+        if (k >= 30000) /* drive axis 1 into its upper stop */
+            cur[0] = 2.0;
+        if (k >= 36000) /* lift all arms into the 4th-axis shaft's range limit */
+            cur[0] = cur[1] = cur[2] = -2.0;
+        brakes[1] = (k / 5000) % 2;
+        s = plant_step(pl, cur, brakes, 50e-6, NULL);
+        seen[s]++;
+    }
+    assert_int_equal(allocations, before);
+    plant_stats(pl, &st);
+    assert_true(st.stick_events > 0 && st.slip_events > 0 && st.end_stop_hits > 0);
+    assert_true(seen[PLANT_END_STOP] > 0 && seen[PLANT_SOLVER] > 0);
+    plant_destroy(pl);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_no_allocation_after_create),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

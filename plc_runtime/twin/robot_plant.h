@@ -44,7 +44,7 @@ typedef struct PlantStats {
 
 /* MODEL.md's robot (robot_param_default), torque constants PLANT_DEFAULT_TORQUE_CONSTANT,
  * brakes PLANT_DEFAULT_BRAKE_TORQUE (axes 1-3) and PLANT_DEFAULT_BRAKE_TORQUE4. */
-#define PLANT_DEFAULT_TORQUE_CONSTANT 0.8 /* N m/A, = the drives' default (acopos.params) */
+#define PLANT_DEFAULT_TORQUE_CONSTANT 0.6 /* N m/A, = the drives' default (acopos.params) */
 #define PLANT_DEFAULT_BRAKE_TORQUE 3.0    /* N m motor side: 10x gravity (~0.25 N m, 2 kg payload) */
 #define PLANT_DEFAULT_BRAKE_TORQUE4 1.0   /* N m motor side */
 void plant_params_default(PlantParams *pp);

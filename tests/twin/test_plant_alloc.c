@@ -50,10 +50,11 @@ static void test_no_allocation_after_create(void **state)
         PlantStatus s;
         for (i = 0; i < 4; i++) /* +-0.4 N m about a lift: slides, sticks, reverses */
             cur[i] = (-0.17 + 0.4 * sin(1e-3 * k + i)) / pp.torque_constant[i];
-        if (k >= 30000) /* drive axis 1 into its upper stop */
-            cur[0] = 2.0;
+        if (k >= 30000) /* drive axis 1 into its upper stop: 1.6 N m motor side */
+            cur[0] = 1.6 / pp.torque_constant[0];
         if (k >= 36000) /* lift all arms into the 4th-axis shaft's range limit */
-            cur[0] = cur[1] = cur[2] = -2.0;
+            for (i = 0; i < 3; i++)
+                cur[i] = -1.6 / pp.torque_constant[i];
         brakes[1] = (k / 5000) % 2;
         s = plant_step(pl, cur, brakes, 50e-6, NULL);
         seen[s]++;

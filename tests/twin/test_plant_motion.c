@@ -146,7 +146,7 @@ static void test_torque_constant_mismatch(void **state)
     }
 }
 
-/* Axis 2 driven into its upper stop (1 A = 17.6 N m arm side, friction off) while the
+/* Axis 2 driven into its upper stop (1 A = 13.2 N m arm side: 0.6 N m/A x gear 22, friction off) while the
  * others are braked: END_STOP with axis 1 (0-based), theta exactly ThetaMax, at rest,
  * finite; resting there is not reported again; a reversed current takes it off the stop. */
 static void test_end_stop(void **state)

@@ -1,0 +1,143 @@
+/* mc_blocks.h -- the PLCopen / B&R function blocks of the motion library, in the B&R C
+ * style: a block is a struct of inputs, outputs and internal state (NAME_typ), called once
+ * per cycle as NAME(&fb). Conventions (PLCopen Part 1): Execute blocks start on the rising
+ * edge of Execute and show Done / Error / CommandAborted until Execute falls (for one call
+ * if it fell while Busy); Enable blocks work while Enable is high and keep Error until it
+ * falls. ErrorIDs: mc_error.h. Call mc_axis_update(axis) once per cycle before the blocks. */
+#ifndef MC_BLOCKS_H
+#define MC_BLOCKS_H
+
+#include <stdint.h>
+
+#include "tasks/motion/mc_axis.h"
+
+/* Switches the drive's controller on and opens the brake (own, or the brake master's). */
+typedef struct MC_Power_typ {
+    MC_Axis *Axis;
+    uint8_t Enable;
+    uint8_t Status;         /* drive enabled with open brake: the axis holds its set position */
+    uint8_t Busy;
+    uint8_t Error;
+    uint16_t ErrorID;
+    uint8_t enable_old;
+    uint32_t cycles;
+} MC_Power_typ;
+void MC_Power(MC_Power_typ *fb);
+
+#define mcHOME_DIRECT 0     /* the position counter is set: s_act = Position (B&R's direct mode) */
+/* Homing: Standstill -> Homing -> Standstill, the drive's counter set to Position. */
+typedef struct MC_Home_typ {
+    MC_Axis *Axis;
+    uint8_t Execute;
+    double Position;        /* rad, motor side */
+    int32_t HomingMode;     /* mcHOME_DIRECT only */
+    uint8_t Done, Busy, Active, CommandAborted, Error;
+    uint16_t ErrorID;
+    uint8_t execute_old;
+    uint32_t motion, cycles;
+} MC_Home_typ;
+void MC_Home(MC_Home_typ *fb);
+
+/* Stops the axis with Deceleration (0: the axis' stop_decel): Stopping while Execute is
+ * high, Standstill after it falls; moves are refused meanwhile. Aborts homing and cyclic moves. */
+typedef struct MC_Stop_typ {
+    MC_Axis *Axis;
+    uint8_t Execute;
+    double Deceleration;    /* rad/s^2, motor side */
+    uint8_t Done, Busy, CommandAborted, Error;
+    uint16_t ErrorID;
+    uint8_t execute_old;
+    uint32_t motion;
+} MC_Stop_typ;
+void MC_Stop(MC_Stop_typ *fb);
+
+/* ErrorStop -> Standstill (drive still on) or Disabled: clears the axis error and, for a
+ * drive fault, pulses FAULT_RESET; the set position restarts from the actual position. */
+typedef struct MC_Reset_typ {
+    MC_Axis *Axis;
+    uint8_t Execute;
+    uint8_t Done, Busy, Error;
+    uint16_t ErrorID;
+    uint8_t execute_old;
+    uint32_t cycles;
+} MC_Reset_typ;
+void MC_Reset(MC_Reset_typ *fb);
+
+/* B&R: the cyclic set position s_set, every cycle while Enable (SynchronizedMotion).
+ * Starts only on a homed axis at rest whose actual position is within jump_max of
+ * CyclicPosition; a step over the speed limit or out of the arm limits -> ErrorStop.
+ * Enable falling stops the axis with stop_decel (Stopping -> Standstill). */
+typedef struct MC_BR_MoveCyclicPosition_typ {
+    MC_Axis *Axis;
+    uint8_t Enable;
+    double CyclicPosition;  /* rad, motor side */
+    uint8_t Busy, Active, CommandAborted, Error;
+    uint16_t ErrorID;
+    uint32_t motion;
+} MC_BR_MoveCyclicPosition_typ;
+void MC_BR_MoveCyclicPosition(MC_BR_MoveCyclicPosition_typ *fb);
+
+/* B&R: writes a drive value every cycle; here the feed-forward torque_load of Fig. 6.4
+ * (N m, motor side). 0 is written while the axis is not powered or in ErrorStop, and when
+ * Enable falls. */
+typedef struct MC_BR_CyclicWrite_typ {
+    MC_Axis *Axis;
+    uint8_t Enable;
+    double Value;           /* N m, motor side: torque_load */
+    uint8_t Valid, Busy, Error;
+    uint16_t ErrorID;
+} MC_BR_CyclicWrite_typ;
+void MC_BR_CyclicWrite(MC_BR_CyclicWrite_typ *fb);
+
+/* --- read blocks (Enable): Valid while the value is current --- */
+typedef struct MC_ReadStatus_typ {
+    MC_Axis *Axis;
+    uint8_t Enable;
+    uint8_t Valid, Busy, Error;
+    uint16_t ErrorID;
+    uint8_t Disabled, Standstill, Homing, DiscreteMotion, ContinuousMotion,
+        SynchronizedMotion, Stopping, ErrorStop;
+} MC_ReadStatus_typ;
+void MC_ReadStatus(MC_ReadStatus_typ *fb);
+
+typedef struct MC_ReadAxisError_typ {
+    MC_Axis *Axis;
+    uint8_t Enable;
+    uint8_t Valid, Busy, Error;
+    uint16_t ErrorID;
+    uint16_t AxisErrorID;   /* the axis error (mc_error.h), 0: none */
+    int32_t DriveError;     /* DriveError of a drive fault */
+    uint8_t Warning;        /* the drive reports a warning (e.g. torque at its limit) */
+    const char *ErrorText;  /* constant-length text of the axis error, "" if none */
+} MC_ReadAxisError_typ;
+void MC_ReadAxisError(MC_ReadAxisError_typ *fb);
+
+typedef struct MC_ReadActualPosition_typ {
+    MC_Axis *Axis;
+    uint8_t Enable;
+    uint8_t Valid, Busy, Error;
+    uint16_t ErrorID;
+    double Position;        /* rad, motor side */
+} MC_ReadActualPosition_typ;
+void MC_ReadActualPosition(MC_ReadActualPosition_typ *fb);
+
+typedef struct MC_ReadActualTorque_typ {
+    MC_Axis *Axis;
+    uint8_t Enable;
+    uint8_t Valid, Busy, Error;
+    uint16_t ErrorID;
+    double Torque;          /* N m, motor side */
+} MC_ReadActualTorque_typ;
+void MC_ReadActualTorque(MC_ReadActualTorque_typ *fb);
+
+/* B&R: the actual position every cycle from the cyclic frame. */
+typedef struct MC_BR_ReadCyclicPosition_typ {
+    MC_Axis *Axis;
+    uint8_t Enable;
+    uint8_t Valid, Busy, Error;
+    uint16_t ErrorID;
+    double CyclicPosition;  /* rad, motor side */
+} MC_BR_ReadCyclicPosition_typ;
+void MC_BR_ReadCyclicPosition(MC_BR_ReadCyclicPosition_typ *fb);
+
+#endif

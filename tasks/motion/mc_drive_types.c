@@ -1,0 +1,27 @@
+/* mc_drive_types.c -- STRUCT descriptors of DriveCommand and DriveStatus, member by member
+ * in declaration order with their SI units. */
+#include "tasks/motion/mc_drive_types.h"
+
+#include <stddef.h>
+
+#include "common/drive_frame.h"
+
+static const PlcMember command_members[] = {
+    PLC_MEMBER(DriveCommand, control, &plc_type_udint, ""),
+    PLC_MEMBER(DriveCommand, mode, &plc_type_dint, ""),
+    PLC_MEMBER(DriveCommand, s_set, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveCommand, torque_load, &plc_type_lreal, "N m"),
+    PLC_MEMBER(DriveCommand, home_position, &plc_type_lreal, "rad"),
+};
+const PlcType mc_drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, 5);
+
+static const PlcMember status_members[] = {
+    PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),
+    PLC_MEMBER(DriveStatus, error_id, &plc_type_dint, ""),
+    PLC_MEMBER(DriveStatus, s_act, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveStatus, v_act, &plc_type_lreal, "rad/s"),
+    PLC_MEMBER(DriveStatus, torque_act, &plc_type_lreal, "N m"),
+    PLC_MEMBER(DriveStatus, lag_error, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveStatus, torque_feed, &plc_type_lreal, "N m"),
+};
+const PlcType mc_drive_status_type = PLC_STRUCT_TYPE(DriveStatus, status_members, 7);

@@ -117,9 +117,18 @@ void mc_axis_power_off(MC_Axis *ax)
         ax->state = MC_STATE_DISABLED;
 }
 
+static void ramp_step(MC_Axis *ax);
+
 void mc_axis_start_ramp(MC_Axis *ax, double decel)
 {
     ax->ramp_decel = decel;
+    if (ax->powered)
+        ramp_step(ax);   /* this cycle already: the cycle a stop starts in is not at rest */
+}
+
+int mc_axis_brake_permitted(const MC_Axis *ax)
+{
+    return !ax->brake_master || (ax->brake_master->status & DRIVE_ST_BRAKE_OPEN);
 }
 
 uint32_t mc_axis_take_motion(MC_Axis *ax)
@@ -168,9 +177,8 @@ void mc_axis_update(MC_Axis *ax)
     }
 
     if (ax->power) {
-        int brake_ok = !ax->brake_master || (ax->brake_master->status & DRIVE_ST_BRAKE_OPEN);
         ax->cmd->control |= DRIVE_CTRL_ENABLE;
-        if (brake_ok)
+        if (mc_axis_brake_permitted(ax))
             ax->cmd->control |= DRIVE_CTRL_BRAKE_RELEASE;
         else
             ax->cmd->control &= ~DRIVE_CTRL_BRAKE_RELEASE;

@@ -82,6 +82,8 @@ int mc_axis_set_position(MC_Axis *ax, double s);
 void mc_axis_power_off(MC_Axis *ax);
 /* Start a stop ramp at decel [rad/s^2] from the current set speed. */
 void mc_axis_start_ramp(MC_Axis *ax, double decel);
+/* 1 if this axis' brake may open: own brake, or the brake master's is open. */
+int mc_axis_brake_permitted(const MC_Axis *ax);
 /* Take the motion: returns the new motion id; a block holding an older one is aborted. */
 uint32_t mc_axis_take_motion(MC_Axis *ax);
 /* The state a command issued now would find (refusal checks); the actual position. */

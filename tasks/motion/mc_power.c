@@ -40,6 +40,8 @@ void MC_Power(MC_Power_typ *fb)
         }
         ax->power = 1;
         ax->cmd->control |= DRIVE_CTRL_ENABLE;
+        if (mc_axis_brake_permitted(ax))
+            ax->cmd->control |= DRIVE_CTRL_BRAKE_RELEASE;
         fb->cycles = 0;
     }
     if (!ax->power) {   /* switched off under us: a drive fault, a lost enable or brake */

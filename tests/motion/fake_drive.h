@@ -1,0 +1,80 @@
+/* fake_drive.h -- a tiny stand-in for one ACOPOS drive on the bus, for the axis-layer tests:
+ * one bus cycle of delay each way (as the drive frame specifies), the position loop as an
+ * ideal first-order lag, brake, enable, FAULT_RESET and SET_HOME edges, injectable faults. */
+#ifndef FAKE_DRIVE_H
+#define FAKE_DRIVE_H
+
+#include <math.h>
+#include <string.h>
+
+#include "common/drive_frame.h"
+
+typedef struct FakeDrive {
+    DriveCommand rx;        /* the command as the drive has it (handed over one cycle ago) */
+    DriveStatus meas;       /* measured this step, on the bus next step */
+    DriveStatus out;        /* on the bus now */
+    double pos;             /* rad: the true motor angle */
+    double offset;          /* rad: position counter s_act = pos + offset */
+    double tau;             /* s: the closed position loop as a first-order lag */
+    double torque_per_rad;  /* N m/rad: torque_act = torque_load + this x lag (a P loop) */
+    int32_t fault;          /* latched DriveError, 0: none */
+    int cause;              /* the fault's cause persists (FAULT_RESET does not clear it) */
+    int homed;
+    uint32_t ctrl_old;
+} FakeDrive;
+
+static inline void fake_drive_init(FakeDrive *d, double pos)
+{
+    memset(d, 0, sizeof *d);
+    d->pos = pos;
+    d->tau = 0.002;
+    d->torque_per_rad = 50.0;
+    d->meas.status = d->out.status = DRIVE_ST_READY;
+    d->meas.s_act = d->out.s_act = pos;
+}
+
+static inline void fake_drive_fault(FakeDrive *d, int32_t e, int cause)
+{
+    d->fault = e;
+    d->cause = cause;
+}
+
+/* One bus cycle of T [s] at the start of a class-#1 cycle: the drive works with the command
+ * class #1 handed over at its last cycle end (it arrived one bus cycle after) and puts the
+ * measurement of the previous step on the bus (it arrives one bus cycle after): a command
+ * of PLC cycle k acts in step k+1 and is seen in the status of cycle k+2. */
+static inline void fake_drive_step(FakeDrive *d, const DriveCommand *handed, DriveStatus *bus, double T)
+{
+    *bus = d->out;
+    d->rx = *handed;
+    const DriveCommand *c = &d->rx;
+    uint32_t rise = c->control & ~d->ctrl_old;
+    d->ctrl_old = c->control;
+    if ((rise & DRIVE_CTRL_FAULT_RESET) && d->fault && !d->cause)
+        d->fault = 0;
+    int enabled = (c->control & DRIVE_CTRL_ENABLE) && !d->fault;
+    int brake_open = enabled && (c->control & DRIVE_CTRL_BRAKE_RELEASE);
+    if (rise & DRIVE_CTRL_SET_HOME) {
+        d->offset = c->home_position - d->pos;
+        d->homed = 1;
+    }
+    double v = 0.0, lag = 0.0;
+    if (enabled && brake_open) {
+        double target = c->s_set - d->offset, old = d->pos;
+        d->pos += (target - d->pos) * (1.0 - exp(-T / d->tau));
+        v = (d->pos - old) / T;
+        lag = c->s_set - (d->pos + d->offset);
+    }
+    DriveStatus *m = &d->meas;
+    m->status = (d->fault ? DRIVE_ST_FAULT : DRIVE_ST_READY) | (enabled ? DRIVE_ST_ENABLED : 0) |
+                (brake_open ? DRIVE_ST_BRAKE_OPEN : 0) | (d->homed ? DRIVE_ST_HOMED : 0);
+    m->error_id = d->fault;
+    m->s_act = d->pos + d->offset;
+    m->v_act = v;
+    m->lag_error = lag;
+    m->torque_feed = enabled ? c->torque_load : 0.0;
+    m->torque_act = enabled ? c->torque_load + d->torque_per_rad * lag : 0.0;
+    d->out = *m;
+}
+
+#endif

@@ -9,9 +9,11 @@ TASKS_OBJ := $(TASKS_SRC:%.c=$(BUILD)/obj/%.o)
 TASKS_LIB := $(BUILD)/lib/libtasks.a
 LIBS += $(TASKS_LIB)
 PLC_APP_OBJS += $(TASKS_OBJ)
-# Link needs: the programs call the PLC API (libplc.a, linked after), robot/ and libm.
+# Link needs: the programs call the PLC API (libplc.a, linked after), robot/ and the
+# generated code (AxisConfig reads robot_param_default), and libm.
 TASKS_LDLIBS = -lm
-PLC_APP_LDLIBS += $(TASKS_LDLIBS)
+PLC_APP_LIBS += $(ROBOT_LIB) $(GENERATED_LIB)
+PLC_APP_LDLIBS += $(TASKS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS)
 
 $(TASKS_LIB): $(TASKS_OBJ)
 	@mkdir -p $(@D)

@@ -1,14 +1,18 @@
 /* axis_start.c -- the start rules of thesis 8.3 as a pure check on the bus status. Axis
  * index 0 is the thesis' axis 1: its brake signal opens the brakes of indices 0-2, so it
  * goes first and only with all three arms in the home position; axis 4 (index 3) has its
- * own brake and only needs itself at home. */
+ * own brake and only needs itself at home. A homed axis counts as known (see at_home). */
 #include "tasks/axis_start.h"
 
 #include <math.h>
 
+/* The home rule exists because homing is direct (MC_Home sets the counter: the robot must
+ * be in the home pose then). Once the drive reports homed, its position is known and a
+ * restart after an error is allowed where the arm stands (it starts from s_act). */
 static int at_home(const DriveStatus *st, const MC_AxisParams *par)
 {
-    return st && fabs(st->s_act - par->home_position) <= par->home_tolerance;
+    return st && ((st->status & DRIVE_ST_HOMED) ||
+                  fabs(st->s_act - par->home_position) <= par->home_tolerance);
 }
 
 uint16_t axis_start_check(int i, const DriveStatus *const st[DRIVE_AXES],

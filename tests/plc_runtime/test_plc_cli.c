@@ -82,9 +82,9 @@ static void test_default_table_names_missing_programs(void **state)
     out[fread(out, 1, sizeof out - 1, p)] = '\0';
     int st = pclose(p);
     assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 1);
-    expect_out("/tasks/tasks.cfg names programs that are not registered: AxisConfig, Main1, "
-               "Axis_00, Axis_01, Axis_02, Jacobian1, Initial, ErrorHandling, NeWmoving, "
-               "NewDynamic");
+    /* The axis layer (AxisConfig, Axis_00..Axis_03) is registered; the rest is issue 9's. */
+    expect_out("/tasks/tasks.cfg names programs that are not registered: Main1, "
+               "Jacobian1, Initial, ErrorHandling, NeWmoving, NewDynamic");
     /* `plc config`: the table in force, as the file format, naming its file. */
     assert_int_equal(run("config"), 0);
     expect_out("/tasks/tasks.cfg)\n[system]\n");
@@ -305,14 +305,14 @@ static void test_make_install(void **state)
     /* The installed default is the Figure 8.1 table: valid, waiting for the application. */
     assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg --stub-missing"), 0);
     assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg"), 1);
-    expect_out("unknown program 'AxisConfig' in class 1");
+    expect_out("unknown program 'Main1' in class 1");
     /* The installed plc reads the installed table without --config, not the source tree's. */
     char saved[512];
     memcpy(saved, plc, sizeof saved);
     snprintf(plc, sizeof plc, "/tmp/plc_inst/bin/plc");
     int rc = run("run");
     expect_out("plc: the default task table /tmp/plc_inst/etc/plc/plc.cfg names programs that "
-               "are not registered: AxisConfig,");
+               "are not registered: Main1,");
     memcpy(plc, saved, sizeof saved);
     assert_int_equal(rc, 1);
     /* A second install keeps the table the user edited. */

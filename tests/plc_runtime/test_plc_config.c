@@ -41,10 +41,12 @@ static void test_app_table_is_figure_8_1(void **state)
         /* The stated assumption: the thesis gives no tolerances, tolerance = cycle time. */
         assert_int_equal(cfg.cls[c].tolerance_ns, cfg.cls[c].cycle_ns);
     }
-    static const char *const class1[] = {"AxisConfig", "Main1",     "Axis_00", "Axis_01",
-                                         "Axis_02",    "Jacobian1", "Initial", "ErrorHandling"};
-    assert_int_equal(cfg.cls[0].nprograms, 8);
-    for (int s = 0; s < 8; s++)
+    /* Figure 8.1's class #1 plus Axis_03, the 4th axis that issue 8 drives. */
+    static const char *const class1[] = {"AxisConfig", "Main1",   "Axis_00",   "Axis_01",
+                                         "Axis_02",    "Axis_03", "Jacobian1", "Initial",
+                                         "ErrorHandling"};
+    assert_int_equal(cfg.cls[0].nprograms, 9);
+    for (int s = 0; s < 9; s++)
         assert_string_equal(cfg.program[cfg.cls[0].program[s]].name, class1[s]);
     assert_int_equal(cfg.cls[2].nprograms, 1);
     assert_string_equal(cfg.program[cfg.cls[2].program[0]].name, "NeWmoving");

@@ -21,7 +21,8 @@ typedef struct AxisProgram {
     const DriveStatus *bus[AXIS_COUNT];   /* every drive's status: start rules, brake */
     MC_AxisParams par[AXIS_COUNT];
     uint8_t power_old;
-    uint16_t refused;                     /* start refusal while power stays requested */
+    uint16_t refused;                     /* start refusal shown (until reset or power falls) */
+    uint8_t blocked;                      /* power held off until the request falls */
     uint16_t last_error;
     MC_Power_typ power;
     MC_Home_typ home;
@@ -91,22 +92,27 @@ static int axis_init(PlcContext *ctx, void *user)
     p->read_cyclic = (MC_BR_ReadCyclicPosition_typ){.Axis = ax, .Enable = 1};
     p->power_old = 0;
     p->refused = 0;
+    p->blocked = 0;
     p->last_error = 0;
     return 0;
 }
 
 /* Thesis 8.3 on the rising edge of the power request: a refusal keeps the drive off (and
- * is reported once) until the request falls. */
+ * is reported once) until the request falls; a reset clears the message only, so a start
+ * is always a new power edge that the rules see. */
 static void start_rules(PlcContext *ctx, AxisProgram *p)
 {
     uint8_t power = p->req->power;
     if (power && !p->power_old && p->axis.bound && !p->axis.power) {
         p->refused = axis_start_check(p->index, p->bus, p->par);
+        p->blocked = p->refused != 0;
         if (p->refused)
             plc_fail(ctx, PLC_FAIL_WARNING, p->refused, "axis %d not started: %s", p->index + 1,
                      mc_error_text(p->refused));
     }
-    if (!power || p->req->reset)
+    if (!power)
+        p->refused = p->blocked = 0;
+    if (p->req->reset)
         p->refused = 0;
     p->power_old = power;
 }
@@ -114,7 +120,7 @@ static void start_rules(PlcContext *ctx, AxisProgram *p)
 static void run_blocks(AxisProgram *p)
 {
     const AxisRequest *rq = p->req;
-    p->power.Enable = rq->power && !p->refused;
+    p->power.Enable = rq->power && !p->blocked;
     MC_Power(&p->power);
     p->reset.Execute = rq->reset;
     MC_Reset(&p->reset);

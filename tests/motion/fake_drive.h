@@ -20,6 +20,7 @@ typedef struct FakeDrive {
     int32_t fault;          /* latched DriveError, 0: none */
     int cause;              /* the fault's cause persists (FAULT_RESET does not clear it) */
     int homed;
+    int off;                /* the drive switches its controller off by itself (e.g. STO) */
     uint32_t ctrl_old;
 } FakeDrive;
 
@@ -52,7 +53,7 @@ static inline void fake_drive_step(FakeDrive *d, const DriveCommand *handed, Dri
     d->ctrl_old = c->control;
     if ((rise & DRIVE_CTRL_FAULT_RESET) && d->fault && !d->cause)
         d->fault = 0;
-    int enabled = (c->control & DRIVE_CTRL_ENABLE) && !d->fault;
+    int enabled = (c->control & DRIVE_CTRL_ENABLE) && !d->fault && !d->off;
     int brake_open = enabled && (c->control & DRIVE_CTRL_BRAKE_RELEASE);
     if (rise & DRIVE_CTRL_SET_HOME) {
         d->offset = c->home_position - d->pos;

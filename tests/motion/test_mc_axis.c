@@ -200,6 +200,14 @@ static void test_axis_1_first(void **state)
     assert_true(n >= 1);
     assert_int_equal(f[0].status, MC_ERR_START_ORDER);
     assert_non_null(strstr(f[0].msg, "axis 2 not started"));
+    /* a reset clears the message, not the refusal: the drive stays off */
+    want[1].reset = 1;
+    run_cycles(3, 1);
+    want[1].reset = 0;
+    run_cycles(3, 1);
+    assert_false(state_of(1).error);
+    assert_false(state_of(1).power_on);
+    assert_false(max_enable_seen[1] & DRIVE_CTRL_ENABLE);
     /* axis 1, then axis 2 again (a new request edge) */
     want[0].power = 1;
     run_cycles(5, 1);

@@ -365,16 +365,23 @@ static void test_drive_disabled_mid_move(void **state)
 {
     (void)state;
     power_on();
-    cmd.control &= ~DRIVE_CTRL_ENABLE;   /* stand-in: the drive drops its controller */
-    drv.rx.control = 0;
-    fake_drive_step(&drv, &cmd, &st, T);
-    cmd.control |= DRIVE_CTRL_ENABLE;
+    home();
+    MC_BR_MoveCyclicPosition_typ m = {.Axis = &ax, .Enable = 1, .CyclicPosition = 0.0};
+    for (int k = 0; k < 10; k++) {
+        bus();
+        m.CyclicPosition = 10.0 * T * k;
+        MC_BR_MoveCyclicPosition(&m);
+    }
+    drv.off = 1;           /* the controller drops out while enabled and moving */
     for (int k = 0; k < 2; k++) {
-        fake_drive_step(&drv, &(DriveCommand){0}, &st, T);
-        mc_axis_update(&ax);
+        bus();
+        MC_BR_MoveCyclicPosition(&m);
     }
     assert_int_equal(ax.state, MC_STATE_ERRORSTOP);
     assert_int_equal(ax.error_id, MC_ERR_DRIVE_DISABLED);
+    assert_string_equal(ax.error_text, "drive switched off without command");
+    assert_true(m.CommandAborted);
+    assert_false(cmd.control & DRIVE_CTRL_ENABLE);
 }
 
 static void test_cyclic_write_torque_load(void **state)
@@ -441,6 +448,46 @@ static void test_read_blocks(void **state)
     assert_int_equal(pu.ErrorID, MC_ERR_AXIS_INVALID);
 }
 
+/* A brief torque saturation: the drive warns, the axis keeps moving (no ErrorStop). */
+static void test_drive_warning_is_not_an_error(void **state)
+{
+    (void)state;
+    power_on();
+    home();
+    MC_BR_MoveCyclicPosition_typ m = {.Axis = &ax, .Enable = 1, .CyclicPosition = 0.0};
+    MC_ReadAxisError_typ re = {.Axis = &ax, .Enable = 1};
+    bus();
+    MC_BR_MoveCyclicPosition(&m);
+    st.status |= DRIVE_ST_WARNING | DRIVE_ST_TORQUE_LIMIT;   /* as the bus delivered it */
+    mc_axis_update(&ax);
+    MC_BR_MoveCyclicPosition(&m);
+    MC_ReadAxisError(&re);
+    assert_true(re.Warning);
+    assert_int_equal(re.AxisErrorID, 0);
+    assert_true(m.Active);
+    assert_int_equal(ax.state, MC_STATE_SYNCHRONIZED_MOTION);
+}
+
+/* Home while moving is refused (the axis keeps moving); Reset outside ErrorStop is Done
+ * at once and changes nothing. */
+static void test_home_while_moving_and_idle_reset(void **state)
+{
+    (void)state;
+    power_on();
+    home();
+    MC_BR_MoveCyclicPosition_typ m = {.Axis = &ax, .Enable = 1, .CyclicPosition = 0.0};
+    bus();
+    MC_BR_MoveCyclicPosition(&m);
+    MC_Home_typ h = {.Axis = &ax, .Execute = 1};
+    MC_Home(&h);
+    assert_int_equal(h.ErrorID, MC_ERR_STATE);
+    assert_true(m.Active);
+    MC_Reset_typ r = {.Axis = &ax, .Execute = 1};
+    MC_Reset(&r);
+    assert_true(r.Done && !r.Busy && !r.Error);
+    assert_int_equal(ax.state, MC_STATE_SYNCHRONIZED_MOTION);
+}
+
 static void test_error_texts_are_distinct(void **state)
 {
     (void)state;
@@ -470,6 +517,8 @@ int main(void)
         cmocka_unit_test_setup(test_drive_disabled_mid_move, setup),
         cmocka_unit_test_setup(test_cyclic_write_torque_load, setup),
         cmocka_unit_test_setup(test_read_blocks, setup),
+        cmocka_unit_test_setup(test_drive_warning_is_not_an_error, setup),
+        cmocka_unit_test_setup(test_home_while_moving_and_idle_reset, setup),
         cmocka_unit_test(test_error_texts_are_distinct),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -24,3 +24,17 @@ $(TASKS_LIB): $(TASKS_OBJ)
 # ($(SYSCONFDIR)/plc/plc.cfg, written by `make install`) for the installed plc.
 PLC_APP_CONFIG := tasks/tasks.cfg
 PLC_DEFAULT_CONFIG := $(CURDIR)/$(PLC_APP_CONFIG)
+
+# make bench: instructions per bus cycle of the four Axis programs (tests/motion/bench_axis.c
+# under the runtime against fake drives; callgrind). The libraries by path: their
+# fragments are read after this one.
+AXIS_BENCH := $(BUILD)/bench/bench_axis
+AXIS_BENCH_LIBS = $(TASKS_LIB) $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a $(BUILD)/lib/libplc.a
+$(AXIS_BENCH): tests/motion/bench_axis.c $(AXIS_BENCH_LIBS) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(AXIS_BENCH_LIBS) \
+	    $(TASKS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS) $(PLC_LDLIBS)
+.PHONY: bench-axis
+bench-axis: $(AXIS_BENCH)
+	./tests/motion/bench_axis.sh $(AXIS_BENCH)
+BENCH_TARGETS += bench-axis

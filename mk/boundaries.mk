@@ -3,8 +3,9 @@
 #    matrix mk/boundaries.txt, and nm -u of the cyclic robot library with the generated
 #    code: no SUNDIALS, libinih, stdio, heap or blocking call (mk/check_boundaries.sh);
 #  - tasks/*.c (the PLC programs) compile with an include root that holds only the PLC's
-#    application headers, robot/ and generated/: $(TASKS_INCLUDE_ROOT), symlinks staged
-#    under $(BUILD), and no -I. (a program that includes anything else does not compile).
+#    application headers, robot/, generated/, common/ (the drive frame) and tasks/ itself
+#    (the motion library): $(TASKS_INCLUDE_ROOT), symlinks staged under $(BUILD), and no
+#    -I. (a program that includes anything else does not compile). tasks/motion/*.c too.
 TASKS_INCLUDE_ROOT := $(BUILD)/include/tasks
 TASKS_API_HEADERS := $(wildcard plc_runtime/plc_api.h plc_runtime/plc_types.h plc_runtime/plc_app.h)
 TASKS_INCLUDE_STAMP := $(TASKS_INCLUDE_ROOT)/.stamp
@@ -17,6 +18,8 @@ $(TASKS_INCLUDE_STAMP): $(TASKS_API_HEADERS) mk/boundaries.mk
 	for h in $(TASKS_API_HEADERS); do ln -s "$(CURDIR)/$$h" $(TASKS_INCLUDE_ROOT)/$$h; done
 	ln -s "$(CURDIR)/robot" $(TASKS_INCLUDE_ROOT)/robot
 	ln -s "$(CURDIR)/generated" $(TASKS_INCLUDE_ROOT)/generated
+	ln -s "$(CURDIR)/common" $(TASKS_INCLUDE_ROOT)/common
+	ln -s "$(CURDIR)/tasks" $(TASKS_INCLUDE_ROOT)/tasks
 	@touch $@
 
 # More specific than $(BUILD)/obj/%.o, so it wins for every tasks/ object.

@@ -1,10 +1,24 @@
-# tasks.mk -- the robot application (tasks/): its programs, linked into $(BUILD)/bin/plc
+# tasks.mk -- the robot application (tasks/): its programs and the motion library
+# (tasks/motion/), archived as libtasks.a for the tests and linked into $(BUILD)/bin/plc
 # through PLC_APP_OBJS (plc_app.c defines plc_app_register), and its task table
 # tasks/tasks.cfg (thesis Figure 8.1), the table `plc` reads without --config.
-# Included before plc_runtime/plc_runtime.mk, which uses the variables set here.
-TASKS_SRC := $(wildcard tasks/*.c)
+# Included before plc_runtime/plc_runtime.mk, which uses the variables set here. Every
+# object compiles against the staged include root (mk/boundaries.mk).
+TASKS_SRC := $(wildcard tasks/*.c tasks/motion/*.c)
 TASKS_OBJ := $(TASKS_SRC:%.c=$(BUILD)/obj/%.o)
+TASKS_LIB := $(BUILD)/lib/libtasks.a
+LIBS += $(TASKS_LIB)
 PLC_APP_OBJS += $(TASKS_OBJ)
+# Link needs: the programs call the PLC API (libplc.a, linked after), robot/ and the
+# generated code (AxisConfig reads robot_param_default), and libm.
+TASKS_LDLIBS = -lm
+PLC_APP_LIBS += $(ROBOT_LIB) $(GENERATED_LIB)
+PLC_APP_LDLIBS += $(TASKS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS)
+
+$(TASKS_LIB): $(TASKS_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	$(AR) rcs $@ $^
 
 # The task table: the source-tree file for the build tree's plc, the installed copy
 # ($(SYSCONFDIR)/plc/plc.cfg, written by `make install`) for the installed plc.

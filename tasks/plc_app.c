@@ -2,6 +2,7 @@
  * programs that tasks/tasks.cfg (thesis Figure 8.1) names, before the table is read. */
 #include "plc_runtime/plc_api.h"
 #include "plc_runtime/plc_app.h"
+#include "tasks/model_programs.h"
 
 /* No program is registered yet: the axis layer (AxisConfig, Axis_00..Axis_02), Main1,
  * Jacobian1, Initial, ErrorHandling and the model programs NeWmoving and NewDynamic come
@@ -10,5 +11,7 @@
  * --stub-missing). */
 int plc_app_register(void)
 {
+    if (model_programs_register() != PLC_OK) /* Jacobian1, Initial, NeWmoving, NewDynamic */
+        return PLC_ERR_DUPLICATE;
     return PLC_OK;
 }

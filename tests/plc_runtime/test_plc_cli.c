@@ -82,9 +82,9 @@ static void test_default_table_names_missing_programs(void **state)
     out[fread(out, 1, sizeof out - 1, p)] = '\0';
     int st = pclose(p);
     assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 1);
+    /* The model programs (Jacobian1, Initial, NeWmoving, NewDynamic) are registered. */
     expect_out("/tasks/tasks.cfg names programs that are not registered: AxisConfig, Main1, "
-               "Axis_00, Axis_01, Axis_02, Jacobian1, Initial, ErrorHandling, NeWmoving, "
-               "NewDynamic");
+               "Axis_00, Axis_01, Axis_02, ErrorHandling.");
     /* `plc config`: the table in force, as the file format, naming its file. */
     assert_int_equal(run("config"), 0);
     expect_out("/tasks/tasks.cfg)\n[system]\n");

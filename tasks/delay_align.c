@@ -49,6 +49,8 @@ int delay_align_push_set(DelayAlign *d, uint64_t seq, const double theta[DELAY_A
     for (uint64_t s = from; s < seq; s++)
         memcpy(d->set[s % DELAY_ALIGN_RING], slot(d, d->newest), sizeof(d->set[0]));
     memcpy(d->set[seq % DELAY_ALIGN_RING], theta, sizeof(d->set[0]));
+    if (d->newest == 0)
+        d->first = seq;
     d->newest = seq;
     return 0;
 }
@@ -87,7 +89,9 @@ static uint64_t next_seq(const DelayAlign *d)
     uint64_t k = d->newest, c;
     uint64_t want = k > (uint64_t)d->target ? k - (uint64_t)d->target : 1;
     if (d->out_seq == 0)
-        return want;
+        return d->newest;   /* the first entry: hold it until the delay is built up */
+    if (d->out_seq == d->first && want <= d->first)
+        return d->first;    /* nothing sent before it: holding it only postpones the start */
     c = d->out_seq + 1 <= k ? d->out_seq + 1 : k;
     if (k - c >= DELAY_ALIGN_RING)
         c = k - DELAY_ALIGN_RING + 1;   /* only after a gap longer than the ring */

@@ -37,6 +37,7 @@ typedef struct DelayAlignTorque {
 
 typedef struct DelayAlign {
     double set[DELAY_ALIGN_RING][DELAY_ALIGN_AXES];   /* rad, by seq % RING */
+    uint64_t first;                  /* first set seq pushed: held until the delay is built */
     uint64_t newest;                 /* newest set seq pushed (0: none) */
     uint64_t out_seq;                /* seq of the set position sent last (0: none yet) */
     int target;                      /* D wanted, class-#1 cycles */

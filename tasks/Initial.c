@@ -22,11 +22,18 @@ static int initial_init(PlcContext *ctx, void *user)
     Initial *in = user;
     const void *v;
     void *w;
+    int ho = plc_pv_declare_typed(ctx, MODEL_PV_INITIAL_OUTPUT, &model_type_initial_output, NULL,
+                                  0, NULL);
+    if (ho < 0 || plc_pv_edit(ctx, ho, &model_type_initial_output, &w) != 0)
+        return ho < 0 ? ho : PLC_ERR_STATE;
+    in->out = w;
+    in->param = NULL;
+    in->request = NULL;
     int hp = plc_pv_find(ctx, MODEL_PV_PARAM), hr = plc_pv_find(ctx, MODEL_PV_INITIAL_REQUEST);
     if (hp < 0 || hr < 0) {
-        plc_log(ctx, PLC_LOG_ERROR, "Initial: %s / %s not declared (Main1 runs before it)",
+        plc_log(ctx, PLC_LOG_WARN, "Initial: %s / %s not declared (no Main1 before it): idle",
                 MODEL_PV_PARAM, MODEL_PV_INITIAL_REQUEST);
-        return PLC_ERR_NOT_FOUND;
+        return PLC_OK;
     }
     if (plc_pv_view(ctx, hp, &model_type_param_set, &v) != 0)
         return PLC_ERR_TYPE;
@@ -34,11 +41,6 @@ static int initial_init(PlcContext *ctx, void *user)
     if (plc_pv_view(ctx, hr, &model_type_initial_request, &v) != 0)
         return PLC_ERR_TYPE;
     in->request = v;
-    int ho = plc_pv_declare_typed(ctx, MODEL_PV_INITIAL_OUTPUT, &model_type_initial_output, NULL,
-                                  0, NULL);
-    if (ho < 0 || plc_pv_edit(ctx, ho, &model_type_initial_output, &w) != 0)
-        return ho < 0 ? ho : PLC_ERR_STATE;
-    in->out = w;
     return PLC_OK;
 }
 
@@ -50,8 +52,8 @@ static void initial_cyclic(PlcContext *ctx, void *user)
     static const double zero[MODEL_AXES];
     DynModelState st;
     DynModelOutput dm;
-    if (rq->count == o->count)
-        return;
+    if (!rq || rq->count == o->count)
+        return;   /* idle (no Main1), or no new request */
     DynModelStatus s = dynmodel_initial(&in->param->P, &st, rq->theta, zero, zero, &dm);
     memset(o, 0, sizeof(*o));
     o->count = rq->count;

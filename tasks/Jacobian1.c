@@ -38,23 +38,28 @@ static int jac_init(PlcContext *ctx, void *user)
     Jacobian1 *j = user;
     const void *v;
     void *w;
-    int hp = plc_pv_find(ctx, MODEL_PV_PARAM), hs = plc_pv_find(ctx, MODEL_PV_SETPOINT);
-    if (hp < 0 || hs < 0) {
-        plc_log(ctx, PLC_LOG_ERROR, "Jacobian1: %s / %s not declared (Main1 runs before it)",
-                MODEL_PV_PARAM, MODEL_PV_SETPOINT);
-        return PLC_ERR_NOT_FOUND;
-    }
-    if (plc_pv_view(ctx, hp, &model_type_param_set, &v) != 0 ||
-        plc_pv_edit(ctx, hs, &model_type_setpoint, &w) != 0)
-        return PLC_ERR_TYPE;   /* type mismatch, or Main1.setpoint not produced by class #1 */
-    j->param = v;
-    j->setpoint = w;
     int ho = plc_pv_declare_typed(ctx, MODEL_PV_JACOBIAN, &model_type_jacobian_output, NULL, 0,
                                   NULL);
     if (ho < 0 || plc_pv_edit(ctx, ho, &model_type_jacobian_output, &w) != 0)
         return ho < 0 ? ho : PLC_ERR_STATE;
     j->out = w;
     j->reported = 0;
+    j->param = NULL;
+    j->setpoint = NULL;
+    int hp = plc_pv_find(ctx, MODEL_PV_PARAM), hs = plc_pv_find(ctx, MODEL_PV_SETPOINT);
+    if (hp < 0 || hs < 0) {
+        plc_log(ctx, PLC_LOG_WARN, "Jacobian1: %s / %s not declared (no Main1 before it): idle",
+                MODEL_PV_PARAM, MODEL_PV_SETPOINT);
+        return PLC_OK;
+    }
+    if (plc_pv_view(ctx, hp, &model_type_param_set, &v) != 0 ||
+        plc_pv_edit(ctx, hs, &model_type_setpoint, &w) != 0) {
+        plc_log(ctx, PLC_LOG_ERROR, "Jacobian1: %s / %s of another type, or not produced by "
+                "class #1", MODEL_PV_PARAM, MODEL_PV_SETPOINT);
+        return PLC_ERR_TYPE;
+    }
+    j->param = v;
+    j->setpoint = w;
     return PLC_OK;
 }
 
@@ -62,7 +67,7 @@ static void jac_cyclic(PlcContext *ctx, void *user)
 {
     Jacobian1 *j = user;
     ModelSetpoint *sp = j->setpoint;
-    if (sp->seq == 0 || sp->rates_valid || j->out->seq == sp->seq)
+    if (!sp || sp->seq == 0 || sp->rates_valid || j->out->seq == sp->seq)
         return;   /* nothing published, or Main1 filled the rates itself */
     int s = jacobian1_rates(&j->param->P, sp->p, sp->dp, sp->ddp, sp->dtheta, sp->ddtheta);
     j->out->seq = sp->seq;

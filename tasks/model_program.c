@@ -5,14 +5,13 @@
 
 #include <string.h>
 
+/* A class-#1 input: its handle and view, PLC_ERR_NOT_FOUND when not declared (Main1 absent,
+ * e.g. stubbed by --stub-missing: the program then idles), another error for a wrong type. */
 static int find_view(PlcContext *ctx, const char *name, const PlcType *t, const void **p)
 {
     int h = plc_pv_find(ctx, name);
-    if (h < 0) {
-        plc_log(ctx, PLC_LOG_ERROR, "%s: %s not declared (Main1 / Initial must run in class #1)",
-                name, name);
-        return h;
-    }
+    if (h < 0)
+        return PLC_ERR_NOT_FOUND;
     int rc = plc_pv_view(ctx, h, t, p);
     if (rc != 0)
         plc_log(ctx, PLC_LOG_ERROR, "%s: not of type %s", name, t->name);
@@ -21,7 +20,7 @@ static int find_view(PlcContext *ctx, const char *name, const PlcType *t, const 
 
 int model_program_init(PlcContext *ctx, ModelProgram *m)
 {
-    const void *v;
+    const void *vp = NULL, *vs = NULL, *vi = NULL;
     void *w;
     double h = (double)plc_cycle_time_ns(ctx) * 1e-9;
     if (!(h > 0.0))
@@ -29,27 +28,33 @@ int model_program_init(PlcContext *ctx, ModelProgram *m)
     model_runner_init(&m->runner, m->which, h);
     m->other = NULL;
     m->pv_other = -1;
-    if ((m->pv_param = find_view(ctx, MODEL_PV_PARAM, &model_type_param_set, &v)) < 0)
-        return m->pv_param;
-    m->param = v;
-    if ((m->pv_setpoint = find_view(ctx, MODEL_PV_SETPOINT, &model_type_setpoint, &v)) < 0)
-        return m->pv_setpoint;
-    m->setpoint = v;
-    if ((m->pv_initial = find_view(ctx, MODEL_PV_INITIAL_OUTPUT, &model_type_initial_output,
-                                   &v)) < 0)
-        return m->pv_initial;
-    m->initial = v;
     m->pv_out = plc_pv_declare_typed(ctx, m->out_name, &model_type_output, NULL, 0, NULL);
     if (m->pv_out < 0)
         return m->pv_out;
     if (plc_pv_edit(ctx, m->pv_out, &model_type_output, &w) != 0)
         return PLC_ERR_STATE;
     m->out = w;
+    m->pv_param = find_view(ctx, MODEL_PV_PARAM, &model_type_param_set, &vp);
+    m->pv_setpoint = find_view(ctx, MODEL_PV_SETPOINT, &model_type_setpoint, &vs);
+    m->pv_initial = find_view(ctx, MODEL_PV_INITIAL_OUTPUT, &model_type_initial_output, &vi);
+    if (m->pv_param == PLC_ERR_NOT_FOUND || m->pv_setpoint == PLC_ERR_NOT_FOUND ||
+        m->pv_initial == PLC_ERR_NOT_FOUND) {
+        plc_log(ctx, PLC_LOG_WARN, "%s: %s, %s or %s not declared (no Main1 / Initial in class "
+                "#1): the model idles", m->out_name, MODEL_PV_PARAM, MODEL_PV_SETPOINT,
+                MODEL_PV_INITIAL_OUTPUT);
+        m->param = NULL, m->setpoint = NULL, m->initial = NULL;
+        return PLC_OK;
+    }
+    if (m->pv_param < 0 || m->pv_setpoint < 0 || m->pv_initial < 0)
+        return PLC_ERR_TYPE;
+    m->param = vp, m->setpoint = vs, m->initial = vi;
     return PLC_OK;
 }
 
 void model_program_cyclic(PlcContext *ctx, ModelProgram *m)
 {
+    if (!m->setpoint)
+        return;   /* idle: no Main1 in this table */
     if (!m->other) {  /* the other model's class may initialise after ours */
         const void *v;
         int h = plc_pv_find(ctx, m->other_name);

@@ -229,6 +229,53 @@ static void test_initial_after_param_change(void **state)
     assert_true(fabs(exact_at(&h_P2, &h_rec[n].sp, 0) - exact_at(&h_P, &h_rec[n].sp, 0)) > 1e-3);
 }
 
+/* Without Main1 (a table that stubs it, `plc run --stub-missing`) the model programs start,
+ * declare their outputs and idle: no torques, nothing raised. With a Main1.setpoint of
+ * another type the start is refused (init fails) rather than reading a wrong layout. */
+static int bad_main1_init(PlcContext *ctx, void *u)
+{
+    (void)u;
+    if (plc_pv_declare_typed(ctx, MODEL_PV_PARAM, &model_type_param_set, NULL, 0, NULL) < 0)
+        return -1;
+    return plc_pv_declare(ctx, MODEL_PV_SETPOINT, 0.0) < 0;  /* LREAL, not ModelSetpoint */
+}
+
+static void test_without_main1_idle_and_wrong_type_refused(void **state)
+{
+    (void)state;
+    PlcConfig cfg;
+    char err[512];
+    static const char *table =
+        "[system]\ncost_model = fixed\ncost = 10 us\n"
+        "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\nprograms = Main1, Jacobian1, Initial\n"
+        "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = NeWmoving\n"
+        "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = NewDynamic\n";
+    plc_registry_clear();
+    assert_int_equal(model_programs_register(), PLC_OK);
+    PlcRuntime *rt = plc_test_start(&cfg, table, 1, 1);   /* Main1 stubbed */
+    PlcRunLimits lim = {400, 0, NULL};
+    assert_int_equal(plc_emulate_run(rt, &lim, NULL), 0);
+    int h = plc_pv_find(&rt->ctx[0], MODEL_PV_DM1);
+    assert_true(h >= 0);
+    ModelOutput o;
+    assert_int_equal(plc_pv_get(&rt->ctx[0], h, &model_type_output, &o), 0);
+    assert_int_equal(o.active, 0);
+    assert_int_equal(o.valid, 0);
+    assert_int_equal(o.seq, 0);
+    plc_runtime_exit(rt);
+    plc_runtime_destroy(rt);
+
+    plc_registry_clear();
+    PlcProgram m1 = {"Main1", bad_main1_init, NULL, NULL, NULL};
+    assert_int_equal(plc_register_program(&m1), PLC_OK);
+    assert_int_equal(model_programs_register(), PLC_OK);
+    rt = plc_test_create(&cfg, table, 1, 0);
+    assert_int_equal(plc_runtime_init(rt, err, sizeof err), -1);
+    assert_non_null(strstr(err, "Jacobian1"));
+    plc_runtime_destroy(rt);
+    plc_registry_clear();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -238,6 +285,7 @@ int main(void)
         cmocka_unit_test(test_switch_handover_no_jump),
         cmocka_unit_test(test_diverged_zeroes_torques),
         cmocka_unit_test(test_initial_after_param_change),
+        cmocka_unit_test(test_without_main1_idle_and_wrong_type_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -55,9 +55,10 @@ void model_program_cyclic(PlcContext *ctx, ModelProgram *m)
 {
     if (!m->setpoint)
         return;   /* idle: no Main1 in this table */
-    if (!m->other) {  /* the other model's class may initialise after ours */
+    if (m->pv_other == -1) {  /* the other model's class initialised after ours: look once */
         const void *v;
         int h = plc_pv_find(ctx, m->other_name);
+        m->pv_other = h >= 0 ? h : PLC_ERR_NOT_FOUND;   /* not in the table: no hand-over */
         if (h >= 0 && plc_pv_view(ctx, h, &model_type_output, &v) == 0)
             m->other = v;
     }

@@ -125,7 +125,9 @@ ModelEvent model_runner_cycle(ModelRunner *r, const ModelSetpoint *sp, const Mod
         memcpy(out->lambda, r->st.lambda, sizeof(out->lambda));
         out->valid = 1;
         out->steps++;
-        r->reported = DYNMODEL_OK;
+        if (s == DYNMODEL_NOT_CONVERGED && r->reported != s)
+            ev = MODEL_EV_FAILED;   /* a warning, once: the torques are still published */
+        r->reported = s;
     } else {
         memset(out->tau, 0, sizeof(out->tau));
         out->valid = 0;

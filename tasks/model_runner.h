@@ -26,7 +26,7 @@ void model_runner_init(ModelRunner *r, int which, double h);
 typedef enum ModelEvent {
     MODEL_EV_NONE = 0,
     MODEL_EV_STARTED,       /* a run started (out->started_from says from what) */
-    MODEL_EV_FAILED,        /* a status other than OK / NOT_CONVERGED appeared (edge) */
+    MODEL_EV_FAILED,        /* a status other than OK appeared (edge; NOT_CONVERGED: a warning) */
     MODEL_EV_NO_START       /* selected, but no hand-over and no matching Initial.output */
 } ModelEvent;
 

@@ -177,6 +177,39 @@ static void test_switch_handover_no_jump(void **state)
             assert_close(h_rec[q].dm1.tau[i], h_rec[j].dm2.tau[i], 1e-9);
 }
 
+/* At the end of the 80 m/s² move (at rest at the target) DynModel1 hands over to DynModel2:
+ * DynModel2 starts from DynModel1's p, ṗ, λ, projects them onto the constraints and gives the
+ * static torques; the step from DynModel1's last torque is DynModel1's own error there,
+ * bounded like its error along the move (< 2 % of the peak torque, tests/dynmodel). */
+static void test_switch_after_move_to_dm2(void **state)
+{
+    (void)state;
+    robot_param_default(&h_P);
+    assert_int_equal(dynmodel_move_init(&h_mv, DYN_MOVE_PTP80, &h_P, 0.0), 0);
+    double t_sw = 0.05 + h_mv.t_move + 0.02;
+    HScenario sc = {DYN_MOVE_PTP80, 0.05, 0, {MODEL_SEL_DM1, MODEL_SEL_DM2}, t_sw, 0.0, 0.0};
+    uint64_t n = (uint64_t)((t_sw + 0.15) / 4e-4);
+    assert_true(n < H_MAXC);
+    h_run(&sc, n);
+    uint64_t k, j = (uint64_t)(t_sw / 4e-4);
+    for (k = j; k <= n && !(h_rec[k].dm2.valid && h_rec[k].dm2.seq > j); k++)
+        ;
+    assert_true(k <= n);
+    const ModelOutput *m2 = &h_rec[k].dm2, *m1 = &h_rec[j].dm1;
+    assert_int_equal(m2->started_from, MODEL_START_HANDOVER);
+    assert_true(m1->valid);
+    double peak = 0.0;
+    for (uint64_t q = 1; q <= n; q++)
+        for (int i = 0; i < 4; i++)
+            peak = fmax(peak, fabs(exact_at(&h_P, &h_rec[q].sp, i)));
+    for (int i = 0; i < 4; i++) {
+        assert_close(m2->tau[i], exact_at(&h_P, &h_rec[m2->seq].sp, i), 1e-9);
+        assert_true(fabs(m2->tau[i] - m1->tau[i]) < 0.02 * peak);
+    }
+    print_message("dm1 -> dm2 after the move: step %.3g N m (peak %.3g N m)\n",
+                  fabs(m2->tau[0] - m1->tau[0]), peak);
+}
+
 /* A set value that jumps (0.3 rad on axis 1) leaves DynModel1's state off the constraints:
  * DIVERGED is published with zero torques, valid = 0, the sticky flag, and raised once on
  * the failure channel with the status and a message. */
@@ -283,6 +316,7 @@ int main(void)
         cmocka_unit_test(test_exact_aligned),
         cmocka_unit_test(test_dm2_rest_static_torques),
         cmocka_unit_test(test_switch_handover_no_jump),
+        cmocka_unit_test(test_switch_after_move_to_dm2),
         cmocka_unit_test(test_diverged_zeroes_torques),
         cmocka_unit_test(test_initial_after_param_change),
         cmocka_unit_test(test_without_main1_idle_and_wrong_type_refused),

@@ -152,6 +152,64 @@ static void test_dm2_rest_static_torques(void **state)
     assert_true(fabs(exact_at(&h_P, &h_rec[n].sp, 0)) > 0.1);  /* away from home: a real torque */
 }
 
+/* DynModel2 in class #5 along the 80 m/s² move (the thesis keeps it for slow motion; here it
+ * shows the 62.4 ms alignment in motion). Its projection leaves |Φ| at the published residual
+ * (below CONTOL, or above it with NOT_CONVERGED after CONITER = 3 iterations of a 62.4 ms
+ * Euler guess), a plate position error of about |Φ| / (2 l3), and torques move by at most
+ * ~100 N m per m of plate position (tests/dynmodel/test_dynmodel2), so each sample's torque
+ * is the exact model's within 1e-8 + 100 |Φ| / (2 l3) N m: the model's own error. The torque
+ * sent with each set position, against the exact model at the torque's own seq, stays in that
+ * bound; the same torque taken as the current one is off by the motion over 157 cycles. A
+ * NOT_CONVERGED is raised once, as a warning. */
+static void test_dm2_move_aligned(void **state)
+{
+    (void)state;
+    robot_param_default(&h_P);
+    assert_int_equal(dynmodel_move_init(&h_mv, DYN_MOVE_PTP80, &h_P, 0.0), 0);
+    HScenario sc = {DYN_MOVE_PTP80, 0.1, 0, {MODEL_SEL_DM2, MODEL_SEL_DM2}, 0.0, 0.0, 0.0};
+    uint64_t n = (uint64_t)((0.1 + h_mv.t_end + 0.1) / 4e-4);
+    assert_true(n < H_MAXC);
+    h_run(&sc, n);
+    static double bound_by_seq[H_MAXC + 1];
+    double err_al = 0.0, err_naive = 0.0, res_max = 0.0;
+    int moving_samples = 0;
+    for (uint64_t k = 1; k <= n; k++) {
+        const ModelOutput *m = &h_rec[k].dm2;
+        if (m->valid && m->seq <= H_MAXC) {
+            bound_by_seq[m->seq] = 1e-8 + 100.0 * m->residual / (2.0 * h_P.l3);
+            res_max = fmax(res_max, m->residual);
+        }
+    }
+    for (uint64_t k = 200; k <= n; k++) {
+        const DelayAlignOut *o = &h_rec[k].out[1];
+        assert_int_equal(o->delay, 157);
+        assert_true(o->tau_seq > 0 && o->tau_age < 157);
+        const ModelSetpoint *ts = &h_rec[o->tau_seq].sp;
+        if (o->tau_age == 0 && !ts->at_rest)
+            moving_samples++;
+        for (int i = 0; i < 4; i++) {
+            double e = fabs(o->tau[i] - exact_at(&h_P, ts, i));
+            assert_true(e <= bound_by_seq[o->tau_seq]);
+            err_al = fmax(err_al, e);
+            if (h_rec[k].dm2.valid)
+                err_naive = fmax(err_naive,
+                                 fabs(h_rec[k].dm2.tau[i] - exact_at(&h_P, &h_rec[k].sp, i)));
+        }
+    }
+    print_message("dm2: aligned error %.3g N m (max |Phi| %.3g m^2), naive %.3g N m, %d samples "
+                  "in motion\n", err_al, res_max, err_naive, moving_samples);
+    assert_true(moving_samples >= 2);
+    assert_true(err_naive > 0.1);   /* 62.4 ms of an 80 m/s² move: a torque of another instant */
+    int warned = 0;
+    for (int i = 0; i < h_nfail; i++)
+        if (strcmp(h_fail[i].program, "NewDynamic") == 0 &&
+            h_fail[i].status == DYNMODEL_NOT_CONVERGED) {
+            assert_int_equal(h_fail[i].severity, PLC_FAIL_WARNING);
+            warned++;
+        }
+    assert_int_equal(warned, res_max >= DYNMODEL_DEFAULT_CONTOL ? 1 : 0);
+}
+
 /* Switching at rest from DynModel2 to DynModel1 hands DynModel2's p, ṗ, λ over (8.2): the
  * first DynModel1 torques continue DynModel2's without a jump (both are the static torques
  * of the same consistent state: 1e-9 N m, as above). */
@@ -315,6 +373,7 @@ int main(void)
         cmocka_unit_test(test_dm1_move_aligned),
         cmocka_unit_test(test_exact_aligned),
         cmocka_unit_test(test_dm2_rest_static_torques),
+        cmocka_unit_test(test_dm2_move_aligned),
         cmocka_unit_test(test_switch_handover_no_jump),
         cmocka_unit_test(test_switch_after_move_to_dm2),
         cmocka_unit_test(test_diverged_zeroes_torques),

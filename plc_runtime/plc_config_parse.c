@@ -433,7 +433,7 @@ static int on_key(void *user, const char *section, const char *key, const char *
 static int check_classes(Parser *p)
 {
     PlcConfig *cfg = p->cfg;
-    char a[32], b[32], sec[16];
+    char a[32], b[32], sec[24]; /* "class " and any int */
     int any = 0;
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
         PlcClassCfg *k = &cfg->cls[c];

@@ -82,9 +82,10 @@ static void test_default_table_names_missing_programs(void **state)
     out[fread(out, 1, sizeof out - 1, p)] = '\0';
     int st = pclose(p);
     assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 1);
-    /* The axis layer (AxisConfig, Axis_00..Axis_03) is registered; the rest is issue 9's. */
+    /* The axis layer (AxisConfig, Axis_00..Axis_03) and the model programs (Jacobian1,
+     * Initial, NeWmoving, NewDynamic) are registered; Main1 and ErrorHandling are not yet. */
     expect_out("/tasks/tasks.cfg names programs that are not registered: Main1, "
-               "Jacobian1, Initial, ErrorHandling, NeWmoving, NewDynamic");
+               "ErrorHandling.");
     /* `plc config`: the table in force, as the file format, naming its file. */
     assert_int_equal(run("config"), 0);
     expect_out("/tasks/tasks.cfg)\n[system]\n");

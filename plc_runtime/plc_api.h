@@ -63,7 +63,8 @@ int plc_register_program(const PlcProgram *prog);
 #define PLC_PV_RETAIN 1u          /* saved while running, restored on a warm restart */
 #define PLC_OWNER_EXTERNAL 0      /* PlcPvInfo.owner_class of a non-cyclic producer */
 
-/* init only; initial may be NULL (all zero); unit may be NULL. >= 0 handle, or PLC_ERR_*. */
+/* init only; initial may be NULL (all zero), for a STRING[n] a C string (read up to its NUL,
+ * at most n characters), else a value of type; unit may be NULL. >= 0 handle, or PLC_ERR_*. */
 int plc_pv_declare_typed(PlcContext *ctx, const char *name, const PlcType *type, const char *unit,
                          unsigned flags, const void *initial);
 int plc_pv_find(PlcContext *ctx, const char *name);                    /* >=0 handle or error */

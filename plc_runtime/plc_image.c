@@ -7,6 +7,18 @@
 #include <stdio.h>
 #include <string.h>
 
+/* A STRING[n] variable's initial value is a C string, shorter than n + 1 bytes as a rule:
+ * read it only up to its NUL (at most n characters), the rest of the variable stays zero. */
+static void copy_string(unsigned char *dst, const char *src, uint32_t n)
+{
+    uint32_t k = 0;
+    while (k < n && src[k] != '\0') {
+        dst[k] = (unsigned char)src[k];
+        k++;
+    }
+    dst[k] = '\0';
+}
+
 int plc_pv_table_declare(PlcPvTable *t, const char *name, const PlcType *type, const char *unit,
                          unsigned flags, int owner, const void *initial)
 {
@@ -32,7 +44,9 @@ int plc_pv_table_declare(PlcPvTable *t, const char *name, const PlcType *type, c
     v->owner = owner;
     v->flags = flags;
     t->used = off + (uint32_t)size;
-    if (initial)
+    if (initial && type->kind == PLC_T_STRING)
+        copy_string(t->initial.b + off, initial, type->count);
+    else if (initial)
         memcpy(t->initial.b + off, initial, size);
     return id;
 }

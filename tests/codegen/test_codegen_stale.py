@@ -23,7 +23,7 @@ def _copy_tree(dst):
 def _make(tree, *args):
     return subprocess.run(["make", "-j4", "--no-print-directory"] + NO_SETUP + list(args),
                           cwd=tree, capture_output=True, text=True, timeout=600,
-                          env=dict(os.environ, MAKEFLAGS=""))
+                          env=dict(os.environ, MAKEFLAGS="", BUILD="build"))  # the copy's own build/, also under make test-sanitize
 
 
 def test_make_refuses_stale_generated_until_make_codegen(tmp_path):

@@ -1,16 +1,42 @@
 /* test_plant_alloc.c -- the plant allocates only in plant_create: malloc, calloc and
  * realloc are interposed (this program's definitions win over libc's for every library,
- * SUNDIALS included) and counted over 2 s of steps that go through every path: sliding,
- * sticking, breaking loose, brakes, an end stop, a model-range failure. */
+ * SUNDIALS included; under AddressSanitizer its allocation hook counts instead) and
+ * counted over 2 s of steps that go through every path: sliding, sticking, breaking loose,
+ * brakes, an end stop, a model-range failure. */
 #define _GNU_SOURCE
 #include "tests/dynamics/tolerance.h"
 #include "plc_runtime/twin/robot_plant.h"
 
+static long allocations;
+
+#if defined(__SANITIZE_ADDRESS__)
+/* Under AddressSanitizer (make test-sanitize) malloc is the sanitizer's and must not be
+ * interposed: count through its allocation hook instead, which sees every allocation. */
+/* Exported by libasan (clang's sanitizer/allocator_interface.h declares it; GCC 12 ships no
+ * such header). */
+int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void *, size_t),
+                                              void (*free_hook)(const volatile void *));
+
+static void count_malloc(const volatile void *p, size_t n)
+{
+    (void)p;
+    (void)n;
+    allocations++;
+}
+
+static void count_nothing(const volatile void *p)
+{
+    (void)p;
+}
+
+static void install_counter(void)
+{
+    __sanitizer_install_malloc_and_free_hooks(count_malloc, count_nothing);
+}
+#else
 extern void *__libc_malloc(size_t n);
 extern void *__libc_calloc(size_t a, size_t b);
 extern void *__libc_realloc(void *p, size_t n);
-
-static long allocations;
 
 void *malloc(size_t n)
 {
@@ -30,6 +56,11 @@ void *realloc(void *p, size_t n)
     return __libc_realloc(p, n);
 }
 
+static void install_counter(void)
+{
+}
+#endif
+
 static void test_no_allocation_after_create(void **state)
 {
     PlantParams pp;
@@ -39,6 +70,7 @@ static void test_no_allocation_after_create(void **state)
     long before, seen[4] = {0, 0, 0, 0};
     PlantStats st;
     (void)state;
+    install_counter();
     plant_params_default(&pp);
     before = allocations;
     pl = plant_create(&pp, th0, NULL);

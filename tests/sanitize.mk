@@ -28,10 +28,13 @@ test-sanitize: $(SETUP)
 test-asan: $(SETUP)
 	$(SAN_ENV) $(MAKE) --no-print-directory BUILD=$(SAN_BUILD_ASAN) CFLAGS="$(SAN_ASAN_CFLAGS)" test
 
+# CFLAGS in the environment: test_plc_cli's `make plc-install` builds into the same folder
+# and must compile with the same sanitizer.
 test-tsan: $(SETUP)
 	$(MAKE) --no-print-directory BUILD=$(SAN_BUILD_TSAN) CFLAGS="$(SAN_TSAN_CFLAGS)" \
 	    $(SAN_BUILD_TSAN)/bin/plc $(SAN_TSAN_TESTS:%=$(SAN_BUILD_TSAN)/%)
-	$(SAN_ENV) BUILD=$(SAN_BUILD_TSAN) ./tests/sanitize.sh $(SAN_TSAN_TESTS:%=$(SAN_BUILD_TSAN)/%)
+	$(SAN_ENV) BUILD=$(SAN_BUILD_TSAN) CFLAGS="$(SAN_TSAN_CFLAGS)" \
+	    ./tests/sanitize.sh $(SAN_TSAN_TESTS:%=$(SAN_BUILD_TSAN)/%)
 
 .PHONY: clean-sanitize
 clean: clean-sanitize

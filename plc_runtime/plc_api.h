@@ -62,6 +62,7 @@ int plc_register_program(const PlcProgram *prog);
  * its cycle end (never a torn read, also for ARRAYs and STRUCTs). */
 #define PLC_PV_RETAIN 1u          /* saved while running, restored on a warm restart */
 #define PLC_OWNER_EXTERNAL 0      /* PlcPvInfo.owner_class of a non-cyclic producer */
+#define PLC_OWNER_IODRIVER 9      /* ... of the I/O driver's inputs (fieldbus, plc_iodriver.h) */
 
 /* init only; initial may be NULL (all zero); unit may be NULL. >= 0 handle, or PLC_ERR_*. */
 int plc_pv_declare_typed(PlcContext *ctx, const char *name, const PlcType *type, const char *unit,
@@ -86,7 +87,7 @@ typedef struct PlcPvInfo {
     const PlcType *type;
     char type_name[PLC_TYPE_NAME_MAX];  /* e.g. "ARRAY[0..3] OF LREAL" */
     size_t size;                        /* bytes */
-    int owner_class;                    /* 1..8, or PLC_OWNER_EXTERNAL */
+    int owner_class;                    /* 1..8, PLC_OWNER_EXTERNAL or PLC_OWNER_IODRIVER */
     const char *unit;
     unsigned flags;
 } PlcPvInfo;

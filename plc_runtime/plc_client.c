@@ -221,13 +221,21 @@ void plc_runtime_print_vars(PlcRuntime *rt, FILE *f)
     PlcPvInfo in;
     fprintf(f, "%-32s %-28s %7s %-8s %-10s %s\n", "name", "type", "bytes", "owner", "unit", "flags");
     for (int i = 0; plc_client_info(rt, i, &in) == PLC_OK; i++) {
-        char owner[16];
+        char owner[PLC_IO_DRIVER_NAME_MAX + 8];
+        int io = rt->io ? rt->io->kind[i] : PLC_IO_NONE;
         if (in.owner_class == PLC_OWNER_EXTERNAL)
             snprintf(owner, sizeof owner, "external");
+        else if (in.owner_class == PLC_OWNER_IODRIVER)
+            snprintf(owner, sizeof owner, "io:%s", rt->io->drv.name); /* the driver's input */
         else
             snprintf(owner, sizeof owner, "#%d", in.owner_class);
+        /* flags: an I/O output is class #1's, handed to the driver (io-out:NAME) */
+        char flags[PLC_IO_DRIVER_NAME_MAX + 16];
+        snprintf(flags, sizeof flags, "%s%s%s", in.flags & PLC_PV_RETAIN ? "RETAIN" : "",
+                 io == PLC_IO_OUT ? "io-out:" : io == PLC_IO_IN ? "io-in" : "",
+                 io == PLC_IO_OUT ? rt->io->drv.name : "");
         fprintf(f, "%-32s %-28s %7zu %-8s %-10s %s\n", in.name, in.type_name, in.size, owner,
-                in.unit[0] ? in.unit : "-", in.flags & PLC_PV_RETAIN ? "RETAIN" : "-");
+                in.unit[0] ? in.unit : "-", flags[0] ? flags : "-");
     }
     if (rt->pv.count == 0)
         fprintf(f, "(no process variables declared)\n");

@@ -290,6 +290,13 @@ void plc_config_write(FILE *f, const PlcConfig *cfg)
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
         if (cfg->cls[c].defined)
             write_class(f, cfg, c);
+    if (cfg->io.defined) {
+        fprintf(f, "\n[io]\ndriver = %s\n", cfg->io.driver);
+        for (int i = 0; i < cfg->io.noptions; i++) {
+            const char *o = cfg->io.option[i], *eq = strchr(o, '=');
+            fprintf(f, "%.*s = %s\n", (int)(eq - o), o, eq + 1);
+        }
+    }
     for (int i = 0; i < cfg->nprograms; i++)
         write_program(f, &cfg->program[i]);
     for (int i = 0; i < cfg->nfaults; i++) {

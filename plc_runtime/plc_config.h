@@ -62,6 +62,17 @@ typedef struct PlcFault {
     int line;
 } PlcFault;
 
+/* The [io] section: the I/O (fieldbus) driver and its options (plc_iodriver.h). */
+#define PLC_IO_OPTIONS_MAX 16
+#define PLC_IO_OPTION_MAX 300        /* one "key=value" string */
+typedef struct PlcIoCfg {
+    int defined;
+    int line;
+    char driver[PLC_PROGRAM_NAME_MAX];       /* "" until given */
+    int noptions;
+    char option[PLC_IO_OPTIONS_MAX][PLC_IO_OPTION_MAX]; /* the other keys, "key=value", in order */
+} PlcIoCfg;
+
 typedef struct PlcConfig {
     char source[256];            /* the file it was read from */
     int64_t tick_ns;             /* system tick: every cycle time is a multiple of it */
@@ -79,6 +90,7 @@ typedef struct PlcConfig {
     int nprograms;
     PlcFault fault[PLC_MAX_FAULTS];
     int nfaults;
+    PlcIoCfg io;                 /* no [io] section: no driver */
 } PlcConfig;
 
 /* Fill cfg with an empty table (no class defined) and the [system] defaults. */

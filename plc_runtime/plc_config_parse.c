@@ -16,7 +16,7 @@
 
 #define PLC_CONFIG_MAX_KEYS 32 /* distinct keys remembered per section (duplicate check) */
 
-typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT } SectionKind;
+typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT, SEC_IO } SectionKind;
 
 typedef struct Parser {
     PlcConfig *cfg;
@@ -122,6 +122,19 @@ static int section_fault(Parser *p)
     return 0;
 }
 
+/* [io]: the I/O driver; once. */
+static int section_io(Parser *p)
+{
+    PlcIoCfg *io = &p->cfg->io;
+    if (io->defined)
+        return FAIL(p, PARSE_ERR_DUPLICATE, NULL, "duplicate section [io] (first on line %d)",
+                    io->line);
+    io->defined = 1;
+    io->line = p->line;
+    p->sec = SEC_IO;
+    return 0;
+}
+
 /* A line that starts with '[' (comment already cut, trimmed). */
 static int parse_section(Parser *p, char *head)
 {
@@ -148,8 +161,10 @@ static int parse_section(Parser *p, char *head)
         return section_program(p, trim(name + 7));
     if (strcmp(name, "fault") == 0)
         return section_fault(p);
+    if (strcmp(name, "io") == 0)
+        return section_io(p);
     return FAIL(p, PARSE_ERR_UNKNOWN, NULL,
-                "unknown section [%s] (expected system, class N, program NAME, fault)", name);
+                "unknown section [%s] (expected system, class N, program NAME, fault, io)", name);
 }
 
 /* --- the line reader inih calls ------------------------------------------------------------ */
@@ -397,6 +412,30 @@ static int fault_key(Parser *p, const char *key, const char *val)
                 key);
 }
 
+/* [io]: driver = NAME; every other key is the driver's option, kept as "key=value" (its
+ * value is the driver's to check when it starts). */
+static int io_key(Parser *p, const char *key, const char *val)
+{
+    PlcIoCfg *io = &p->cfg->io;
+    if (strcmp(key, "driver") == 0) {
+        if (!plc_valid_program_name(val))
+            return FAIL(p, PARSE_ERR_VALUE, key, "bad driver name '%s' (1..%d chars of A-Z a-z "
+                        "0-9 _)", val, PLC_PROGRAM_NAME_MAX - 1);
+        snprintf(io->driver, sizeof io->driver, "%s", val);
+        return 0;
+    }
+    if (!plc_valid_program_name(key))
+        return FAIL(p, PARSE_ERR_VALUE, key, "bad option name '%s' in [io] (A-Z a-z 0-9 _)", key);
+    if (io->noptions >= PLC_IO_OPTIONS_MAX)
+        return FAIL(p, PARSE_ERR_LIMIT, key, "too many options in [io] (at most %d)",
+                    PLC_IO_OPTIONS_MAX);
+    if (strlen(key) + 1 + strlen(val) >= PLC_IO_OPTION_MAX)
+        return FAIL(p, PARSE_ERR_LIMIT, key, "option '%s' in [io] too long (at most %d "
+                    "characters)", key, PLC_IO_OPTION_MAX - 2);
+    snprintf(io->option[io->noptions++], PLC_IO_OPTION_MAX, "%s=%s", key, val);
+    return 0;
+}
+
 /* inih's handler: one 'key = value' (section from the reader, inih's own is not used).
  * 1 to go on, 0 after an error. */
 static int on_key(void *user, const char *section, const char *key, const char *val)
@@ -422,6 +461,7 @@ static int on_key(void *user, const char *section, const char *key, const char *
     case SEC_CLASS: rc = class_key(p, key, val); break;
     case SEC_PROGRAM: rc = program_key(p, key, val); break;
     case SEC_FAULT: rc = fault_key(p, key, val); break;
+    case SEC_IO: rc = io_key(p, key, val); break;
     case SEC_NONE: break;
     }
     return rc == 0;
@@ -503,6 +543,20 @@ static int check_programs_and_faults(Parser *p)
     return 0;
 }
 
+/* [io]: a driver named, and the bus cycle it runs at (class #1's) defined. */
+static int check_io(Parser *p)
+{
+    const PlcIoCfg *io = &p->cfg->io;
+    if (!io->defined)
+        return 0;
+    if (!io->driver[0])
+        return fail(p, PARSE_ERR_MISSING, io->line, "io", "driver", "missing field 'driver' in [io]");
+    if (!p->cfg->cls[0].defined)
+        return fail(p, PARSE_ERR_INVALID, io->line, "io", "driver", "[io] needs [class 1]: the "
+                    "bus cycle is task class #1's cycle");
+    return 0;
+}
+
 /* --- entry points ------------------------------------------------------------------------ */
 
 static int run_parser(Parser *p)
@@ -522,7 +576,9 @@ static int run_parser(Parser *p)
         return fail(p, PARSE_ERR_SYNTAX, rc > 0 ? rc : p->line, NULL, NULL,
                     "expected 'key = value' or '[section]'");
     p->section[0] = '\0';
-    return check_classes(p) != 0 ? -1 : check_programs_and_faults(p);
+    if (check_classes(p) != 0 || check_programs_and_faults(p) != 0)
+        return -1;
+    return check_io(p);
 }
 
 static void parser_init(Parser *p, PlcConfig *cfg, const char *source, ParseError *err)

@@ -4,7 +4,10 @@
  * preempted by higher classes, and the outputs are handed over at the virtual cycle end.
  * Semantics of B&R's tolerance: cycle k is released at (k-1)*cycle, starts no earlier than
  * the end of cycle k-1 (an overrun delays the next start), and is a cycle-time violation if
- * it is still running, or not even started, at release + cycle + tolerance. */
+ * it is still running, or not even started, at release + cycle + tolerance.
+ * The I/O driver (plc_iodriver.h) is the outside world: its bus cycle runs at every k x the
+ * class-#1 cycle, before anything else at that instant (so class #1 latches its inputs), and
+ * consumes no virtual CPU. */
 #include "plc_runtime/plc_emulate.h"
 
 #include <string.h>
@@ -34,6 +37,7 @@ typedef struct Emu {
     int64_t t;
     int counted;            /* class whose cycles --cycles counts */
     int stop;
+    int64_t next_bus;       /* next I/O bus cycle; INT64_MAX without a driver */
 } Emu;
 
 static void start_job(Emu *e, int c)
@@ -187,7 +191,7 @@ static void release_due(Emu *e)
 
 static int64_t next_event(const Emu *e, int running, int64_t tend)
 {
-    int64_t tn = tend;
+    int64_t tn = tend < e->next_bus ? tend : e->next_bus;
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
         const EmuClass *k = &e->cls[c];
         if (!k->enabled)
@@ -230,11 +234,17 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
         if (e->cls[c].enabled && e->counted < 0)
             e->counted = c;
     }
+    e->next_bus = rt->io ? 0 : INT64_MAX; /* [io] needs class #1 (plc_config_parse.c) */
     int64_t tend = lim->duration_ns > 0 ? lim->duration_ns : INT64_MAX;
     uint64_t steps = 0;
     while (!e->stop && e->t < tend && !rt->service_mode) {
         if (lim->stop && (++steps & 0xffff) == 0 && *lim->stop)
             break;
+        /* Bounded: next_event stops at every bus instant, so at most one is due here. */
+        while (e->next_bus <= e->t) {
+            plc_io_bus_cycle(rt, e->next_bus);
+            e->next_bus += e->cls[0].period;
+        }
         release_due(e);
         int run = pick_running(e);
         if (run >= 0 && !e->cls[run].job.started) {

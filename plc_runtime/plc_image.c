@@ -131,7 +131,9 @@ int plc_pv_fill_info(const PlcPvTable *t, int pv, PlcPvInfo *out)
     out->type = v->type;
     plc_type_name(v->type, out->type_name, sizeof out->type_name);
     out->size = v->size;
-    out->owner_class = v->owner == PLC_EXTERNAL ? PLC_OWNER_EXTERNAL : v->owner + 1;
+    out->owner_class = v->owner == PLC_EXTERNAL   ? PLC_OWNER_EXTERNAL
+                       : v->owner == PLC_IODRIVER ? PLC_OWNER_IODRIVER
+                                                  : v->owner + 1;
     out->unit = v->unit;
     out->flags = v->flags;
     return PLC_OK;

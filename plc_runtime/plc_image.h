@@ -11,8 +11,9 @@
 #define PLC_PV_MAX 512
 #define PLC_IMAGE_BYTES 65536    /* arena of one image: 8192 LREAL */
 #define PLC_IMAGE_ALIGN 8        /* every variable starts on an 8-byte boundary */
-#define PLC_PRODUCERS 9          /* eight task classes + the non-cyclic world */
+#define PLC_PRODUCERS 10         /* eight task classes, the non-cyclic world, the I/O driver */
 #define PLC_EXTERNAL 8           /* producer index of non-cyclic writers */
+#define PLC_IODRIVER 9           /* producer index of the I/O driver's inputs (plc_iodriver.h) */
 #define PLC_COPY_RETRIES 16      /* bounded retry of a copy that a writer overtook */
 
 /* One image: bytes, aligned for any elementary type. */
@@ -27,7 +28,7 @@ typedef struct PlcPvVar {
     char unit[PLC_PV_UNIT_MAX];
     const PlcType *type;         /* the declarer's static descriptor */
     uint32_t offset, size;       /* bytes in the arena */
-    int owner;                   /* producer index: class 0..7 or PLC_EXTERNAL */
+    int owner;                   /* producer index: class 0..7, PLC_EXTERNAL or PLC_IODRIVER */
     unsigned flags;              /* PLC_PV_RETAIN ... */
 } PlcPvVar;
 

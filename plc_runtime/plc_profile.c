@@ -80,6 +80,18 @@ void plc_profile_print(FILE *f, const PlcRuntime *rt)
             fputc('\n', f);
         }
     }
+    if (rt->io) {
+        const PlcIoBus *b = rt->io;
+        fprintf(f, "I/O driver %s: %llu bus cycles, %llu inputs, %llu outputs", b->drv.name,
+                (unsigned long long)b->cycles, (unsigned long long)b->nin,
+                (unsigned long long)b->nout);
+        if (rt->emulated)
+            fprintf(f, " (the outside world: no PLC time)\n");
+        else
+            fprintf(f, "; late %llu, skipped %llu; driver cycle min/mean/max %.1f/%.1f/%.1f us\n",
+                    (unsigned long long)b->late, (unsigned long long)b->skipped,
+                    us(b->run.min_ns), mean_us(&b->run), us(b->run.max_ns));
+    }
     uint64_t dropped, refused;
     count_refusals(rt, &dropped, &refused);
     if (dropped || refused || rt->pv.stale_copies)
@@ -183,7 +195,19 @@ int plc_profile_write_json(const char *path, const PlcRuntime *rt)
     }
     uint64_t dropped, refused;
     count_refusals(rt, &dropped, &refused);
-    fprintf(f, "],\"log_dropped\":%llu,\"writes_refused\":%llu,\"violation_records\":[",
+    if (rt->io) {
+        const PlcIoBus *b = rt->io;
+        fputs("],\"io\":{\"driver\":", f); /* emulated: no cycle times (free) */
+        json_str(f, b->drv.name);
+        fprintf(f, ",\"bus_cycles\":%llu,\"late\":%llu,\"skipped\":%llu,",
+                (unsigned long long)b->cycles, (unsigned long long)b->late,
+                (unsigned long long)b->skipped);
+        json_stat(f, "cycle_us", &b->run);
+        fputc('}', f);
+    } else {
+        fputc(']', f);
+    }
+    fprintf(f, ",\"log_dropped\":%llu,\"writes_refused\":%llu,\"violation_records\":[",
             (unsigned long long)dropped, (unsigned long long)refused);
     uint32_t n = rt->nviol_reserved < PLC_MAX_VIOLATION_RECORDS ? rt->nviol_reserved
                                                                 : PLC_MAX_VIOLATION_RECORDS;

@@ -1,5 +1,6 @@
-/* plc_rt.c -- the real-time scheduler: class threads, the watchdog and the supervising
- * main loop (non-real-time CPU: drains logs, enters service mode, watches the limits). */
+/* plc_rt.c -- the real-time scheduler: class threads, the watchdog, the I/O driver's bus
+ * thread and the supervising main loop (non-real-time CPU: drains logs, enters service mode,
+ * watches the limits). */
 #define _GNU_SOURCE
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_clock.h"
@@ -42,6 +43,8 @@ typedef struct Rt {
     RtClass cls[PLC_CLASS_COUNT];
     pthread_t watchdog;
     int watchdog_created;
+    pthread_t io;               /* the I/O driver's bus cycle, on nonrt_cpu */
+    int io_created;
     volatile int stop;
     sem_t wake;                 /* posted on service mode: the supervisor acts at once */
     int counted;                /* class whose cycles --cycles counts */
@@ -256,6 +259,41 @@ static void *watchdog_main(void *arg)
     return NULL;
 }
 
+/* The I/O driver's bus: slot k feeds class-#1 cycle k (released at (k-1)T) and runs at
+ * (k-1)T - T/2, so that its inputs are complete before class #1 latches them while class #1
+ * takes less than T/2 and the driver less than T/2 (then it also reads the outputs of cycle
+ * k-1, as on the emulated timeline). Class #1 never waits: it latches the newest complete
+ * generation. A slot that ends after its release is late; slots whose start has passed when
+ * the driver is done are skipped (both counted, in the profile). Runs on in service mode:
+ * the bus lives on, the outputs are frozen. */
+static void *io_main(void *arg)
+{
+    Rt *r = arg;
+    PlcRuntime *rt = r->rt;
+    PlcIoBus *bus = rt->io;
+    int64_t period = rt->cfg.cls[0].cycle_ns, lead = period / 2, epoch = rt->epoch_ns;
+    block_stop_signals();
+    prefault_stack();
+    for (uint64_t k = 1; !r->stop; k++) {
+        int64_t release = (int64_t)(k - 1) * period;
+        if (sleep_until(r, epoch + release - lead) != 0)
+            break;
+        int64_t t0 = plc_mono_ns();
+        plc_io_bus_cycle(rt, release);
+        int64_t t1 = plc_mono_ns();
+        plc_stat_add(&bus->run, t1 - t0);
+        if (t1 - epoch > release)
+            __atomic_add_fetch(&bus->late, 1, __ATOMIC_RELAXED);
+        int64_t next_start = (int64_t)k * period - lead; /* of slot k + 1 */
+        if (t1 - epoch > next_start) {
+            uint64_t skip = (uint64_t)((t1 - epoch - next_start) / period) + 1;
+            __atomic_add_fetch(&bus->skipped, skip, __ATOMIC_RELAXED);
+            k += skip;
+        }
+    }
+    return NULL;
+}
+
 static void on_wake(int sig) { (void)sig; }
 
 /* rt->wake: a failure's service mode wakes the supervisor at once (sem_post is lock free). */
@@ -363,11 +401,15 @@ static void stop_threads(Rt *r)
             pthread_kill(r->cls[c].thread, SIGUSR2);
     if (r->watchdog_created)
         pthread_kill(r->watchdog, SIGUSR2);
+    if (r->io_created)
+        pthread_kill(r->io, SIGUSR2);
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
         if (r->cls[c].created)
             join_waking(r->cls[c].thread);
     if (r->watchdog_created)
         join_waking(r->watchdog);
+    if (r->io_created)
+        join_waking(r->io);
 }
 
 /* Before the threads: the stop signal, locked memory, shallow idle states, the trace buffers
@@ -435,6 +477,13 @@ static int start_threads(Rt *r, ThreadArg *args, PlcRtReport *rep)
                           plc_config_class_priority(&rt->cfg, c), plc_config_class_cpu(&rt->cfg, c),
                           &realtime, rep);
         r->cls[c].created = rc == 0;
+    }
+    if (rc == 0 && rt->io) {
+        /* Below the watchdog on the same CPU: the watchdog's look is short and must not wait
+         * behind a bus cycle. */
+        rc = start_thread(&r->io, io_main, r, rt->cfg.priority - 1, rt->cfg.nonrt_cpu,
+                          &realtime, rep);
+        r->io_created = rc == 0;
     }
     if (rc == 0) {
         rc = start_thread(&r->watchdog, watchdog_main, r, rt->cfg.priority, rt->cfg.nonrt_cpu,

@@ -96,6 +96,10 @@ PlcRuntime *plc_runtime_create_ex(const PlcConfig *cfg, int emulated, int stub_m
     rt->ext.current = -1;
     for (int f = 0; f < rt->cfg.nfaults; f++)
         rt->prog[rt->cfg.fault[f].program].has_fault = 1;
+    if (plc_io_resolve(rt, err, errlen) != 0) {
+        plc_runtime_destroy(rt);
+        return NULL;
+    }
     return rt;
 }
 
@@ -110,6 +114,7 @@ void plc_runtime_destroy(PlcRuntime *rt)
         return;
     pthread_mutex_destroy(&rt->ext_lock);
     pthread_mutex_destroy(&rt->retain.lock);
+    free(rt->io);
     free(rt);
 }
 
@@ -149,6 +154,8 @@ static void restore_retain(PlcRuntime *rt)
 
 int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
 {
+    if (plc_io_start(rt, err, errlen) != 0)
+        return -1;
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
         PlcContext *ctx = &rt->ctx[c];
         const PlcClassCfg *k = &rt->cfg.cls[c];
@@ -176,6 +183,10 @@ int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
         plc_pv_publish(&rt->pv, c, &rt->ctx[c].image);
     plc_pv_publish(&rt->pv, PLC_EXTERNAL, &rt->ext.image);
+    if (rt->io) {
+        plc_pv_publish(&rt->pv, PLC_IODRIVER, &rt->io->image);
+        plc_pv_latch(&rt->pv, PLC_IODRIVER, &rt->io->image, &rt->io->scratch);
+    }
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
         plc_pv_latch(&rt->pv, c, &rt->ctx[c].image, &rt->ctx[c].scratch);
     plc_pv_latch(&rt->pv, PLC_EXTERNAL, &rt->ext.image, &rt->ext.scratch);
@@ -199,6 +210,7 @@ void plc_runtime_exit(PlcRuntime *rt)
             in->initialised = 0;
         }
     }
+    plc_io_stop(rt);
     plc_runtime_drain_logs(rt);
 }
 

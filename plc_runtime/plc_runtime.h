@@ -14,6 +14,7 @@
 #include "plc_runtime/plc_config.h"
 #include "plc_runtime/plc_failure.h"
 #include "plc_runtime/plc_image.h"
+#include "plc_runtime/plc_iodriver.h"
 #include "plc_runtime/plc_load.h"
 #include "plc_runtime/plc_log.h"
 #include "plc_runtime/plc_profile.h"
@@ -67,6 +68,27 @@ typedef struct PlcViolation {
     volatile int ready;         /* record complete (written by another thread) */
 } PlcViolation;
 
+/* The I/O driver of a run ([io] in the table): its bus image and its counters. */
+enum { PLC_IO_NONE = 0, PLC_IO_IN = 1, PLC_IO_OUT = 2 };
+struct PlcIoSetup {
+    struct PlcRuntime *rt;
+    int open;                   /* declarations allowed: only while the driver's init runs */
+    char why[PLC_ERR_MAX];      /* plc_io_fail */
+};
+struct PlcIoBus {
+    struct PlcRuntime *rt;
+    PlcIoDriver drv;            /* the registered driver (copied at create) */
+    int initialised;
+    int nin, nout;
+    unsigned char kind[PLC_PV_MAX]; /* PLC_IO_* by process-variable handle */
+    volatile uint64_t cycles;   /* bus cycles run */
+    volatile uint64_t late;     /* real time: finished after the class-#1 release it fed */
+    volatile uint64_t skipped;  /* real time: bus slots missed entirely (the driver overran) */
+    PlcStat run;                /* real time: host ns of a driver cycle (emulated: none, free) */
+    PlcArena image;             /* the driver's copy: outputs latched from class #1, its inputs */
+    PlcArena scratch;
+};
+
 typedef struct PlcSafeStop { PlcSafeStopFn fn; void *user; } PlcSafeStop;
 
 struct PlcRuntime {
@@ -99,6 +121,7 @@ struct PlcRuntime {
     void (*wake)(void *arg);                 /* wakes the supervisor (lock free), or NULL */
     void *wake_arg;
     PlcRetain retain;                        /* RETAIN file, set before plc_runtime_init */
+    PlcIoBus *io;                            /* the I/O driver, or NULL (no [io]) */
 };
 
 /* Create from a validated configuration. Resolves every program (registry or synthetic
@@ -142,6 +165,15 @@ void plc_runtime_drain_logs(PlcRuntime *rt);
 int plc_runtime_set_retain(PlcRuntime *rt, const char *path, int cold, int64_t period_ns);
 /* Print the declared process variables (name, type, size, owner, unit, flags). */
 void plc_runtime_print_vars(PlcRuntime *rt, FILE *f);
+
+/* The I/O driver (plc_iodriver.c). resolve: at create, the [io] driver by name (0, or -1
+ * with err). start: its init, before the programs' (they find its variables in theirs).
+ * bus_cycle: one bus cycle at t_ns (outputs latched from class #1, the driver's cycle, its
+ * inputs published). stop: its exit. */
+int plc_io_resolve(PlcRuntime *rt, char *err, size_t errlen);
+int plc_io_start(PlcRuntime *rt, char *err, size_t errlen);
+void plc_io_bus_cycle(PlcRuntime *rt, int64_t t_ns);
+void plc_io_stop(PlcRuntime *rt);
 
 /* Non-cyclic access to process variables (HMI, bridges, drive simulation, tests):
  * plc_client.h. */

@@ -85,13 +85,14 @@ int plc_io_start(PlcRuntime *rt, char *err, size_t errlen)
     for (int i = 0; i < rt->cfg.io.noptions; i++)
         opts[i] = rt->cfg.io.option[i];
     opts[rt->cfg.io.noptions] = NULL;
-    PlcIoSetup setup = {rt, 1, ""};
-    int rc = bus->drv.init ? bus->drv.init(&setup, opts, bus->drv.user) : 0;
-    setup.open = 0; /* a declaration through a kept pointer is refused from now on */
+    PlcIoSetup *setup = &bus->setup;
+    *setup = (PlcIoSetup){rt, 1, ""};
+    int rc = bus->drv.init ? bus->drv.init(setup, opts, bus->drv.user) : 0;
+    setup->open = 0; /* a declaration through a kept pointer is refused from now on */
     if (rc != 0) {
         snprintf(err, errlen, "%s:%d: I/O driver '%s' refused to start (status %d): %s",
                  rt->cfg.source, rt->cfg.io.line, bus->drv.name, rc,
-                 setup.why[0] ? setup.why : "no reason given");
+                 setup->why[0] ? setup->why : "no reason given");
         if (bus->drv.exit)
             bus->drv.exit(bus->drv.user); /* what init allocated before it refused */
         return -1;

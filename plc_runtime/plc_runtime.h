@@ -78,6 +78,7 @@ struct PlcIoSetup {
 struct PlcIoBus {
     struct PlcRuntime *rt;
     PlcIoDriver drv;            /* the registered driver (copied at create) */
+    PlcIoSetup setup;           /* lives with the bus: a pointer the driver kept stays valid */
     int initialised;
     int nin, nout;
     unsigned char kind[PLC_PV_MAX]; /* PLC_IO_* by process-variable handle */

@@ -1,0 +1,44 @@
+/* drive_frame.h -- the cyclic data frame between the PLC and one servo drive (ACOPOS over POWERLINK):
+ * what the NC manager exchanges with the drive every bus cycle (0.4 ms), motor side, SI units. */
+#ifndef DRIVE_FRAME_H
+#define DRIVE_FRAME_H
+
+#include <stdint.h>
+
+#define DRIVE_AXES 4
+/* DriveCommand.control bits (PLC -> drive) */
+#define DRIVE_CTRL_ENABLE        0x01u /* controller on: power stage and loops active */
+#define DRIVE_CTRL_BRAKE_RELEASE 0x02u /* open the holding brake (only honoured while enabled) */
+#define DRIVE_CTRL_FAULT_RESET   0x04u /* rising edge clears a latched fault whose cause is gone */
+#define DRIVE_CTRL_SET_HOME      0x08u /* rising edge: the position counter is set so s_act = home_position */
+typedef enum DriveMode { DRIVE_MODE_POSITION = 0,  /* cascade of Fig. 6.1: s_set + torque_load feed-forward */
+                         DRIVE_MODE_TORQUE = 1 } DriveMode; /* loops off, current from torque_load only (9.1) */
+typedef struct DriveCommand {
+    uint32_t control;
+    int32_t mode;           /* DriveMode */
+    double s_set;           /* rad, motor side: the cyclic set position (MC_BR_MoveCyclicPosition) */
+    double torque_load;     /* N m, motor side: feed-forward of Fig. 6.4 (MC_BR_CyclicWrite) */
+    double home_position;   /* rad, motor side, taken on the DRIVE_CTRL_SET_HOME edge */
+} DriveCommand;
+/* DriveStatus.status bits (drive -> PLC) */
+#define DRIVE_ST_READY        0x01u /* power on, no fault: may be enabled */
+#define DRIVE_ST_ENABLED      0x02u /* controller active */
+#define DRIVE_ST_BRAKE_OPEN   0x04u
+#define DRIVE_ST_FAULT        0x08u /* latched; error_id says which */
+#define DRIVE_ST_WARNING      0x10u /* e.g. torque at its limit for a moment */
+#define DRIVE_ST_HOMED        0x20u
+#define DRIVE_ST_TORQUE_LIMIT 0x40u /* torque command clipped this cycle */
+typedef enum DriveError { DRIVE_ERR_NONE = 0, DRIVE_ERR_LAG = 1 /* lag error over its limit */,
+    DRIVE_ERR_END_STOP = 2, DRIVE_ERR_ENCODER = 3 /* resolver fault */, DRIVE_ERR_OVERSPEED = 4,
+    DRIVE_ERR_PLANT = 5 /* plant solver failure: the twin's own fault */ } DriveError;
+typedef struct DriveStatus {
+    uint32_t status;
+    int32_t error_id;       /* DriveError */
+    double s_act;           /* rad, motor side: resolver position (quantised) */
+    double v_act;           /* rad/s, motor side: the speed loop's measured speed */
+    double torque_act;      /* N m, motor side: the drive's torque = its torque constant x its current */
+    double lag_error;       /* rad, motor side: s_set - s_act as the position loop sees it */
+    double torque_feed;     /* N m: the feed-forward in use (Fig. 6.4 output) */
+} DriveStatus;
+
+#endif

@@ -44,6 +44,7 @@ include tasks/tasks.mk
 include plc_runtime/plc_runtime.mk
 include plc_runtime/twin/drive.mk
 include plc_runtime/twin/plant.mk
+include plc_runtime/twin/twin.mk
 include tests/support/support.mk
 include cli/cli.mk
 include codegen/codegen.mk

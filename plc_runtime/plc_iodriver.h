@@ -31,6 +31,9 @@ typedef struct PlcIoDriver {
  * PLC_OK, PLC_ERR_ARG (NULL, no name or cycle, bad name), PLC_ERR_DUPLICATE, PLC_ERR_FULL. */
 int plc_io_register_driver(const PlcIoDriver *drv);
 const PlcIoDriver *plc_io_find_driver(const char *name);
+/* Defined by the binary's drivers (like plc_app_register, plc_app.h): registers every I/O
+ * driver it links; `plc` calls it at start-up. 0, or non-zero on a failed registration. */
+int plc_io_app_register(void);
 int plc_io_driver_count(void);
 const PlcIoDriver *plc_io_driver_at(int i);
 void plc_io_registry_clear(void);        /* tests */

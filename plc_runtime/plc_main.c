@@ -11,6 +11,7 @@
 
 #include "plc_runtime/plc_app.h"
 #include "plc_runtime/plc_emulate.h"
+#include "plc_runtime/plc_iodriver.h"
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
 #include "plc_runtime/plc_trace.h"
@@ -54,6 +55,7 @@ static void usage(FILE *f)
           "       plc vars [--config FILE] [--stub-missing]   the process variables after init\n"
           "       plc config          print the task table in force without --config\n"
           "       plc programs        list the registered programs\n"
+          "       plc drivers         list the registered I/O drivers ([io] driver = NAME)\n"
           "without --config: $PLC_CONFIG, else the application's table " PLC_DEFAULT_CONFIG "\n"
           "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n",
           f);
@@ -375,6 +377,10 @@ int main(int argc, char **argv)
         fprintf(stderr, "plc: the application failed to register its programs\n");
         return 1;
     }
+    if (plc_io_app_register() != 0) {
+        fprintf(stderr, "plc: an I/O driver failed to register\n");
+        return 1;
+    }
     const char *cmd = argv[1];
     if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
         usage(stdout);
@@ -392,8 +398,13 @@ int main(int argc, char **argv)
             printf("%s\n", plc_registry_at(i)->name);
         return 0;
     }
+    if (strcmp(cmd, "drivers") == 0 && argc == 2) {
+        for (int i = 0; i < plc_io_driver_count(); i++)
+            printf("%s\n", plc_io_driver_at(i)->name);
+        return 0;
+    }
     Options o;
-    if (strcmp(cmd, "config") == 0 || strcmp(cmd, "programs") == 0)
+    if (strcmp(cmd, "config") == 0 || strcmp(cmd, "programs") == 0 || strcmp(cmd, "drivers") == 0)
         return bad("'%s' takes no options", cmd);
     if (strcmp(cmd, "run") != 0 && strcmp(cmd, "check") != 0 && strcmp(cmd, "vars") != 0)
         return bad("unknown command '%s'", cmd);

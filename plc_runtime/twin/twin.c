@@ -1,0 +1,231 @@
+/* twin.c -- the digital twin's composition (twin.h): the bus with one cycle of delay each way,
+ * four ACOPOS drives and the robot plant, 8 current-loop samples per bus cycle, plant faults
+ * as drive faults; and its registration as the I/O driver "twin". */
+#include "plc_runtime/twin/twin.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "plc_runtime/plc_iodriver.h"
+
+/* The source tree's drive table: twin.mk passes its absolute path. */
+#ifndef TWIN_DEFAULT_DRIVE_PARAMS
+#define TWIN_DEFAULT_DRIVE_PARAMS "plc_runtime/twin/acopos.params"
+#endif
+
+/* --- the frame's STRUCT descriptors ----------------------------------------------------- */
+
+static const PlcMember COMMAND_MEMBERS[] = {
+    PLC_MEMBER(DriveCommand, control, &plc_type_udint, ""),
+    PLC_MEMBER(DriveCommand, mode, &plc_type_dint, ""),
+    PLC_MEMBER(DriveCommand, s_set, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveCommand, torque_load, &plc_type_lreal, "N m"),
+    PLC_MEMBER(DriveCommand, home_position, &plc_type_lreal, "rad"),
+};
+const PlcType twin_type_drive_command = PLC_STRUCT_TYPE(DriveCommand, COMMAND_MEMBERS, 5);
+
+static const PlcMember STATUS_MEMBERS[] = {
+    PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),
+    PLC_MEMBER(DriveStatus, error_id, &plc_type_dint, ""),
+    PLC_MEMBER(DriveStatus, s_act, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveStatus, v_act, &plc_type_lreal, "rad/s"),
+    PLC_MEMBER(DriveStatus, torque_act, &plc_type_lreal, "N m"),
+    PLC_MEMBER(DriveStatus, lag_error, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveStatus, torque_feed, &plc_type_lreal, "N m"),
+};
+const PlcType twin_type_drive_status = PLC_STRUCT_TYPE(DriveStatus, STATUS_MEMBERS, 7);
+
+/* --- the composition -------------------------------------------------------------------- */
+
+/* One current-loop sample of every drive, then 50 us of the plant with those currents. */
+static void sample(Twin *tw)
+{
+    double theta_m[DRIVE_AXES], omega_m[DRIVE_AXES], current[DRIVE_AXES];
+    int brake[DRIVE_AXES], axis = -1;
+    plant_motor_state(tw->plant, theta_m, omega_m);
+    for (int i = 0; i < DRIVE_AXES; i++)
+        current[i] = acopos_sample(&tw->drive[i], &tw->cmd_drive[i], theta_m[i], omega_m[i],
+                                   &brake[i]);
+    PlantStatus ps = plant_step(tw->plant, current, brake, ACOPOS_CURRENT_SAMPLE_NS * 1e-9, &axis);
+    if (ps == PLANT_END_STOP && axis >= 0 && axis < DRIVE_AXES) {
+        acopos_fault(&tw->drive[axis], DRIVE_ERR_END_STOP);
+        tw->stats.end_stops++;
+    } else if (ps != PLANT_OK) {
+        /* The robot stands at its pose before the call: every drive is told, every sample it
+         * lasts (so a reset clears it only once the plant moves again). */
+        for (int i = 0; i < DRIVE_AXES; i++)
+            acopos_fault(&tw->drive[i], DRIVE_ERR_PLANT);
+        tw->stats.plant_failures++;
+    }
+}
+
+/* The world over one bus cycle [t, t + T) on the commands the drives have; the statuses
+ * measured at its end into st_now. */
+static void simulate(Twin *tw)
+{
+    for (int j = 0; j < TWIN_SAMPLES_PER_BUS; j++)
+        sample(tw);
+    for (int i = 0; i < DRIVE_AXES; i++)
+        acopos_status(&tw->drive[i], &tw->st_now[i]);
+    tw->t_ns += TWIN_BUS_CYCLE_NS;
+}
+
+int twin_init(Twin *tw, const DriveParamSet *dp, const PlantParams *pp, const double theta0[4],
+              ParseError *err)
+{
+    memset(tw, 0, sizeof *tw);
+    tw->dp = *dp;
+    tw->pp = *pp;
+    tw->plant = plant_create(&tw->pp, theta0, err);
+    if (!tw->plant)
+        return -1;
+    for (int i = 0; i < DRIVE_AXES; i++) {
+        acopos_init(&tw->drive[i], &tw->dp.axis[i]);
+        tw->h_cmd[i] = tw->h_st[i] = -1;
+    }
+    /* Power on one bus cycle before the PLC's time 0, drives off (command all zero). */
+    tw->t_ns = -TWIN_BUS_CYCLE_NS;
+    simulate(tw);
+    memcpy(tw->st_bus, tw->st_now, sizeof tw->st_bus);
+    tw->stats = (TwinStats){0, 0, 0};
+    return 0;
+}
+
+void twin_bus_cycle(Twin *tw, const DriveCommand cmd[DRIVE_AXES], DriveStatus st[DRIVE_AXES])
+{
+    memcpy(st, tw->st_bus, sizeof tw->st_bus);             /* measured one cycle ago */
+    memcpy(tw->st_bus, tw->st_now, sizeof tw->st_bus);     /* measured now: next cycle's */
+    memcpy(tw->cmd_drive, tw->cmd_bus, sizeof tw->cmd_drive); /* taken one cycle ago: arrives */
+    memcpy(tw->cmd_bus, cmd, sizeof tw->cmd_bus);          /* taken now: in flight */
+    simulate(tw);
+    tw->stats.bus_cycles++;
+}
+
+void twin_free(Twin *tw)
+{
+    plant_destroy(tw->plant);
+    tw->plant = NULL;
+}
+
+/* --- the I/O driver "twin" ------------------------------------------------------------------ */
+
+static const char *const AXIS_NAME[DRIVE_AXES] = {"gAxis01", "gAxis02", "gAxis03", "gAxis04"};
+
+/* "A, B, C, D" -> four finite numbers; 0 or -1. */
+static int parse_theta0(const char *s, double th[4])
+{
+    const char *p = s;
+    for (int i = 0; i < 4; i++) {
+        char *end;
+        errno = 0;
+        th[i] = strtod(p, &end);
+        if (end == p || errno || !isfinite(th[i]))
+            return -1;
+        p = end;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (i < 3) {
+            if (*p != ',')
+                return -1;
+            p++;
+        }
+    }
+    return *p == '\0' ? 0 : -1;
+}
+
+static int twin_driver_init(PlcIoSetup *io, const char *const *options, void *user)
+{
+    Twin **slot = user;
+    char text[PARSE_ERROR_TEXT_MAX];
+    ParseError perr;
+    DriveParamSet dp;
+    PlantParams pp;
+    double theta0[4] = {0, 0, 0, 0};
+    for (int i = 0; options[i]; i++)
+        if (strncmp(options[i], "drive_params=", 13) != 0 && strncmp(options[i], "plant=", 6) != 0 &&
+            strncmp(options[i], "theta0=", 7) != 0) {
+            plc_io_fail(io, "unknown option '%.*s' (drive_params, plant, theta0)",
+                        (int)strcspn(options[i], "="), options[i]);
+            return -1;
+        }
+    if (plc_io_cycle_ns(io) != TWIN_BUS_CYCLE_NS) {
+        plc_io_fail(io, "the bus cycle (task class #1's cycle) is %lld ns; the twin runs %d "
+                    "current-loop samples of %d ns: it needs %d ns", (long long)plc_io_cycle_ns(io),
+                    TWIN_SAMPLES_PER_BUS, ACOPOS_CURRENT_SAMPLE_NS, TWIN_BUS_CYCLE_NS);
+        return -1;
+    }
+    const char *dpath = plc_io_option(options, "drive_params"), *ppath = plc_io_option(options, "plant");
+    const char *th = plc_io_option(options, "theta0");
+    if (th && parse_theta0(th, theta0) != 0) {
+        plc_io_fail(io, "theta0: '%s' is not four numbers A, B, C, D (rad)", th);
+        return -1;
+    }
+    if (drive_params_load(dpath ? dpath : TWIN_DEFAULT_DRIVE_PARAMS, &dp, &perr) != 0) {
+        plc_io_fail(io, "drive_params: %s", parse_error_text(&perr, text, sizeof text));
+        return -1;
+    }
+    plant_params_default(&pp);
+    if (ppath && plant_params_load(ppath, &pp, &perr) != 0) {
+        plc_io_fail(io, "plant: %s", parse_error_text(&perr, text, sizeof text));
+        return -1;
+    }
+    Twin *tw = calloc(1, sizeof *tw);
+    if (!tw) {
+        plc_io_fail(io, "out of memory");
+        return -1;
+    }
+    if (twin_init(tw, &dp, &pp, theta0, &perr) != 0) {
+        plc_io_fail(io, "plant: %s", parse_error_text(&perr, text, sizeof text));
+        free(tw);
+        return -1;
+    }
+    *slot = tw;
+    char name[64];
+    for (int i = 0; i < DRIVE_AXES; i++) {
+        snprintf(name, sizeof name, "%s.command", AXIS_NAME[i]);
+        tw->h_cmd[i] = plc_io_declare_output(io, name, &twin_type_drive_command, NULL);
+        snprintf(name, sizeof name, "%s.status", AXIS_NAME[i]);
+        tw->h_st[i] = plc_io_declare_input(io, name, &twin_type_drive_status, NULL);
+        if (tw->h_cmd[i] < 0 || tw->h_st[i] < 0) {
+            plc_io_fail(io, "cannot declare %s.command / .status (status %d / %d)", AXIS_NAME[i],
+                        tw->h_cmd[i], tw->h_st[i]);
+            return -1; /* exit frees */
+        }
+    }
+    return 0;
+}
+
+static void twin_driver_cycle(PlcIoBus *bus, int64_t t_ns, void *user)
+{
+    Twin *tw = *(Twin **)user;
+    DriveCommand cmd[DRIVE_AXES];
+    DriveStatus st[DRIVE_AXES];
+    (void)t_ns; /* the twin keeps its own time: one bus cycle per call */
+    for (int i = 0; i < DRIVE_AXES; i++)
+        memcpy(&cmd[i], plc_io_output(bus, tw->h_cmd[i]), sizeof cmd[i]);
+    twin_bus_cycle(tw, cmd, st);
+    for (int i = 0; i < DRIVE_AXES; i++)
+        memcpy(plc_io_input(bus, tw->h_st[i]), &st[i], sizeof st[i]);
+}
+
+static void twin_driver_exit(void *user)
+{
+    Twin **slot = user;
+    if (*slot) {
+        twin_free(*slot);
+        free(*slot);
+        *slot = NULL;
+    }
+}
+
+static Twin *the_twin; /* one twin per process: the driver's instance */
+
+int twin_register(void)
+{
+    PlcIoDriver d = {"twin", twin_driver_init, twin_driver_cycle, twin_driver_exit, &the_twin};
+    return plc_io_register_driver(&d);
+}

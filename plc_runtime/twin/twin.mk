@@ -1,0 +1,37 @@
+# twin.mk -- libtwin.a, the digital twin's composition (twin.c: the bus, four drives, the
+# plant; the I/O driver "twin") and the plc binary's driver hook (twin_app.c), linked into
+# $(BUILD)/bin/plc. Included after drive.mk and plant.mk (it links their libraries) and after
+# plc_runtime.mk (it adds itself to the plc binary's link).
+TWIN_SRC := plc_runtime/twin/twin.c plc_runtime/twin/twin_app.c
+TWIN_OBJ := $(TWIN_SRC:%.c=$(BUILD)/obj/%.o)
+TWIN_LIB := $(BUILD)/lib/libtwin.a
+LIBS += $(TWIN_LIB)
+# Link needs: libtwin.a calls the drive and the plant (and through the plant params/,
+# robot/, generated/: SUNDIALS CVODE, libinih, libm) and libplc.a's driver interface
+# (plc_io_*), linked after it.
+TWIN_LIBS = $(TWIN_LIB) $(TWIN_DRIVE_LIB) $(TWIN_PLANT_LIB) $(PARAMS_LIB) $(ROBOT_LIB) \
+            $(GENERATED_LIB)
+TWIN_LDLIBS = $(TWIN_DRIVE_LDLIBS) $(TWIN_PLANT_LDLIBS) $(PARAMS_LDLIBS) $(ROBOT_LDLIBS) \
+              $(GENERATED_LDLIBS)
+
+# The drive table the twin reads without a drive_params option: the source tree's.
+$(BUILD)/obj/plc_runtime/twin/twin.o: CPPFLAGS += \
+    -DTWIN_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/plc_runtime/twin/acopos.params"'
+
+$(TWIN_LIB): $(TWIN_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+# Into the plc binary (its recipe expands PLC_APP_LIBS / PLC_APP_LDLIBS when it runs).
+PLC_APP_LIBS += $(TWIN_LIBS)
+PLC_APP_LDLIBS += $(TWIN_LDLIBS)
+$(PLC_BIN) $(PLC_INSTALL_DIR)/plc: $(TWIN_LIBS)
+
+# The twin's tests: tests/twin/test_twin_*.c, with the twin, the runtime and what they call.
+TWIN_TEST_LIBS = $(TWIN_LIBS) $(PLC_LIB)
+TWIN_TEST_LDLIBS = $(TWIN_LDLIBS) $(PLC_LDLIBS)
+$(BUILD)/tests/twin/test_twin_%: tests/twin/test_twin_%.c $(TWIN_TEST_LIBS) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TWIN_TEST_LIBS) -lcmocka \
+	    $(TWIN_TEST_LDLIBS)

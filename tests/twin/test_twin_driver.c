@@ -1,0 +1,170 @@
+/* test_twin_driver.c -- the twin as the runtime's I/O driver "twin": the bus variables it
+ * declares, the round trip through class #1 on the emulated timeline (a command of cycle m is
+ * seen in the status of cycle m+4), byte-identical emulated runs, and its refusals. */
+#define _GNU_SOURCE /* open_memstream */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "plc_runtime/plc_emulate.h"
+#include "plc_runtime/plc_runtime.h"
+#include "plc_runtime/twin/twin.h"
+#include "tests/plc_runtime/plc_test.h"
+
+#define MAXC 4000
+
+/* A class-#1 program: enables all four drives in cycle ENABLE_CYCLE (set position = the
+ * actual one then, brakes released), and records what it latched. */
+#define ENABLE_CYCLE 10
+static int h_cmd[4], h_st[4];
+static DriveStatus seen[MAXC][4];
+static int nseen;
+
+static int hold_init(PlcContext *ctx, void *u)
+{
+    (void)u;
+    char name[32];
+    for (int i = 0; i < 4; i++) {
+        snprintf(name, sizeof name, "gAxis0%d.command", i + 1);
+        h_cmd[i] = plc_pv_find(ctx, name);
+        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
+        h_st[i] = plc_pv_find(ctx, name);
+        if (h_cmd[i] < 0 || h_st[i] < 0)
+            return -1;
+    }
+    return 0;
+}
+
+static void hold_cyclic(PlcContext *ctx, void *u)
+{
+    (void)u;
+    uint64_t k = plc_cycle_count(ctx);
+    for (int i = 0; i < 4; i++) {
+        const DriveStatus *st;
+        DriveCommand *cmd;
+        assert_int_equal(plc_pv_view(ctx, h_st[i], &twin_type_drive_status, (const void **)&st), 0);
+        assert_int_equal(plc_pv_edit(ctx, h_cmd[i], &twin_type_drive_command, (void **)&cmd), 0);
+        if (nseen < MAXC)
+            seen[nseen][i] = *st;
+        if (k == ENABLE_CYCLE) {
+            cmd->s_set = st->s_act;
+            cmd->control = DRIVE_CTRL_ENABLE | DRIVE_CTRL_BRAKE_RELEASE;
+        }
+    }
+    nseen++;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    plc_registry_clear();
+    plc_io_registry_clear();
+    nseen = 0;
+    assert_int_equal(twin_register(), PLC_OK);
+    PlcProgram p = {"Hold", hold_init, hold_cyclic, NULL, NULL};
+    assert_int_equal(plc_register_program(&p), PLC_OK);
+    return 0;
+}
+
+#define TABLE(io_extra)                                                                      \
+    "[system]\ntick = 400 us\ncost_model = fixed\ncost = 50 us\n"                            \
+    "[class 1]\ncycle = 400 us\ntolerance = 400 us\nprograms = Hold\n"                       \
+    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n" io_extra
+
+static PlcConfig cfg;
+
+/* Class-#1 cycle m writes ENABLE; the bus takes it at the release of cycle m+1, the drive
+ * acts one bus cycle later (at the release of m+2) and its status, measured a bus cycle after
+ * that, reaches class #1 one bus cycle later still: cycle m+4 is the first to see ENABLED. */
+static void test_round_trip(void **state)
+{
+    (void)state;
+    PlcRuntime *rt = plc_test_start(&cfg, TABLE(""), 1, 0);
+    PlcRunLimits lim = {400, 0, NULL};
+    assert_int_equal(plc_emulate_run(rt, &lim, NULL), 0);
+    assert_int_equal(nseen, 400);
+    assert_int_equal(rt->io->cycles, 400);
+    for (int k = 1; k <= nseen; k++)
+        for (int i = 0; i < 4; i++) {
+            int enabled = (seen[k - 1][i].status & DRIVE_ST_ENABLED) != 0;
+            if (enabled != (k >= ENABLE_CYCLE + 4))
+                fail_msg("class-#1 cycle %d, axis %d: ENABLED %d (ENABLE written in cycle %d)", k,
+                         i + 1, enabled, ENABLE_CYCLE);
+            assert_false(seen[k - 1][i].status & DRIVE_ST_FAULT);
+        }
+    /* The first status class #1 sees is measured (power on before the PLC): READY. */
+    assert_true(seen[0][0].status & DRIVE_ST_READY);
+    plc_runtime_exit(rt);
+    plc_runtime_destroy(rt);
+}
+
+/* Two emulated runs of the twin holding four axes: the profile and every latched status
+ * byte-identical. */
+static char *one_run(size_t *len)
+{
+    setup(NULL);
+    PlcRuntime *rt = plc_test_start(&cfg, TABLE(""), 1, 0);
+    PlcRunLimits lim = {MAXC, 0, NULL};
+    assert_int_equal(plc_emulate_run(rt, &lim, NULL), 0);
+    char *buf = NULL;
+    FILE *m = open_memstream(&buf, len);
+    plc_profile_print(m, rt);
+    fwrite(seen, sizeof seen[0], (size_t)nseen, m);
+    fclose(m);
+    plc_runtime_exit(rt);
+    plc_runtime_destroy(rt);
+    return buf;
+}
+
+static void test_deterministic(void **state)
+{
+    (void)state;
+    size_t n1, n2;
+    char *a = one_run(&n1), *b = one_run(&n2);
+    assert_int_equal(n1, n2);
+    assert_memory_equal(a, b, n1);
+    free(a);
+    free(b);
+}
+
+static void expect_refusal(const char *text, const char *what)
+{
+    char err[1024];
+    PlcRuntime *rt = plc_test_create(&cfg, text, 1, 0);
+    assert_int_equal(plc_runtime_init(rt, err, sizeof err), -1);
+    if (!strstr(err, what))
+        fail_msg("expected '%s' in '%s'", what, err);
+    assert_int_equal(rt->pv.count, 0); /* nothing declared, nothing started */
+    plc_runtime_destroy(rt);
+}
+
+static void test_refusals(void **state)
+{
+    (void)state;
+    expect_refusal(TABLE("speed = 1\n"), "unknown option 'speed' (drive_params, plant, theta0)");
+    expect_refusal(TABLE("theta0 = 0, 0, 0\n"), "theta0: '0, 0, 0' is not four numbers");
+    expect_refusal(TABLE("plant = /nonexistent/plant.params\n"), "plant: /nonexistent/plant.params");
+    expect_refusal("[system]\ntick = 400 us\n[class 1]\ncycle = 800 us\ntolerance = 800 us\n"
+                   "programs = Hold\n[io]\ndriver = twin\n", "it needs 400000 ns");
+    expect_refusal("[system]\ntick = 400 us\n[class 1]\ncycle = 400 us\ntolerance = 400 us\n"
+                   "programs = Hold\n[io]\ndriver = twin\ndrive_params = /nonexistent.params\n",
+                   "drive_params: /nonexistent.params");
+    /* theta0 outside the joint limits (ThetaMax 1.6 rad): the plant refuses, naming it */
+    expect_refusal(TABLE("theta0 = 2, 0, 0, 0\n"), "plant:");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_round_trip, setup),
+        cmocka_unit_test_setup(test_deterministic, setup),
+        cmocka_unit_test_setup(test_refusals, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -42,7 +42,7 @@ void plc_io_registry_clear(void);        /* tests */
  * producer of its own in the process image) and latched by every class at its cycle start;
  * an output is a class-#1 variable (written by class-#1 programs, PLC_ERR_OWNER for any
  * other class) that the driver reads as class #1 handed it over at its last cycle end.
- * Initial value all zero. Returns the process-variable handle (>= 0) or PLC_ERR_*. */
+ * Starts all zero. Returns the process-variable handle (>= 0) or PLC_ERR_*. */
 int plc_io_declare_input(PlcIoSetup *io, const char *name, const PlcType *t, const char *unit);
 int plc_io_declare_output(PlcIoSetup *io, const char *name, const PlcType *t, const char *unit);
 /* The bus cycle (= task class #1's cycle) [ns], and whether the timeline is emulated. */

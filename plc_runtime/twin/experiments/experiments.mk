@@ -24,3 +24,5 @@ $(BUILD)/tests/experiments/test_%: tests/experiments/test_%.c $(EXPER_LIBS) $(PL
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(EXPER_LIBS) $(PLC_LIB) -lcmocka \
 	    $(TWIN_LDLIBS) $(PLC_LDLIBS)
+# The CLI test runs the plc binary.
+$(BUILD)/tests/experiments/test_experiment_cli: $(PLC_BIN)

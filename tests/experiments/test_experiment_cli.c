@@ -1,0 +1,96 @@
+/* test_experiment_cli.c -- `plc experiment` as the engineer runs it: one JSON object with the
+ * same keys in "measured" and "true", exit 0; a bad NAME, option or file exits 1 with a
+ * message naming what was wrong. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+static char plc[512];
+static char out[1 << 14];
+
+static int run(const char *args)
+{
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "%s experiment %s 2>&1", plc, args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(out, 1, sizeof out - 1, p);
+    out[n] = '\0';
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void expect_out(const char *text)
+{
+    if (!strstr(out, text))
+        fail_msg("output lacks '%s':\n%s", text, out);
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    const char *build = getenv("BUILD");
+    snprintf(plc, sizeof plc, "%s/bin/plc", build ? build : "build");
+    return access(plc, X_OK) == 0 ? 0 : -1;
+}
+
+/* The JSON shape: the experiment's name, then measured and true with the same keys in the
+ * same order (the kt3 plant: the factor 3 in both). */
+static void test_json(void **state)
+{
+    (void)state;
+    assert_int_equal(run("torque-constant --plant plc_runtime/twin/examples/plant-kt3.params"), 0);
+    expect_out("{\"experiment\": \"torque-constant\", \"measured\": {\"torque_constant_factor\": 3");
+    expect_out("\"true\": {\"torque_constant_factor\": 3, \"torque_constant\": 1.8, ");
+    expect_out("\"figures\": {");
+    char *m = strstr(out, "\"measured\": {"), *t = strstr(out, "\"true\": {");
+    assert_non_null(m);
+    assert_non_null(t);
+    /* Same keys: strip the numbers of both objects and compare. */
+    char km[512] = "", kt[512] = "";
+    for (char *p = m + 13, *k = km; *p && *p != '}'; p++)
+        if (*p == '"' || (*p >= 'a' && *p <= 'z') || *p == '_')
+            *k++ = *p;
+    for (char *p = t + 9, *k = kt; *p && *p != '}'; p++)
+        if (*p == '"' || (*p >= 'a' && *p <= 'z') || *p == '_')
+            *k++ = *p;
+    assert_string_equal(km, kt);
+}
+
+static void test_refusals(void **state)
+{
+    (void)state;
+    assert_int_equal(run("no-such"), 1);
+    expect_out("unknown experiment 'no-such'");
+    expect_out("torque-constant, coulomb");
+    assert_int_equal(run(""), 1);
+    expect_out("usage: plc experiment NAME");
+    assert_int_equal(run("coulomb --plant /nonexistent/plant.params"), 1);
+    expect_out("plant: ");
+    expect_out("/nonexistent/plant.params");
+    assert_int_equal(run("coulomb --drive /nonexistent/acopos.params"), 1);
+    expect_out("drive table: ");
+    assert_int_equal(run("coulomb --plant"), 1);
+    expect_out("--plant needs a FILE");
+    assert_int_equal(run("coulomb --speed 3"), 1);
+    expect_out("unexpected argument '--speed'");
+    assert_int_equal(run("--help"), 0);
+    expect_out("identify");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_json),
+        cmocka_unit_test(test_refusals),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}

@@ -1,0 +1,185 @@
+/* test_experiments.c -- the chapter-9 experiments (plc_runtime/twin/experiments/exper.h) on the
+ * default plant and on the mismatched example plants: each recovers the plant's true value
+ * (read from the plant file only for the comparison) within a tolerance argued from how the
+ * experiment measures. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include <cmocka.h>
+
+#include "plc_runtime/twin/experiments/exper.h"
+
+static ExperSetup setup_for(const char *plant)
+{
+    ExperSetup s;
+    ParseError err;
+    char text[PARSE_ERROR_TEXT_MAX];
+    if (drive_params_load("plc_runtime/twin/acopos.params", &s.dp, &err) != 0)
+        fail_msg("%s", parse_error_text(&err, text, sizeof text));
+    plant_params_default(&s.pp);
+    if (plant && plant_params_load(plant, &s.pp, &err) != 0)
+        fail_msg("%s", parse_error_text(&err, text, sizeof text));
+    robot_param_default(&s.ctrl);
+    return s;
+}
+
+static const char *const plants[] = {NULL, "plc_runtime/twin/examples/plant-kt3.params",
+                                     "plc_runtime/twin/examples/plant-payload.params"};
+
+static void expect(const ExperResult *r, const char *key, double rel_tol, const char *plant)
+{
+    double m = exper_measured(r, key), t = exper_true(r, key);
+    printf("  %-14s %-22s measured %-10.6g true %-10.6g (%+.2f %%)\n", r->experiment, key, m, t,
+           100 * (m - t) / t);
+    if (!(fabs(m - t) <= rel_tol * fabs(t)))
+        fail_msg("%s on %s: %s = %g, the plant's %g (tolerance %g %%)", r->experiment,
+                 plant ? plant : "default", key, m, t, 100 * rel_tol);
+}
+
+static void run(const char *name, const char *plant, ExperResult *r)
+{
+    static ExperSetup s;
+    s = setup_for(plant);
+    if (exper_run(name, &s, r) != 0)
+        fail_msg("%s on %s: %s", name, plant ? plant : "default", r->why);
+}
+
+/* 9.1: the band of torque_load that leaves the arm at rest is found to 3.4e-5 N m per edge
+ * (3 counts in 100 ms, balance_trial); the 1 kg weight shifts its middle by ~0.05/f N m, so
+ * the factor is good to ~0.2 %: 1 % allowed. The holding torque is the factor times the
+ * unloaded middle: the same 1 %. With the kt3 plant it must find the 3 (thesis 10.1). */
+static void test_torque_constant(void **state)
+{
+    (void)state;
+    static ExperResult r;
+    for (size_t i = 0; i < 3; i++) {
+        run("torque-constant", plants[i], &r);
+        expect(&r, "torque_constant_factor", 0.01, plants[i]);
+        expect(&r, "holding_torque", 0.01, plants[i]);
+    }
+    run("torque-constant", plants[1], &r);
+    assert_true(fabs(exper_measured(&r, "torque_constant_factor") - 3.0) < 0.03);
+}
+
+/* 9.2: the mean drive torque over 0.1-0.2 s windows at 5 and 10 rad/s, up and down. The
+ * speed loop turns the resolver's count noise (one count in 200 us = 0.48 rad/s) into torque
+ * ripple that does not average out exactly over a window: a few per cent of the 0.17 N m
+ * (the issue asks Coulomb within a few per cent): 5 %. Gravity 0.137 N m: 3 %. */
+static void test_coulomb(void **state)
+{
+    (void)state;
+    static ExperResult r;
+    for (size_t i = 0; i < 3; i++) {
+        run("coulomb", plants[i], &r);
+        expect(&r, "FrictionCoulomb", 0.05, plants[i]);
+        expect(&r, "tau_g", 0.03, plants[i]);
+    }
+}
+
+/* 9.3: tau_sp = (down - up)/2 - tau_c: the errors of the Coulomb fit (5 % of 0.17 = 0.009 N m)
+ * carry into 0.155 and 0.265 N m: 10 %. */
+static void test_speed_friction(void **state)
+{
+    (void)state;
+    static ExperResult r;
+    for (size_t i = 0; i < 3; i++) {
+        run("speed-friction", plants[i], &r);
+        expect(&r, "tau_sp1", 0.10, plants[i]);
+        expect(&r, "tau_sp2", 0.10, plants[i]);
+    }
+}
+
+/* 9.4.1: the mean drive torque of the acceleration phases against the torque the plant
+ * needed along the same reference: the drive follows with the acceleration feed-forward, so
+ * they agree to the loop's small transient: 2 % ("within a few per cent"). The inertia fit
+ * J = sum a y / sum a^2 keeps the centrifugal torque of the whole robot (1/2 dM11/dtheta
+ * theta_dot^2, up to 0.6 N m at 400 rad/s, unmodelled by eq. 50) and M11's variation over the
+ * sweep: 5 %. */
+static void test_acceleration(void **state)
+{
+    (void)state;
+    static ExperResult r;
+    for (size_t i = 0; i < 3; i++) {
+        run("acceleration", plants[i], &r);
+        expect(&r, "torque_acc1", 0.02, plants[i]);
+        expect(&r, "inertia", 0.05, plants[i]);
+        /* The payload plant needs 7.76 N m at acc2: with the feedback's share the drive sits
+         * at its 8 N m torque_max, and its torque reads the limit, as a real drive's would. */
+        if (i == 2)
+            assert_true(fabs(exper_measured(&r, "torque_acc2") + 8.0) < 1e-9);
+        else
+            expect(&r, "torque_acc2", 0.02, plants[i]);
+    }
+}
+
+/* Issue 8, "what must be shown": the 80 m/s^2 move's axis 1 with the exact model as
+ * torque_load: the drive's torque matches the plant's needed torque (rms within 3 %, the
+ * rms of the difference under 15 % of the rms: current lag, 400 us set-value steps, resolver
+ * noise) and the lag error is at least 5x smaller than without feed-forward. */
+static void test_feedforward(void **state)
+{
+    (void)state;
+    static ExperResult r;
+    run("feedforward", NULL, &r);
+    expect(&r, "torque_rms", 0.03, NULL);
+    double ratio = exper_figure(&r, "lag_ratio");
+    printf("  feedforward lag ratio %.2f, torque rms error %.4f N m\n", ratio,
+           exper_figure(&r, "torque_rms_error"));
+    assert_true(ratio >= 5.0);
+    assert_true(exper_figure(&r, "torque_rms_error") < 0.15 * exper_measured(&r, "torque_rms"));
+}
+
+/* 9.4.2: peak and rms torque of the two moves with the engineer's model: 5 % (the model is
+ * exact for the default plant, the payload plant differs by its unknown 0.25 kg). */
+static void test_varying_acceleration(void **state)
+{
+    (void)state;
+    static ExperResult r;
+    run("varying-acceleration", NULL, &r);
+    expect(&r, "torque_rms1", 0.05, NULL);
+    expect(&r, "torque_rms2", 0.05, NULL);
+}
+
+/* 9.5: the step seen by the resolver against the true angle: the final value within one
+ * count (9.6e-5 rad: the counter floors) of the true one, the rise time within two bus
+ * cycles. */
+static void test_step(void **state)
+{
+    (void)state;
+    static ExperResult r;
+    run("step", NULL, &r);
+    double q = 6.283185307179586 / 65536;
+    assert_true(fabs(exper_measured(&r, "final") - exper_true(&r, "final")) <= q);
+    assert_true(fabs(exper_measured(&r, "rise_time") - exper_true(&r, "rise_time")) <= 8e-4);
+    assert_true(fabs(exper_true(&r, "final") - 0.0009) <= q);
+}
+
+/* identify: the least-squares fits as accurate as the single experiments they replace. */
+static void test_identify(void **state)
+{
+    (void)state;
+    static ExperResult r;
+    for (size_t i = 0; i < 2; i++) {
+        run("identify", plants[i], &r);
+        expect(&r, "torque_constant_factor", 0.01, plants[i]);
+        expect(&r, "FrictionCoulomb", 0.05, plants[i]);
+        expect(&r, "FrictionTorque1", 0.10, plants[i]);
+        expect(&r, "FrictionTorque2", 0.10, plants[i]);
+        expect(&r, "inertia", 0.05, plants[i]);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_torque_constant), cmocka_unit_test(test_coulomb),
+        cmocka_unit_test(test_speed_friction), cmocka_unit_test(test_acceleration),
+        cmocka_unit_test(test_feedforward), cmocka_unit_test(test_varying_acceleration),
+        cmocka_unit_test(test_step), cmocka_unit_test(test_identify),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

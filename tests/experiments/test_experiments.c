@@ -158,18 +158,21 @@ static void test_step(void **state)
     assert_true(fabs(exper_true(&r, "final") - 0.0009) <= q);
 }
 
-/* identify: the least-squares fits as accurate as the single experiments they replace. */
+/* identify: the least-squares friction law as accurate as the single experiments (same
+ * passes, plus 50..300 rad/s); the inertia from the oscillation about theta = 0, where the
+ * centrifugal torque and friction are orthogonal to the acceleration: 2 % (what is left is
+ * the speed loop's torque ripple over 10 periods). */
 static void test_identify(void **state)
 {
     (void)state;
     static ExperResult r;
-    for (size_t i = 0; i < 2; i++) {
+    for (size_t i = 0; i < 3; i++) {
         run("identify", plants[i], &r);
         expect(&r, "torque_constant_factor", 0.01, plants[i]);
         expect(&r, "FrictionCoulomb", 0.05, plants[i]);
         expect(&r, "FrictionTorque1", 0.10, plants[i]);
         expect(&r, "FrictionTorque2", 0.10, plants[i]);
-        expect(&r, "inertia", 0.05, plants[i]);
+        expect(&r, "inertia", 0.02, plants[i]);
     }
 }
 

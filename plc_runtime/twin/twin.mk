@@ -35,3 +35,18 @@ $(BUILD)/tests/twin/test_twin_%: tests/twin/test_twin_%.c $(TWIN_TEST_LIBS) | $(
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TWIN_TEST_LIBS) -lcmocka \
 	    $(TWIN_TEST_LDLIBS)
+
+# make bench: the twin's cost per bus cycle (host us, and callgrind instructions of
+# twin_bus_cycle per bus cycle) and a real-time run of four axes (TWIN_RT_SECONDS).
+TWIN_BENCH := $(BUILD)/bench/bench_twin
+TWIN_RT_BENCH := $(BUILD)/bench/bench_twin_rt
+TWIN_RT_SECONDS ?= 60
+$(TWIN_BENCH) $(TWIN_RT_BENCH): $(BUILD)/bench/%: tests/twin/%.c $(TWIN_TEST_LIBS) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TWIN_TEST_LIBS) $(TWIN_TEST_LDLIBS)
+.PHONY: bench-twin bench-twin-rt
+bench-twin: $(SETUP) $(TWIN_BENCH)
+	plc_runtime/twin/bench_twin.sh $(TWIN_BENCH)
+bench-twin-rt: $(SETUP) $(TWIN_RT_BENCH)
+	$(TWIN_RT_BENCH) $(TWIN_RT_SECONDS)
+BENCH_TARGETS += bench-twin bench-twin-rt

@@ -63,6 +63,8 @@ static void hold_cyclic(PlcContext *ctx, void *u)
     }
 }
 
+static int noio_init(PlcContext *ctx, void *u) { (void)ctx; (void)u; return 0; }
+
 int main(int argc, char **argv)
 {
     double seconds = argc > 1 ? atof(argv[1]) : 60;
@@ -72,11 +74,18 @@ int main(int argc, char **argv)
     }
     move_from = (uint64_t)(seconds / 2 / 400e-6);
     PlcProgram p = {"Hold", hold_init, hold_cyclic, NULL, NULL};
+    if (argc > 2 && strcmp(argv[2], "noio") == 0)
+        p = (PlcProgram){"Hold", noio_init, NULL, NULL, NULL};
     if (twin_register() != 0 || plc_register_program(&p) != 0)
         return 1;
+    /* argv[2] == "noio": the same run without the driver (the host's own stalls). */
+    int noio = argc > 2 && strcmp(argv[2], "noio") == 0;
     const char *table = "[system]\ntick = 400 us\nreaction = log\ncpu = 1\nnonrt_cpu = 0\n"
                         "[class 1]\ncycle = 400 us\ntolerance = 400 us\nprograms = Hold\n"
                         "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n";
+    char text[1024];
+    snprintf(text, sizeof text, "%.*s", noio ? (int)(strstr(table, "[io]") - table) : 1023, table);
+    table = text;
     PlcConfig cfg;
     ParseError perr;
     char err[1024];
@@ -94,6 +103,12 @@ int main(int argc, char **argv)
         return 1;
     const PlcClassProfile *c1 = &rt->prof[0];
     const PlcIoBus *b = rt->io;
+    if (!b) {
+        printf("without the twin, %.0f s: class #1 %llu cycles, %llu cycle-time violations, "
+               "start latency max %.1f us\n", seconds, (unsigned long long)c1->cycles,
+               (unsigned long long)c1->violations, c1->latency.max_ns / 1e3);
+        return c1->violations ? 2 : 0;
+    }
     printf("twin real time, %.0f s (%s, memory %s): four axes holding %.0f s, then a 1 Hz sine\n",
            seconds, rep.realtime ? "SCHED_FIFO" : "ordinary threads: NOT real time",
            rep.locked ? "locked" : "not locked", seconds / 2);
@@ -107,7 +122,8 @@ int main(int argc, char **argv)
            b->run.max_ns / 1e3);
     printf("  drives: %s, %s at the end\n", faults ? "FAULTED" : "no fault",
            not_enabled ? "NOT all enabled" : "all four enabled");
+    int status = c1->violations || faults || not_enabled ? 2 : 0;
     plc_runtime_exit(rt);
     plc_runtime_destroy(rt);
-    return c1->violations || faults || not_enabled ? 2 : 0;
+    return status;
 }

@@ -48,8 +48,8 @@ static void sample(Twin *tw)
     int brake[DRIVE_AXES], axis = -1;
     plant_motor_state(tw->plant, theta_m, omega_m);
     for (int i = 0; i < DRIVE_AXES; i++)
-        current[i] = acopos_sample(&tw->drive[i], &tw->cmd_drive[i], theta_m[i], omega_m[i],
-                                   &brake[i]);
+        current[i] = acopos_sample(&tw->drive[i], &tw->cmd_drive[i],
+                                   tw->encoder_fault[i] ? NAN : theta_m[i], omega_m[i], &brake[i]);
     PlantStatus ps = plant_step(tw->plant, current, brake, ACOPOS_CURRENT_SAMPLE_NS * 1e-9, &axis);
     if (ps == PLANT_END_STOP && axis >= 0 && axis < DRIVE_AXES) {
         acopos_fault(&tw->drive[axis], DRIVE_ERR_END_STOP);
@@ -103,6 +103,12 @@ void twin_bus_cycle(Twin *tw, const DriveCommand cmd[DRIVE_AXES], DriveStatus st
     memcpy(tw->cmd_bus, cmd, sizeof tw->cmd_bus);          /* taken now: in flight */
     simulate(tw);
     tw->stats.bus_cycles++;
+}
+
+void twin_set_encoder_fault(Twin *tw, int axis, int on)
+{
+    if (axis >= 0 && axis < DRIVE_AXES)
+        tw->encoder_fault[axis] = on != 0;
 }
 
 void twin_free(Twin *tw)

@@ -55,6 +55,7 @@ typedef struct Twin {
     int64_t t_ns;                       /* the plant's time since the PLC's time 0 */
     TwinStats stats;
     int h_cmd[DRIVE_AXES], h_st[DRIVE_AXES]; /* process-variable handles (as an I/O driver) */
+    int encoder_fault[DRIVE_AXES];      /* twin_set_encoder_fault */
 } Twin;
 
 /* The twin at rest at arm angles theta0 [rad] (MODEL.md theta), drives off: dp and pp as read
@@ -64,6 +65,10 @@ int twin_init(Twin *tw, const DriveParamSet *dp, const PlantParams *pp, const do
 /* One bus cycle (above): cmd = the commands class #1 handed over, st = the statuses to publish. */
 void twin_bus_cycle(Twin *tw, const DriveCommand cmd[DRIVE_AXES], DriveStatus st[DRIVE_AXES]);
 void twin_free(Twin *tw);
+/* Fault injection (tests, experiments): while on, the resolver of axis 0..3 delivers no valid
+ * angle (not a number to the drive: its ENCODER fault) from the next current sample on; the
+ * world's own fault, so it is not delayed by the bus. */
+void twin_set_encoder_fault(Twin *tw, int axis, int on);
 
 /* The I/O driver "twin" (plc_iodriver.h). Options of [io]: drive_params = FILE (default the
  * source tree's plc_runtime/twin/acopos.params), plant = FILE (default MODEL.md's robot,

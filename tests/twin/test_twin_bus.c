@@ -180,6 +180,53 @@ static void test_end_stop_fault(void **state)
     twin_free(&tw);
 }
 
+/* A resolver fault on axis 2 while it holds, injected before bus cycle m: the drive sees it
+ * at its next sample (the world's fault, no bus delay), so the status measured at t_{m+1}
+ * carries it and comes back from bus cycle m+2; the drive is off with its brake closing, the
+ * other axes hold on, the plant stays finite. With the resolver back, FAULT_RESET's rising
+ * edge clears it. */
+static void test_encoder_fault(void **state)
+{
+    (void)state;
+    start(&tw);
+    DriveCommand cmd[DRIVE_AXES];
+    DriveStatus st[DRIVE_AXES];
+    memset(cmd, 0, sizeof cmd);
+    twin_bus_cycle(&tw, cmd, st);
+    for (int i = 0; i < DRIVE_AXES; i++) {
+        cmd[i].s_set = st[i].s_act;
+        cmd[i].control = DRIVE_CTRL_ENABLE | DRIVE_CTRL_BRAKE_RELEASE;
+    }
+    const int m = 200;
+    for (int n = 1; n < m + 10; n++) {
+        if (n == m)
+            twin_set_encoder_fault(&tw, 1, 1);
+        twin_bus_cycle(&tw, cmd, st);
+        int fault = (st[1].status & DRIVE_ST_FAULT) != 0;
+        if (fault != (n >= m + 2))
+            fail_msg("bus cycle %d: FAULT %d (resolver fault from bus cycle %d)", n, fault, m);
+        assert_false(st[0].status & DRIVE_ST_FAULT);
+    }
+    assert_int_equal(st[1].error_id, DRIVE_ERR_ENCODER);
+    assert_false(st[1].status & DRIVE_ST_ENABLED);
+    assert_true(st[0].status & DRIVE_ST_ENABLED);
+    double theta[4], dtheta[4];
+    plant_arm_state(tw.plant, theta, dtheta);
+    for (int i = 0; i < 4; i++)
+        assert_true(isfinite(theta[i]) && isfinite(dtheta[i]));
+    /* resolver back; ENABLE low, a FAULT_RESET edge, then it may be switched on again */
+    twin_set_encoder_fault(&tw, 1, 0);
+    cmd[1].control = 0;
+    for (int n = 0; n < 5; n++)
+        twin_bus_cycle(&tw, cmd, st);
+    cmd[1].control = DRIVE_CTRL_FAULT_RESET;
+    for (int n = 0; n < 5; n++)
+        twin_bus_cycle(&tw, cmd, st);
+    assert_false(st[1].status & DRIVE_ST_FAULT);
+    assert_true(st[1].status & DRIVE_ST_READY);
+    twin_free(&tw);
+}
+
 /* Two twins fed the same commands: bit-identical statuses. */
 static void test_deterministic(void **state)
 {
@@ -208,6 +255,7 @@ int main(void)
         cmocka_unit_test(test_timing),
         cmocka_unit_test(test_hold_four_axes),
         cmocka_unit_test(test_end_stop_fault),
+        cmocka_unit_test(test_encoder_fault),
         cmocka_unit_test(test_deterministic),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -91,7 +91,7 @@ int twin_init(Twin *tw, const DriveParamSet *dp, const PlantParams *pp, const do
     tw->t_ns = -TWIN_BUS_CYCLE_NS;
     simulate(tw);
     memcpy(tw->st_bus, tw->st_now, sizeof tw->st_bus);
-    tw->stats = (TwinStats){0, 0, 0};
+    memset(&tw->stats, 0, sizeof tw->stats);
     return 0;
 }
 
@@ -210,7 +210,12 @@ static void twin_driver_cycle(PlcIoBus *bus, int64_t t_ns, void *user)
     Twin *tw = *(Twin **)user;
     DriveCommand cmd[DRIVE_AXES];
     DriveStatus st[DRIVE_AXES];
-    (void)t_ns; /* the twin keeps its own time: one bus cycle per call */
+    /* The twin keeps its own time, one bus cycle per call: in real time a skipped slot (the
+     * runtime counts it) is time the simulated world does not advance. */
+    if (t_ns > tw->t_ns) {
+        tw->stats.time_slips += (uint64_t)((t_ns - tw->t_ns) / TWIN_BUS_CYCLE_NS);
+        tw->t_ns = t_ns; /* the world stood still meanwhile */
+    }
     for (int i = 0; i < DRIVE_AXES; i++)
         memcpy(&cmd[i], plc_io_output(bus, tw->h_cmd[i]), sizeof cmd[i]);
     twin_bus_cycle(tw, cmd, st);

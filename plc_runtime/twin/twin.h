@@ -41,6 +41,8 @@ typedef struct TwinStats {
     uint64_t bus_cycles;
     uint64_t end_stops;        /* plant end-stop hits turned into drive faults */
     uint64_t plant_failures;   /* solver failures / bad input turned into DRIVE_ERR_PLANT */
+    uint64_t time_slips;       /* as a driver: bus cycles the world did not simulate (real
+                                * time, slots the runtime skipped; never when emulated) */
 } TwinStats;
 
 typedef struct Twin {
@@ -52,7 +54,8 @@ typedef struct Twin {
     DriveCommand cmd_drive[DRIVE_AXES]; /* what the drives have received */
     DriveStatus st_now[DRIVE_AXES];     /* measured at the current bus instant */
     DriveStatus st_bus[DRIVE_AXES];     /* measured one bus cycle earlier: what the bus delivers */
-    int64_t t_ns;                       /* the plant's time since the PLC's time 0 */
+    int64_t t_ns;                       /* the bus instant of the next bus cycle (runtime time:
+                                         * the world is simulated up to it) */
     TwinStats stats;
     int h_cmd[DRIVE_AXES], h_st[DRIVE_AXES]; /* process-variable handles (as an I/O driver) */
     int encoder_fault[DRIVE_AXES];      /* twin_set_encoder_fault */

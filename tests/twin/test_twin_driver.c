@@ -98,6 +98,9 @@ static void test_round_trip(void **state)
                          i + 1, enabled, ENABLE_CYCLE);
             assert_false(seen[k - 1][i].status & DRIVE_ST_FAULT);
         }
+    /* Emulated, the twin's time is the bus's at every bus cycle. */
+    assert_int_equal(((Twin *)*(Twin **)rt->io->drv.user)->stats.time_slips, 0);
+    assert_int_equal(((Twin *)*(Twin **)rt->io->drv.user)->t_ns, 400 * 400000LL);
     /* The first status class #1 sees is measured (power on before the PLC): READY. */
     assert_true(seen[0][0].status & DRIVE_ST_READY);
     plc_runtime_exit(rt);

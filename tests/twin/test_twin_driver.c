@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -162,12 +163,56 @@ static void test_refusals(void **state)
     expect_refusal(TABLE("theta0 = 2, 0, 0, 0\n"), "plant:");
 }
 
+/* The plc binary: `plc drivers` lists twin, `plc vars` shows the bus variables with the
+ * driver as owner, an emulated `plc run` with [io] driver = twin runs one bus cycle per
+ * class-#1 cycle and writes the driver's line into the profile; `plc config`-style writing
+ * is test_plc_iodriver's. */
+static void run_plc(const char *args, char *out, size_t len)
+{
+    const char *build = getenv("BUILD");
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "%s/bin/plc %s 2>&1", build ? build : "build", args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(out, 1, len - 1, p);
+    out[n] = '\0';
+    pclose(p);
+}
+
+static void test_plc_binary(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/test_twin_driver.XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    const char *table = "[system]\ntick = 400 us\ncost_model = fixed\n[class 1]\ncycle = 400 us\n"
+                        "tolerance = 400 us\nprograms = Idle\n[program Idle]\nbusy = 20 us\n"
+                        "[io]\ndriver = twin\ntheta0 = 0, 0, 0, 0\n";
+    assert_int_equal(write(fd, table, strlen(table)), (ssize_t)strlen(table));
+    close(fd);
+    static char out[16384];
+    char args[256];
+    run_plc("drivers", out, sizeof out);
+    assert_string_equal(out, "twin\n");
+    snprintf(args, sizeof args, "vars --config %s", path);
+    run_plc(args, out, sizeof out);
+    assert_non_null(strstr(out, "gAxis04.status"));
+    assert_non_null(strstr(out, "io:twin"));
+    assert_non_null(strstr(out, "io-out:twin"));
+    snprintf(args, sizeof args, "run --config %s --emulate x20cp1486 --duration 0.1", path);
+    run_plc(args, out, sizeof out);
+    assert_non_null(strstr(out, "I/O driver twin: 250 bus cycles, 4 inputs, 4 outputs"));
+    assert_non_null(strstr(out, "cycle-time violations: 0"));
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_round_trip, setup),
         cmocka_unit_test_setup(test_deterministic, setup),
         cmocka_unit_test_setup(test_refusals, setup),
+        cmocka_unit_test(test_plc_binary),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

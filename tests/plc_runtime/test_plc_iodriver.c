@@ -91,7 +91,7 @@ static void echo_exit(void *user) { ((Echo *)user)->exited++; }
 
 /* --- class-#1 program: records what it latched, writes the output twice (only the last
  * value of a cycle may reach the driver) --- */
-typedef struct Seen { EchoIn in; int64_t start; } Seen;
+typedef struct Seen { EchoIn in; int64_t start, now; } Seen;
 static Seen seen[MAXC];
 static int nseen, h_in, h_out, prog_inits;
 static int other_rc_out, other_rc_in;
@@ -115,7 +115,8 @@ static void p1_cyclic(PlcContext *ctx, void *u)
     assert_int_equal(plc_pv_view(ctx, h_in, &ECHO_IN_TYPE, (const void **)&in), PLC_OK);
     assert_int_equal(plc_pv_edit(ctx, h_out, &plc_type_lreal, (void **)&out), PLC_OK);
     if (nseen < MAXC)
-        seen[nseen++] = (Seen){*in, plc_cycle_start_ns(ctx)};
+        seen[nseen++] = (Seen){*in, plc_cycle_start_ns(ctx),
+                               plc_is_emulated(ctx) ? 0 : plc_mono_ns() - ctx->rt->epoch_ns};
     *out = -1.0; /* overwritten below: the driver must never see it */
     *out = (double)plc_cycle_count(ctx);
 }
@@ -313,8 +314,9 @@ static void test_realtime_slow_driver(void **state)
 }
 
 /* Real time with a fast driver: class #1 cycle k latches the bus cycle of its own release
- * (t = (k-1)T), or an older one when the driver was late or skipped (counted), never a newer
- * one. */
+ * (t = (k-1)T), or an older one when the driver was late or skipped (counted); a newer one
+ * only when class #1 itself started late, and never one whose slot (t - T/2) had not begun
+ * when class #1 latched. */
 static void test_realtime_keeps_up(void **state)
 {
     (void)state;
@@ -327,7 +329,7 @@ static void test_realtime_keeps_up(void **state)
     const PlcIoBus *b = rt->io;
     uint64_t behind = 0;
     for (int k = 1; k <= nseen; k++) {
-        assert_true(seen[k - 1].in.t_ns <= (int64_t)(k - 1) * T_BUS); /* never ahead */
+        assert_true(seen[k - 1].in.t_ns - T_BUS / 2 <= seen[k - 1].now); /* never ahead */
         behind += seen[k - 1].in.t_ns < (int64_t)(k - 1) * T_BUS;
     }
     print_message("real time (%s): class #1 %llu cycles, %llu violations; driver %llu bus "

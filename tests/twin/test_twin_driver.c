@@ -159,6 +159,17 @@ static void test_refusals(void **state)
     expect_refusal("[system]\ntick = 400 us\n[class 1]\ncycle = 400 us\ntolerance = 400 us\n"
                    "programs = Hold\n[io]\ndriver = twin\ndrive_params = /nonexistent.params\n",
                    "drive_params: /nonexistent.params");
+    /* the options taken: another plant file (the x3 torque constant of 10.1) and a pose */
+    PlcRuntime *rt = plc_test_start(&cfg, TABLE("plant = plc_runtime/twin/examples/plant-kt3.params\n"
+                                                "theta0 = 0.1, -0.2, 0.3, 0.5\n"), 1, 0);
+    const Twin *tw = *(Twin **)rt->io->drv.user;
+    assert_true(tw->pp.torque_constant[0] == 1.8); /* the file's value, 3 x the drives' 0.6 */
+    assert_true(tw->dp.axis[0].torque_constant == 0.6);
+    double th[4], dth[4];
+    plant_arm_state(tw->plant, th, dth);
+    assert_true(th[0] == 0.1 && th[1] == -0.2 && th[2] == 0.3 && th[3] == 0.5);
+    plc_runtime_exit(rt);
+    plc_runtime_destroy(rt);
     /* theta0 outside the joint limits (ThetaMax 1.6 rad): the plant refuses, naming it */
     expect_refusal(TABLE("theta0 = 2, 0, 0, 0\n"), "plant:");
 }

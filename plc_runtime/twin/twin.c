@@ -48,8 +48,8 @@ static void sample(Twin *tw)
     int brake[DRIVE_AXES], axis = -1;
     plant_motor_state(tw->plant, theta_m, omega_m);
     for (int i = 0; i < DRIVE_AXES; i++)
-        current[i] = acopos_sample(&tw->drive[i], &tw->cmd_drive[i], theta_m[i], omega_m[i],
-                                   &brake[i]);
+        current[i] = acopos_sample(&tw->drive[i], &tw->cmd_drive[i],
+                                   tw->encoder_fault[i] ? NAN : theta_m[i], omega_m[i], &brake[i]);
     PlantStatus ps = plant_step(tw->plant, current, brake, ACOPOS_CURRENT_SAMPLE_NS * 1e-9, &axis);
     if (ps == PLANT_END_STOP && axis >= 0 && axis < DRIVE_AXES) {
         acopos_fault(&tw->drive[axis], DRIVE_ERR_END_STOP);
@@ -91,7 +91,7 @@ int twin_init(Twin *tw, const DriveParamSet *dp, const PlantParams *pp, const do
     tw->t_ns = -TWIN_BUS_CYCLE_NS;
     simulate(tw);
     memcpy(tw->st_bus, tw->st_now, sizeof tw->st_bus);
-    tw->stats = (TwinStats){0, 0, 0};
+    memset(&tw->stats, 0, sizeof tw->stats);
     return 0;
 }
 
@@ -103,6 +103,12 @@ void twin_bus_cycle(Twin *tw, const DriveCommand cmd[DRIVE_AXES], DriveStatus st
     memcpy(tw->cmd_bus, cmd, sizeof tw->cmd_bus);          /* taken now: in flight */
     simulate(tw);
     tw->stats.bus_cycles++;
+}
+
+void twin_set_encoder_fault(Twin *tw, int axis, int on)
+{
+    if (axis >= 0 && axis < DRIVE_AXES)
+        tw->encoder_fault[axis] = on != 0;
 }
 
 void twin_free(Twin *tw)
@@ -204,7 +210,12 @@ static void twin_driver_cycle(PlcIoBus *bus, int64_t t_ns, void *user)
     Twin *tw = *(Twin **)user;
     DriveCommand cmd[DRIVE_AXES];
     DriveStatus st[DRIVE_AXES];
-    (void)t_ns; /* the twin keeps its own time: one bus cycle per call */
+    /* The twin keeps its own time, one bus cycle per call: in real time a skipped slot (the
+     * runtime counts it) is time the simulated world does not advance. */
+    if (t_ns > tw->t_ns) {
+        tw->stats.time_slips += (uint64_t)((t_ns - tw->t_ns) / TWIN_BUS_CYCLE_NS);
+        tw->t_ns = t_ns; /* the world stood still meanwhile */
+    }
     for (int i = 0; i < DRIVE_AXES; i++)
         memcpy(&cmd[i], plc_io_output(bus, tw->h_cmd[i]), sizeof cmd[i]);
     twin_bus_cycle(tw, cmd, st);

@@ -41,6 +41,8 @@ typedef struct TwinStats {
     uint64_t bus_cycles;
     uint64_t end_stops;        /* plant end-stop hits turned into drive faults */
     uint64_t plant_failures;   /* solver failures / bad input turned into DRIVE_ERR_PLANT */
+    uint64_t time_slips;       /* as a driver: bus cycles the world did not simulate (real
+                                * time, slots the runtime skipped; never when emulated) */
 } TwinStats;
 
 typedef struct Twin {
@@ -52,9 +54,11 @@ typedef struct Twin {
     DriveCommand cmd_drive[DRIVE_AXES]; /* what the drives have received */
     DriveStatus st_now[DRIVE_AXES];     /* measured at the current bus instant */
     DriveStatus st_bus[DRIVE_AXES];     /* measured one bus cycle earlier: what the bus delivers */
-    int64_t t_ns;                       /* the plant's time since the PLC's time 0 */
+    int64_t t_ns;                       /* the bus instant of the next bus cycle (runtime time:
+                                         * the world is simulated up to it) */
     TwinStats stats;
     int h_cmd[DRIVE_AXES], h_st[DRIVE_AXES]; /* process-variable handles (as an I/O driver) */
+    int encoder_fault[DRIVE_AXES];      /* twin_set_encoder_fault */
 } Twin;
 
 /* The twin at rest at arm angles theta0 [rad] (MODEL.md theta), drives off: dp and pp as read
@@ -64,6 +68,10 @@ int twin_init(Twin *tw, const DriveParamSet *dp, const PlantParams *pp, const do
 /* One bus cycle (above): cmd = the commands class #1 handed over, st = the statuses to publish. */
 void twin_bus_cycle(Twin *tw, const DriveCommand cmd[DRIVE_AXES], DriveStatus st[DRIVE_AXES]);
 void twin_free(Twin *tw);
+/* Fault injection (tests, experiments): while on, the resolver of axis 0..3 delivers no valid
+ * angle (not a number to the drive: its ENCODER fault) from the next current sample on; the
+ * world's own fault, so it is not delayed by the bus. */
+void twin_set_encoder_fault(Twin *tw, int axis, int on);
 
 /* The I/O driver "twin" (plc_iodriver.h). Options of [io]: drive_params = FILE (default the
  * source tree's plc_runtime/twin/acopos.params), plant = FILE (default MODEL.md's robot,

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -98,6 +99,9 @@ static void test_round_trip(void **state)
                          i + 1, enabled, ENABLE_CYCLE);
             assert_false(seen[k - 1][i].status & DRIVE_ST_FAULT);
         }
+    /* Emulated, the twin's time is the bus's at every bus cycle. */
+    assert_int_equal(((Twin *)*(Twin **)rt->io->drv.user)->stats.time_slips, 0);
+    assert_int_equal(((Twin *)*(Twin **)rt->io->drv.user)->t_ns, 400 * 400000LL);
     /* The first status class #1 sees is measured (power on before the PLC): READY. */
     assert_true(seen[0][0].status & DRIVE_ST_READY);
     plc_runtime_exit(rt);
@@ -155,8 +159,62 @@ static void test_refusals(void **state)
     expect_refusal("[system]\ntick = 400 us\n[class 1]\ncycle = 400 us\ntolerance = 400 us\n"
                    "programs = Hold\n[io]\ndriver = twin\ndrive_params = /nonexistent.params\n",
                    "drive_params: /nonexistent.params");
+    /* the options taken: another plant file (the x3 torque constant of 10.1) and a pose */
+    PlcRuntime *rt = plc_test_start(&cfg, TABLE("plant = plc_runtime/twin/examples/plant-kt3.params\n"
+                                                "theta0 = 0.1, -0.2, 0.3, 0.5\n"), 1, 0);
+    const Twin *tw = *(Twin **)rt->io->drv.user;
+    assert_true(tw->pp.torque_constant[0] == 1.8); /* the file's value, 3 x the drives' 0.6 */
+    assert_true(tw->dp.axis[0].torque_constant == 0.6);
+    double th[4], dth[4];
+    plant_arm_state(tw->plant, th, dth);
+    assert_true(th[0] == 0.1 && th[1] == -0.2 && th[2] == 0.3 && th[3] == 0.5);
+    plc_runtime_exit(rt);
+    plc_runtime_destroy(rt);
     /* theta0 outside the joint limits (ThetaMax 1.6 rad): the plant refuses, naming it */
     expect_refusal(TABLE("theta0 = 2, 0, 0, 0\n"), "plant:");
+}
+
+/* The plc binary: `plc drivers` lists twin, `plc vars` shows the bus variables with the
+ * driver as owner, an emulated `plc run` with [io] driver = twin runs one bus cycle per
+ * class-#1 cycle and writes the driver's line into the profile; `plc config`-style writing
+ * is test_plc_iodriver's. */
+static void run_plc(const char *args, char *out, size_t len)
+{
+    const char *build = getenv("BUILD");
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "%s/bin/plc %s 2>&1", build ? build : "build", args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(out, 1, len - 1, p);
+    out[n] = '\0';
+    pclose(p);
+}
+
+static void test_plc_binary(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/test_twin_driver.XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    const char *table = "[system]\ntick = 400 us\ncost_model = fixed\n[class 1]\ncycle = 400 us\n"
+                        "tolerance = 400 us\nprograms = Idle\n[program Idle]\nbusy = 20 us\n"
+                        "[io]\ndriver = twin\ntheta0 = 0, 0, 0, 0\n";
+    assert_int_equal(write(fd, table, strlen(table)), (ssize_t)strlen(table));
+    close(fd);
+    static char out[16384];
+    char args[256];
+    run_plc("drivers", out, sizeof out);
+    assert_string_equal(out, "twin\n");
+    snprintf(args, sizeof args, "vars --config %s", path);
+    run_plc(args, out, sizeof out);
+    assert_non_null(strstr(out, "gAxis04.status"));
+    assert_non_null(strstr(out, "io:twin"));
+    assert_non_null(strstr(out, "io-out:twin"));
+    snprintf(args, sizeof args, "run --config %s --emulate x20cp1486 --duration 0.1", path);
+    run_plc(args, out, sizeof out);
+    assert_non_null(strstr(out, "I/O driver twin: 250 bus cycles, 4 inputs, 4 outputs"));
+    assert_non_null(strstr(out, "cycle-time violations: 0"));
+    unlink(path);
 }
 
 int main(void)
@@ -165,6 +223,7 @@ int main(void)
         cmocka_unit_test_setup(test_round_trip, setup),
         cmocka_unit_test_setup(test_deterministic, setup),
         cmocka_unit_test_setup(test_refusals, setup),
+        cmocka_unit_test(test_plc_binary),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

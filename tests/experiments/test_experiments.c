@@ -119,29 +119,40 @@ static void test_acceleration(void **state)
 /* Issue 8, "what must be shown": the 80 m/s^2 move's axis 1 with the exact model as
  * torque_load: the drive's torque matches the plant's needed torque (rms within 3 %, the
  * rms of the difference under 15 % of the rms: current lag, 400 us set-value steps, resolver
- * noise) and the lag error is at least 5x smaller than without feed-forward. */
+ * noise) and the lag error is at least 5x smaller than without feed-forward. The kt3 plant
+ * after 9.1's correction is the same axis; the payload plant's model is not exact (0.25 kg
+ * unknown): there the torque still matches (the feedback adds what the model lacks) and the
+ * lag ratio is only asked to show a gain (> 2). */
 static void test_feedforward(void **state)
 {
     (void)state;
     static ExperResult r;
-    run("feedforward", NULL, &r);
-    expect(&r, "torque_rms", 0.03, NULL);
-    double ratio = exper_figure(&r, "lag_ratio");
-    printf("  feedforward lag ratio %.2f, torque rms error %.4f N m\n", ratio,
-           exper_figure(&r, "torque_rms_error"));
-    assert_true(ratio >= 5.0);
-    assert_true(exper_figure(&r, "torque_rms_error") < 0.15 * exper_measured(&r, "torque_rms"));
+    for (size_t i = 0; i < 3; i++) {
+        run("feedforward", plants[i], &r);
+        expect(&r, "torque_rms", 0.03, plants[i]);
+        double ratio = exper_figure(&r, "lag_ratio");
+        printf("  feedforward lag ratio %.2f, torque rms error %.4f N m\n", ratio,
+               exper_figure(&r, "torque_rms_error"));
+        assert_true(ratio >= (i == 2 ? 2.0 : 5.0));
+        assert_true(exper_figure(&r, "torque_rms_error") < 0.15 * exper_measured(&r, "torque_rms"));
+    }
 }
 
-/* 9.4.2: peak and rms torque of the two moves with the engineer's model: 5 % (the model is
- * exact for the default plant, the payload plant differs by its unknown 0.25 kg). */
+/* 9.4.2: rms torque of the two moves with the engineer's one-axis model as torque_load
+ * against the plant's needed torque along the same reference: 3 % (the drive follows; the
+ * loop adds what the model lacks on the payload plant); the peaks 5 % (a single sample
+ * carries the current lag and the resolver's speed noise). */
 static void test_varying_acceleration(void **state)
 {
     (void)state;
     static ExperResult r;
-    run("varying-acceleration", NULL, &r);
-    expect(&r, "torque_rms1", 0.05, NULL);
-    expect(&r, "torque_rms2", 0.05, NULL);
+    for (size_t i = 0; i < 3; i++) {
+        run("varying-acceleration", plants[i], &r);
+        expect(&r, "torque_rms1", 0.03, plants[i]);
+        expect(&r, "torque_rms2", 0.03, plants[i]);
+        expect(&r, "torque_peak1", 0.05, plants[i]);
+        expect(&r, "torque_peak2", 0.05, plants[i]);
+    }
 }
 
 /* 9.5: the step seen by the resolver against the true angle: the final value within one
@@ -176,6 +187,17 @@ static void test_identify(void **state)
     }
 }
 
+/* The twin is deterministic, so is an experiment: two runs give the same numbers bit for bit. */
+static void test_deterministic(void **state)
+{
+    (void)state;
+    static ExperResult a, b;
+    run("step", plants[1], &a);
+    run("step", plants[1], &b);
+    assert_int_equal(a.n, b.n);
+    assert_memory_equal(a.measured, b.measured, sizeof a.measured);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -183,6 +205,7 @@ int main(void)
         cmocka_unit_test(test_speed_friction), cmocka_unit_test(test_acceleration),
         cmocka_unit_test(test_feedforward), cmocka_unit_test(test_varying_acceleration),
         cmocka_unit_test(test_step), cmocka_unit_test(test_identify),
+        cmocka_unit_test(test_deterministic),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

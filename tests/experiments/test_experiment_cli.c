@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 static char plc[512];
+static char bad_plant[512];
 static char out[1 << 14];
 
 static int run(const char *args)
@@ -39,6 +40,8 @@ static int setup(void **state)
     (void)state;
     const char *build = getenv("BUILD");
     snprintf(plc, sizeof plc, "%s/bin/plc", build ? build : "build");
+    snprintf(bad_plant, sizeof bad_plant, "%s/tests/experiments/bad_plant.params",
+             build ? build : "build");
     return access(plc, X_OK) == 0 ? 0 : -1;
 }
 
@@ -78,6 +81,15 @@ static void test_refusals(void **state)
     expect_out("/nonexistent/plant.params");
     assert_int_equal(run("coulomb --drive /nonexistent/acopos.params"), 1);
     expect_out("drive table: ");
+    /* A plant file the reader refuses: file, line, key and reason, nothing run. */
+    FILE *f = fopen(bad_plant, "w");
+    assert_non_null(f);
+    fputs("[motors]\nTorqueConstant1 = -1\n", f);
+    fclose(f);
+    char args[600];
+    snprintf(args, sizeof args, "coulomb --plant %s", bad_plant);
+    assert_int_equal(run(args), 1);
+    expect_out("bad_plant.params:2: TorqueConstant1 = -1: must be in (0, 100]");
     assert_int_equal(run("coulomb --plant"), 1);
     expect_out("--plant needs a FILE");
     assert_int_equal(run("coulomb --speed 3"), 1);

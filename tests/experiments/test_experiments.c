@@ -65,31 +65,33 @@ static void test_torque_constant(void **state)
     assert_true(fabs(exper_measured(&r, "torque_constant_factor") - 3.0) < 0.03);
 }
 
-/* 9.2: the mean drive torque over 0.1-0.2 s windows at 5 and 10 rad/s, up and down. The
- * speed loop turns the resolver's count noise (one count in 200 us = 0.48 rad/s) into torque
- * ripple that does not average out exactly over a window: a few per cent of the 0.17 N m
- * (the issue asks Coulomb within a few per cent): 5 %. Gravity 0.137 N m: 3 %. */
+/* 9.2: the mean drive torque over windows of +-0.5 motor rad at six slow speeds (4..15 rad/s),
+ * up and down, and a least-squares line to zero speed. Each pass scatters by +-0.002 N m (the
+ * speed loop turns the resolver's count noise, one count in 200 us = 0.48 rad/s, into torque
+ * ripple that a window does not average out exactly), with a bias of about +0.001 N m seen on
+ * every plant: the intercept lands within ~2 % of 0.17 N m: 3 % allowed (the
+ * issue: "within a few per cent"). Gravity (0.137 N m), the mean of the same passes: 2 %. */
 static void test_coulomb(void **state)
 {
     (void)state;
     static ExperResult r;
     for (size_t i = 0; i < 3; i++) {
         run("coulomb", plants[i], &r);
-        expect(&r, "FrictionCoulomb", 0.05, plants[i]);
-        expect(&r, "tau_g", 0.03, plants[i]);
+        expect(&r, "FrictionCoulomb", 0.03, plants[i]);
+        expect(&r, "tau_g", 0.02, plants[i]);
     }
 }
 
-/* 9.3: tau_sp = (down - up)/2 - tau_c: the errors of the Coulomb fit (5 % of 0.17 = 0.009 N m)
- * carry into 0.155 and 0.265 N m: 10 %. */
+/* 9.3: tau_sp = (down - up)/2 - tau_c: the Coulomb fit's error (up to 3 % of 0.17 = 0.005
+ * N m) and the fast passes' own scatter (+-0.003 N m) carry into 0.155 and 0.265 N m: 6 %. */
 static void test_speed_friction(void **state)
 {
     (void)state;
     static ExperResult r;
     for (size_t i = 0; i < 3; i++) {
         run("speed-friction", plants[i], &r);
-        expect(&r, "tau_sp1", 0.10, plants[i]);
-        expect(&r, "tau_sp2", 0.10, plants[i]);
+        expect(&r, "tau_sp1", 0.06, plants[i]);
+        expect(&r, "tau_sp2", 0.06, plants[i]);
     }
 }
 
@@ -169,8 +171,9 @@ static void test_step(void **state)
     assert_true(fabs(exper_true(&r, "final") - 0.0009) <= q);
 }
 
-/* identify: the least-squares friction law as accurate as the single experiments (same
- * passes, plus 50..300 rad/s); the inertia from the oscillation about theta = 0, where the
+/* identify: the least-squares friction law through twelve speeds (4..400 rad/s) at once: the
+ * Coulomb level within 2 % (the line's intercept now rests on the fast passes too), the
+ * speed-dependent torques within 5 % (as 9.3, the scatter of the passes); the inertia from the oscillation about theta = 0, where the
  * centrifugal torque and friction are orthogonal to the acceleration: 2 % (what is left is
  * the speed loop's torque ripple over 10 periods). */
 static void test_identify(void **state)
@@ -180,9 +183,9 @@ static void test_identify(void **state)
     for (size_t i = 0; i < 3; i++) {
         run("identify", plants[i], &r);
         expect(&r, "torque_constant_factor", 0.01, plants[i]);
-        expect(&r, "FrictionCoulomb", 0.05, plants[i]);
-        expect(&r, "FrictionTorque1", 0.10, plants[i]);
-        expect(&r, "FrictionTorque2", 0.10, plants[i]);
+        expect(&r, "FrictionCoulomb", 0.02, plants[i]);
+        expect(&r, "FrictionTorque1", 0.05, plants[i]);
+        expect(&r, "FrictionTorque2", 0.05, plants[i]);
         expect(&r, "inertia", 0.02, plants[i]);
     }
 }

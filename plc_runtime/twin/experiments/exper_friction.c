@@ -127,7 +127,7 @@ static int pass_torque(const ExperSetup *s, const DriveParamSet *dp, double dir,
         return -1;
     }
     /* The window around s_w: s_act is relative to the start. */
-    int n = rig_mean_torque_window(&g, &p, s_w - g.s0, w, settle, tau);
+    int n = rig_mean_torque_window(&g, &p, s_w - g.s0, w, settle, truth_inertia(&s->ctrl), tau);
     rig_free(&g);
     if (n < 10) {
         snprintf(why, nwhy, "only %d samples at constant speed %g rad/s", n, omega);
@@ -175,15 +175,24 @@ int exper_calibrated(const ExperSetup *s, DriveParamSet *dp, double *f, char *wh
 int exper_coulomb_fit(const ExperSetup *s, const DriveParamSet *dp, double *tau_c,
                       double *tau_g, char *why, size_t nwhy)
 {
-    ExperFriction a, b;
-    if (exper_friction_at(s, dp, EXPER_SLOW1, &a, why, nwhy) != 0 ||
-        exper_friction_at(s, dp, EXPER_SLOW2, &b, why, nwhy) != 0)
-        return -1;
     /* The speed-dependent part is linear below omega1 (MODEL.md's law, (0,0)-(omega1,
-     * tau_sp1)): two slow speeds extrapolate it away; eq. 48 alone at 5 rad/s would carry
-     * tau_sp1 * 5/200 = 2.3 % of tau_c. */
-    *tau_c = (EXPER_SLOW2 * a.friction - EXPER_SLOW1 * b.friction) / (EXPER_SLOW2 - EXPER_SLOW1);
-    *tau_g = 0.5 * (a.gravity + b.gravity);
+     * tau_sp1)): a least-squares line through six slow speeds, F = tau_c + k omega, takes
+     * it away (eq. 48 alone at 5 rad/s would carry tau_sp1 * 5/200 = 2.3 % of tau_c) and
+     * averages the passes' scatter (+-0.002 N m each: the speed loop's ripple over a window);
+     * extrapolating from two speeds tripled it. */
+    static const double speeds[] = {4, 6, 8, 10, 12, 15};
+    enum { N = sizeof speeds / sizeof speeds[0] };
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, sg = 0;
+    for (int i = 0; i < N; i++) {
+        ExperFriction x;
+        if (exper_friction_at(s, dp, speeds[i], &x, why, nwhy) != 0)
+            return -1;
+        sx += x.omega, sy += x.friction, sxx += x.omega * x.omega, sxy += x.omega * x.friction;
+        sg += x.gravity;
+    }
+    double k = (N * sxy - sx * sy) / (N * sxx - sx * sx);
+    *tau_c = (sy - k * sx) / N;
+    *tau_g = sg / N;
     return 0;
 }
 

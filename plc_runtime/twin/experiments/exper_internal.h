@@ -8,8 +8,6 @@
 #include "plc_runtime/twin/experiments/exper.h"
 #include "plc_runtime/twin/experiments/exper_rig.h"
 
-#define EXPER_SLOW1 5.0      /* rad/s motor: the slow passes of 9.2 */
-#define EXPER_SLOW2 10.0
 #define EXPER_OMEGA1 200.0   /* rad/s motor: thesis 9.3 */
 #define EXPER_OMEGA2 400.0
 #define EXPER_ACC1 6283.0    /* rad/s^2 motor: thesis 9.4.1 */

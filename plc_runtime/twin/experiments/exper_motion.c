@@ -443,7 +443,7 @@ static void fit_law(const ExperFriction *x, int n, FrictionFit *F)
 
 int exper_identify(const ExperSetup *s, ExperResult *r)
 {
-    static const double speeds[] = {EXPER_SLOW1, EXPER_SLOW2, 50, 100, 150, 200, 300, 400};
+    static const double speeds[] = {4, 6, 8, 10, 12, 15, 50, 100, 150, 200, 300, 400};
     enum { NS = sizeof speeds / sizeof speeds[0] };
     DriveParamSet dp;
     ExperFriction x[NS];
@@ -456,7 +456,9 @@ int exper_identify(const ExperSetup *s, ExperResult *r)
         if (exper_friction_at(s, &dp, speeds[i], &x[i], r->why, sizeof r->why) != 0)
             return -1;
     fit_law(x, NS, &F);
-    double tau_g = 0.5 * (x[0].gravity + x[1].gravity); /* the slow passes: no centrifugal */
+    double tau_g = 0; /* the slow passes through theta = 0: no centrifugal torque */
+    for (int i = 0; i < 6; i++)
+        tau_g += x[i].gravity / 6;
     if (inertia_from(s, &dp, &F, tau_g, &a1, &a2, &J, r->why, sizeof r->why) != 0)
         return -1;
     const RobotParameter *P = &s->pp.robot;

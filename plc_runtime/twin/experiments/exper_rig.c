@@ -172,18 +172,32 @@ int trapezoid_ref(void *ctx, double t, RigRef *r)
 }
 
 int rig_mean_torque_window(const ExperRig *g, const Trapezoid *p, double s_mid, double w,
-                           double settle, double *mean)
+                           double settle, double j, double *mean)
 {
     double sum = 0.0;
-    int n = 0;
+    int n = 0, first = -1, last = -1;
     for (int i = 0; i < g->nrec; i++) {
         const RigSample *s = &g->rec[i];
         if (s->t < p->t1 + settle || s->t >= p->t2 || fabs(s->s_act - s_mid) > w)
             continue;
         sum += s->torque_act;
+        if (first < 0)
+            first = i;
+        last = i;
         n++;
     }
     *mean = n ? sum / n : NAN;
+    /* The speed is not quite constant over a window (the speed loop's ripple): its mean
+     * acceleration, from the resolver's positions at both ends (10 samples each: 0.03 rad/s
+     * resolution), times the inertia, is taken off the mean torque. */
+    const int k = 10;
+    if (n > 3 * k && last - first + 1 == n) {
+        const RigSample *r = g->rec;
+        double v0 = (r[first + k].s_act - r[first].s_act) / (r[first + k].t - r[first].t);
+        double v1 = (r[last].s_act - r[last - k].s_act) / (r[last].t - r[last - k].t);
+        double dt = r[last - k / 2].t - r[first + k / 2].t;
+        *mean -= j * (v1 - v0) / dt;
+    }
     return n;
 }
 

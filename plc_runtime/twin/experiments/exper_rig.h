@@ -66,9 +66,10 @@ int trapezoid_ref(void *ctx, double t, RigRef *ref);
 
 /* Mean torque_act over the samples answering commands at constant speed of a trapezoid whose
  * actual position is within +-w [rad] of s_mid (motor, relative to s0), at least settle [s]
- * after the acceleration ended. Returns the number of samples used (0: none). */
+ * after the acceleration ended, less j [kg m^2] times the window's mean actual acceleration.
+ * Returns the number of samples used (0: none). */
 int rig_mean_torque_window(const ExperRig *g, const Trapezoid *p, double s_mid, double w,
-                           double settle, double *mean);
+                           double settle, double j, double *mean);
 
 /* The plant's truths (from the plant file: the comparison's only source). */
 double truth_holding_torque(const RobotParameter *P);   /* N m motor, axis 1 at home, static */

@@ -45,7 +45,7 @@ static double needed_torque(const RobotParameter *P, double s, double v, double 
 
 /* One constant-acceleration run (9.4.1): upwards (negative) from rest with acc up to omega,
  * the acceleration phase centred on theta = 0. Least-squares sums of J over its samples from
- * 5 ms after the start to its end (the loops' transient excluded): y = tau_act - tau_g -
+ * 5 ms after the start to its end (the loops' transient excluded): y = tau_act + tau_g -
  * friction(v_set) = J a. Also the mean drive torque of those samples and the plant's. */
 typedef struct AccRun {
     double saa, say;              /* sum a^2, sum a y */

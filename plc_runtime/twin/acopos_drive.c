@@ -233,6 +233,12 @@ double acopos_sample(AcoposDrive *d, const DriveCommand *cmd, double theta_m_tru
         latch_fault(d, DRIVE_ERR_ENCODER);
     else
         d->s_act = resolver(d, theta_m_true);
+    if (!d->measured && !d->input_bad) {
+        /* The first reading: the speed difference starts from it, not from 0, so a drive
+         * powered up at any pose does not see the jump 0 -> s_act as a speed. */
+        d->s_speed_prev = d->s_act;
+        d->measured = 1;
+    }
 
     state_machine(d, cmd, theta_m_true);
     brake(d, cmd);

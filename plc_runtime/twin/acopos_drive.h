@@ -104,6 +104,7 @@ typedef struct AcoposDrive {          /* plain struct, no heap; fields are the d
     uint32_t cause_samples;           /* samples left in which an external cause counts as present */
     int input_bad;                    /* the last resolver input was not finite */
     int homed;
+    int measured;                     /* a resolver reading has been taken since init */
     /* resolver */
     double offset;                    /* rad: s_act = counts * quantum + offset */
     double s_act;                     /* rad */

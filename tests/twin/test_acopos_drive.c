@@ -356,6 +356,26 @@ static void test_resolver_quantisation(void **state)
     assert_true(abs(steps - 370) <= 1);
 }
 
+/* Powered up at a pose away from 0 (a twin started at theta0, arm 1 at 0.5 rad = 11 motor rad):
+ * the first resolver reading starts the speed difference, so the drive sees no speed and
+ * raises no OVERSPEED fault; it measures v_act = 0 and can be enabled at once. */
+static void test_power_up_away_from_zero(void **state)
+{
+    AcoposDrive d;
+    DriveCommand c = {0, 0, 0, 0, 0};
+    DriveStatus st;
+    const double theta = 11.0; /* rad, motor side */
+    int k, closed;
+    (void)state;
+    acopos_init(&d, &P);
+    for (k = 0; k < 8 * 10; k++) /* 10 bus cycles, still disabled */
+        acopos_sample(&d, &c, theta, 0, &closed);
+    acopos_status(&d, &st);
+    assert_int_equal(st.error_id, DRIVE_ERR_NONE);
+    assert_true((st.status & DRIVE_ST_FAULT) == 0 && (st.status & DRIVE_ST_READY) != 0);
+    assert_true(fabs(st.v_act) < 1e-12); /* a resting axis: exactly no speed */
+}
+
 /* The brake: enabled and asked to open, it holds for brake_delay (the axis under gravity does not
  * move, BRAKE_OPEN clear), then opens; asked to close (ENABLE dropped), the controller holds the
  * position until the brake holds, then switches off. */
@@ -556,6 +576,7 @@ int main(void)
         cmocka_unit_test(test_lag_error_fault),
         cmocka_unit_test(test_speed_limit_and_overspeed),
         cmocka_unit_test(test_resolver_quantisation),
+        cmocka_unit_test(test_power_up_away_from_zero),
         cmocka_unit_test(test_brake_delay),
         cmocka_unit_test(test_disable_mid_move),
         cmocka_unit_test(test_encoder_fault_and_reset),

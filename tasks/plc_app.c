@@ -5,6 +5,9 @@
 #include "tasks/Axis.h"
 #include "tasks/AxisConfig.h"
 #include "tasks/model_programs.h"
+#include "tasks/Main1.h"
+#include "tasks/ErrorHandling.h"
+#include "tasks/app_params.h"
 
 /* Registered: the axis layer (AxisConfig, Axis_00..Axis_03) and the model programs
  * (Jacobian1, Initial, NeWmoving, NewDynamic). */
@@ -15,5 +18,11 @@ int plc_app_register(void)
         rc = plc_register_program(&axis_programs[i]);
     if (rc == PLC_OK && model_programs_register() != PLC_OK) /* Jacobian1, Initial, NeWmoving, NewDynamic */
         rc = PLC_ERR_DUPLICATE;
+    if (rc == PLC_OK)   /* Main1, ErrorHandling (class #1), ParamCheck (class #8) */
+        rc = plc_register_program(&main1_program);
+    if (rc == PLC_OK)
+        rc = plc_register_program(&error_handling_program);
+    if (rc == PLC_OK)
+        rc = plc_register_program(&param_check_program);
     return rc;
 }

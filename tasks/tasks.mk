@@ -5,6 +5,7 @@
 # Included before plc_runtime/plc_runtime.mk, which uses the variables set here. Every
 # object compiles against the staged include root (mk/boundaries.mk).
 TASKS_SRC := $(wildcard tasks/*.c tasks/motion/*.c)
+TASKS_SRC += $(wildcard tasks/main/*.c)
 TASKS_OBJ := $(TASKS_SRC:%.c=$(BUILD)/obj/%.o)
 TASKS_LIB := $(BUILD)/lib/libtasks.a
 LIBS += $(TASKS_LIB)

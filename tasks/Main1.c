@@ -1,0 +1,487 @@
+/* Main1.c -- Main1 (Main1.h): each cycle it reads the axes (actual TCP by FK), obeys
+ * ErrorHandling's stop, runs the motor sequence and the state machines (tasks/main/), answers
+ * one command of Main1.command, chooses the feed-forward source (7.1/7.2) and writes the set
+ * values to Axis_0i.request and Main1.setpoint. No heap, bounded work per cycle. */
+#include "tasks/Main1.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "robot/dynamics.h"
+#include "robot/robot_param.h"
+#include "tasks/app_params.h"
+#include "tasks/axis_interface.h"
+#include "tasks/delay_align.h"
+#include "tasks/main/error_interface.h"
+#include "tasks/main/main1_interface.h"
+#include "tasks/main/model_choice.h"
+#include "tasks/main/motors.h"
+#include "tasks/main/state_machine.h"
+#include "tasks/model_interface.h"
+
+#define RESET_PULSE_CYCLES 3
+/* Cycle times of the model classes in the thesis layout (Figure 8.1, tasks/tasks.cfg): the
+ * delay of 12.2 that aligns their torques with the set position (delay_align.h). */
+#define DM1_CLASS_NS 3200000
+#define DM2_CLASS_NS 62400000   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
+
+typedef struct Main1 {
+    MainCore core;
+    Motors motors;
+    double T;
+    int first;                     /* first cycle: the late look-ups */
+    /* process variables */
+    int pv_command, pv_request;
+    const MainCommand *cmd;
+    MainReply *reply;
+    MainStatus *status;
+    AxisRequest *req[AXIS_COUNT];
+    const AxisState *ax[AXIS_COUNT];
+    const AxisConfigData *cfg[AXIS_COUNT];
+    ModelParamSet *param;
+    ModelSetpoint *sp;
+    ModelInitialRequest *initial;
+    const ModelOutput *dm[2];
+    const ErrorStatus *eh;
+    const AppParamRequest *prq;
+    const AppParamVerdict *verdict;
+    /* state */
+    uint32_t generation;           /* of the set core uses */
+    int32_t ff;                    /* ModelFfSource */
+    double switchspeed;
+    MainModel model;
+    int pending_param;             /* a PARAM_SET waits for its verdict */
+    uint32_t pending_counter, param_counter;
+    double pending_t;
+    int reset_pulse;
+    int was_at_home;
+    double theta_act[4];
+    DelayAlign align;
+    uint64_t dm_seq_seen[2];
+    DelayAlignOut out;             /* what goes to the axes this cycle */
+} Main1;
+
+static Main1 m1;
+
+static int declare(PlcContext *ctx, const char *name, const PlcType *t, unsigned flags,
+                   const void *init, void **ptr)
+{
+    int h = plc_pv_declare_typed(ctx, name, t, "", flags, init);
+    if (h < 0 || plc_pv_edit(ctx, h, t, ptr) != 0) {
+        plc_log(ctx, PLC_LOG_ERROR, "Main1: cannot declare %s (%d)", name, h);
+        return -1;
+    }
+    return 0;
+}
+
+static int view(PlcContext *ctx, const char *name, const PlcType *t, const void **ptr)
+{
+    int h = plc_pv_find(ctx, name);
+    return h < 0 ? h : plc_pv_view(ctx, h, t, ptr);
+}
+
+static int bind_axes(PlcContext *ctx, Main1 *m)
+{
+    char name[PLC_PV_NAME_MAX];
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        const void *v;
+        void *w;
+        snprintf(name, sizeof name, "Axis_0%d.request", i % 10);
+        int h = plc_pv_find(ctx, name);
+        if (h < 0 || plc_pv_edit(ctx, h, &axis_request_type, &w) != 0)
+            goto missing;
+        m->req[i] = w;
+        snprintf(name, sizeof name, "Axis_0%d.state", i % 10);
+        if (view(ctx, name, &axis_state_type, &v) != 0)
+            goto missing;
+        m->ax[i] = v;
+        snprintf(name, sizeof name, "Axis_0%d.config", i % 10);
+        if (view(ctx, name, &axis_config_type, &v) != 0)
+            goto missing;
+        m->cfg[i] = v;
+    }
+    return 0;
+missing:
+    plc_log(ctx, PLC_LOG_ERROR, "Main1: %s missing: AxisConfig must run before Main1 in class #1", name);
+    return -1;
+}
+
+static int main1_init(PlcContext *ctx, void *user)
+{
+    Main1 *m = user;
+    memset(m, 0, sizeof *m);
+    m->T = (double)plc_cycle_time_ns(ctx) * 1e-9;
+    m->first = 1;
+    if (bind_axes(ctx, m) != 0)
+        return -1;
+    ModelParamSet init_set;
+    memset(&init_set, 0, sizeof init_set);
+    init_set.generation = 1;
+    robot_param_default(&init_set.P);
+    void *w;
+    if (declare(ctx, MAIN1_REPLY_PV, &main_reply_type, 0, NULL, &w) != 0)
+        return -1;
+    m->reply = w;
+    if (declare(ctx, MAIN1_STATUS_PV, &main_status_type, 0, NULL, &w) != 0)
+        return -1;
+    m->status = w;
+    if (declare(ctx, MODEL_PV_PARAM, &model_type_param_set, PLC_PV_RETAIN, &init_set, &w) != 0)
+        return -1;
+    m->param = w;
+    if (declare(ctx, MODEL_PV_SETPOINT, &model_type_setpoint, 0, NULL, &w) != 0)
+        return -1;
+    m->sp = w;
+    if (declare(ctx, MODEL_PV_INITIAL_REQUEST, &model_type_initial_request, 0, NULL, &w) != 0)
+        return -1;
+    m->initial = w;
+    const void *v;
+    if (view(ctx, MAIN1_COMMAND_PV, &main_command_type, &v) == 0)
+        m->cmd = v;
+    else
+        plc_log(ctx, PLC_LOG_INFO, "Main1: no %s (no client declared it): no commands are taken",
+                MAIN1_COMMAND_PV);
+    if (view(ctx, APP_PARAM_REQUEST_PV, &app_param_request_type, &v) == 0)
+        m->prq = v;
+    m->ff = MODEL_FF_EXACT;   /* this project's default: the closed form needs no state */
+    m->switchspeed = 0.5;     /* m/s: the HMI sets it (8.3); the 9.6 circle (16 rad/s) is above */
+    if (main_core_init(&m->core, &m->param->P, m->T) != 0) {
+        plc_log(ctx, PLC_LOG_ERROR, "Main1: the parameter set has no home pose");
+        return -1;
+    }
+    m->generation = m->param->generation;
+    delay_align_init(&m->align, 0);
+    return 0;
+}
+
+/* Look-ups of variables that programs declare after Main1's init (later in class #1, or in
+ * the later classes #3, #5, #8): once, on the first cycle, when every init has run. */
+static void late_lookups(PlcContext *ctx, Main1 *m)
+{
+    static const char *const dm_names[2] = {MODEL_PV_DM1, MODEL_PV_DM2};
+    const void *v;
+    for (int k = 0; k < 2; k++)
+        if (view(ctx, dm_names[k], &model_type_output, &v) == 0)
+            m->dm[k] = v;
+    if (view(ctx, ERROR_STATUS_PV, &error_status_type, &v) == 0)
+        m->eh = v;
+    if (view(ctx, APP_PARAM_VERDICT_PV, &app_param_verdict_type, &v) == 0)
+        m->verdict = v;
+    m->first = 0;
+}
+
+/* --- inputs -------------------------------------------------------------------------- */
+
+static void read_actual(Main1 *m)
+{
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        double g = m->cfg[i]->gear_ratio;
+        m->theta_act[i] = g > 0.0 ? m->ax[i]->s_act / g : 0.0;
+    }
+    double p[3];
+    if (setpoint_tcp(m->core.P, m->theta_act, p) == KIN_OK)
+        memcpy(m->status->p_act, p, sizeof p);
+}
+
+/* --- commands ------------------------------------------------------------------------ */
+
+static void answer(Main1 *m, uint32_t counter, const char *reason)
+{
+    MainReply *r = m->reply;
+    r->ack_counter = counter;
+    r->accepted = reason == NULL;
+    snprintf(r->reason, sizeof r->reason, "%s", reason ? reason : "");
+    r->answered++;
+}
+
+static const char *cmd_ff(Main1 *m, const MainCommand *c)
+{
+    if (c->ff < MODEL_FF_NONE || c->ff > MODEL_FF_EXACT)
+        return "ff source: must be 0 none, 1 param, 2 dm or 3 exact";
+    if (!isfinite(c->switchspeed) || c->switchspeed < 0.0)
+        return "ff source: switchspeed must be finite and >= 0";
+    if (!main_core_at_rest(&m->core))
+        return "ff source: change it at rest only";
+    if (c->ff == MODEL_FF_DM && (!m->dm[0] || !m->dm[1]))
+        return "ff source: the dynamic models (NeWmoving, NewDynamic) do not run";
+    m->ff = c->ff;
+    m->switchspeed = c->switchspeed;
+    return NULL;
+}
+
+static void request_initial(Main1 *m)
+{
+    m->initial->count++;
+    memcpy(m->initial->theta, m->core.js.theta, sizeof m->initial->theta);
+}
+
+static const char *cmd_reset(Main1 *m)
+{
+    if (m->core.state == STATE_ERROR) {
+        m->reset_pulse = RESET_PULSE_CYCLES;
+        main_core_reset_error(&m->core, m->theta_act);
+        m->status->reset_count++;
+    }
+    if (m->motors.phase == MOTORS_FAILED)
+        motors_off(&m->motors);
+    return main_core_command(&m->core, &(MainCommand){.code = CMD_RESET});
+}
+
+/* NULL: accepted and answered now; the parameter set may answer later. */
+static const char *command(Main1 *m, const MainCommand *c, int *later)
+{
+    *later = 0;
+    switch (c->code) {
+    case CMD_RESET:
+        return cmd_reset(m);
+    case CMD_MOTORS_ON:
+        if (m->core.state != STATE_WAIT)
+            return "motors on: robot not in STATE_WAIT (reset an error first)";
+        motors_on(&m->motors);
+        return NULL;
+    case CMD_MOTORS_OFF:
+        if (!main_core_at_rest(&m->core))
+            return "motors off: robot moving: stop first";
+        motors_off(&m->motors);
+        return NULL;
+    case CMD_FF_SOURCE:
+        return cmd_ff(m, c);
+    case CMD_PARAM_SET:
+        if (!main_core_at_rest(&m->core) || m->core.state == STATE_ERROR)
+            return "parameter set: only at rest in STATE_WAIT";
+        if (!m->prq || !m->verdict)
+            return "parameter set: no Main1.param_request or ParamCheck is not running";
+        m->pending_param = 1;
+        m->pending_counter = c->counter;
+        m->param_counter = m->prq->counter;
+        m->pending_t = 0.0;
+        *later = 1;
+        return NULL;
+    default:
+        break;
+    }
+    if (m->core.state == STATE_ERROR)
+        return "error: the axes were stopped: reset first";
+    if (m->motors.phase != MOTORS_ON && c->code != CMD_STOP)
+        return "motors off: MOTORS_ON first";
+    return main_core_command(&m->core, c);
+}
+
+static void param_pending(Main1 *m)
+{
+    char reason[APP_PARAM_TEXT_MAX];
+    m->pending_t += m->T;
+    AppParamResult r = APP_PARAM_REFUSED;
+    if (!main_core_at_rest(&m->core) || m->core.state == STATE_ERROR)
+        snprintf(reason, sizeof reason, "parameter set: the robot left the rest");
+    else
+        r = app_params_apply(m->prq, m->verdict, m->param_counter, m->param, reason);
+    if (r == APP_PARAM_WAITING && m->pending_t > APP_PARAM_CHECK_TIMEOUT_S) {
+        snprintf(reason, sizeof reason, "parameter set: ParamCheck did not answer");
+        r = APP_PARAM_REFUSED;
+    }
+    if (r == APP_PARAM_WAITING)
+        return;
+    m->pending_param = 0;
+    answer(m, m->pending_counter, r == APP_PARAM_APPLIED ? NULL : reason);
+}
+
+static void handshake(Main1 *m)
+{
+    if (m->pending_param) {
+        param_pending(m);
+        return;
+    }
+    if (!m->cmd || m->cmd->counter == m->reply->ack_counter)
+        return;
+    MainCommand c = *m->cmd;
+    int later;
+    const char *why = command(m, &c, &later);
+    if (!later)
+        answer(m, c.counter, why);
+}
+
+/* A new parameter set (applied, or restored by RETAIN): the path and the models use it
+ * from this cycle; Initial recomputes its consistent state at the rest pose. */
+static void follow_params(PlcContext *ctx, Main1 *m)
+{
+    if (m->param->generation == m->generation)
+        return;
+    if (main_core_set_params(&m->core, &m->param->P) != 0) {
+        plc_fail(ctx, PLC_FAIL_ERROR, 1, "Main1: the parameter set in force has no home pose");
+        return;
+    }
+    m->generation = m->param->generation;
+    request_initial(m);
+}
+
+/* --- feed-forward -------------------------------------------------------------------- */
+
+static int dm_ok(const Main1 *m, MainModel want)
+{
+    const ModelOutput *o = want == MODEL_DM1 ? m->dm[0] : want == MODEL_DM2 ? m->dm[1] : NULL;
+    return o && !o->diverged;
+}
+
+static void choose_model(Main1 *m)
+{
+    ModelChoiceIn in = {m->ff, m->core.state, main_core_at_home(&m->core),
+                        main_core_jog_speed(&m->core), m->switchspeed, 1};
+    MainModel want = model_choice(&in);
+    if (want == MODEL_DM1 || want == MODEL_DM2) {
+        in.dm_ok = dm_ok(m, want);
+        want = model_choice(&in);
+    }
+    m->model = want;
+}
+
+static void clamp(const Main1 *m, double tau[4])
+{
+    double lim = m->core.P->MotorTorqueMax;
+    for (int i = 0; i < 4; i++)
+        tau[i] = tau[i] > lim ? lim : tau[i] < -lim ? -lim : tau[i];
+}
+
+/* The torque of the source in force, aligned with the set position it belongs to (12.2):
+ * the exact model from this cycle's set values (delay 0), a dynamic model's output by the
+ * seq it was computed from, delayed by its class' latency (delay_align.h). */
+static void feed_forward(PlcContext *ctx, Main1 *m)
+{
+    const JointSet *js = &m->core.js;
+    double tau[4] = {0.0, 0.0, 0.0, 0.0};
+    int delay = 0;
+    uint64_t seq = m->sp->seq;
+    int on = m->motors.phase == MOTORS_ON && m->core.state != STATE_ERROR;
+    if (on && m->model == MODEL_EXACT) {
+        DynStatus st = dyn_inverse_dynamics(m->core.P, js->theta, js->dtheta, js->ddtheta, 1, tau);
+        if (st != DYN_OK) {
+            for (int i = 0; i < 4; i++)
+                tau[i] = 0.0;
+            plc_log(ctx, PLC_LOG_WARN, "Main1: exact model: %s", dyn_status_str(st));
+        }
+    } else if (on && (m->model == MODEL_DM1 || m->model == MODEL_DM2)) {
+        int k = m->model == MODEL_DM1 ? 0 : 1;
+        const ModelOutput *o = m->dm[k];
+        delay = delay_align_delay(k == 0 ? DM1_CLASS_NS : DM2_CLASS_NS, plc_cycle_time_ns(ctx));
+        seq = 0;
+        if (o->valid && o->seq != m->dm_seq_seen[k]) {
+            memcpy(tau, o->tau, sizeof tau);
+            seq = o->seq;
+            m->dm_seq_seen[k] = o->seq;
+        }
+    }
+    clamp(m, tau);
+    delay_align_set_delay(&m->align, delay);
+    delay_align_push_set(&m->align, m->sp->seq, js->theta);
+    if (seq)
+        delay_align_push_torque(&m->align, seq, tau);
+    else if (!on || m->model == MODEL_NONE || m->model == MODEL_PARAM)
+        delay_align_push_torque(&m->align, m->sp->seq, tau);   /* zero, from now on */
+    if (delay_align_output(&m->align, &m->out) != 0) {
+        memcpy(m->out.theta, js->theta, sizeof m->out.theta);
+        memset(m->out.tau, 0, sizeof m->out.tau);
+    }
+    if (!on)   /* not commanding: nothing to align, the set value follows the axis */
+        memcpy(m->out.theta, js->theta, sizeof m->out.theta);
+}
+
+/* --- outputs ------------------------------------------------------------------------- */
+
+static void write_requests(Main1 *m)
+{
+    int stop = m->core.state == STATE_ERROR;
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        AxisRequest *rq = m->req[i];
+        rq->stop = (uint8_t)stop;
+        rq->reset = m->reset_pulse > 0;
+        rq->stop_decel = 0.0;   /* the axis' configured deceleration */
+        rq->s_set = m->cfg[i]->gear_ratio * m->out.theta[i];
+        rq->torque_load = m->out.tau[i];
+    }
+    if (m->reset_pulse > 0)
+        m->reset_pulse--;
+}
+
+static void publish_setpoint(PlcContext *ctx, Main1 *m)
+{
+    ModelSetpoint *s = m->sp;
+    const JointSet *js = &m->core.js;
+    int32_t sel = m->ff != MODEL_FF_DM ? MODEL_SEL_NONE
+                  : m->model == MODEL_DM1 ? MODEL_SEL_DM1
+                  : m->model == MODEL_DM2 ? MODEL_SEL_DM2 : MODEL_SEL_NONE;
+    if (sel != s->model)
+        s->model_epoch++;
+    s->seq++;
+    s->t_ns = plc_cycle_start_ns(ctx);
+    memcpy(s->theta, js->theta, sizeof s->theta);
+    memcpy(s->dtheta, js->dtheta, sizeof s->dtheta);
+    memcpy(s->ddtheta, js->ddtheta, sizeof s->ddtheta);
+    memcpy(s->p, m->core.smp.p, sizeof s->p);
+    memcpy(s->dp, m->core.smp.v, sizeof s->dp);
+    memcpy(s->ddp, m->core.smp.a, sizeof s->ddp);
+    s->ff_source = m->ff;
+    s->model = sel;
+    s->param_generation = m->generation;
+    s->at_rest = (uint8_t)main_core_at_rest(&m->core);
+    s->rates_valid = 1;
+}
+
+static void publish_status(Main1 *m)
+{
+    MainStatus *st = m->status;
+    const MainCore *c = &m->core;
+    st->state = c->state;
+    st->ff = m->ff;
+    st->model = m->model;
+    st->motors_on = m->motors.phase == MOTORS_ON;
+    st->at_home = (uint8_t)main_core_at_home(c);
+    st->refused = (uint8_t)c->refused;
+    st->error = c->state == STATE_ERROR;
+    st->t_path = c->t;
+    double e2 = 0.0;
+    for (int i = 0; i < 3; i++) {
+        st->p_set[i] = c->smp.p[i];
+        st->v_set[i] = c->smp.v[i];
+        e2 += (st->p_set[i] - st->p_act[i]) * (st->p_set[i] - st->p_act[i]);
+    }
+    st->pos_error = sqrt(e2);
+    memcpy(st->theta, c->js.theta, sizeof st->theta);
+    memcpy(st->dtheta, c->js.dtheta, sizeof st->dtheta);
+    memcpy(st->ddtheta, c->js.ddtheta, sizeof st->ddtheta);
+    memcpy(st->torque_ff, m->out.tau, sizeof st->torque_ff);
+    st->phi_done = c->phi_done;
+    st->switchspeed = m->switchspeed;
+    const char *msg = c->message[0] ? c->message : m->motors.message;
+    snprintf(st->message, sizeof st->message, "%s", msg);
+}
+
+static void main1_cyclic(PlcContext *ctx, void *user)
+{
+    Main1 *m = user;
+    if (m->first)
+        late_lookups(ctx, m);
+    follow_params(ctx, m);
+    read_actual(m);
+    if (m->eh && m->eh->stop && m->core.state != STATE_ERROR)
+        main_core_error(&m->core, m->eh->text);
+    if (motors_step(&m->motors, m->req, m->ax, m->T) || m->motors.phase != MOTORS_ON) {
+        if (m->core.state == STATE_WAIT)   /* not commanding: the set values follow the axes */
+            main_core_take_actual(&m->core, m->theta_act);
+    }
+    if (m->core.state == STATE_ERROR)      /* MC_Stop moves the axes: follow them */
+        main_core_take_actual(&m->core, m->theta_act);
+    else if (m->motors.phase == MOTORS_ON)
+        main_core_step(&m->core);
+    handshake(m);
+    int home = main_core_at_home(&m->core);
+    if (home && !m->was_at_home && m->motors.phase == MOTORS_ON)
+        request_initial(m);                /* 7.1: initialised when returning home */
+    m->was_at_home = home;
+    choose_model(m);
+    publish_setpoint(ctx, m);
+    feed_forward(ctx, m);
+    write_requests(m);
+    publish_status(m);
+}
+
+const PlcProgram main1_program = {"Main1", main1_init, main1_cyclic, NULL, &m1};

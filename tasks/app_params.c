@@ -1,0 +1,97 @@
+/* app_params.c -- the parameter set's check (ParamCheck, class #8) and apply (Main1, class
+ * #1); app_params.h. */
+#include "tasks/app_params.h"
+
+#include <stdio.h>
+#include <string.h>
+
+
+static const PlcType values = PLC_ARRAY_TYPE(&plc_type_lreal, DELTA_PARAM_COUNT);
+static const PlcType text = PLC_STRING_TYPE(APP_PARAM_TEXT_MAX - 1);
+
+static const PlcMember request_members[] = {
+    PLC_MEMBER(AppParamRequest, counter, &plc_type_udint, ""),
+    PLC_MEMBER(AppParamRequest, reserved, &plc_type_udint, ""),
+    PLC_MEMBER(AppParamRequest, P, &values, ""),
+};
+const PlcType app_param_request_type = PLC_STRUCT_TYPE(AppParamRequest, request_members, 3);
+
+static const PlcMember verdict_members[] = {
+    PLC_MEMBER(AppParamVerdict, counter, &plc_type_udint, ""),
+    PLC_MEMBER(AppParamVerdict, ok, &plc_type_bool, ""),
+    PLC_MEMBER(AppParamVerdict, reason, &text, ""),
+};
+const PlcType app_param_verdict_type = PLC_STRUCT_TYPE(AppParamVerdict, verdict_members, 3);
+
+AppParamResult app_params_apply(const AppParamRequest *rq, const AppParamVerdict *v,
+                                uint32_t counter, ModelParamSet *param, char *reason)
+{
+    if (!rq || !v) {
+        snprintf(reason, APP_PARAM_TEXT_MAX, "parameter set: no request variable or no ParamCheck");
+        return APP_PARAM_REFUSED;
+    }
+    if (rq->counter != counter) {
+        snprintf(reason, APP_PARAM_TEXT_MAX, "parameter set: the request changed before it was applied");
+        return APP_PARAM_REFUSED;
+    }
+    if (v->counter != counter)
+        return APP_PARAM_WAITING;
+    if (!v->ok) {
+        snprintf(reason, APP_PARAM_TEXT_MAX, "parameter set refused: %.56s", v->reason);
+        return APP_PARAM_REFUSED;
+    }
+    param->P = rq->P;
+    param->generation++;
+    reason[0] = '\0';
+    return APP_PARAM_APPLIED;
+}
+
+static AppParamValidator validator;
+
+void app_params_set_validator(AppParamValidator fn)
+{
+    validator = fn;
+}
+
+/* --- ParamCheck: class #8 ---------------------------------------------------------- */
+
+typedef struct ParamCheck {
+    int pv_request;
+    AppParamVerdict *verdict;
+} ParamCheck;
+
+static ParamCheck check = {-1, NULL};
+
+static int check_init(PlcContext *ctx, void *user)
+{
+    ParamCheck *c = user;
+    void *w;
+    int h = plc_pv_declare_typed(ctx, APP_PARAM_VERDICT_PV, &app_param_verdict_type, "", 0, NULL);
+    if (h < 0 || plc_pv_edit(ctx, h, &app_param_verdict_type, &w) != 0)
+        return -1;
+    c->verdict = w;
+    c->pv_request = plc_pv_find(ctx, APP_PARAM_REQUEST_PV);
+    if (c->pv_request < 0)
+        plc_log(ctx, PLC_LOG_INFO, "ParamCheck: no %s (no client declared it): no parameter "
+                "sets are taken", APP_PARAM_REQUEST_PV);
+    return 0;
+}
+
+/* Not real-time work: one validation (~7 ms) when a new request arrived, in class #8. */
+static void check_cyclic(PlcContext *ctx, void *user)
+{
+    ParamCheck *c = user;
+    const void *v;
+    if (c->pv_request < 0 || plc_pv_view(ctx, c->pv_request, &app_param_request_type, &v) != 0)
+        return;
+    const AppParamRequest *rq = v;
+    if (rq->counter == c->verdict->counter)
+        return;
+    char why[APP_PARAM_TEXT_MAX] = "no validator linked (app_params_set_validator)";
+    c->verdict->ok = validator && validator(&rq->P, why, sizeof why) == 0;
+    memcpy(c->verdict->reason, c->verdict->ok ? "" : why, c->verdict->ok ? 1 : sizeof why);
+    c->verdict->reason[sizeof c->verdict->reason - 1] = '\0';
+    c->verdict->counter = rq->counter;
+}
+
+const PlcProgram param_check_program = {"ParamCheck", check_init, check_cyclic, NULL, &check};

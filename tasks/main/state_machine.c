@@ -1,0 +1,503 @@
+/* state_machine.c -- Main1's state machines of thesis chapter 7 (state_machine.h). */
+#include "tasks/main/state_machine.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static void say(MainCore *c, const char *text)
+{
+    snprintf(c->message, sizeof c->message, "%s", text);
+}
+
+static int finite3(const double v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+/* The set values of sample s; on a kinematics failure the old ones stay and the state
+ * machine stops in STATE_ERROR (the workspace check makes this the exception). */
+static int take_sample(MainCore *c, const PathSample *s)
+{
+    JointSet js;
+    KinStatus st = setpoint_from_sample(c->P, s, c->js.theta[3], &js);
+    if (st != KIN_OK) {
+        char why[MAIN1_TEXT_MAX];
+        snprintf(why, sizeof why, "set value: %s at (%.3f, %.3f, %.3f) m", kin_status_str(st),
+                 s->p[0], s->p[1], s->p[2]);
+        main_core_error(c, why);
+        return -1;
+    }
+    c->smp = *s;
+    c->js = js;
+    return 0;
+}
+
+static void rest_at_sample(MainCore *c)
+{
+    for (int i = 0; i < 3; i++) {
+        c->smp.v[i] = 0.0;
+        c->smp.a[i] = 0.0;
+        c->js.dtheta[i] = 0.0;
+        c->js.ddtheta[i] = 0.0;
+    }
+    c->state = STATE_WAIT;
+    c->jog = 0;
+}
+
+int main_core_set_params(MainCore *c, const RobotParameter *P)
+{
+    const double zero[3] = {0.0, 0.0, 0.0};
+    double home[3];
+    if (!P || setpoint_tcp(P, zero, home) != KIN_OK)
+        return -1;
+    c->P = P;
+    memcpy(c->home, home, sizeof home);
+    return 0;
+}
+
+int main_core_init(MainCore *c, const RobotParameter *P, double T)
+{
+    memset(c, 0, sizeof *c);
+    c->T = T;
+    c->state = STATE_WAIT;
+    if (!(T > 0.0) || main_core_set_params(c, P) != 0)
+        return -1;
+    const double zero[4] = {0.0, 0.0, 0.0, 0.0};
+    return main_core_take_actual(c, zero);
+}
+
+int main_core_take_actual(MainCore *c, const double theta[4])
+{
+    double p[3];
+    if (setpoint_tcp(c->P, theta, p) != KIN_OK)
+        return -1;
+    memset(&c->smp, 0, sizeof c->smp);
+    memcpy(c->smp.p, p, sizeof p);
+    memset(&c->js, 0, sizeof c->js);
+    for (int i = 0; i < 4; i++)
+        c->js.theta[i] = theta[i];
+    return 0;
+}
+
+int main_core_at_rest(const MainCore *c)
+{
+    return c->state == STATE_WAIT || c->state == STATE_ERROR;
+}
+
+int main_core_at_home(const MainCore *c)
+{
+    for (int i = 0; i < 3; i++)   /* 1e-9 m: a move to home ends exactly at p1 */
+        if (fabs(c->smp.p[i] - c->home[i]) > 1e-9)
+            return 0;
+    return main_core_at_rest(c);
+}
+
+double main_core_jog_speed(const MainCore *c)
+{
+    return (c->state == STATE_REF_CHANGE || c->state == STATE_JOGGING) ? fabs(c->jog_vf) : 0.0;
+}
+
+/* --- commands ---------------------------------------------------------------------- */
+
+static const char *start_move(MainCore *c, const double target[3], double acc)
+{
+    if (!finite3(target))
+        return "move: target not finite";
+    if (!(acc > 0.0) || !isfinite(acc))
+        return "move: acc must be finite and > 0 m/s^2";
+    PathSegment seg;
+    seg.kind = PATH_KIND_PTP;
+    if (path_ptp_init(&seg.u.ptp, c->smp.p, target, acc) != PATH_OK)
+        return "move: path refused (target too close for this acc)";
+    if (path_ws_begin(&c->ws, c->P, &seg, c->T) != PATH_WS_PENDING)
+        return "move: the path cannot be sampled at the cycle time";
+    c->seg = seg;
+    c->move_acc = acc;
+    c->jog = 0;
+    c->state = STATE_CHECK_WORKSPACE;
+    return NULL;
+}
+
+static const char *start_line(MainCore *c, const MainCommand *cmd)
+{
+    PathSegment seg;
+    seg.kind = PATH_KIND_LINE_JOG;
+    if (!isfinite(cmd->speed) || !(cmd->acc > 0.0) || !isfinite(cmd->acc))
+        return "jog: speed must be finite, acc finite and > 0";
+    PathStatus st = path_line_jog_init(&seg.u.line, c->smp.p, cmd->dir, 0.0, cmd->speed,
+                                       cmd->acc, (PathProfile)cmd->profile);
+    if (st != PATH_OK)
+        return st == PATH_BAD_DIRECTION ? "jog: direction of zero length"
+               : st == PATH_BAD_PROFILE ? "jog: profile must be 0 (cubic) or 1 (quintic)"
+                                        : "jog: bad input";
+    c->seg = seg;
+    c->t = 0.0;
+    c->jog = 1;
+    c->jog_vf = cmd->speed;
+    c->jog_acc = cmd->acc;
+    c->profile = (PathProfile)cmd->profile;
+    c->state = STATE_REF_CHANGE;   /* 7.2: the path is made in STATE_REF_CHANGE */
+    c->change_t = 0.0;
+    c->change_vf = cmd->speed;
+    c->change_acc = cmd->acc;
+    return NULL;
+}
+
+static const char *start_circle(MainCore *c, const MainCommand *cmd)
+{
+    double dx = c->smp.p[0] - cmd->centre[0], dz = c->smp.p[2] - cmd->centre[2];
+    double r = sqrt(dx * dx + dz * dz);
+    if (!finite3(cmd->centre) || !isfinite(cmd->speed) || !(cmd->acc > 0.0) ||
+        !isfinite(cmd->acc))
+        return "circle: centre and speed must be finite, acc finite and > 0";
+    if (!(r > 1e-4))
+        return "circle: the plate lies on the centre (radius < 0.1 mm)";
+    double centre[3] = {cmd->centre[0], c->smp.p[1], cmd->centre[2]};
+    PathSegment seg;
+    seg.kind = PATH_KIND_CIRCLE_JOG;
+    /* phi from the z-axis towards x (path.h): p = c + r (sin phi, 0, cos phi) */
+    PathStatus st = path_circle_jog_init(&seg.u.circle, centre, r, atan2(dx, dz), 0.0,
+                                         cmd->speed, cmd->acc, (PathProfile)cmd->profile);
+    if (st != PATH_OK)
+        return st == PATH_BAD_PROFILE ? "circle: profile must be 0 (cubic) or 1 (quintic)"
+                                      : "circle: bad input";
+    c->seg = seg;
+    c->t = 0.0;
+    c->jog = 2;
+    c->jog_vf = cmd->speed;
+    c->jog_acc = cmd->acc;
+    c->profile = (PathProfile)cmd->profile;
+    c->ws_circle_next = 0;
+    c->phi_base = 0.0;
+    c->phi_done = 0.0;
+    c->stop_scheduled = 0;
+    c->change_t = 0.0;
+    c->change_vf = cmd->speed;
+    c->change_acc = cmd->acc;
+    c->state = STATE_CHECK_WORKSPACE;   /* the whole circle before any axis moves */
+    return NULL;
+}
+
+static const char *speed_change(MainCore *c, double vf, double acc)
+{
+    if (!isfinite(vf) || !(acc > 0.0) || !isfinite(acc))
+        return "jog speed: speed must be finite, acc finite and > 0";
+    c->change_t = c->t + c->T;
+    c->change_vf = vf;
+    c->change_acc = acc;
+    c->jog_vf = vf;
+    c->jog_acc = acc;
+    c->state = STATE_REF_CHANGE;
+    return NULL;
+}
+
+/* A stop of a move: along its line with the move's acceleration, unless the move itself
+ * comes to rest sooner (then it simply ends). */
+static const char *stop_move(MainCore *c)
+{
+    const PathPtp *m = &c->seg.u.ptp;
+    double v = 0.0, left = 0.0;
+    for (int i = 0; i < 3; i++) {
+        v += c->smp.v[i] * m->e[i] / m->d;
+        left += (m->p1[i] - c->smp.p[i]) * m->e[i] / m->d;
+    }
+    PathSegment seg;
+    seg.kind = PATH_KIND_LINE_JOG;
+    if (path_line_jog_init(&seg.u.line, c->smp.p, m->e, v, 0.0, c->move_acc,
+                           PATH_PROFILE_CUBIC) != PATH_OK)
+        return NULL;   /* v = 0 already: the move ends at rest */
+    if (path_velocity_change_distance(&seg.u.line.vc) >= left)
+        return NULL;   /* the move stops at its target first */
+    c->seg = seg;
+    c->t = 0.0;
+    c->state = STATE_STOPPING;
+    return NULL;
+}
+
+static const char *busy_reason(const MainCore *c)
+{
+    static char buf[MAIN1_TEXT_MAX];
+    snprintf(buf, sizeof buf, "busy in %s: stop first", main_state_name(c->state));
+    return buf;
+}
+
+const char *main_core_command(MainCore *c, const MainCommand *cmd)
+{
+    switch (cmd->code) {
+    case CMD_RESET:
+        c->refused = 0;
+        c->message[0] = '\0';
+        return NULL;
+    case CMD_STOP:
+        if (c->state == STATE_CHECK_WORKSPACE) {
+            c->state = STATE_WAIT;
+            c->jog = 0;
+        } else if (c->state == STATE_MOVING) {
+            return stop_move(c);
+        } else if (c->state == STATE_JOGGING || c->state == STATE_REF_CHANGE) {
+            return speed_change(c, 0.0, c->jog_acc);
+        }
+        return NULL;
+    case CMD_JOG_SPEED:
+        if (c->state != STATE_JOGGING)
+            return "jog speed: not jogging";
+        if (c->jog == 2 && c->stop_scheduled)
+            return "jog speed: the circle is stopping after its full turn";
+        return speed_change(c, cmd->speed, cmd->acc);
+    case CMD_MOVE:
+    case CMD_HOME:
+    case CMD_JOG_LINE:
+    case CMD_JOG_CIRCLE:
+        if (c->state != STATE_WAIT)
+            return busy_reason(c);
+        if (c->refused)
+            return "the last path left the workspace: reset first";
+        if (cmd->code == CMD_MOVE)
+            return start_move(c, cmd->target, cmd->acc);
+        if (cmd->code == CMD_HOME)
+            return start_move(c, c->home, cmd->acc);
+        return cmd->code == CMD_JOG_LINE ? start_line(c, cmd) : start_circle(c, cmd);
+    default:
+        return "unknown command";
+    }
+}
+
+/* --- one cycle --------------------------------------------------------------------- */
+
+static void refuse_path(MainCore *c, const PathWsFailure *f)
+{
+    snprintf(c->message, sizeof c->message,
+             "path outside the workspace at (%.3f, %.3f, %.3f) m: %s%s: reset", f->p[0],
+             f->p[1], f->p[2], kin_status_str(f->reason), f->arm ? " (arm)" : "");
+    c->refused = 1;
+    c->state = STATE_WAIT;
+    c->jog = 0;
+}
+
+static void check_circle(MainCore *c)
+{
+    const PathCircleJog *j = &c->seg.u.circle;
+    for (int k = 0; k < MAIN_WS_BUDGET && c->ws_circle_next < MAIN_CIRCLE_POINTS; k++) {
+        double phi = j->phi0 + MAIN_TWO_PI * c->ws_circle_next / MAIN_CIRCLE_POINTS;
+        PathWsFailure f = {PATH_WS_SAMPLE, KIN_OK, 0, 0.0,
+                           {j->c[0] + j->r * sin(phi), j->c[1], j->c[2] + j->r * cos(phi)}};
+        f.reason = path_ws_point(c->P, f.p, 1, &f.arm);
+        if (f.reason != KIN_OK) {
+            refuse_path(c, &f);
+            return;
+        }
+        c->ws_circle_next++;
+    }
+    if (c->ws_circle_next == MAIN_CIRCLE_POINTS)
+        c->state = STATE_REF_CHANGE;
+}
+
+static void check_workspace(MainCore *c)
+{
+    if (c->jog == 2) {
+        check_circle(c);
+        return;
+    }
+    PathWsStatus st = path_ws_run(&c->ws, MAIN_WS_BUDGET);
+    if (st == PATH_WS_PENDING)
+        return;
+    if (st != PATH_WS_OK) {
+        refuse_path(c, &c->ws.fail);
+        return;
+    }
+    c->t = 0.0;   /* the first set value goes out next cycle, at t = T */
+    c->state = STATE_MOVING;
+}
+
+static void step_moving(MainCore *c)
+{
+    PathSample s;
+    double tf = c->seg.u.ptp.tf;
+    double t = c->t + c->T;
+    if (t > tf - 1e-9 * c->T)   /* the last sample exactly at tf (path_sampler's merge) */
+        t = tf;
+    if (path_eval(&c->seg, t, &s) != PATH_OK || take_sample(c, &s) != 0)
+        return;
+    c->t = t;
+    if (t >= tf)
+        rest_at_sample(c);
+}
+
+/* Angle travelled around the circle at time t of the circle in force. */
+static double circle_angle(const MainCore *c, double t)
+{
+    PathScalar ps;
+    if (path_circle_jog_polar(&c->seg.u.circle, t, &ps) != PATH_OK)
+        return c->phi_done;
+    return c->phi_base + (ps.s - c->seg.u.circle.phi0);
+}
+
+static int jog_sample(MainCore *c, double t)
+{
+    PathSample s;
+    if (path_eval(&c->seg, t, &s) != PATH_OK) {
+        main_core_error(c, "jog: the path cannot be evaluated");
+        return -1;
+    }
+    if (take_sample(c, &s) != 0)
+        return -1;
+    c->t = t;
+    if (c->jog == 2)
+        c->phi_done = circle_angle(c, t);
+    return 0;
+}
+
+/* STATE_REF_CHANGE (7.2): the path of the new speed from the jog's state at change_t (a
+ * time within this cycle), then this cycle's sample on it; a jog from rest starts here. */
+static void ref_change(MainCore *c)
+{
+    double t_next = c->t + c->T;
+    if (c->change_t > 0.0) {
+        double tc = c->change_t;
+        if (c->jog == 2)
+            c->phi_base = circle_angle(c, tc);
+        PathStatus st = c->jog == 1
+                            ? path_line_jog_change(&c->seg.u.line, tc, c->change_vf, c->change_acc)
+                            : path_circle_jog_change(&c->seg.u.circle, tc, c->change_vf,
+                                                     c->change_acc);
+        if (st != PATH_OK) {
+            main_core_error(c, "jog: speed change refused by the path");
+            return;
+        }
+        t_next -= tc;
+        c->change_t = 0.0;
+    }
+    if (jog_sample(c, t_next) == 0)
+        c->state = STATE_JOGGING;
+}
+
+static double stop_distance(double v, double acc, PathProfile profile)
+{
+    PathVelocityChange vc;
+    if (path_velocity_change_init(&vc, fabs(v), 0.0, acc, profile) != PATH_OK)
+        return 0.0;
+    return path_velocity_change_distance(&vc);
+}
+
+static void schedule_stop(MainCore *c, double tc, const char *why)
+{
+    c->change_t = tc;
+    c->change_vf = 0.0;
+    c->change_acc = c->jog_acc;
+    c->jog_vf = 0.0;
+    c->stop_scheduled = 1;
+    c->state = STATE_REF_CHANGE;
+    if (why)
+        say(c, why);
+}
+
+/* The circle stops after one full turn: the stop starts at the time t* that makes it end
+ * at 2 pi (at constant speed, where the angle is linear in t), within the next cycle. */
+static void circle_turn(MainCore *c)
+{
+    const PathVelocityChange *vc = &c->seg.u.circle.vc;
+    double w = fabs(vc->vf);
+    if (c->stop_scheduled || w == 0.0)
+        return;
+    double d = stop_distance(w, c->jog_acc, c->profile);
+    double left = MAIN_TWO_PI - fabs(c->phi_done);
+    if (left - w * c->T > d)
+        return;
+    double ts = c->t + c->T;   /* not at constant speed yet: stop at the next sample */
+    if (c->t >= vc->tf && left >= d)
+        ts = c->t + (left - d) / w;
+    schedule_stop(c, ts > c->t ? ts : c->t + c->T, NULL);
+}
+
+/* A line jog stops before its stopping point would leave the workspace. */
+static void line_border(MainCore *c)
+{
+    const PathLineJog *j = &c->seg.u.line;
+    double v = 0.0;
+    for (int i = 0; i < 3; i++)
+        v += c->smp.v[i] * j->u[i];
+    if (c->stop_scheduled || v == 0.0)
+        return;
+    double ahead = (stop_distance(v, c->jog_acc, c->profile) + fabs(v) * c->T) * (v > 0 ? 1 : -1);
+    double p[3] = {c->smp.p[0] + ahead * j->u[0], c->smp.p[1] + ahead * j->u[1],
+                   c->smp.p[2] + ahead * j->u[2]};
+    int arm;
+    if (path_ws_point(c->P, p, 1, &arm) != KIN_OK)
+        schedule_stop(c, c->t + c->T, "jog stopped at the workspace border");
+}
+
+static void step_jogging(MainCore *c)
+{
+    if (jog_sample(c, c->t + c->T) != 0)
+        return;
+    double tf;
+    if (c->jog_vf == 0.0 && path_end_time(&c->seg, &tf) == PATH_OK && c->t >= tf) {
+        rest_at_sample(c);   /* 7.2: the robot has stopped */
+        return;
+    }
+    if (c->jog == 2)
+        circle_turn(c);
+    else
+        line_border(c);
+}
+
+static void step_stopping(MainCore *c)
+{
+    double tf;
+    if (path_end_time(&c->seg, &tf) != PATH_OK)
+        tf = 0.0;
+    double t = c->t + c->T;
+    if (t > tf)
+        t = tf;
+    PathSample s;
+    if (path_eval(&c->seg, t, &s) != PATH_OK || take_sample(c, &s) != 0)
+        return;
+    c->t = t;
+    if (t >= tf)
+        rest_at_sample(c);
+}
+
+void main_core_step(MainCore *c)
+{
+    switch (c->state) {
+    case STATE_CHECK_WORKSPACE:
+        check_workspace(c);
+        break;
+    case STATE_MOVING:
+        step_moving(c);
+        break;
+    case STATE_REF_CHANGE:
+        ref_change(c);
+        break;
+    case STATE_JOGGING:
+        step_jogging(c);
+        break;
+    case STATE_STOPPING:
+        step_stopping(c);
+        break;
+    case STATE_WAIT:
+    case STATE_ERROR:
+    default:
+        break;
+    }
+}
+
+void main_core_error(MainCore *c, const char *why)
+{
+    if (why)
+        say(c, why);
+    c->state = STATE_ERROR;
+    c->jog = 0;
+    c->stop_scheduled = 0;
+}
+
+void main_core_reset_error(MainCore *c, const double theta_act[4])
+{
+    if (c->state != STATE_ERROR)
+        return;
+    if (main_core_take_actual(c, theta_act) == 0) {
+        c->state = STATE_WAIT;
+        c->message[0] = '\0';
+    }
+}

@@ -1,0 +1,63 @@
+/* state_machine.h -- Main1's two state machines of thesis chapter 7 on one state: move to
+ * position (STATE_WAIT -> STATE_CHECK_WORKSPACE -> STATE_MOVING -> STATE_WAIT; homing is a
+ * move to the home pose) and jogging along a line or around a circle (STATE_WAIT ->
+ * STATE_REF_CHANGE -> STATE_JOGGING, speed changes and the stop through STATE_REF_CHANGE,
+ * the circle stopping after one full turn). One call per class-#1 cycle, bounded work: the
+ * workspace check runs a budget of points per cycle, nothing allocates. */
+#ifndef STATE_MACHINE_H
+#define STATE_MACHINE_H
+
+#include "robot/path.h"
+#include "robot/path_workspace.h"
+#include "tasks/main/main1_interface.h"
+#include "tasks/main/setpoint.h"
+
+#define MAIN_WS_BUDGET 40        /* workspace points per cycle (~0.3 us each on the host) */
+#define MAIN_CIRCLE_POINTS 360   /* points of a circle's workspace check (1 degree apart) */
+#define MAIN_TWO_PI 6.283185307179586
+
+typedef struct MainCore {
+    const RobotParameter *P;
+    double T;                 /* s: cycle time */
+    MainState state;
+    int refused;              /* a workspace refusal waits for a reset */
+    char message[MAIN1_TEXT_MAX];
+    /* the path in force */
+    PathSegment seg;
+    double t;                 /* s: time on seg of the last sample */
+    PathWsCheck ws;           /* STATE_CHECK_WORKSPACE of a move */
+    int ws_circle_next;       /* circle check: next point, MAIN_CIRCLE_POINTS when done */
+    int jog;                  /* 1 line, 2 circle (the jog pending or in force) */
+    double jog_vf, jog_acc;   /* target speed and acceleration of the jog in force */
+    double change_t;          /* STATE_REF_CHANGE: time on the old path where it changes */
+    double change_vf, change_acc;
+    int stop_scheduled;       /* the circle's stop after one turn is on its way */
+    double phi_base;          /* rad: angle travelled before the last circle change */
+    double phi_done;          /* rad: angle travelled since the circle started */
+    PathProfile profile;
+    double move_acc;          /* m/s^2 of the move in force (its stop uses it) */
+    /* set values of the last sample */
+    PathSample smp;
+    JointSet js;
+    double home[3];           /* m: the home pose, FK of theta = 0 */
+} MainCore;
+
+/* P must stay valid; a new set is applied only in STATE_WAIT (main_core_set_params). */
+int main_core_init(MainCore *c, const RobotParameter *P, double T);
+int main_core_set_params(MainCore *c, const RobotParameter *P);
+/* The set pose from actual arm angles (motors on, after an error): no jump. 0 or -1. */
+int main_core_take_actual(MainCore *c, const double theta[4]);
+/* A motion command (MOVE, HOME, JOG_LINE, JOG_CIRCLE, JOG_SPEED, STOP, RESET): NULL when
+ * accepted, else the reason (nothing changes). */
+const char *main_core_command(MainCore *c, const MainCommand *cmd);
+/* One cycle: advances the state and the set values. */
+void main_core_step(MainCore *c);
+/* ErrorHandling stops the axes: STATE_ERROR until main_core_reset_error. */
+void main_core_error(MainCore *c, const char *why);
+void main_core_reset_error(MainCore *c, const double theta_act[4]);
+int main_core_at_rest(const MainCore *c);
+int main_core_at_home(const MainCore *c);
+/* |target speed| of the jog in force (0 when not jogging). */
+double main_core_jog_speed(const MainCore *c);
+
+#endif

@@ -56,6 +56,7 @@ typedef struct Main1 {
     double pending_t;
     int reset_pulse;
     int was_at_home;
+    int refused_old;
     double theta_act[4];
     DelayAlign align;
     uint64_t dm_seq_seen[2];
@@ -221,6 +222,8 @@ static const char *cmd_reset(Main1 *m)
         m->reset_pulse = RESET_PULSE_CYCLES;
         main_core_reset_error(&m->core, m->theta_act);
         m->status->reset_count++;
+        if (m->motors.phase != MOTORS_OFF)
+            motors_restart(&m->motors);   /* the axes come back from the actual position */
     }
     if (m->motors.phase == MOTORS_FAILED)
         motors_off(&m->motors);
@@ -264,6 +267,9 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
         return "error: the axes were stopped: reset first";
     if (m->motors.phase != MOTORS_ON && c->code != CMD_STOP)
         return "motors off: MOTORS_ON first";
+    for (int i = 0; i < AXIS_COUNT; i++)
+        if (m->ax[i]->bound && m->ax[i]->error && c->code != CMD_STOP)
+            return "an axis reports an error: reset first";
     return main_core_command(&m->core, c);
 }
 
@@ -473,6 +479,9 @@ static void main1_cyclic(PlcContext *ctx, void *user)
     else if (m->motors.phase == MOTORS_ON)
         main_core_step(&m->core);
     handshake(m);
+    if (m->core.refused && !m->refused_old)   /* 7.1: the refusal is a message; reset clears it */
+        plc_fail(ctx, PLC_FAIL_WARNING, 1, "%s", m->core.message);
+    m->refused_old = m->core.refused;
     int home = main_core_at_home(&m->core);
     if (home && !m->was_at_home && m->motors.phase == MOTORS_ON)
         request_initial(m);                /* 7.1: initialised when returning home */

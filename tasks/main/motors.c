@@ -19,6 +19,14 @@ void motors_off(Motors *m)
     m->t_step = 0.0;
 }
 
+void motors_restart(Motors *m)
+{
+    m->phase = MOTORS_RESTART;
+    m->t_step = 0.0;
+    m->settle = 0;
+    m->message[0] = '\0';
+}
+
 static int axis_ready(const AxisState *s)
 {
     return s->power_on && s->homed;
@@ -54,6 +62,17 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
             req[i]->cyclic = 0;
             req[i]->home = 0;
             req[i]->power = (i == 0 && others_on) ? req[i]->power : 0;
+        }
+        break;
+    case MOTORS_RESTART:
+        for (int i = 0; i < AXIS_COUNT; i++) {
+            req[i]->cyclic = 0;
+            req[i]->home = 0;
+            req[i]->power = st[i]->power_on && !st[i]->error;
+        }
+        if (++m->settle >= MOTORS_RESTART_CYCLES) {
+            m->phase = MOTORS_FIRST;
+            m->t_step = 0.0;
         }
         break;
     case MOTORS_FIRST:

@@ -16,7 +16,8 @@ typedef enum MotorsPhase {
     MOTORS_OTHERS,    /* axes 2-4: power, then home */
     MOTORS_CYCLIC,    /* cyclic set values on, from the actual positions */
     MOTORS_ON,
-    MOTORS_FAILED     /* a step failed: off until the next command */
+    MOTORS_FAILED,    /* a step failed: off until the next command */
+    MOTORS_RESTART    /* after a reset: cyclic off, unpowered axes off (new edges), then FIRST */
 } MotorsPhase;
 
 typedef struct Motors {
@@ -33,5 +34,10 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
                 double T);
 void motors_on(Motors *m);
 void motors_off(Motors *m);
+/* After MC_Reset: MOTORS_RESTART_CYCLES with the cyclic move off and the axes that lost
+ * power switched off (PLCopen wants new Enable edges), then the start sequence again (an
+ * axis still powered and homed passes its step at once). */
+#define MOTORS_RESTART_CYCLES 8
+void motors_restart(Motors *m);
 
 #endif

@@ -1,0 +1,293 @@
+/* main1_harness.h -- Main1 and ErrorHandling under the runtime, cycle by cycle on the
+ * emulated time base, for the tests of tests/main1/: the real axis layer (AxisConfig,
+ * Axis_00..Axis_03) in class #1 against four ideal drives (tests/motion/fake_drive.h: one bus
+ * cycle of delay each way, the position loop a first-order lag) that the test steps between
+ * class-#1 cycles as the bus would; fake model programs in classes #3 and #5 publishing
+ * NeWmoving.output and NewDynamic.output (torques the test sets, a divergence it injects);
+ * ParamCheck in class #8 with robot_param_validate plugged in; the client variables
+ * (Main1.command, Main1.param_request) declared and written as transactions, as the HMI /
+ * DDS will. Deterministic. Include after <cmocka.h>. */
+#ifndef MAIN1_HARNESS_H
+#define MAIN1_HARNESS_H
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "params/param_file.h"
+#include "plc_runtime/plc_app.h"
+#include "tasks/app_params.h"
+#include "tasks/axis_interface.h"
+#include "tasks/main/error_interface.h"
+#include "tasks/main/main1_interface.h"
+#include "tasks/model_interface.h"
+#include "tasks/motion/mc_axis.h"
+#include "tasks/motion/mc_drive_types.h"
+#include "tests/motion/fake_drive.h"
+#include "tests/plc_runtime/plc_test.h"
+
+#define H_T 0.0004             /* s: class #1 cycle = bus cycle */
+#define H_DRIVE_TAU 0.001      /* s: the ideal drives' closed position loop */
+
+static const char *const h_table =
+    "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+    "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling\n"
+    "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = FakeDM1\n"
+    "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = FakeDM2\n"
+    "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
+/* Without the dynamic models (a layout that has none). */
+static const char *const h_table_no_dm =
+    "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+    "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling\n"
+    "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
+
+typedef struct Harness {
+    PlcConfig cfg;
+    PlcRuntime *rt;
+    FakeDrive drv[AXIS_COUNT];
+    int pv_cmd[AXIS_COUNT], pv_bus[AXIS_COUNT], pv_state[AXIS_COUNT];
+    int pv_command, pv_reply, pv_status, pv_prq, pv_param, pv_errors, pv_estatus, pv_initial;
+    uint32_t counter, param_counter;
+    uint64_t cycle;
+    ModelOutput dm_out[2];     /* what the fake models publish */
+    ModelOutput *dm_pv[2];
+    int c3, c5, c8;            /* class indices of #3, #5, #8 in the table (-1: none) */
+} Harness;
+
+static Harness H;
+
+static int h_validate(const RobotParameter *P, char *why, size_t len)
+{
+    ParseError err;
+    char buf[PARSE_ERROR_TEXT_MAX];
+    if (robot_param_validate(P, &err) == 0)
+        return 0;
+    snprintf(why, len, "%s", parse_error_text(&err, buf, sizeof buf));
+    return -1;
+}
+
+static int h_fakebus_init(PlcContext *ctx, void *user)
+{
+    (void)user;
+    char name[PLC_PV_NAME_MAX];
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        snprintf(name, sizeof name, "gAxis0%d.command", i + 1);
+        H.pv_cmd[i] = plc_pv_declare_typed(ctx, name, &mc_drive_command_type, "", 0, NULL);
+        if (H.pv_cmd[i] < 0)
+            return -1;
+    }
+    return 0;
+}
+
+static int h_fakedm_init(PlcContext *ctx, void *user)
+{
+    int k = (int)(size_t)user;
+    void *w;
+    int h = plc_pv_declare_typed(ctx, k == 0 ? MODEL_PV_DM1 : MODEL_PV_DM2, &model_type_output,
+                                 "", 0, NULL);
+    if (h < 0 || plc_pv_edit(ctx, h, &model_type_output, &w) != 0)
+        return -1;
+    H.dm_pv[k] = w;
+    return 0;
+}
+
+/* Publishes what the test set, tagged with the newest setpoint seq it saw. */
+static void h_fakedm_cyclic(PlcContext *ctx, void *user)
+{
+    int k = (int)(size_t)user;
+    const void *v;
+    uint64_t seq = 0;
+    int32_t sel = 0;
+    if (plc_pv_view(ctx, plc_pv_find(ctx, MODEL_PV_SETPOINT), &model_type_setpoint, &v) == 0) {
+        seq = ((const ModelSetpoint *)v)->seq;
+        sel = ((const ModelSetpoint *)v)->model;
+    }
+    *H.dm_pv[k] = H.dm_out[k];
+    H.dm_pv[k]->seq = seq;
+    H.dm_pv[k]->active = sel == (k == 0 ? MODEL_SEL_DM1 : MODEL_SEL_DM2);
+}
+
+static int h_class_index(int class_no)
+{
+    return H.cfg.cls[class_no - 1].defined ? class_no - 1 : -1;
+}
+
+static void h_start(const char *table)
+{
+    static const PlcProgram fakebus = {"FakeBus", h_fakebus_init, NULL, NULL, NULL};
+    static const PlcProgram dm1 = {"FakeDM1", h_fakedm_init, h_fakedm_cyclic, NULL, (void *)0};
+    static const PlcProgram dm2 = {"FakeDM2", h_fakedm_init, h_fakedm_cyclic, NULL, (void *)1};
+    char err[PLC_ERR_MAX + 128], name[PLC_PV_NAME_MAX];
+    memset(&H, 0, sizeof H);
+    plc_registry_clear();
+    assert_int_equal(plc_app_register(), 0);
+    assert_int_equal(plc_register_program(&fakebus), 0);
+    assert_int_equal(plc_register_program(&dm1), 0);
+    assert_int_equal(plc_register_program(&dm2), 0);
+    app_params_set_validator(h_validate);
+    H.rt = plc_test_create(&H.cfg, table, 1, 0);
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        fake_drive_init(&H.drv[i], 0.0);   /* at home: every theta = 0 */
+        H.drv[i].tau = H_DRIVE_TAU;
+        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
+        H.pv_bus[i] = plc_client_declare(H.rt, name, &mc_drive_status_type, "", 0, &H.drv[i].out);
+        assert_true(H.pv_bus[i] >= 0);
+    }
+    H.pv_command = plc_client_declare(H.rt, MAIN1_COMMAND_PV, &main_command_type, "", 0, NULL);
+    H.pv_prq = plc_client_declare(H.rt, APP_PARAM_REQUEST_PV, &app_param_request_type, "", 0, NULL);
+    assert_true(H.pv_command >= 0 && H.pv_prq >= 0);
+    if (plc_runtime_init(H.rt, err, sizeof err) != 0)
+        fail_msg("init: %s", err);
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        snprintf(name, sizeof name, "Axis_0%d.state", i);
+        H.pv_state[i] = plc_client_find(H.rt, name);
+    }
+    H.pv_reply = plc_client_find(H.rt, MAIN1_REPLY_PV);
+    H.pv_status = plc_client_find(H.rt, MAIN1_STATUS_PV);
+    H.pv_param = plc_client_find(H.rt, MODEL_PV_PARAM);
+    H.pv_errors = plc_client_find(H.rt, ERROR_LIST_PV);
+    H.pv_estatus = plc_client_find(H.rt, ERROR_STATUS_PV);
+    H.pv_initial = plc_client_find(H.rt, MODEL_PV_INITIAL_REQUEST);
+    assert_true(H.pv_reply >= 0 && H.pv_status >= 0 && H.pv_param >= 0 && H.pv_errors >= 0 &&
+                H.pv_estatus >= 0 && H.pv_initial >= 0);
+    H.c3 = h_class_index(3);
+    H.c5 = h_class_index(5);
+    H.c8 = h_class_index(8);
+}
+
+static void h_finish(void)
+{
+    plc_runtime_exit(H.rt);
+    plc_runtime_destroy(H.rt);
+    plc_registry_clear();
+}
+
+static void h_run_class(int c, uint64_t cycle)
+{
+    plc_class_begin(H.rt, c, cycle, (int64_t)(H.cycle - 1) * 400000);
+    for (int s = 0; s < H.cfg.cls[c].nprograms; s++)
+        plc_class_run_program(H.rt, c, s);
+    plc_class_end(H.rt, c);
+}
+
+/* One bus cycle, then one class-#1 cycle; classes #3, #5 and #8 at their own rates (every
+ * 8, 156, 1250 class-#1 cycles), after class #1 as on the emulated timeline. */
+static void h_cycle(void)
+{
+    PlcTx tx;
+    assert_int_equal(plc_client_begin(H.rt, &tx), PLC_OK);
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        DriveCommand c;
+        DriveStatus s;
+        assert_int_equal(plc_client_read(H.rt, H.pv_cmd[i], &mc_drive_command_type, &c), 0);
+        fake_drive_step(&H.drv[i], &c, &s, H_T);
+        assert_int_equal(plc_client_tx_write(&tx, H.pv_bus[i], &mc_drive_status_type, &s), 0);
+    }
+    assert_int_equal(plc_client_commit(&tx), PLC_OK);
+    H.cycle++;
+    h_run_class(0, H.cycle);
+    if (H.c3 >= 0 && H.cycle % 8 == 1)
+        h_run_class(H.c3, H.cycle / 8 + 1);
+    if (H.c5 >= 0 && H.cycle % 156 == 1)
+        h_run_class(H.c5, H.cycle / 156 + 1);
+    if (H.c8 >= 0 && H.cycle % 1250 == 1)
+        h_run_class(H.c8, H.cycle / 1250 + 1);
+}
+
+static void h_cycles(int n)
+{
+    for (int k = 0; k < n; k++)
+        h_cycle();
+}
+
+static MainStatus h_status(void)
+{
+    MainStatus s;
+    assert_int_equal(plc_client_read(H.rt, H.pv_status, &main_status_type, &s), 0);
+    return s;
+}
+
+static MainReply h_reply(void)
+{
+    MainReply r;
+    assert_int_equal(plc_client_read(H.rt, H.pv_reply, &main_reply_type, &r), 0);
+    return r;
+}
+
+static AxisState h_axis(int i)
+{
+    AxisState s;
+    assert_int_equal(plc_client_read(H.rt, H.pv_state[i], &axis_state_type, &s), 0);
+    return s;
+}
+
+static ErrorList h_errors(void)
+{
+    ErrorList l;
+    assert_int_equal(plc_client_read(H.rt, H.pv_errors, &error_list_type, &l), 0);
+    return l;
+}
+
+static void h_write_command(const MainCommand *c)
+{
+    PlcTx tx;
+    assert_int_equal(plc_client_begin(H.rt, &tx), PLC_OK);
+    assert_int_equal(plc_client_tx_write(&tx, H.pv_command, &main_command_type, c), PLC_OK);
+    assert_int_equal(plc_client_commit(&tx), PLC_OK);
+}
+
+/* Writes c with a new counter (one transaction) and runs cycles until Main1 has answered
+ * it, at most max_cycles; the reply. */
+static MainReply h_send(MainCommand c, int max_cycles)
+{
+    c.counter = ++H.counter;
+    h_write_command(&c);
+    for (int k = 0; k < max_cycles; k++) {
+        h_cycle();
+        MainReply r = h_reply();
+        if (r.ack_counter == c.counter)
+            return r;
+    }
+    fail_msg("command %d (counter %u) not answered in %d cycles", c.code, c.counter, max_cycles);
+    return h_reply();
+}
+
+static MainReply h_code(int32_t code)
+{
+    return h_send((MainCommand){.code = code}, 10);
+}
+
+/* Runs until Main1's state is `state` (at most max_cycles); the cycles it took. */
+static int h_until_state(int state, int max_cycles)
+{
+    for (int k = 1; k <= max_cycles; k++) {
+        h_cycle();
+        if (h_status().state == state)
+            return k;
+    }
+    fail_msg("state %s not reached in %d cycles (in %s)", main_state_name(state), max_cycles,
+             main_state_name(h_status().state));
+    return -1;
+}
+
+/* Motors on (8.3 through the axis layer) and the feed-forward source. */
+static void h_motors_on(int32_t ff)
+{
+    MainReply r = h_code(CMD_MOTORS_ON);
+    assert_true(r.accepted);
+    for (int k = 0; k < 2500 && !h_status().motors_on; k++)   /* 1 s */
+        h_cycle();
+    MainStatus s = h_status();
+    if (!s.motors_on)
+        fail_msg("motors not on: %s", s.message);
+    r = h_send((MainCommand){.code = CMD_FF_SOURCE, .ff = ff, .switchspeed = 0.5}, 10);
+    if (!r.accepted)
+        fail_msg("ff source refused: %s", r.reason);
+}
+
+static MainReply h_move(double x, double y, double z, double acc)
+{
+    return h_send((MainCommand){.code = CMD_MOVE, .target = {x, y, z}, .acc = acc}, 10);
+}
+
+#endif

@@ -56,7 +56,7 @@ typedef struct Harness {
 
 static Harness H;
 
-static int h_validate(const RobotParameter *P, char *why, size_t len)
+static inline int h_validate(const RobotParameter *P, char *why, size_t len)
 {
     ParseError err;
     char buf[PARSE_ERROR_TEXT_MAX];
@@ -66,7 +66,7 @@ static int h_validate(const RobotParameter *P, char *why, size_t len)
     return -1;
 }
 
-static int h_fakebus_init(PlcContext *ctx, void *user)
+static inline int h_fakebus_init(PlcContext *ctx, void *user)
 {
     (void)user;
     char name[PLC_PV_NAME_MAX];
@@ -79,7 +79,7 @@ static int h_fakebus_init(PlcContext *ctx, void *user)
     return 0;
 }
 
-static int h_fakedm_init(PlcContext *ctx, void *user)
+static inline int h_fakedm_init(PlcContext *ctx, void *user)
 {
     int k = (int)(size_t)user;
     void *w;
@@ -92,7 +92,7 @@ static int h_fakedm_init(PlcContext *ctx, void *user)
 }
 
 /* Publishes what the test set, tagged with the newest setpoint seq it saw. */
-static void h_fakedm_cyclic(PlcContext *ctx, void *user)
+static inline void h_fakedm_cyclic(PlcContext *ctx, void *user)
 {
     int k = (int)(size_t)user;
     const void *v;
@@ -107,12 +107,12 @@ static void h_fakedm_cyclic(PlcContext *ctx, void *user)
     H.dm_pv[k]->active = sel == (k == 0 ? MODEL_SEL_DM1 : MODEL_SEL_DM2);
 }
 
-static int h_class_index(int class_no)
+static inline int h_class_index(int class_no)
 {
     return H.cfg.cls[class_no - 1].defined ? class_no - 1 : -1;
 }
 
-static void h_start(const char *table)
+static inline void h_start(const char *table)
 {
     static const PlcProgram fakebus = {"FakeBus", h_fakebus_init, NULL, NULL, NULL};
     static const PlcProgram dm1 = {"FakeDM1", h_fakedm_init, h_fakedm_cyclic, NULL, (void *)0};
@@ -155,14 +155,14 @@ static void h_start(const char *table)
     H.c8 = h_class_index(8);
 }
 
-static void h_finish(void)
+static inline void h_finish(void)
 {
     plc_runtime_exit(H.rt);
     plc_runtime_destroy(H.rt);
     plc_registry_clear();
 }
 
-static void h_run_class(int c, uint64_t cycle)
+static inline void h_run_class(int c, uint64_t cycle)
 {
     plc_class_begin(H.rt, c, cycle, (int64_t)(H.cycle - 1) * 400000);
     for (int s = 0; s < H.cfg.cls[c].nprograms; s++)
@@ -172,7 +172,7 @@ static void h_run_class(int c, uint64_t cycle)
 
 /* One bus cycle, then one class-#1 cycle; classes #3, #5 and #8 at their own rates (every
  * 8, 156, 1250 class-#1 cycles), after class #1 as on the emulated timeline. */
-static void h_cycle(void)
+static inline void h_cycle(void)
 {
     PlcTx tx;
     assert_int_equal(plc_client_begin(H.rt, &tx), PLC_OK);
@@ -194,41 +194,41 @@ static void h_cycle(void)
         h_run_class(H.c8, H.cycle / 1250 + 1);
 }
 
-static void h_cycles(int n)
+static inline void h_cycles(int n)
 {
     for (int k = 0; k < n; k++)
         h_cycle();
 }
 
-static MainStatus h_status(void)
+static inline MainStatus h_status(void)
 {
     MainStatus s;
     assert_int_equal(plc_client_read(H.rt, H.pv_status, &main_status_type, &s), 0);
     return s;
 }
 
-static MainReply h_reply(void)
+static inline MainReply h_reply(void)
 {
     MainReply r;
     assert_int_equal(plc_client_read(H.rt, H.pv_reply, &main_reply_type, &r), 0);
     return r;
 }
 
-static AxisState h_axis(int i)
+static inline AxisState h_axis(int i)
 {
     AxisState s;
     assert_int_equal(plc_client_read(H.rt, H.pv_state[i], &axis_state_type, &s), 0);
     return s;
 }
 
-static ErrorList h_errors(void)
+static inline ErrorList h_errors(void)
 {
     ErrorList l;
     assert_int_equal(plc_client_read(H.rt, H.pv_errors, &error_list_type, &l), 0);
     return l;
 }
 
-static void h_write_command(const MainCommand *c)
+static inline void h_write_command(const MainCommand *c)
 {
     PlcTx tx;
     assert_int_equal(plc_client_begin(H.rt, &tx), PLC_OK);
@@ -238,7 +238,7 @@ static void h_write_command(const MainCommand *c)
 
 /* Writes c with a new counter (one transaction) and runs cycles until Main1 has answered
  * it, at most max_cycles; the reply. */
-static MainReply h_send(MainCommand c, int max_cycles)
+static inline MainReply h_send(MainCommand c, int max_cycles)
 {
     c.counter = ++H.counter;
     h_write_command(&c);
@@ -252,13 +252,13 @@ static MainReply h_send(MainCommand c, int max_cycles)
     return h_reply();
 }
 
-static MainReply h_code(int32_t code)
+static inline MainReply h_code(int32_t code)
 {
     return h_send((MainCommand){.code = code}, 10);
 }
 
 /* Runs until Main1's state is `state` (at most max_cycles); the cycles it took. */
-static int h_until_state(int state, int max_cycles)
+static inline int h_until_state(int state, int max_cycles)
 {
     for (int k = 1; k <= max_cycles; k++) {
         h_cycle();
@@ -271,7 +271,7 @@ static int h_until_state(int state, int max_cycles)
 }
 
 /* Motors on (8.3 through the axis layer) and the feed-forward source. */
-static void h_motors_on(int32_t ff)
+static inline void h_motors_on(int32_t ff)
 {
     MainReply r = h_code(CMD_MOTORS_ON);
     assert_true(r.accepted);
@@ -285,7 +285,7 @@ static void h_motors_on(int32_t ff)
         fail_msg("ff source refused: %s", r.reason);
 }
 
-static MainReply h_move(double x, double y, double z, double acc)
+static inline MainReply h_move(double x, double y, double z, double acc)
 {
     return h_send((MainCommand){.code = CMD_MOVE, .target = {x, y, z}, .acc = acc}, 10);
 }

@@ -234,6 +234,8 @@ static const char *cmd_reset(Main1 *m)
 static const char *command(Main1 *m, const MainCommand *c, int *later)
 {
     *later = 0;
+    if (c->code <= CMD_NONE || c->code > CMD_MOTORS_OFF)
+        return "unknown command";
     switch (c->code) {
     case CMD_RESET:
         return cmd_reset(m);

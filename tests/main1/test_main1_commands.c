@@ -1,0 +1,202 @@
+/* test_main1_commands.c -- the command handshake of Main1 (every command answered exactly
+ * once, with a refusal reason; a refused command moves nothing) and the model choice of
+ * thesis 7.1/7.2: the table itself, then which source is in force in each state and speed
+ * under the runtime with fake model programs (main1_harness.h), the torque of a dynamic
+ * model aligned with the set position it was computed from (12.2), and a diverged model
+ * falling back to the exact model with a message. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "tasks/delay_align.h"
+#include "tasks/main/model_choice.h"
+#include "tests/main1/main1_harness.h"
+
+static void test_choice_table(void **state)
+{
+    (void)state;
+    const double sw = 0.5;
+    struct { int ff; MainState st; int home; double v; int ok; MainModel want; } rows[] = {
+        /* 7.1: none at home, model 2 at rest away from home, model 1 for a move */
+        {MODEL_FF_DM, STATE_WAIT, 1, 0.0, 1, MODEL_NONE},
+        {MODEL_FF_DM, STATE_WAIT, 0, 0.0, 1, MODEL_DM2},
+        {MODEL_FF_DM, STATE_CHECK_WORKSPACE, 1, 0.0, 1, MODEL_DM1},
+        {MODEL_FF_DM, STATE_MOVING, 0, 0.0, 1, MODEL_DM1},
+        {MODEL_FF_DM, STATE_STOPPING, 0, 0.0, 1, MODEL_DM1},
+        /* 7.2: the jog speed against switchspeed */
+        {MODEL_FF_DM, STATE_REF_CHANGE, 0, 0.6, 1, MODEL_DM1},
+        {MODEL_FF_DM, STATE_JOGGING, 0, 0.6, 1, MODEL_DM1},
+        {MODEL_FF_DM, STATE_JOGGING, 0, 0.5, 1, MODEL_DM2},
+        {MODEL_FF_DM, STATE_JOGGING, 0, 0.2, 1, MODEL_DM2},
+        /* a diverged or missing model: the exact model instead; none at home stays none */
+        {MODEL_FF_DM, STATE_MOVING, 0, 0.0, 0, MODEL_EXACT},
+        {MODEL_FF_DM, STATE_WAIT, 0, 0.0, 0, MODEL_EXACT},
+        {MODEL_FF_DM, STATE_WAIT, 1, 0.0, 0, MODEL_NONE},
+        /* the other sources regardless of state */
+        {MODEL_FF_EXACT, STATE_WAIT, 1, 0.0, 1, MODEL_EXACT},
+        {MODEL_FF_EXACT, STATE_MOVING, 0, 0.0, 1, MODEL_EXACT},
+        {MODEL_FF_PARAM, STATE_JOGGING, 0, 0.6, 1, MODEL_PARAM},
+        {MODEL_FF_NONE, STATE_MOVING, 0, 0.0, 1, MODEL_NONE},
+    };
+    for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
+        ModelChoiceIn in = {rows[k].ff, rows[k].st, rows[k].home, rows[k].v, sw, rows[k].ok};
+        if (model_choice(&in) != rows[k].want)
+            fail_msg("row %zu: got %d, want %d", k, model_choice(&in), rows[k].want);
+    }
+}
+
+/* Every new counter answered exactly once; a command written again with the same counter is
+ * not answered again; refusals carry their reason and move nothing. */
+static void test_handshake(void **state)
+{
+    (void)state;
+    h_start(h_table_no_dm);
+    h_cycles(5);
+    MainReply r = h_move(-0.1, -0.75, 0.3, 80.0);
+    assert_false(r.accepted);
+    assert_string_equal(r.reason, "motors off: MOTORS_ON first");
+    assert_int_equal(r.answered, 1);
+    r = h_code(99);
+    assert_false(r.accepted);
+    assert_string_equal(r.reason, "unknown command");
+    assert_int_equal(r.answered, 2);
+    r = h_send((MainCommand){.code = CMD_FF_SOURCE, .ff = 7}, 10);
+    assert_string_equal(r.reason, "ff source: must be 0 none, 1 param, 2 dm or 3 exact");
+    r = h_send((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_DM}, 10);
+    assert_string_equal(r.reason, "ff source: the dynamic models (NeWmoving, NewDynamic) do not run");
+    r = h_send((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_PARAM, .switchspeed = -1}, 10);
+    assert_string_equal(r.reason, "ff source: switchspeed must be finite and >= 0");
+    assert_int_equal(r.answered, 5);
+    /* the same counter again: nothing new */
+    MainCommand again = {.counter = H.counter, .code = CMD_MOTORS_ON};
+    h_write_command(&again);
+    h_cycles(20);
+    r = h_reply();
+    assert_int_equal(r.answered, 5);
+    assert_false(h_status().motors_on);
+    for (int i = 0; i < AXIS_COUNT; i++)
+        assert_true(H.drv[i].pos == 0.0 && !h_axis(i).power_on);
+    h_motors_on(MODEL_FF_PARAM);
+    assert_int_equal(h_reply().answered, 7);
+    assert_int_equal(h_status().ff, MODEL_FF_PARAM);
+    assert_int_equal(h_status().model, MODEL_PARAM);
+    h_finish();
+}
+
+static int32_t sp_model(void)
+{
+    ModelSetpoint sp;
+    assert_int_equal(plc_client_read(H.rt, plc_client_find(H.rt, MODEL_PV_SETPOINT),
+                                     &model_type_setpoint, &sp), 0);
+    return sp.model;
+}
+
+/* 7.1/7.2 under the runtime: the source in force (Main1.status.model) and the model asked
+ * to run (Main1.setpoint.model) in each state. */
+static void test_model_choice_in_states(void **state)
+{
+    (void)state;
+    h_start(h_table);
+    h_motors_on(MODEL_FF_DM);   /* switchspeed 0.5 m/s */
+    assert_int_equal(h_status().model, MODEL_NONE);   /* at home */
+    assert_int_equal(sp_model(), MODEL_SEL_NONE);
+    assert_true(h_move(-0.1, -0.75, 0.1, 80.0).accepted);
+    assert_int_equal(h_status().model, MODEL_DM1);    /* model 1 started for the move */
+    h_until_state(STATE_MOVING, 100);
+    assert_int_equal(h_status().model, MODEL_DM1);
+    assert_int_equal(sp_model(), MODEL_SEL_DM1);
+    h_until_state(STATE_WAIT, 10000);
+    assert_int_equal(h_status().model, MODEL_DM2);    /* at rest away from home */
+    assert_int_equal(sp_model(), MODEL_SEL_DM2);
+    assert_true(h_send((MainCommand){.code = CMD_JOG_LINE, .dir = {1, 0, 0}, .speed = 0.2,
+                                     .acc = 2.0}, 10).accepted);
+    h_cycles(10);
+    assert_int_equal(h_status().state, STATE_JOGGING);
+    assert_int_equal(h_status().model, MODEL_DM2);    /* 0.2 m/s <= switchspeed */
+    assert_true(h_send((MainCommand){.code = CMD_JOG_SPEED, .speed = 0.6, .acc = 4.0}, 10).accepted);
+    assert_int_equal(h_status().model, MODEL_DM1);    /* 0.6 m/s > switchspeed */
+    assert_true(h_code(CMD_STOP).accepted);
+    h_until_state(STATE_WAIT, 5000);
+    assert_int_equal(h_status().model, MODEL_DM2);
+    assert_true(h_send((MainCommand){.code = CMD_HOME, .acc = 50.0}, 10).accepted);
+    h_until_state(STATE_WAIT, 10000);
+    assert_true(h_status().at_home);
+    assert_int_equal(h_status().model, MODEL_NONE);   /* none at home */
+    h_finish();
+}
+
+/* 12.2: DynModel1's torque reaches the axes with the set position of the seq it was computed
+ * from: the set position handed to the axes lags Main1's newest by D = ceil(3.2/0.4) + 1
+ * class-#1 cycles (delay_align.h). */
+static void test_dm_torque_aligned(void **state)
+{
+    (void)state;
+    h_start(h_table);
+    h_motors_on(MODEL_FF_DM);
+    for (int k = 0; k < 2; k++) {
+        H.dm_out[k].valid = 1;
+        for (int i = 0; i < 4; i++)
+            H.dm_out[k].tau[i] = (k + 1) * (i + 1) * 0.5;   /* N m: below the 8 N m limit */
+    }
+    assert_true(h_move(-0.1, -0.75, 0.1, 80.0).accepted);
+    h_until_state(STATE_MOVING, 100);
+    const int D = 9;
+    assert_int_equal(delay_align_delay(3200000, 400000), D);
+    double theta[64][4];
+    for (int k = 0; k < 64; k++) {
+        h_cycle();
+        memcpy(theta[k], h_status().theta, sizeof theta[k]);
+        if (k >= D + 2) {
+            /* Axis_0i.state.s_set is what the axis handed to its drive this cycle */
+            for (int i = 0; i < 3; i++)
+                assert_true(fabs(h_axis(i).s_set - 22.0 * theta[k - D][i]) < 1e-12);
+        }
+    }
+    MainStatus s = h_status();
+    for (int i = 0; i < 4; i++)
+        assert_true(s.torque_ff[i] == (i + 1) * 0.5);   /* DynModel1's torque, as published */
+    h_finish();
+}
+
+/* DynModel1 diverges during a move: the exact model takes over at once, the error list says
+ * so, the move goes on (no stop). */
+static void test_divergence_fallback(void **state)
+{
+    (void)state;
+    h_start(h_table);
+    h_motors_on(MODEL_FF_DM);
+    H.dm_out[0].valid = 1;
+    assert_true(h_move(-0.1, -0.75, 0.1, 80.0).accepted);
+    h_until_state(STATE_MOVING, 100);
+    h_cycles(20);
+    assert_int_equal(h_status().model, MODEL_DM1);
+    H.dm_out[0].diverged = 1;
+    H.dm_out[0].valid = 0;
+    h_cycles(10);   /* class #3 publishes within 8 cycles */
+    MainStatus s = h_status();
+    assert_int_equal(s.model, MODEL_EXACT);
+    assert_int_equal(s.state, STATE_MOVING);
+    ErrorList l = h_errors();
+    assert_true(l.count >= 1);
+    assert_string_equal(l.entry[0].source, "NeWmoving");
+    assert_int_equal(l.entry[0].code, ERR_CODE_DIVERGED);
+    assert_false(l.entry[0].stops);
+    h_until_state(STATE_WAIT, 10000);
+    assert_false(h_status().error);
+    h_finish();
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_choice_table),
+        cmocka_unit_test(test_handshake),
+        cmocka_unit_test(test_model_choice_in_states),
+        cmocka_unit_test(test_dm_torque_aligned),
+        cmocka_unit_test(test_divergence_fallback),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -24,6 +24,7 @@
 #include "tasks/motion/mc_axis.h"
 #include "tasks/motion/mc_drive_types.h"
 #include "tests/motion/fake_drive.h"
+#include "plc_runtime/plc_retain.h"
 #include "tests/plc_runtime/plc_test.h"
 
 #define H_T 0.0004             /* s: class #1 cycle = bus cycle */
@@ -62,7 +63,10 @@ static inline int h_validate(const RobotParameter *P, char *why, size_t len)
     char buf[PARSE_ERROR_TEXT_MAX];
     if (robot_param_validate(P, &err) == 0)
         return 0;
-    snprintf(why, len, "%s", parse_error_text(&err, buf, sizeof buf));
+    if (err.key[0])   /* "section.key: reason", the field named */
+        snprintf(why, len, "%s.%s: %s", err.section, err.key, err.reason);
+    else
+        snprintf(why, len, "%s", parse_error_text(&err, buf, sizeof buf));
     return -1;
 }
 
@@ -112,7 +116,8 @@ static inline int h_class_index(int class_no)
     return H.cfg.cls[class_no - 1].defined ? class_no - 1 : -1;
 }
 
-static inline void h_start(const char *table)
+/* retain: a RETAIN file to restore (warm) before the first cycle, or NULL. */
+static inline void h_start_retain(const char *table, const char *retain)
 {
     static const PlcProgram fakebus = {"FakeBus", h_fakebus_init, NULL, NULL, NULL};
     static const PlcProgram dm1 = {"FakeDM1", h_fakedm_init, h_fakedm_cyclic, NULL, (void *)0};
@@ -136,6 +141,8 @@ static inline void h_start(const char *table)
     H.pv_command = plc_client_declare(H.rt, MAIN1_COMMAND_PV, &main_command_type, "", 0, NULL);
     H.pv_prq = plc_client_declare(H.rt, APP_PARAM_REQUEST_PV, &app_param_request_type, "", 0, NULL);
     assert_true(H.pv_command >= 0 && H.pv_prq >= 0);
+    if (retain)
+        assert_int_equal(plc_runtime_set_retain(H.rt, retain, 0, 0), 0);
     if (plc_runtime_init(H.rt, err, sizeof err) != 0)
         fail_msg("init: %s", err);
     for (int i = 0; i < AXIS_COUNT; i++) {
@@ -153,6 +160,11 @@ static inline void h_start(const char *table)
     H.c3 = h_class_index(3);
     H.c5 = h_class_index(5);
     H.c8 = h_class_index(8);
+}
+
+static inline void h_start(const char *table)
+{
+    h_start_retain(table, NULL);
 }
 
 static inline void h_finish(void)

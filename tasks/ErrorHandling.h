@@ -6,7 +6,7 @@
 
 #include "plc_runtime/plc_api.h"
 
-#define ERROR_LAG_LIMIT_MOTOR 1.0   /* rad, motor side: 1/22 rad arm (~16 mm at the plate) */
+#define ERROR_LAG_LIMIT_MOTOR 0.5   /* rad, motor side: half the drive's lag_limit (acopos.params, 1 rad): a controlled stop before the drive faults */
 
 extern const PlcProgram error_handling_program;   /* "ErrorHandling" */
 

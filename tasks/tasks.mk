@@ -39,3 +39,12 @@ $(AXIS_BENCH): tests/motion/bench_axis.c $(AXIS_BENCH_LIBS) | $(SETUP_DEB)
 bench-axis: $(AXIS_BENCH)
 	./tests/motion/bench_axis.sh $(AXIS_BENCH)
 BENCH_TARGETS += bench-axis
+
+# Main1's closed-loop test against the twin (tests/main1/test_main1_twin.c) links the twin
+# too (its libraries named by file: twin.mk is read after this fragment).
+MAIN1_TWIN_TEST := $(BUILD)/tests/main1/test_main1_twin
+$(MAIN1_TWIN_TEST): tests/main1/test_main1_twin.c $(TASKS_LIB) $(BUILD)/lib/libtwin.a \
+                    $(BUILD)/lib/libtwin_drive.a $(BUILD)/lib/libtwin_plant.a | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TEST_SUPPORT_LIB) $(TASKS_LIB) \
+	    $(TWIN_TEST_LIBS) $(TEST_LDLIBS) $(TWIN_TEST_LDLIBS)

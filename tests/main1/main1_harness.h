@@ -25,6 +25,8 @@
 #include "tasks/motion/mc_drive_types.h"
 #include "tests/motion/fake_drive.h"
 #include "plc_runtime/plc_retain.h"
+#include "plc_runtime/plc_iodriver.h"
+#include "plc_runtime/twin/twin.h"
 #include "tests/plc_runtime/plc_test.h"
 
 #define H_T 0.0004             /* s: class #1 cycle = bus cycle */
@@ -53,6 +55,7 @@ typedef struct Harness {
     ModelOutput dm_out[2];     /* what the fake models publish */
     ModelOutput *dm_pv[2];
     int c3, c5, c8;            /* class indices of #3, #5, #8 in the table (-1: none) */
+    int twin;                  /* the table has [io] driver = twin: the twin is the bus */
 } Harness;
 
 static Harness H;
@@ -124,14 +127,18 @@ static inline void h_start_retain(const char *table, const char *retain)
     static const PlcProgram dm2 = {"FakeDM2", h_fakedm_init, h_fakedm_cyclic, NULL, (void *)1};
     char err[PLC_ERR_MAX + 128], name[PLC_PV_NAME_MAX];
     memset(&H, 0, sizeof H);
+    H.twin = strstr(table, "driver = twin") != NULL;
     plc_registry_clear();
+    plc_io_registry_clear();
+    if (H.twin)
+        assert_int_equal(twin_register(), PLC_OK);
     assert_int_equal(plc_app_register(), 0);
     assert_int_equal(plc_register_program(&fakebus), 0);
     assert_int_equal(plc_register_program(&dm1), 0);
     assert_int_equal(plc_register_program(&dm2), 0);
     app_params_set_validator(h_validate);
     H.rt = plc_test_create(&H.cfg, table, 1, 0);
-    for (int i = 0; i < AXIS_COUNT; i++) {
+    for (int i = 0; i < AXIS_COUNT && !H.twin; i++) {
         fake_drive_init(&H.drv[i], 0.0);   /* at home: every theta = 0 */
         H.drv[i].tau = H_DRIVE_TAU;
         snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
@@ -186,6 +193,12 @@ static inline void h_run_class(int c, uint64_t cycle)
  * 8, 156, 1250 class-#1 cycles), after class #1 as on the emulated timeline. */
 static inline void h_cycle(void)
 {
+    if (H.twin) {   /* the emulated timeline's order: the bus cycle, then class #1 */
+        plc_io_bus_cycle(H.rt, (int64_t)H.cycle * 400000);
+        H.cycle++;
+        h_run_class(0, H.cycle);
+        return;
+    }
     PlcTx tx;
     assert_int_equal(plc_client_begin(H.rt, &tx), PLC_OK);
     for (int i = 0; i < AXIS_COUNT; i++) {

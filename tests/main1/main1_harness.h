@@ -26,7 +26,6 @@
 #include "tests/motion/fake_drive.h"
 #include "plc_runtime/plc_retain.h"
 #include "plc_runtime/plc_iodriver.h"
-#include "plc_runtime/twin/twin.h"
 #include "tests/plc_runtime/plc_test.h"
 
 #define H_T 0.0004             /* s: class #1 cycle = bus cycle */
@@ -59,6 +58,9 @@ typedef struct Harness {
 } Harness;
 
 static Harness H;
+/* The I/O driver registration of a table with [io] (twin_register in test_main1_twin.c,
+ * which links the twin), NULL for the fake drives. */
+static int (*h_register_io)(void);
 
 static inline int h_validate(const RobotParameter *P, char *why, size_t len)
 {
@@ -130,8 +132,10 @@ static inline void h_start_retain(const char *table, const char *retain)
     H.twin = strstr(table, "driver = twin") != NULL;
     plc_registry_clear();
     plc_io_registry_clear();
-    if (H.twin)
-        assert_int_equal(twin_register(), PLC_OK);
+    if (H.twin) {
+        assert_non_null(h_register_io);
+        assert_int_equal(h_register_io(), PLC_OK);
+    }
     assert_int_equal(plc_app_register(), 0);
     assert_int_equal(plc_register_program(&fakebus), 0);
     assert_int_equal(plc_register_program(&dm1), 0);

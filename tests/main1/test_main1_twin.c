@@ -10,6 +10,7 @@
 
 #include <cmocka.h>
 
+#include "plc_runtime/twin/twin.h"
 #include "tests/main1/main1_harness.h"
 
 static const char *const twin_table =
@@ -28,6 +29,7 @@ static MoveFigures run_move(int32_t ff)
     static const double target[3] = {-0.1, -0.75, 0.3};
     MoveFigures f;
     memset(&f, 0, sizeof f);
+    h_register_io = twin_register;
     h_start(twin_table);
     h_motors_on(ff);
     h_cycles(250);   /* 0.1 s at rest: the drives settle under gravity */

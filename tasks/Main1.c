@@ -460,7 +460,10 @@ static void publish_status(Main1 *m)
     st->phi_done = c->phi_done;
     st->switchspeed = m->switchspeed;
     const char *msg = c->message[0] ? c->message : m->motors.message;
-    snprintf(st->message, sizeof st->message, "%s", msg);
+    size_t n = 0;   /* both are STRING[79] like the status: a plain bounded copy each cycle */
+    for (; msg[n] && n + 1 < sizeof st->message; n++)
+        st->message[n] = msg[n];
+    st->message[n] = '\0';
 }
 
 static void main1_cyclic(PlcContext *ctx, void *user)

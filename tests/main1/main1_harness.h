@@ -61,6 +61,8 @@ static Harness H;
 /* The I/O driver registration of a table with [io] (twin_register in test_main1_twin.c,
  * which links the twin), NULL for the fake drives. */
 static int (*h_register_io)(void);
+/* One more program a test's table names (registered by h_start), or NULL. */
+static const PlcProgram *h_extra;
 
 static inline int h_validate(const RobotParameter *P, char *why, size_t len)
 {
@@ -140,6 +142,8 @@ static inline void h_start_retain(const char *table, const char *retain)
     assert_int_equal(plc_register_program(&fakebus), 0);
     assert_int_equal(plc_register_program(&dm1), 0);
     assert_int_equal(plc_register_program(&dm2), 0);
+    if (h_extra)
+        assert_int_equal(plc_register_program(h_extra), 0);
     app_params_set_validator(h_validate);
     H.rt = plc_test_create(&H.cfg, table, 1, 0);
     for (int i = 0; i < AXIS_COUNT && !H.twin; i++) {

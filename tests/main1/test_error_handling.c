@@ -134,12 +134,55 @@ static void test_safe_stop_after_violation(void **state)
     h_finish();
 }
 
+/* A program's plc_fail: an ERROR stops the axes and is listed with the program's name and
+ * status; a WARNING (Main1's workspace refusal) is listed and stops nothing. */
+static int raise_now;
+static void raiser_cyclic(PlcContext *ctx, void *user)
+{
+    (void)user;
+    if (raise_now) {
+        plc_fail(ctx, raise_now == 1 ? PLC_FAIL_ERROR : PLC_FAIL_WARNING, 42, "raiser: test %d",
+                 raise_now);
+        raise_now = 0;
+    }
+}
+
+static void test_failure_raised(void **state)
+{
+    (void)state;
+    static const char *const table =
+        "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+        "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Raiser, "
+        "ErrorHandling\n";
+    static const PlcProgram raiser = {"Raiser", NULL, raiser_cyclic, NULL, NULL};
+    h_extra = &raiser;
+    h_start(table);
+    h_extra = NULL;
+    h_motors_on(MODEL_FF_EXACT);
+    raise_now = 2;
+    h_cycles(3);
+    ErrorList l = h_errors();
+    assert_string_equal(l.entry[0].source, "Raiser");
+    assert_int_equal(l.entry[0].code, 42);
+    assert_false(l.entry[0].stops);
+    assert_int_equal(h_status().state, STATE_WAIT);
+    raise_now = 1;
+    h_cycles(3);
+    l = h_errors();
+    assert_string_equal(l.entry[0].text, "raiser: test 1");
+    assert_true(l.entry[0].stops);
+    assert_int_equal(h_status().state, STATE_ERROR);
+    check_recovery();
+    h_finish();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_axis_error_stops_all),
         cmocka_unit_test(test_lag_error_over_limit),
         cmocka_unit_test(test_safe_stop_after_violation),
+        cmocka_unit_test(test_failure_raised),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,11 +5,13 @@
 #include "tasks/Axis.h"
 #include "tasks/AxisConfig.h"
 #include "tasks/model_programs.h"
+#include "tasks/Main1.h"
+#include "tasks/ErrorHandling.h"
+#include "tasks/app_params.h"
 
-/* Registered: the axis layer (AxisConfig, Axis_00..Axis_03) and the model programs
- * (Jacobian1, Initial, NeWmoving, NewDynamic). Main1 and ErrorHandling come with the rest of
- * issue 9; until then `plc run` names them as not registered and exits 1 (or runs them
- * empty with --stub-missing). */
+/* Registered: every program of tasks/tasks.cfg — the axis layer (AxisConfig, Axis_00..Axis_03),
+ * Main1 and ErrorHandling, the model programs (Jacobian1, Initial, NeWmoving, NewDynamic) —
+ * and ParamCheck (the parameter set's validation, class #8, for tables that schedule it). */
 int plc_app_register(void)
 {
     int rc = plc_register_program(&axis_config_program);
@@ -17,5 +19,11 @@ int plc_app_register(void)
         rc = plc_register_program(&axis_programs[i]);
     if (rc == PLC_OK && model_programs_register() != PLC_OK)
         rc = PLC_ERR_DUPLICATE;
+    if (rc == PLC_OK)   /* Main1, ErrorHandling (class #1), ParamCheck (class #8) */
+        rc = plc_register_program(&main1_program);
+    if (rc == PLC_OK)
+        rc = plc_register_program(&error_handling_program);
+    if (rc == PLC_OK)
+        rc = plc_register_program(&param_check_program);
     return rc;
 }

@@ -1,5 +1,6 @@
 /* test_plc_cli.c -- the plc executable as an engineer uses it: the application's table
- * (tasks/tasks.cfg) is found without --config and names its missing programs, bad options and files exit 1 with a message, emulated runs write the
+ * (tasks/tasks.cfg) is found without --config and runs the application on the twin, bad options
+ * and files exit 1 with a message, emulated runs write the
  * profile and trace, an injected fault makes the run exit 2, SIGTERM stops cleanly. */
 #define _GNU_SOURCE
 #include <setjmp.h>
@@ -68,24 +69,25 @@ static void write_file(const char *path, const char *text)
     fclose(f);
 }
 
-static void test_default_table_names_missing_programs(void **state)
+static void test_default_table_runs_the_application(void **state)
 {
     (void)state;
     /* Without --config: the application's table, at the source-tree path the build gave
      * (run from elsewhere, so a path relative to the working directory would not do). */
     char cmd[700], abs[PATH_MAX];
     assert_non_null(realpath(plc, abs));
-    assert_true(snprintf(cmd, sizeof cmd, "cd /tmp && %s run --cycles 10 2>&1", abs) <
+    assert_true(snprintf(cmd, sizeof cmd,
+                         "cd /tmp && %s run --emulate x20cp1486 --cycles 10 2>&1", abs) <
                 (int)sizeof cmd);
     FILE *p = popen(cmd, "r");
     assert_non_null(p);
     out[fread(out, 1, sizeof out - 1, p)] = '\0';
     int st = pclose(p);
-    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 1);
-    /* The axis layer (AxisConfig, Axis_00..Axis_03) and the model programs (Jacobian1,
-     * Initial, NeWmoving, NewDynamic) are registered; Main1 and ErrorHandling are not yet. */
-    expect_out("/tasks/tasks.cfg names programs that are not registered: Main1, "
-               "ErrorHandling.");
+    /* Every program of the table is registered and its [io] driver is the twin: the whole
+     * application runs (10 class-#1 cycles = 10 bus cycles of the twin). */
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    expect_out("/tasks/tasks.cfg; cost model");
+    expect_out("I/O driver twin: 10 bus cycles");
     /* `plc config`: the table in force, as the file format, naming its file. */
     assert_int_equal(run("config"), 0);
     expect_out("/tasks/tasks.cfg)\n[system]\n");
@@ -303,19 +305,16 @@ static void test_make_install(void **state)
     assert_string_equal(out, shipped);
     expect_out("cycle = 62.4 ms");
     assert_int_equal(access("/tmp/plc_inst/share/doc/plc/examples/load.cfg", R_OK), 0);
-    /* The installed default is the Figure 8.1 table: valid, waiting for the application. */
-    assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg --stub-missing"), 0);
-    assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg"), 1);
-    expect_out("unknown program 'Main1' in class 1");
+    /* The installed default is the Figure 8.1 table, every program of it registered. */
+    assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg"), 0);
     /* The installed plc reads the installed table without --config, not the source tree's. */
     char saved[512];
     memcpy(saved, plc, sizeof saved);
     snprintf(plc, sizeof plc, "/tmp/plc_inst/bin/plc");
-    int rc = run("run");
-    expect_out("plc: the default task table /tmp/plc_inst/etc/plc/plc.cfg names programs that "
-               "are not registered: Main1,");
+    int rc = run("run --emulate x20cp1486 --cycles 10");
     memcpy(plc, saved, sizeof saved);
-    assert_int_equal(rc, 1);
+    assert_int_equal(rc, 0);
+    expect_out("config /tmp/plc_inst/etc/plc/plc.cfg; cost model");
     /* A second install keeps the table the user edited. */
     write_file("/tmp/plc_inst/etc/plc/plc.cfg", "# edited\n");
     snprintf(cmd, sizeof cmd, "make -s BUILD=%s plc-install PREFIX=/tmp/plc_inst > /dev/null 2>&1",
@@ -406,7 +405,7 @@ static void test_closed_stdout_pipe(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_default_table_names_missing_programs),
+        cmocka_unit_test(test_default_table_runs_the_application),
         cmocka_unit_test(test_bad_options_and_files),
         cmocka_unit_test(test_emulated_run_profile_and_trace),
         cmocka_unit_test(test_fault_makes_exit_status_2),

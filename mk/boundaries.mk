@@ -7,14 +7,15 @@
 #    (the motion library): $(TASKS_INCLUDE_ROOT), symlinks staged under $(BUILD), and no
 #    -I. (a program that includes anything else does not compile). tasks/motion/*.c too.
 TASKS_INCLUDE_ROOT := $(BUILD)/include/tasks
-TASKS_API_HEADERS := $(wildcard plc_runtime/plc_api.h plc_runtime/plc_types.h plc_runtime/plc_app.h)
+TASKS_API_HEADERS := $(wildcard plc_runtime/plc_api.h plc_runtime/plc_types.h plc_runtime/plc_app.h \
+                                 params/param_validate.h)
 TASKS_INCLUDE_STAMP := $(TASKS_INCLUDE_ROOT)/.stamp
 TASKS_DEFINES ?= -D_POSIX_C_SOURCE=200809L
 TASKS_CPPFLAGS = $(TASKS_DEFINES) -I$(TASKS_INCLUDE_ROOT)
 
 $(TASKS_INCLUDE_STAMP): $(TASKS_API_HEADERS) mk/boundaries.mk
 	rm -rf $(TASKS_INCLUDE_ROOT)
-	mkdir -p $(TASKS_INCLUDE_ROOT)/plc_runtime
+	mkdir -p $(TASKS_INCLUDE_ROOT)/plc_runtime $(TASKS_INCLUDE_ROOT)/params
 	for h in $(TASKS_API_HEADERS); do ln -s "$(CURDIR)/$$h" $(TASKS_INCLUDE_ROOT)/$$h; done
 	ln -s "$(CURDIR)/robot" $(TASKS_INCLUDE_ROOT)/robot
 	ln -s "$(CURDIR)/generated" $(TASKS_INCLUDE_ROOT)/generated

@@ -1,11 +1,12 @@
 /* param_file.h -- the human-editable parameter file (INI: sections geometry, masses,
- * inertias, drives, friction, limits, workspace), read and written atomically, and the
- * validator every parameter set passes before it is put in force. */
+ * inertias, drives, friction, limits, workspace), read and written atomically; every set it
+ * reads passes the validator (params/param_validate.h) before it is put in force. */
 #ifndef PARAM_FILE_H
 #define PARAM_FILE_H
 
 #include "common/parse_error.h"
 #include "robot/robot_param.h"
+#include "params/param_validate.h"
 
 /* Errors are ParseError (common/parse_error.h): file and line, section and key (the
  * field "section.key" when one is at fault), a code and the reason; the caller makes the
@@ -26,12 +27,5 @@ int robot_param_load_sections(const char *path, RobotParameter *param,
  * temporary file that is renamed over PATH, so PATH is never left half-written.
  * Returns 0 or -1 with *err (code PARSE_ERR_IO). */
 int robot_param_save(const char *path, const RobotParameter *param, ParseError *err);
-
-/* Checks the whole set: finite values, signs by field kind, a home pose that has a
- * solution, the workspace fully reachable within the arm limits, the 4th-axis shaft
- * length range covering the workspace. Returns 0 or -1 with *err naming the field
- * (section, key; line 0, no file): PARSE_ERR_VALUE for one field's value, PARSE_ERR_INVALID
- * for fields that do not fit together. */
-int robot_param_validate(const RobotParameter *param, ParseError *err);
 
 #endif

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "robot/kinematics.h"
-#include "params/param_file.h"
+#include "params/param_validate.h"
 #include "params/param_ranges.h"
 
 #define PV_PI 3.14159265358979323846

@@ -1,6 +1,7 @@
 /* app_params.c -- the parameter set's check (ParamCheck, class #8) and apply (Main1, class
  * #1); app_params.h. */
 #include "tasks/app_params.h"
+#include "params/param_validate.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -46,11 +47,24 @@ AppParamResult app_params_apply(const AppParamRequest *rq, const AppParamVerdict
     return APP_PARAM_APPLIED;
 }
 
-static AppParamValidator validator;
+/* robot_param_validate with its error as one line naming the field. */
+static int validate_default(const RobotParameter *P, char *why, size_t len)
+{
+    ParseError err;
+    if (robot_param_validate(P, &err) == 0)
+        return 0;
+    if (err.key[0])
+        snprintf(why, len, "%s.%s: %s", err.section, err.key, err.reason);
+    else
+        snprintf(why, len, "%s", err.reason);
+    return -1;
+}
+
+static AppParamValidator validator = validate_default;
 
 void app_params_set_validator(AppParamValidator fn)
 {
-    validator = fn;
+    validator = fn ? fn : validate_default;
 }
 
 /* --- ParamCheck: class #8 ---------------------------------------------------------- */
@@ -87,8 +101,8 @@ static void check_cyclic(PlcContext *ctx, void *user)
     const AppParamRequest *rq = v;
     if (rq->counter == c->verdict->counter)
         return;
-    char why[APP_PARAM_TEXT_MAX] = "no validator linked (app_params_set_validator)";
-    c->verdict->ok = validator && validator(&rq->P, why, sizeof why) == 0;
+    char why[APP_PARAM_TEXT_MAX] = "";
+    c->verdict->ok = validator(&rq->P, why, sizeof why) == 0;
     memcpy(c->verdict->reason, c->verdict->ok ? "" : why, c->verdict->ok ? 1 : sizeof why);
     c->verdict->reason[sizeof c->verdict->reason - 1] = '\0';
     c->verdict->counter = rq->counter;

@@ -32,10 +32,9 @@ typedef struct AppParamVerdict {
 
 extern const PlcType app_param_request_type, app_param_verdict_type;
 
-/* The validator ParamCheck runs: robot_param_validate (params/) wrapped by whoever composes
- * the application with its clients (tests, the HMI / DDS bridge), since tasks/ compiles
- * against the PLC API, robot/, generated/ and common/ only. 0 accepts; else why names the
- * field. Without one ParamCheck refuses every set. Set before the runtime starts. */
+/* The validator ParamCheck runs: by default robot_param_validate (params/param_validate.h),
+ * why = "section.key: reason"; a test may put another in (set before the runtime starts,
+ * NULL restores the default). 0 accepts; else why names the field. */
 typedef int (*AppParamValidator)(const RobotParameter *P, char *why, size_t len);
 void app_params_set_validator(AppParamValidator fn);
 extern const PlcProgram param_check_program;   /* "ParamCheck" */

@@ -10,11 +10,12 @@ TASKS_OBJ := $(TASKS_SRC:%.c=$(BUILD)/obj/%.o)
 TASKS_LIB := $(BUILD)/lib/libtasks.a
 LIBS += $(TASKS_LIB)
 PLC_APP_OBJS += $(TASKS_OBJ)
-# Link needs: the programs call the PLC API (libplc.a, linked after), robot/ and the
-# generated code (AxisConfig reads robot_param_default), and libm.
+# Link needs: the programs call the PLC API (libplc.a, linked after), the validator
+# (params/: ParamCheck), robot/ and the generated code (AxisConfig reads
+# robot_param_default), and libm.
 TASKS_LDLIBS = -lm
-PLC_APP_LIBS += $(ROBOT_LIB) $(GENERATED_LIB)
-PLC_APP_LDLIBS += $(TASKS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS)
+PLC_APP_LIBS += $(PARAMS_LIB) $(ROBOT_LIB) $(GENERATED_LIB)
+PLC_APP_LDLIBS += $(TASKS_LDLIBS) $(PARAMS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS)
 
 $(TASKS_LIB): $(TASKS_OBJ)
 	@mkdir -p $(@D)
@@ -30,11 +31,11 @@ PLC_DEFAULT_CONFIG := $(CURDIR)/$(PLC_APP_CONFIG)
 # under the runtime against fake drives; callgrind). The libraries by path: their
 # fragments are read after this one.
 AXIS_BENCH := $(BUILD)/bench/bench_axis
-AXIS_BENCH_LIBS = $(TASKS_LIB) $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a $(BUILD)/lib/libplc.a
+AXIS_BENCH_LIBS = $(TASKS_LIB) $(PARAMS_LIB) $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a $(BUILD)/lib/libplc.a
 $(AXIS_BENCH): tests/motion/bench_axis.c $(AXIS_BENCH_LIBS) | $(SETUP_DEB)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(AXIS_BENCH_LIBS) \
-	    $(TASKS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS) $(PLC_LDLIBS)
+	    $(TASKS_LDLIBS) $(PARAMS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS) $(PLC_LDLIBS)
 .PHONY: bench-axis
 bench-axis: $(AXIS_BENCH)
 	./tests/motion/bench_axis.sh $(AXIS_BENCH)

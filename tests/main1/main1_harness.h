@@ -64,19 +64,6 @@ static int (*h_register_io)(void);
 /* One more program a test's table names (registered by h_start), or NULL. */
 static const PlcProgram *h_extra;
 
-static inline int h_validate(const RobotParameter *P, char *why, size_t len)
-{
-    ParseError err;
-    char buf[PARSE_ERROR_TEXT_MAX];
-    if (robot_param_validate(P, &err) == 0)
-        return 0;
-    if (err.key[0])   /* "section.key: reason", the field named */
-        snprintf(why, len, "%s.%s: %s", err.section, err.key, err.reason);
-    else
-        snprintf(why, len, "%s", parse_error_text(&err, buf, sizeof buf));
-    return -1;
-}
-
 static inline int h_fakebus_init(PlcContext *ctx, void *user)
 {
     (void)user;
@@ -144,7 +131,7 @@ static inline void h_start_retain(const char *table, const char *retain)
     assert_int_equal(plc_register_program(&dm2), 0);
     if (h_extra)
         assert_int_equal(plc_register_program(h_extra), 0);
-    app_params_set_validator(h_validate);
+    app_params_set_validator(NULL); /* the application's own: robot_param_validate */
     H.rt = plc_test_create(&H.cfg, table, 1, 0);
     for (int i = 0; i < AXIS_COUNT && !H.twin; i++) {
         fake_drive_init(&H.drv[i], 0.0);   /* at home: every theta = 0 */

@@ -27,10 +27,10 @@ def word(name):
 
 def test_table_lists_figure_8_1_programs():
     # Thesis Figure 8.1: eight programs in class #1 (plus Axis_03, the 4th axis of issue 8),
-    # one each in #3 and #5.
+    # one each in #3 and #5; ParamCheck (the parameter set's validation) in #8.
     assert app_programs() == ["AxisConfig", "Main1", "Axis_00", "Axis_01", "Axis_02",
                               "Axis_03", "Jacobian1", "Initial", "ErrorHandling", "NeWmoving",
-                              "NewDynamic"]
+                              "NewDynamic", "ParamCheck"]
 
 
 def test_runtime_sources_name_no_application_program():

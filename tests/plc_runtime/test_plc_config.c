@@ -52,7 +52,11 @@ static void test_app_table_is_figure_8_1(void **state)
     assert_string_equal(cfg.program[cfg.cls[2].program[0]].name, "NeWmoving");
     assert_int_equal(cfg.cls[4].nprograms, 1);
     assert_string_equal(cfg.program[cfg.cls[4].program[0]].name, "NewDynamic");
-    for (int c = 0; c < 8; c++)
+    /* Class #8 (500 ms, the lowest): ParamCheck, the parameter set's validation (~7 ms,
+     * not real-time work; this project's addition). */
+    assert_int_equal(cfg.cls[7].nprograms, 1);
+    assert_string_equal(cfg.program[cfg.cls[7].program[0]].name, "ParamCheck");
+    for (int c = 0; c < 7; c++)
         if (c != 0 && c != 2 && c != 4)
             assert_int_equal(cfg.cls[c].nprograms, 0);
     /* Real-time defaults of the issue: class #1 highest, PLC on CPU 1, the rest on CPU 0. */

@@ -46,6 +46,7 @@ include plc_runtime/twin/drive.mk
 include plc_runtime/twin/plant.mk
 include plc_runtime/twin/twin.mk
 include plc_runtime/twin/experiments/experiments.mk
+include plc_runtime/twin/demo/demo.mk
 include tests/support/support.mk
 include cli/cli.mk
 include codegen/codegen.mk

@@ -64,6 +64,7 @@ static void usage(FILE *f)
           "                           real-time readiness of this machine (exit 0 ready, 3 not)\n"
           "       plc drivers         list the registered I/O drivers ([io] driver = NAME)\n"
           "       plc experiment NAME [--plant FILE] [--drive FILE]   a chapter-9 experiment on the twin\n"
+          "       plc demo MOVE [--ff SOURCE] [--plant FILE]   a reference move on the twin (emulated)\n"
           "without --config: $PLC_CONFIG, else the application's table " PLC_DEFAULT_CONFIG "\n"
           "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n"
           "SIGINT, SIGTERM, SIGHUP and SIGPIPE end a run as its limit would: exit functions,\n"
@@ -431,6 +432,9 @@ static int cmd_doctor(int argc, char **argv)
 /* `plc experiment ...`: the commissioning experiments on the twin, defined by the binary's
  * twin side (plc_runtime/twin/experiments/exper_cli.c), like plc_io_app_register. */
 int plc_experiment_main(int argc, char **argv);
+/* `plc demo ...`: the reference moves on the twin, commanded like an HMI
+ * (plc_runtime/twin/demo/demo_cli.c). */
+int plc_demo_main(int argc, char **argv);
 
 int main(int argc, char **argv)
 {
@@ -467,6 +471,8 @@ int main(int argc, char **argv)
         return cmd_doctor(argc, argv);
     if (strcmp(cmd, "experiment") == 0)
         return plc_experiment_main(argc - 1, argv + 1);
+    if (strcmp(cmd, "demo") == 0)
+        return plc_demo_main(argc - 1, argv + 1);
     if (strcmp(cmd, "drivers") == 0 && argc == 2) {
         for (int i = 0; i < plc_io_driver_count(); i++)
             printf("%s\n", plc_io_driver_at(i)->name);

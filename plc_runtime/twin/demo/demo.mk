@@ -1,0 +1,25 @@
+# demo.mk -- libtwin_demo.a, `plc demo MOVE` (plc_runtime/twin/demo/): the reference moves with
+# the whole application on the twin, commanded like an HMI, linked into the plc binary; its
+# tests tests/demo/test_*.c. Included after experiments.mk (it links libtwin.a).
+DEMO_SRC := $(wildcard plc_runtime/twin/demo/*.c)
+DEMO_OBJ := $(DEMO_SRC:%.c=$(BUILD)/obj/%.o)
+DEMO_LIB := $(BUILD)/lib/libtwin_demo.a
+LIBS += $(DEMO_LIB)
+
+$(BUILD)/obj/plc_runtime/twin/demo/demo_run.o: CPPFLAGS += \
+    -DDEMO_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/plc_runtime/twin/acopos.params"' \
+    -DDEMO_DEFAULT_CONFIG='"$(CURDIR)/tasks/tasks.cfg"'
+
+$(DEMO_LIB): $(DEMO_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+# Into the plc binary, before the twin's libraries (plc_main.c calls plc_demo_main).
+PLC_APP_LIBS := $(DEMO_LIB) $(PLC_APP_LIBS)
+$(PLC_BIN) $(PLC_INSTALL_DIR)/plc: $(DEMO_LIB)
+
+# The tests run the plc binary (emulated, deterministic).
+$(BUILD)/tests/demo/test_%: tests/demo/test_%.c $(PLC_BIN) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< -lcmocka -lm

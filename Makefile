@@ -69,12 +69,13 @@ $(SETUP_VENV): codegen/requirements.txt mk/setup.sh | $(SETUP_DEB)
 	PYTHON=$(PYTHON) ./mk/setup.sh venv
 	@touch $@
 
-# The main job. Until the robot application (tasks/) is linked into the runtime: a
-# headless demo of the kinematics and the reference moves, then the soft-PLC running the
-# synthetic load configuration for 10 s on the emulated X20CP1486 timeline.
+# The main job: a headless demo of the kinematics and the reference moves, then the whole
+# application (tasks/tasks.cfg) on the twin in emulated X20CP1486 time, commanded like an
+# HMI: motors on in the 8.3 order, home, the 9.6 moves, the circle jog; the profile table,
+# then one JSON line of figures per motion (`plc demo tour`, README.md).
 run: $(SETUP) binaries
 	$(BUILD)/bin/delta demo
-	$(BUILD)/bin/plc run --config plc_runtime/examples/load.cfg --emulate x20cp1486 --duration 10
+	$(BUILD)/bin/plc demo tour --profile
 
 test: $(SETUP) check-boundaries check-vectors binaries $(TEST_BINS)
 	BUILD=$(BUILD) ./tests/run_tests.sh

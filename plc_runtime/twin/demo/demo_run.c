@@ -5,6 +5,7 @@
 #include "plc_runtime/twin/demo/demo.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -56,6 +57,7 @@ typedef struct Demo {
     Step step[STEPS_MAX];
     int nstep, cur, k;       /* the step running and the cycles it has run */
     int done;
+    volatile sig_atomic_t stop; /* the emulator polls it (coarsely) once the script is done */
     DemoResult *res;
     double target[DEMO_SEGMENTS_MAX][3];
     int measuring;           /* segment being measured, or -1 */
@@ -82,6 +84,7 @@ static void fail(const char *fmt, const char *a, const char *b)
     if (!D.res->error[0])
         snprintf(D.res->error, sizeof D.res->error, fmt, a, b);
     D.done = 1;
+    D.stop = 1;
 }
 
 static void add(int kind, MainCommand c, int n, int seg)
@@ -288,7 +291,7 @@ static void hmi(void)
         plc_client_read(D.rt, D.pv_reply, &main_reply_type, &rp) != 0)
         return;
     if (D.cur >= D.nstep) {
-        D.done = 1;
+        D.done = D.stop = 1;
         return;
     }
     Step *s = &D.step[D.cur];
@@ -475,7 +478,7 @@ int demo_run(const DemoOptions *o, DemoResult *r)
         snprintf(r->error, sizeof r->error, "the table runs no Main1 (no %s)", MAIN1_STATUS_PV);
         D.done = 1;
     }
-    PlcRunLimits lim = {0, script_bound_ns(), NULL};
+    PlcRunLimits lim = {0, script_bound_ns(), &D.stop};
     if (!D.done)
         plc_emulate_run(D.rt, &lim, NULL);
     if (!D.done && !r->error[0])

@@ -93,9 +93,26 @@ int main_core_at_home(const MainCore *c)
     return main_core_at_rest(c);
 }
 
+/* The model choice of 7.2 compares this with switchspeed. The thesis takes the desired jog
+ * speed; a stop's desired speed is 0, which would hand the whole braking ramp (robot still
+ * fast) to dynamic model 2 at 62.4 ms. So: the larger of the target speed and the speed of
+ * the jog at its last sample, and model 1 carries a ramp down until it is below switchspeed. */
 double main_core_jog_speed(const MainCore *c)
 {
-    return (c->state == STATE_REF_CHANGE || c->state == STATE_JOGGING) ? fabs(c->jog_vf) : 0.0;
+    const PathVelocityChange *vc;
+    PathScalar now;
+    double v = fabs(c->jog_vf);
+    if (c->state != STATE_REF_CHANGE && c->state != STATE_JOGGING)
+        return 0.0;
+    if (c->seg.kind == PATH_KIND_LINE_JOG)
+        vc = &c->seg.u.line.vc;
+    else if (c->seg.kind == PATH_KIND_CIRCLE_JOG)
+        vc = &c->seg.u.circle.vc;
+    else
+        return v;
+    if (path_velocity_change_eval(vc, c->t, &now) == PATH_OK && fabs(now.v) > v)
+        v = fabs(now.v);
+    return v;
 }
 
 /* --- commands ---------------------------------------------------------------------- */

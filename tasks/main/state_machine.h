@@ -57,7 +57,8 @@ void main_core_error(MainCore *c, const char *why);
 void main_core_reset_error(MainCore *c, const double theta_act[4]);
 int main_core_at_rest(const MainCore *c);
 int main_core_at_home(const MainCore *c);
-/* |target speed| of the jog in force (0 when not jogging). */
+/* The jog's speed for the model choice: the larger of |target speed| and |speed now|
+ * (m/s, a circle rad/s; 0 when not jogging). */
 double main_core_jog_speed(const MainCore *c);
 
 #endif

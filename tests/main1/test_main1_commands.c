@@ -118,7 +118,13 @@ static void test_model_choice_in_states(void **state)
     assert_int_equal(h_status().model, MODEL_DM2);    /* 0.2 m/s <= switchspeed */
     assert_true(h_send((MainCommand){.code = CMD_JOG_SPEED, .speed = 0.6, .acc = 4.0}, 10).accepted);
     assert_int_equal(h_status().model, MODEL_DM1);    /* 0.6 m/s > switchspeed */
+    h_cycles(1000);                                    /* 0.4 s: at 0.6 m/s */
     assert_true(h_code(CMD_STOP).accepted);
+    /* Braking from 0.6 m/s at 4 m/s^2 (cubic: 0.225 s): the desired speed is 0, but model 1
+     * keeps the ramp while the robot is faster than switchspeed. */
+    h_cycles(20);
+    assert_int_equal(h_status().state, STATE_JOGGING);
+    assert_int_equal(h_status().model, MODEL_DM1);
     h_until_state(STATE_WAIT, 5000);
     assert_int_equal(h_status().model, MODEL_DM2);
     assert_true(h_send((MainCommand){.code = CMD_HOME, .acc = 50.0}, 10).accepted);

@@ -128,7 +128,7 @@ static void test_thesis_160_param(void **state)
 static void test_thesis_circle(void **state)
 {
     (void)state;
-    check_move("thesis-circle --ff dm", 4.5e-4);      /* measured 2.99e-4 m */
+    check_move("thesis-circle --ff dm", 1.8e-4);      /* measured 1.14e-4 m */
     check_move("thesis-circle --ff exact", 2.3e-5);   /* measured 1.52e-5 m */
 }
 
@@ -142,7 +142,7 @@ static void test_payload_unknown(void **state)
     double no = check_move("thesis-100 --ff none " PAYLOAD, 1.4e-4);  /* measured 8.78e-5 m */
     assert_true(ex < no);   /* a model of the wrong mass still helps (5.3x measured) */
     check_move("thesis-160 --ff param " PAYLOAD, 2.6e-4);   /* measured 1.67e-4 m */
-    check_move("thesis-circle --ff dm " PAYLOAD, 4.9e-4);   /* measured 3.23e-4 m */
+    check_move("thesis-circle --ff dm " PAYLOAD, 2.0e-4);   /* measured 1.32e-4 m */
 }
 
 /* Emulated: the same bytes twice. */

@@ -11,6 +11,9 @@
 #define DRIVE_CTRL_BRAKE_RELEASE 0x02u /* open the holding brake (only honoured while enabled) */
 #define DRIVE_CTRL_FAULT_RESET   0x04u /* rising edge clears a latched fault whose cause is gone */
 #define DRIVE_CTRL_SET_HOME      0x08u /* rising edge: the position counter is set so s_act = home_position */
+#define DRIVE_CTRL_QUICKSTOP     0x10u /* quick stop (level): the drive ramps its own set speed to 0 with
+                                        * quickstop_decel from the actual speed, holds, closes the brake and
+                                        * switches off; set by the bus master when the PLC stops cycling */
 typedef enum DriveMode { DRIVE_MODE_POSITION = 0,  /* cascade of Fig. 6.1: s_set + torque_load feed-forward */
                          DRIVE_MODE_TORQUE = 1 } DriveMode; /* loops off, current from torque_load only (9.1) */
 typedef struct DriveCommand {
@@ -28,6 +31,8 @@ typedef struct DriveCommand {
 #define DRIVE_ST_WARNING      0x10u /* e.g. torque at its limit for a moment */
 #define DRIVE_ST_HOMED        0x20u
 #define DRIVE_ST_TORQUE_LIMIT 0x40u /* torque command clipped this cycle */
+#define DRIVE_ST_QUICKSTOP    0x80u /* a quick stop is running or has switched the drive off (until
+                                     * QUICKSTOP is low and ENABLE was seen low: a new switch-on) */
 typedef enum DriveError { DRIVE_ERR_NONE = 0, DRIVE_ERR_LAG = 1 /* lag error over its limit */,
     DRIVE_ERR_END_STOP = 2, DRIVE_ERR_ENCODER = 3 /* resolver fault */, DRIVE_ERR_OVERSPEED = 4,
     DRIVE_ERR_PLANT = 5 /* plant solver failure: the twin's own fault */ } DriveError;

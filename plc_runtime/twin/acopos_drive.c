@@ -52,6 +52,10 @@ static void latch_fault(AcoposDrive *d, int e)
     d->switching_off = 0;
     d->enable_blocked = 1;
     d->i_ctrl = d->i_feed = d->i_act = 0;
+    if (d->qs_active) { /* the fault ends the quick stop: the brake closes as after any fault */
+        d->qs_active = 0;
+        d->qs_done = 1;
+    }
     if (e == DRIVE_ERR_ENCODER)
         d->homed = 0;
 }
@@ -93,11 +97,55 @@ static void switch_on(AcoposDrive *d, const DriveCommand *cmd)
     d->v_set = 0;
 }
 
-/* ENABLE, FAULT_RESET, SET_HOME and the switch-off sequence, once per sample. */
+/* The quick stop's ramp starts where the axis is, at the speed it has: the PLC's last set values
+ * are stale (they stopped coming), its torque_load was for another acceleration. */
+static void quick_stop_begin(AcoposDrive *d)
+{
+    d->qs_active = 1;
+    d->switching_off = 0;
+    d->qs_speed = d->v_act;
+    d->s_set = d->s_set_prev = d->s_act;
+    d->v_feed = d->v_act; /* no acceleration spike at the ramp's first sample */
+    d->torque_load = 0;
+}
+
+/* The controller went off at the end of a quick stop: a new switch-on needs QUICKSTOP low and an
+ * ENABLE edge. */
+static void quick_stop_end(AcoposDrive *d)
+{
+    d->qs_active = 0;
+    d->qs_done = 1;
+    d->enable_blocked = 1;
+}
+
+/* One position sample of the ramp: the set speed towards 0 by quickstop_decel (0 or less: at once),
+ * the set position integrated; at standstill the brake closes and the controller goes off. */
+static double quick_stop_ramp(AcoposDrive *d)
+{
+    double dv = d->p.quickstop_decel > 0 ? d->p.quickstop_decel * TS_POSITION : INFINITY;
+    if (d->qs_speed == 0) {
+        if (d->brake_open)
+            d->switching_off = 1; /* hold here until the brake has closed, then off (brake()) */
+        else {
+            d->enabled = 0;
+            d->i_ctrl = d->i_feed = 0;
+            quick_stop_end(d);
+        }
+        return d->s_set;
+    }
+    if (fabs(d->qs_speed) <= dv)
+        d->qs_speed = 0;
+    else
+        d->qs_speed -= d->qs_speed > 0 ? dv : -dv;
+    return d->s_set + d->qs_speed * TS_POSITION;
+}
+
+/* ENABLE, FAULT_RESET, SET_HOME, QUICKSTOP and the switch-off sequence, once per sample. */
 static void state_machine(AcoposDrive *d, const DriveCommand *cmd, double theta)
 {
     uint32_t rise = cmd->control & ~d->control_prev;
     int enable = (cmd->control & DRIVE_CTRL_ENABLE) != 0;
+    int quickstop = (cmd->control & DRIVE_CTRL_QUICKSTOP) != 0;
 
     if ((rise & DRIVE_CTRL_FAULT_RESET) && d->fault && d->cause_samples == 0 && !d->input_bad &&
         fabs(d->v_act) <= d->p.speed_max)
@@ -110,9 +158,16 @@ static void state_machine(AcoposDrive *d, const DriveCommand *cmd, double theta)
             d->s_set = d->s_set_prev;
         }
     }
-    if (!enable)
+    if (!enable) {
         d->enable_blocked = 0;
-    if (enable && !d->fault && !d->enable_blocked) {
+        if (!quickstop)
+            d->qs_done = 0; /* QUICKSTOP low and ENABLE seen low: a new switch-on may follow */
+    }
+    if (quickstop && d->enabled && !d->fault && !d->qs_active)
+        quick_stop_begin(d);
+    if (d->qs_active) {
+        /* a quick stop runs to its end whatever ENABLE does (it is the safe reaction) */
+    } else if (enable && !d->fault && !d->enable_blocked && !quickstop && !d->qs_done) {
         if (!d->enabled)
             switch_on(d, cmd);
         else if (d->switching_off) {
@@ -145,6 +200,8 @@ static void brake(AcoposDrive *d, const DriveCommand *cmd)
             d->enabled = 0;
             d->switching_off = 0;
             d->i_ctrl = d->i_feed = 0;
+            if (d->qs_active)
+                quick_stop_end(d);
         }
     }
 }
@@ -155,10 +212,14 @@ static void position_loop(AcoposDrive *d, const DriveCommand *cmd)
     const AcoposParams *p = &d->p;
     double s_set = d->s_set, v_feed, e;
 
-    if (!d->switching_off && isfinite(cmd->s_set))
+    if (d->qs_active && !d->switching_off)
+        s_set = quick_stop_ramp(d); /* the drive's own set values, the PLC's ignored */
+    else if (!d->switching_off && !d->qs_active && isfinite(cmd->s_set))
         s_set = cmd->s_set; /* switching off, or a bad value: hold the last set position */
-    if (isfinite(cmd->torque_load) && !d->switching_off)
+    if (isfinite(cmd->torque_load) && !d->switching_off && !d->qs_active)
         d->torque_load = cmd->torque_load;
+    if (!d->enabled)
+        return; /* the quick stop ended with the brake already closed */
     v_feed = (s_set - d->s_set_prev) / TS_POSITION;
     d->a_feed = (v_feed - d->v_feed) / TS_POSITION;
     d->v_feed = v_feed;
@@ -242,6 +303,7 @@ double acopos_sample(AcoposDrive *d, const DriveCommand *cmd, double theta_m_tru
 
     state_machine(d, cmd, theta_m_true);
     brake(d, cmd);
+    torque_mode = torque_mode && !d->qs_active; /* a quick stop is a position-mode ramp */
     if (d->enabled && torque_mode) {
         d->lag_error = 0; /* no position control: nothing to monitor */
         d->v_feed = d->a_feed = d->v_ff = d->v_ff_f = d->v_pos = 0;
@@ -288,6 +350,8 @@ void acopos_status(const AcoposDrive *d, DriveStatus *st)
         s |= DRIVE_ST_WARNING;
     if (d->homed)
         s |= DRIVE_ST_HOMED;
+    if (d->qs_active || d->qs_done)
+        s |= DRIVE_ST_QUICKSTOP;
     st->status = s;
     st->error_id = d->fault;
     st->s_act = d->s_act;

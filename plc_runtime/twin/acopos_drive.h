@@ -42,6 +42,13 @@
  * bus cycle it happened in: the last 8 samples), a clamped set speed DRIVE_ST_WARNING: a brief
  * saturation is a warning, as a drive reports it; only what follows from it (a lag error over
  * lag_limit) is a fault. |v_act| > ACOPOS_OVERSPEED_FACTOR speed_max is the OVERSPEED fault.
+ * Quick stop (DRIVE_CTRL_QUICKSTOP, level; what an ACOPOS does when its cyclic controller is lost):
+ *   while enabled, the drive stops following s_set and torque_load (both stale) and generates its own
+ *   set values: the ramp starts at the actual position and speed (s_act, v_act), its speed goes to 0
+ *   with quickstop_decel, then the position is held, the brake closed and (brake_delay later) the
+ *   controller switched off, in position mode whatever the commanded mode. The speed and lag
+ *   monitoring stay. Afterwards DRIVE_ST_QUICKSTOP stays set, and a new switch-on needs QUICKSTOP low
+ *   and an ENABLE rising edge (as after a fault). A QUICKSTOP while disabled keeps the drive off.
  * DRIVE_MODE_TORQUE: position and speed loops off, i_ref = torque_load / torque_constant (the
  * torque-constant experiment of 9.1); limits, brake and monitoring other than the lag error stay.
  *
@@ -68,6 +75,7 @@ typedef struct AcoposParams {         /* one axis: the ACOPOS parameter table (t
     double ff_torque_pos, ff_torque_neg; /* N m     (Fig. 6.4) */
     double resolver_counts;           /* counts per motor revolution */
     double brake_delay;               /* s: brake opening/closing time */
+    double quickstop_decel;           /* rad/s^2: the quick-stop ramp's deceleration (DRIVE_CTRL_QUICKSTOP) */
 } AcoposParams;
 
 /* Sample times (documented constants): current loop 50 us, speed loop 200 us, position loop 400 us. */
@@ -132,6 +140,10 @@ typedef struct AcoposDrive {          /* plain struct, no heap; fields are the d
     /* brake */
     int brake_open;                   /* mechanically open */
     uint32_t brake_count;             /* samples the brake has been asked to change */
+    /* quick stop */
+    int qs_active;                    /* ramping / holding under DRIVE_CTRL_QUICKSTOP */
+    int qs_done;                      /* a quick stop switched the drive off (DRIVE_ST_QUICKSTOP) */
+    double qs_speed;                  /* rad/s: the ramp's set speed */
 } AcoposDrive;
 
 /* p: one axis of a table that passed drive_params_validate (the drive keeps a copy). */

@@ -28,7 +28,9 @@
  *  - ff_kv_torque 0..1 N m s/rad, ff_inertia 0..1 kg m^2 (motor side), ff_torque_pos 0..100 N m,
  *    ff_torque_neg -100..0 N m (a signed torque added while v_feed < 0, so <= 0);
  *  - resolver_counts 64..2^24 per revolution, a whole number;
- *  - brake_delay 0..1 s (holding brakes open or close in 10..200 ms). */
+ *  - brake_delay 0..1 s (holding brakes open or close in 10..200 ms);
+ *  - quickstop_decel 1..1e6 rad/s^2 (motor side; 1e6 stops 2000 rad/s in 2 ms, five position
+ *    samples: a steeper ramp is a step, not a ramp). */
 const DriveParamField drive_param_fields[] = {
     {F(torque_constant), 0.01, 20, 0, 0, "N m/A"},
     {F(current_max), 0.1, 500, 0, 0, "A"},
@@ -46,6 +48,7 @@ const DriveParamField drive_param_fields[] = {
     {F(ff_torque_neg), -100, 0, 0, 0, "N m"},
     {F(resolver_counts), 64, 16777216, 0, 1, "counts/rev"},
     {F(brake_delay), 0, 1, 0, 0, "s"},
+    {F(quickstop_decel), 1, 1e6, 0, 0, "rad/s^2"},
 };
 #undef F
 const int drive_param_field_count = (int)(sizeof drive_param_fields / sizeof drive_param_fields[0]);

@@ -32,7 +32,8 @@ static const char *ALL =
     "ff_torque_pos = 0\n"
     "ff_torque_neg = 0\n"
     "resolver_counts = 65536\n"
-    "brake_delay = 0.025\n";      /* line 17 */
+    "brake_delay = 0.025\n"       /* line 17 */
+    "quickstop_decel = 4000\n";  /* line 18 */
 
 static char path[64];
 
@@ -123,34 +124,36 @@ static void test_refusals(void **state)
     assert_int_equal(e.code, PARSE_ERR_IO);
     assert_non_null(strstr(e.reason, "cannot open"));
     /* syntax: a line that is neither header nor key = value */
-    expect_refusal(ALL, "this is not a line\n", PARSE_ERR_SYNTAX, 18, "", "", "syntax error");
+    expect_refusal(ALL, "this is not a line\n", PARSE_ERR_SYNTAX, 19, "", "", "syntax error");
     /* unknown section, unknown key with a suggestion, key before any section */
-    expect_refusal(ALL, "[axis5]\n", PARSE_ERR_UNKNOWN, 18, "axis5", "", "unknown section [axis5]");
-    expect_refusal(ALL, "[axis1]\nSpeed_KV = 1\n", PARSE_ERR_UNKNOWN, 19, "axis1", "Speed_KV",
+    expect_refusal(ALL, "[axis5]\n", PARSE_ERR_UNKNOWN, 19, "axis5", "", "unknown section [axis5]");
+    expect_refusal(ALL, "[axis1]\nSpeed_KV = 1\n", PARSE_ERR_UNKNOWN, 20, "axis1", "Speed_KV",
                    "did you mean speed_kv");
     expect_refusal("pos_kv = 1\n", ALL, PARSE_ERR_SYNTAX, 1, "", "pos_kv", "before any [section]");
     /* duplicate in one section (the same key in [all] and [axisN] is an override, not this) */
-    expect_refusal(ALL, "pos_kv = 50\n", PARSE_ERR_DUPLICATE, 18, "all", "pos_kv", "first set on line 5");
+    expect_refusal(ALL, "pos_kv = 50\n", PARSE_ERR_DUPLICATE, 19, "all", "pos_kv", "first set on line 5");
     /* not a finite number */
-    expect_refusal(ALL, "[axis3]\ncurrent_tau = 0.1ms\n", PARSE_ERR_VALUE, 19, "axis3", "current_tau",
+    expect_refusal(ALL, "[axis3]\ncurrent_tau = 0.1ms\n", PARSE_ERR_VALUE, 20, "axis3", "current_tau",
                    "not a finite number");
-    expect_refusal(ALL, "[axis3]\nspeed_max = inf\n", PARSE_ERR_VALUE, 19, "axis3", "speed_max",
+    expect_refusal(ALL, "[axis3]\nspeed_max = inf\n", PARSE_ERR_VALUE, 20, "axis3", "speed_max",
                    "not a finite number");
-    expect_refusal(ALL, "[axis3]\nspeed_max = nan\n", PARSE_ERR_VALUE, 19, "axis3", "speed_max",
+    expect_refusal(ALL, "[axis3]\nspeed_max = nan\n", PARSE_ERR_VALUE, 20, "axis3", "speed_max",
                    "not a finite number");
     /* out of range: a sign, a unit slip (us for s, rpm for rad/s), an integral time below two
      * samples, a fractional count; a value from [all] is blamed on [all]'s line */
-    expect_refusal(ALL, "[axis1]\ntorque_constant = -0.6\n", PARSE_ERR_VALUE, 19, "axis1",
+    expect_refusal(ALL, "[axis1]\ntorque_constant = -0.6\n", PARSE_ERR_VALUE, 20, "axis1",
                    "torque_constant", "outside 0.01..20");
-    expect_refusal(ALL, "[axis4]\ncurrent_tau = 100\n", PARSE_ERR_VALUE, 19, "axis4", "current_tau",
+    expect_refusal(ALL, "[axis4]\ncurrent_tau = 100\n", PARSE_ERR_VALUE, 20, "axis4", "current_tau",
                    "outside");
-    expect_refusal(ALL, "[axis2]\nspeed_max = 6000\n", PARSE_ERR_VALUE, 19, "axis2", "speed_max",
+    expect_refusal(ALL, "[axis2]\nspeed_max = 6000\n", PARSE_ERR_VALUE, 20, "axis2", "speed_max",
                    "outside 1..2000");
-    expect_refusal(ALL, "[axis2]\nspeed_tn = 0.0001\n", PARSE_ERR_VALUE, 19, "axis2", "speed_tn",
+    expect_refusal(ALL, "[axis2]\nspeed_tn = 0.0001\n", PARSE_ERR_VALUE, 20, "axis2", "speed_tn",
                    "(or 0: off)");
-    expect_refusal(ALL, "[axis2]\nff_torque_neg = 0.17\n", PARSE_ERR_VALUE, 19, "axis2",
+    expect_refusal(ALL, "[axis2]\nff_torque_neg = 0.17\n", PARSE_ERR_VALUE, 20, "axis2",
                    "ff_torque_neg", "outside -100..0");
-    expect_refusal(ALL, "[axis2]\nresolver_counts = 4096.5\n", PARSE_ERR_VALUE, 19, "axis2",
+    expect_refusal(ALL, "[axis2]\nquickstop_decel = 0\n", PARSE_ERR_VALUE, 20, "axis2",
+                   "quickstop_decel", "outside 1..1e+06");
+    expect_refusal(ALL, "[axis2]\nresolver_counts = 4096.5\n", PARSE_ERR_VALUE, 20, "axis2",
                    "resolver_counts", "not a whole number");
     {
         char all_bad[1024];
@@ -162,7 +165,7 @@ static void test_refusals(void **state)
     expect_refusal("[all]\ntorque_constant = 0.6\n", "", PARSE_ERR_MISSING, 0, "axis1", "current_max",
                    "neither in [axis1] nor in [all]");
     /* fields that do not fit together */
-    expect_refusal(ALL, "[axis1]\nlag_limit = 0.0001\nresolver_counts = 64\n", PARSE_ERR_INVALID, 19,
+    expect_refusal(ALL, "[axis1]\nlag_limit = 0.0001\nresolver_counts = 64\n", PARSE_ERR_INVALID, 20,
                    "axis1", "lag_limit", "two resolver counts");
     expect_refusal(ALL, "[axis4]\ncurrent_max = 1\n", PARSE_ERR_INVALID, 10, "all", "torque_max",
                    "far above what current_max gives");

@@ -105,7 +105,7 @@ static void quick_stop_begin(AcoposDrive *d)
     d->switching_off = 0;
     d->qs_speed = d->v_act;
     d->s_set = d->s_set_prev = d->s_act;
-    d->v_feed = d->v_act; /* no acceleration spike at the ramp's first sample */
+    d->v_feed = d->v_ff = d->v_ff_f = d->v_act; /* no acceleration spike at the ramp's first sample */
     d->torque_load = 0;
 }
 

@@ -216,6 +216,26 @@ int plc_client_failures(PlcRuntime *rt, PlcFailure *out, int max)
     return plc_failures_latest(&rt->ctx[0], out, max);
 }
 
+int plc_client_service_mode(PlcRuntime *rt)
+{
+    return rt && __atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE) ? 1 : 0;
+}
+
+uint64_t plc_client_violations(PlcRuntime *rt)
+{
+    return rt ? __atomic_load_n(&rt->violations, __ATOMIC_ACQUIRE) : 0;
+}
+
+/* Emulated only: the scheduler (plc_emulate.c) re-arms the classes at its next bus instant; it
+ * keeps elapsed_ns at the virtual now while the non-cyclic world runs (PlcRunLimits.between).
+ * The real-time class threads have left their loops in service mode: no restart there yet. */
+int plc_client_service_reset(PlcRuntime *rt)
+{
+    if (!rt || !rt->emulated)
+        return PLC_ERR_STATE;
+    return plc_runtime_service_reset(rt, rt->elapsed_ns);
+}
+
 void plc_runtime_print_vars(PlcRuntime *rt, FILE *f)
 {
     PlcPvInfo in;

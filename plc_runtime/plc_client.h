@@ -5,6 +5,7 @@
 #define PLC_CLIENT_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "plc_runtime/plc_api.h"
 
@@ -48,6 +49,16 @@ int plc_client_commit(PlcTx *tx);       /* publishes every write at once */
 void plc_client_abort(PlcTx *tx);       /* drops them */
 /* One LREAL value as its own transaction. */
 int plc_client_write_lreal(PlcRuntime *rt, int pv, double value);
+
+/* --- service mode (after a cycle-time violation or a fatal failure with reaction service) ---
+ * 1 while in service mode, else 0; the violations so far (the records: the runtime's log). */
+int plc_client_service_mode(PlcRuntime *rt);
+uint64_t plc_client_violations(PlcRuntime *rt);
+/* Leave service mode: the cyclic classes restart on their grid (emulated: at the next bus
+ * instant; real time: not supported, PLC_ERR_STATE — restart the process). The application
+ * sees the safe stop in its own state (ErrorHandling's list) and re-powers its axes. PLC_OK,
+ * PLC_ERR_STATE when not in service mode. */
+int plc_client_service_reset(PlcRuntime *rt);
 
 /* --- failures raised by the programs, newest first --- */
 int plc_client_failures(PlcRuntime *rt, PlcFailure *out, int max);

@@ -38,7 +38,18 @@ typedef struct Emu {
     int counted;            /* class whose cycles --cycles counts */
     int stop;
     int64_t next_bus;       /* next I/O bus cycle; INT64_MAX without a driver */
+    int64_t between_t;      /* the last bus instant PlcRunLimits.between saw */
 } Emu;
+
+/* The non-cyclic world once per bus instant (PlcRunLimits.between). */
+static void between(Emu *e, int64_t t)
+{
+    if (!e->rt->between || t <= e->between_t)
+        return;
+    e->between_t = t;
+    e->rt->elapsed_ns = t;
+    e->rt->between(e->rt, t, e->rt->between_user);
+}
 
 static void start_job(Emu *e, int c)
 {
@@ -211,6 +222,24 @@ static int64_t next_event(const Emu *e, int running, int64_t tend)
     return tn;
 }
 
+/* Service mode was left (plc_client_service_reset from `between`): every class starts again
+ * at its next grid release at or after now; the cycles in between are not run (numbered on,
+ * so a cycle's number stays its place on the grid) and not violations; the cycle that was
+ * running when service mode came is dropped (its outputs were never handed over). */
+static void rearm(Emu *e)
+{
+    for (int c = 0; c < PLC_CLASS_COUNT; c++) {
+        EmuClass *k = &e->cls[c];
+        if (!k->enabled)
+            continue;
+        uint64_t n = (uint64_t)((e->t + k->period - 1) / k->period); /* releases before now */
+        k->job.active = 0;
+        k->released = n;
+        k->flagged_ahead = n;
+        k->next_release = (int64_t)n * k->period;
+    }
+}
+
 static int pick_running(const Emu *e)
 {
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
@@ -227,6 +256,7 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
     e->rt = rt;
     e->trace = trace;
     e->counted = -1;
+    e->between_t = -1;
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
         e->cls[c].enabled = rt->cfg.cls[c].defined;
         e->cls[c].period = rt->cfg.cls[c].cycle_ns;
@@ -237,11 +267,38 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
     e->next_bus = rt->io ? 0 : INT64_MAX; /* [io] needs class #1 (plc_config_parse.c) */
     int64_t tend = lim->duration_ns > 0 ? lim->duration_ns : INT64_MAX;
     uint64_t steps = 0;
-    while (!e->stop && e->t < tend && !rt->service_mode) {
+    for (;;) {
+        if (e->stop || rt->service_mode) {
+            /* Service mode with a driver: the bus runs on (the outputs frozen, the drives'
+             * quick stop), until the run's end or a reset; without one the timeline ends. */
+            if (!rt->io || !rt->service_mode || (lim->stop && *lim->stop) ||
+                (e->stop && !rt->service_mode))
+                break;
+            int64_t until = tend != INT64_MAX ? tend : rt->service_ns + PLC_SERVICE_BUS_NS;
+            int resumed = 0;
+            while (e->next_bus < until && !resumed) {
+                e->t = e->next_bus;
+                between(e, e->t);
+                resumed = !rt->service_mode;
+                if (resumed)
+                    break; /* the bus cycle of this instant runs below, before class #1 */
+                plc_io_bus_cycle(rt, e->next_bus);
+                e->next_bus += e->cls[0].period;
+            }
+            if (!resumed) {
+                e->t = until < tend ? until : tend;
+                break;
+            }
+            e->stop = 0;
+            rearm(e);
+        }
+        if (e->t >= tend)
+            break;
         if (lim->stop && (++steps & 0xffff) == 0 && *lim->stop)
             break;
         /* Bounded: next_event stops at every bus instant, so at most one is due here. */
         while (e->next_bus <= e->t) {
+            between(e, e->next_bus);
             plc_io_bus_cycle(rt, e->next_bus);
             e->next_bus += e->cls[0].period;
         }
@@ -252,7 +309,7 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
             plc_runtime_drain_logs(rt);
             if (rt->service_mode) {
                 failure_service_mode(e, run);
-                break;
+                continue; /* the loop's head: the bus runs on, or the timeline ends */
             }
         }
         if (run >= 0 && e->cls[run].job.consumed == e->cls[run].job.total) {

@@ -174,6 +174,10 @@ static void *bus_var(PlcIoBus *bus, int h, int kind)
 
 const void *plc_io_output(PlcIoBus *bus, int h) { return bus_var(bus, h, PLC_IO_OUT); }
 void *plc_io_input(PlcIoBus *bus, int h) { return bus_var(bus, h, PLC_IO_IN); }
+int plc_io_service_mode(const PlcIoBus *bus)
+{
+    return bus && bus->rt && __atomic_load_n(&bus->rt->service_mode, __ATOMIC_ACQUIRE) ? 1 : 0;
+}
 
 void plc_io_bus_cycle(PlcRuntime *rt, int64_t t_ns)
 {

@@ -63,5 +63,9 @@ const char *plc_io_option(const char *const *options, const char *key);
  * this driver. */
 const void *plc_io_output(PlcIoBus *bus, int h);
 void *plc_io_input(PlcIoBus *bus, int h);
+/* In cycle: 1 while the runtime is in service mode (the cyclic classes stopped, the outputs
+ * frozen at class #1's last hand-over), else 0. What a fieldbus master tells its slaves when
+ * the controller stops cycling: a drive driver answers it with the drives' own quick stop. */
+int plc_io_service_mode(const PlcIoBus *bus);
 
 #endif

@@ -321,6 +321,28 @@ void plc_runtime_enter_service_mode(PlcRuntime *rt, int64_t now_ns)
         rt->safe_stop[i].fn(rt->safe_stop[i].user);
 }
 
+void plc_runtime_set_between(PlcRuntime *rt, PlcBetweenFn fn, void *user)
+{
+    rt->between = fn;
+    rt->between_user = user;
+}
+
+int plc_runtime_service_reset(PlcRuntime *rt, int64_t now_ns)
+{
+    if (!rt || !__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE))
+        return PLC_ERR_STATE;
+    plc_runtime_drain_logs(rt);
+    if (rt->log_file) {
+        plc_log_time(rt->log_file, now_ns);
+        fprintf(rt->log_file, " SERVICE RESET: leaving service mode; the cyclic task classes "
+                "restart on their grid\n");
+    }
+    rt->safe_stop_called = 0;
+    __atomic_add_fetch(&rt->service_resets, 1, __ATOMIC_RELEASE);
+    __atomic_store_n(&rt->service_mode, 0, __ATOMIC_RELEASE);
+    return PLC_OK;
+}
+
 const char *plc_runtime_program_name(const PlcRuntime *rt, int program)
 {
     if (program == PLC_PROG_NOT_STARTED)

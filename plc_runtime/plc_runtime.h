@@ -91,6 +91,7 @@ struct PlcIoBus {
 };
 
 typedef struct PlcSafeStop { PlcSafeStopFn fn; void *user; } PlcSafeStop;
+typedef void (*PlcBetweenFn)(struct PlcRuntime *rt, int64_t t_ns, void *user);
 
 struct PlcRuntime {
     PlcConfig cfg;
@@ -112,6 +113,7 @@ struct PlcRuntime {
     PlcSafeStop safe_stop[PLC_MAX_SAFE_STOP];
     int nsafe_stop;
     volatile int service_mode;
+    volatile uint32_t service_resets;        /* times service mode was left (plc_client_service_reset) */
     int safe_stop_called;
     int64_t service_ns;                      /* when the safe-stop hooks were called */
     int started;                             /* inits done */
@@ -123,6 +125,8 @@ struct PlcRuntime {
     void *wake_arg;
     PlcRetain retain;                        /* RETAIN file, set before plc_runtime_init */
     PlcIoBus *io;                            /* the I/O driver, or NULL (no [io]) */
+    PlcBetweenFn between;                    /* emulated: the non-cyclic world per bus instant */
+    void *between_user;
 };
 
 /* Create from a validated configuration. Resolves every program (registry or synthetic
@@ -156,6 +160,10 @@ void plc_runtime_violation(PlcRuntime *rt, int c, uint64_t cycle, int program,
 /* Stop the cyclic classes and call the safe-stop hooks (once), at runtime time now_ns.
  * Non-cyclic context. */
 void plc_runtime_enter_service_mode(PlcRuntime *rt, int64_t now_ns);
+/* Leave service mode (plc_client_service_reset): logged, the cyclic classes restart on the
+ * grid at the scheduler's next class-#1 instant, the safe-stop hooks armed again. PLC_OK, or
+ * PLC_ERR_STATE when not in service mode. */
+int plc_runtime_service_reset(PlcRuntime *rt, int64_t now_ns);
 /* Name of a configured program by index, or what a violation record's PLC_PROG_* means. */
 const char *plc_runtime_program_name(const PlcRuntime *rt, int program);
 /* Print pending program logs, failures and new violation records (non-cyclic context). */
@@ -186,5 +194,12 @@ typedef struct PlcRunLimits {
     int64_t duration_ns;
     volatile sig_atomic_t *stop;
 } PlcRunLimits;
+/* Emulated only (before plc_emulate_run; fn NULL: none): the non-cyclic world at each bus
+ * instant t_ns, before the bus cycle, on the emulator's thread: clients read, write
+ * transactions, reset service mode (what their threads do in real time), deterministically. */
+void plc_runtime_set_between(PlcRuntime *rt, PlcBetweenFn fn, void *user);
+/* Emulated, with an I/O driver: how long the bus runs on after service mode when the run has
+ * no --duration (the drives' quick stop takes at most ~0.2 s). */
+#define PLC_SERVICE_BUS_NS 1000000000LL
 
 #endif

@@ -216,8 +216,15 @@ static void twin_driver_cycle(PlcIoBus *bus, int64_t t_ns, void *user)
         tw->stats.time_slips += (uint64_t)((t_ns - tw->t_ns) / TWIN_BUS_CYCLE_NS);
         tw->t_ns = t_ns; /* the world stood still meanwhile */
     }
-    for (int i = 0; i < DRIVE_AXES; i++)
+    /* Service mode: the PLC stopped cycling, its outputs are frozen. The bus master tells the
+     * drives (as a POWERLINK MN's state change, or a drive's own loss-of-controller watch,
+     * would): each one runs its quick stop (acopos_drive.h) from the speed it has. */
+    uint32_t qs = plc_io_service_mode(bus) ? DRIVE_CTRL_QUICKSTOP : 0;
+    for (int i = 0; i < DRIVE_AXES; i++) {
         memcpy(&cmd[i], plc_io_output(bus, tw->h_cmd[i]), sizeof cmd[i]);
+        cmd[i].control |= qs;
+    }
+    tw->stats.quickstop_cycles += qs != 0;
     twin_bus_cycle(tw, cmd, st);
     for (int i = 0; i < DRIVE_AXES; i++)
         memcpy(plc_io_input(bus, tw->h_st[i]), &st[i], sizeof st[i]);

@@ -43,6 +43,7 @@ typedef struct TwinStats {
     uint64_t plant_failures;   /* solver failures / bad input turned into DRIVE_ERR_PLANT */
     uint64_t time_slips;       /* as a driver: bus cycles the world did not simulate (real
                                 * time, slots the runtime skipped; never when emulated) */
+    uint64_t quickstop_cycles; /* as a driver: bus cycles sent with DRIVE_CTRL_QUICKSTOP (service mode) */
 } TwinStats;
 
 typedef struct Twin {

@@ -56,7 +56,7 @@ int plc_client_service_mode(PlcRuntime *rt);
 uint64_t plc_client_violations(PlcRuntime *rt);
 /* Leave service mode: the cyclic classes restart on their grid (emulated: at the next bus
  * instant; real time: not supported, PLC_ERR_STATE — restart the process). The application
- * sees the safe stop in its own state (ErrorHandling's list) and re-powers its axes. PLC_OK,
+ * sees the safe stop in its own state (its error list) and re-powers its axes. PLC_OK,
  * PLC_ERR_STATE when not in service mode. */
 int plc_client_service_reset(PlcRuntime *rt);
 

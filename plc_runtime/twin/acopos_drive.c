@@ -104,7 +104,9 @@ static void quick_stop_begin(AcoposDrive *d)
     d->qs_active = 1;
     d->switching_off = 0;
     d->qs_speed = d->v_act;
-    d->s_set = d->s_set_prev = d->s_act;
+    /* The ramp's first position sample adds qs_speed T to s_set: start it one sample back, so
+     * the set position of that sample is where the axis is (no lead, no torque step). */
+    d->s_set = d->s_set_prev = d->s_act - d->qs_speed * TS_POSITION;
     d->v_feed = d->v_ff = d->v_ff_f = d->v_act; /* no acceleration spike at the ramp's first sample */
     d->torque_load = 0;
 }

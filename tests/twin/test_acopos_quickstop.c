@@ -134,10 +134,13 @@ static void test_quick_stop_from_speed(void **state)
     /* Torque: J a + friction + gravity is what the ramp needs (2.1 + 0.4 + 0.14 N m). The drive
      * has no acceleration feed-forward of its own (ff_inertia = 0 in the table: the PLC's
      * torque_load carried it), so the PI speed loop takes the ramp's deceleration step on its
-     * error: a symmetric-optimum loop answers a step with ~43 % overshoot (README, Tuning), and
-     * the P part sees the whole step first: 2x the need bounds it, and the torque limit holds. */
+     * error: a symmetric-optimum loop answers a step with ~43 % overshoot (README, Tuning):
+     * 1.5x the need bounds it. */
     double need = PL.J * P.quickstop_decel + PL.fc + PL.b * V0 + fabs(PL.tau_ext);
-    assert_true(f.peak_torque < 2.0 * need);
+    assert_true(f.peak_torque < 1.5 * need);
+    /* the ramp starts where the axis is: the lag stays that of a 4000 rad/s^2 ramp through
+     * the speed loop (well under a tenth of lag_limit) */
+    assert_true(f.max_lag < 0.1 * P.lag_limit);
     assert_true(f.peak_torque < P.torque_max);
     assert_true(f.max_lag < P.lag_limit);
     /* holds, brake closed, off, the quick stop reported */

@@ -1,0 +1,300 @@
+/* test_main1_safestop.c -- the safe stop after a cycle-time violation, end to end on the
+ * emulated X20CP1486 (plc_emulate_run, the real scheduler) with Main1, ErrorHandling and the
+ * axis layer against the digital twin: during the 9.6 move at 100 m/s^2 a [fault] makes Main1
+ * overrun by 900 us on one class-#1 cycle (reaction service). The classes stop, the bus runs
+ * on, the drives run their quick stop (DRIVE_CTRL_QUICKSTOP): speed down to 0 within the ramp,
+ * no torque over MotorTorqueMax, no fault, no end stop, brakes closed; clients still read; the
+ * violation is counted; plc_client_service_reset restarts the classes, ErrorHandling lists the
+ * safe stop, Main1's RESET re-powers the axes from where they stand and a new move reaches its
+ * target. The client's part runs between bus cycles (plc_runtime_set_between): deterministic. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "plc_runtime/plc_emulate.h"
+#include "plc_runtime/twin/twin.h"
+#include "tests/main1/main1_harness.h"
+
+#define TABLE_HEAD \
+    "[system]\nreaction = service\ncost_model = fixed\ncost = 10 us\n" \
+    "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n" \
+    "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling\n" \
+    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n"
+#define MOTOR_TORQUE_MAX 8.0  /* N m, MODEL.md MotorTorqueMax (= the drives' torque_max) */
+#define QS_DECEL 4000.0       /* rad/s^2: acopos.params quickstop_decel */
+
+static const double TARGET[3] = {-0.1, -0.75, 0.3};  /* MODEL.md / thesis 9.6.1's target */
+
+typedef enum Phase { P_MOTORS, P_FF, P_REST, P_MOVING, P_SERVICE, P_AFTER, P_RESET, P_MOVE2,
+                     P_DONE } Phase;
+
+typedef struct Script {
+    Phase phase;
+    uint32_t waiting;         /* command counter awaiting its ack, 0: none */
+    int64_t t_phase;          /* ns: when the phase began */
+    int pv_st[AXIS_COUNT];
+    /* the calibration run: the class-#1 cycle of the move's peak speed */
+    double peak_speed;        /* rad/s motor, any axis, while moving */
+    uint64_t peak_cycle;
+    /* the stop */
+    int64_t t_service;        /* ns: service mode seen */
+    double v0[3];             /* rad/s: |v_act| when it began */
+    double v_prev[3];
+    double v_max[3];          /* rad/s: the largest |v_act| in service mode */
+    int n_service;            /* bus instants seen in service mode */
+    double max_rise;          /* rad/s: the largest increase of |v_act| in one bus cycle */
+    double peak_torque_stop;  /* N m over the stop */
+    double peak_torque_move;  /* N m while moving */
+    double t_still[AXIS_COUNT]; /* s after service mode: |v_act| first < 1 rad/s (the ramp's end) */
+    double max_hold;          /* rad/s: |v_act| after that (holding; the other arms still brake) */
+    double s_still[AXIS_COUNT]; /* rad: s_act then */
+    double max_creep;         /* rad motor: |s_act - s_still| afterwards, to the end */
+    int faults;               /* error_id != 0 seen */
+    int all_off;              /* every axis disabled, brake closed, QUICKSTOP reported */
+    int reads_ok;             /* clients read in service mode */
+    int resets;
+    uint64_t violations;
+    /* after the reset */
+    int safe_stop_listed;
+    double final_error;       /* m */
+    int reached;
+} Script;
+
+static Script S;
+
+static DriveStatus drive_status(int i)
+{
+    DriveStatus st;
+    memset(&st, 0, sizeof st);
+    if (plc_client_read(H.rt, S.pv_st[i], &twin_type_drive_status, &st) == PLC_OK)
+        S.reads_ok++;
+    return st;
+}
+
+static void send(MainCommand c)
+{
+    c.counter = ++H.counter;
+    h_write_command(&c);
+    S.waiting = c.counter;
+}
+
+static int acked(void)
+{
+    if (S.waiting && h_reply().ack_counter == S.waiting) {
+        S.waiting = 0;
+        return 1;
+    }
+    return 0;
+}
+
+static void next(Phase p, int64_t t)
+{
+    S.phase = p;
+    S.t_phase = t;
+}
+
+/* The non-cyclic world at each bus instant (the HMI and the operator). */
+static void between(PlcRuntime *rt, int64_t t, void *user)
+{
+    (void)user;
+    if (t == 0)
+        return; /* class #1 has not run yet */
+    uint64_t cycle = (uint64_t)(t / 400000); /* class-#1 cycles run so far */
+    MainStatus ms = h_status();
+    switch (S.phase) {
+    case P_MOTORS:
+        if (!S.waiting && !ms.motors_on && t == 400000)
+            send((MainCommand){.code = CMD_MOTORS_ON});
+        acked();
+        if (ms.motors_on) {
+            send((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_EXACT, .switchspeed = 0.5});
+            next(P_FF, t);
+        }
+        break;
+    case P_FF:
+        if (acked())
+            next(P_REST, t);
+        break;
+    case P_REST: /* 0.1 s at rest: the drives settle under gravity */
+        if (t - S.t_phase >= 100000000) {
+            send((MainCommand){.code = CMD_MOVE, .target = {TARGET[0], TARGET[1], TARGET[2]},
+                               .acc = 100.0});
+            next(P_MOVING, t);
+        }
+        break;
+    case P_MOVING:
+        acked();
+        for (int i = 0; i < 3; i++) {
+            DriveStatus st = drive_status(i);
+            if (fabs(st.v_act) > S.peak_speed) {
+                S.peak_speed = fabs(st.v_act);
+                S.peak_cycle = cycle;
+            }
+            S.peak_torque_move = fmax(S.peak_torque_move, fabs(st.torque_act));
+        }
+        if (plc_client_service_mode(rt)) {
+            S.t_service = t;
+            for (int i = 0; i < 3; i++)
+                S.v0[i] = S.v_prev[i] = fabs(drive_status(i).v_act);
+            next(P_SERVICE, t);
+        } else if (S.waiting == 0 && t - S.t_phase > 4000000 && ms.state == STATE_WAIT) {
+            next(P_DONE, t); /* the calibration run: the move ended */
+        }
+        break;
+    case P_SERVICE: {
+        int off = 1;
+        for (int i = 0; i < 3; i++) {
+            DriveStatus st = drive_status(i);
+            double v = fabs(st.v_act);
+            S.v_max[i] = fmax(S.v_max[i], v);
+            if (S.t_still[i] < 0 && v < 1.0) {
+                S.t_still[i] = (double)(t - S.t_service) * 1e-9;
+                S.s_still[i] = st.s_act;
+            }
+            if (S.t_still[i] >= 0)
+                S.max_creep = fmax(S.max_creep, fabs(st.s_act - S.s_still[i]));
+            if (S.t_still[i] < 0 && S.n_service >= 4) /* from the instants the drives had the bit */
+                S.max_rise = fmax(S.max_rise, v - S.v_prev[i]);
+            if (S.t_still[i] >= 0)
+                S.max_hold = fmax(S.max_hold, v);
+            S.v_prev[i] = v;
+            S.peak_torque_stop = fmax(S.peak_torque_stop, fabs(st.torque_act));
+            S.faults |= st.error_id != 0;
+            off &= !(st.status & DRIVE_ST_ENABLED) && !(st.status & DRIVE_ST_BRAKE_OPEN) &&
+                   (st.status & DRIVE_ST_QUICKSTOP);
+        }
+        S.n_service++;
+        if (off && !S.all_off) {
+            S.all_off = 1;
+            next(P_SERVICE, t);
+        }
+        /* 50 ms after the last brake closed, the operator resets the runtime */
+        if (S.all_off && t - S.t_phase >= 50000000) {
+            S.violations = plc_client_violations(rt);
+            assert_int_equal(plc_client_service_reset(rt), PLC_OK);
+            assert_int_equal(plc_client_service_reset(rt), PLC_ERR_STATE); /* once only */
+            S.resets++;
+            next(P_AFTER, t);
+        }
+        break;
+    }
+    case P_AFTER: /* class #1 runs again: ErrorHandling lists the safe stop, Main1 in ERROR */
+        if (t - S.t_phase >= 20000000) {
+            ErrorList l = h_errors();
+            for (uint32_t k = 0; k < l.count && k < ERROR_LIST_MAX; k++)
+                S.safe_stop_listed |= l.entry[k].code == ERR_CODE_SAFE_STOP;
+            send((MainCommand){.code = CMD_RESET});
+            next(P_RESET, t);
+        }
+        break;
+    case P_RESET:
+        acked();
+        if (!S.waiting && ms.motors_on && !ms.error) {
+            send((MainCommand){.code = CMD_MOVE, .target = {0.0, -0.8, 0.0}, .acc = 50.0});
+            next(P_MOVE2, t);
+        } else if (!S.waiting && !ms.motors_on && t - S.t_phase == 40000000) {
+            send((MainCommand){.code = CMD_MOTORS_ON}); /* the axes were switched off */
+        }
+        break;
+    case P_MOVE2:
+        acked();
+        if (!S.waiting && t - S.t_phase > 4000000 && ms.state == STATE_WAIT &&
+            t - S.t_phase > 400000000) {
+            S.final_error = sqrt(ms.p_act[0] * ms.p_act[0] + (ms.p_act[1] + 0.8) * (ms.p_act[1] + 0.8) +
+                                 ms.p_act[2] * ms.p_act[2]);
+            S.reached = ms.state == STATE_WAIT && !ms.error;
+            next(P_DONE, t);
+        }
+        break;
+    case P_DONE:
+        break;
+    }
+}
+
+/* One emulated run of `seconds`, with Main1's 900 us overrun on class-#1 cycle fault_cycle
+ * (0: none). */
+static void run(uint64_t fault_cycle, double seconds)
+{
+    char table[1024];
+    int n = snprintf(table, sizeof table, "%s", TABLE_HEAD);
+    if (fault_cycle)
+        snprintf(table + n, sizeof table - (size_t)n,
+                 "[fault]\nprogram = Main1\nextra = 900 us\ncycles = %llu\n",
+                 (unsigned long long)fault_cycle);
+    memset(&S, 0, sizeof S);
+    h_register_io = twin_register;
+    h_start(table);
+    char name[PLC_PV_NAME_MAX];
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
+        S.pv_st[i] = plc_client_find(H.rt, name);
+        assert_true(S.pv_st[i] >= 0);
+        S.t_still[i] = -1;
+    }
+    plc_runtime_set_between(H.rt, between, NULL);
+    PlcRunLimits lim = {0, (int64_t)(seconds * 1e9), NULL};
+    assert_int_equal(plc_emulate_run(H.rt, &lim, NULL), 0);
+}
+
+static void test_safe_stop_during_move(void **state)
+{
+    (void)state;
+    /* calibration: the same run without the fault, for the cycle of the peak speed */
+    run(0, 1.5);
+    assert_int_equal(S.phase, P_DONE);
+    uint64_t k = S.peak_cycle;
+    double v_peak = S.peak_speed;
+    h_finish();
+    assert_true(k > 0 && v_peak > 100.0);
+
+    run(k, 3.0);
+    printf("safe stop: Main1 overruns on class-#1 cycle %llu at %.0f rad/s motor (peak torque "
+           "while moving %.2f N m); quick stop: |v| from %.1f %.1f %.1f rad/s, still after "
+           "%.1f %.1f %.1f ms (ramp v0/%g: %.1f %.1f %.1f ms), peak torque %.2f N m, max rise "
+           "%.2f rad/s, hold %.2f rad/s creep %.4f rad, faults %d, all off %d; violations %llu; safe stop listed %d; new move "
+           "reached %d, final error %.2e m\n",
+           (unsigned long long)k, v_peak, S.peak_torque_move, S.v0[0], S.v0[1], S.v0[2],
+           S.t_still[0] * 1e3, S.t_still[1] * 1e3, S.t_still[2] * 1e3, QS_DECEL,
+           S.v0[0] / QS_DECEL * 1e3, S.v0[1] / QS_DECEL * 1e3, S.v0[2] / QS_DECEL * 1e3,
+           S.peak_torque_stop, S.max_rise, S.max_hold, S.max_creep, S.faults, S.all_off, (unsigned long long)S.violations,
+           S.safe_stop_listed, S.reached, S.final_error);
+    assert_true(S.t_service > 0);            /* service mode came */
+    assert_int_equal(S.violations, 1);       /* the one injected, counted */
+    assert_true(S.reads_ok > 0);             /* clients read while in service mode */
+    assert_int_equal(S.faults, 0);           /* no lag error, no end stop, no plant failure */
+    assert_true(S.all_off);                  /* held, brakes closed, drives off, QUICKSTOP */
+    assert_true(S.peak_torque_stop <= MOTOR_TORQUE_MAX + 1e-9);
+    for (int i = 0; i < 3; i++) {
+        /* within the ramp: v0 / quickstop_decel, plus the bus (2 cycles), the frozen frames
+         * (2 cycles) and the loops' lag (1/pos_kv = 14 ms) */
+        assert_true(S.t_still[i] >= 0);
+        assert_true(S.t_still[i] <= S.v0[i] / QS_DECEL + 4 * 0.4e-3 + 0.014 + 1e-9);
+    }
+    /* monotonic: until it is down, |v_act| never rises by more than the measured speed's ripple:
+     * the frozen frames brake at the torque limit for two bus cycles, then the ramp starts from
+     * the measured speed, which lags the true one (0.3 ms at up to torque_max / J = 15,000
+     * rad/s^2: 4.6 rad/s; test_acopos_quickstop); 2 rad/s bounds what is left of it */
+    assert_true(S.max_rise < 2.0);
+    /* then it holds: the position loop rings out the ramp's end (its lag, ~5e-3 rad at
+     * 4000 rad/s^2 in test_acopos_quickstop) against the coupling of the arms still braking,
+     * and the brake takes over: the axis moves on by at most 0.05 rad motor (2e-3 rad, 0.1 deg
+     * at the arm, r = 22), whatever its speed ripple (reported) */
+    assert_true(S.max_creep < 0.05);
+    assert_true(S.resets == 1);
+    assert_true(S.safe_stop_listed);         /* reported to the application */
+    assert_int_equal(S.phase, P_DONE);
+    assert_true(S.reached);                  /* the robot moves again ... */
+    assert_true(S.final_error < 1e-4);       /* ... to its target (as test_main1_twin: 1e-4 m) */
+    h_finish();
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_safe_stop_during_move),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -52,6 +52,7 @@ include codegen/codegen.mk
 include tests/tests.mk
 include tests/bench/dynmodel.mk
 include mk/boundaries.mk
+include mk/portable.mk
 include tests/sanitize.mk tests/fuzz/fuzz.mk
 
 .PHONY: binaries
@@ -75,7 +76,7 @@ run: $(SETUP) binaries
 	$(BUILD)/bin/delta demo
 	$(BUILD)/bin/plc run --config plc_runtime/examples/load.cfg --emulate x20cp1486 --duration 10
 
-test: $(SETUP) check-boundaries check-vectors binaries $(TEST_BINS)
+test: $(SETUP) check-boundaries check-portable check-vectors binaries $(TEST_BINS)
 	BUILD=$(BUILD) ./tests/run_tests.sh
 
 bench: $(SETUP) binaries $(BENCH_TARGETS)

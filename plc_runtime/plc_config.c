@@ -24,6 +24,7 @@ int plc_config_add_program(PlcConfig *cfg, const char *name)
     memset(p, 0, sizeof *p);
     snprintf(p->name, sizeof p->name, "%s", name);
     p->cost_ns = -1;
+    p->instructions = -1;
     p->class_index = -1;
     return cfg->nprograms++;
 }
@@ -264,11 +265,13 @@ static void write_class(FILE *f, const PlcConfig *cfg, int c)
 static void write_program(FILE *f, const PlcProgramCfg *p)
 {
     char a[32];
-    if (p->cost_ns < 0 && !p->load.defined)
+    if (p->cost_ns < 0 && p->instructions < 0 && !p->load.defined)
         return;
     fprintf(f, "\n[program %s]\n", p->name);
     if (p->cost_ns >= 0)
         fprintf(f, "cost = %s\n", plc_format_duration(p->cost_ns, a, sizeof a));
+    if (p->instructions >= 0) /* a cost_table's entry is written out here, the table not */
+        fprintf(f, "instructions = %lld\n", (long long)p->instructions);
     if (!p->load.defined)
         return;
     fprintf(f, "busy = %s\n", plc_format_duration(p->load.busy_ns, a, sizeof a));
@@ -280,6 +283,54 @@ static void write_program(FILE *f, const PlcProgramCfg *p)
                 (unsigned long long)p->load.spike_every);
     if (p->load.seed)
         fprintf(f, "seed = %u\n", p->load.seed);
+}
+
+int64_t plc_config_program_cost_ns(const PlcConfig *cfg, int i)
+{
+    const PlcProgramCfg *pc = &cfg->program[i];
+    if (pc->cost_ns >= 0)
+        return pc->cost_ns;
+    if (pc->instructions >= 0)
+        return (int64_t)llround((double)pc->instructions * cfg->ns_per_instruction);
+    if (pc->load.defined)
+        return pc->load.busy_ns;
+    return cfg->default_cost_ns;
+}
+
+int64_t plc_config_program_worst_ns(const PlcConfig *cfg, int i)
+{
+    const PlcProgramCfg *pc = &cfg->program[i];
+    int64_t w = plc_config_program_cost_ns(cfg, i);
+    if (pc->cost_ns < 0 && pc->instructions < 0 && pc->load.defined)
+        w += pc->load.jitter_ns + (pc->load.spike_every ? pc->load.spike_ns : 0);
+    return w;
+}
+
+static int64_t class_own_ns(const PlcConfig *cfg, int c)
+{
+    int64_t sum = 0;
+    for (int s = 0; s < cfg->cls[c].nprograms; s++)
+        sum += plc_config_program_worst_ns(cfg, cfg->cls[c].program[s]);
+    return sum;
+}
+
+int64_t plc_config_class_demand_ns(const PlcConfig *cfg, int c, int64_t *own)
+{
+    int64_t t = cfg->cls[c].cycle_ns, demand = class_own_ns(cfg, c);
+    if (own)
+        *own = demand;
+    for (int j = 0; j < c; j++) /* a higher class released ceil(T_c / T_j) times in one cycle */
+        if (cfg->cls[j].defined && cfg->cls[j].cycle_ns > 0)
+            demand += (t + cfg->cls[j].cycle_ns - 1) / cfg->cls[j].cycle_ns * class_own_ns(cfg, j);
+    return demand;
+}
+
+int plc_config_has_instructions(const PlcConfig *cfg)
+{
+    for (int i = 0; i < cfg->nprograms; i++)
+        if (cfg->program[i].instructions >= 0 && cfg->program[i].class_index >= 0)
+            return 1;
+    return 0;
 }
 
 void plc_config_write(FILE *f, const PlcConfig *cfg)

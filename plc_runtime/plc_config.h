@@ -37,6 +37,8 @@ typedef struct PlcLoadSpec {
 typedef struct PlcProgramCfg {
     char name[PLC_PROGRAM_NAME_MAX];
     int64_t cost_ns;     /* fixed emulation cost; -1: the [system] default */
+    int64_t instructions; /* measured worst-case instructions per cycle (x ns_per_instruction:
+                           * its fixed cost when it has no cost_ns); -1: none */
     PlcLoadSpec load;    /* defined: a synthetic load program, not from the registry */
     int line;            /* line of its [program] section, 0 if none */
     int class_index;     /* 0..7, -1 while in no class */
@@ -121,6 +123,22 @@ int plc_config_class_cpu(const PlcConfig *cfg, int c);
 
 /* Largest cpu_factor / ns_per_instruction: a cost scaled by it still fits the limit above. */
 #define PLC_FACTOR_MAX 1000.0
+/* Largest instruction count of one program cycle (x PLC_FACTOR_MAX still under the limit). */
+#define PLC_INSTRUCTIONS_MAX 1000000000000LL
+
+/* Fixed emulation cost of program i (ns): its cost, else its instructions x
+ * ns_per_instruction, else a load's busy time, else the [system] cost. */
+int64_t plc_config_program_cost_ns(const PlcConfig *cfg, int i);
+/* Worst-case cost of program i on the target (ns): its fixed cost, a load's busy + jitter +
+ * spike. */
+int64_t plc_config_program_worst_ns(const PlcConfig *cfg, int i);
+/* The single-core demand bound of class index c (plc check): *own = the sum of its
+ * programs' worst cases; returned, own + for every higher class j ceil(cycle_c / cycle_j)
+ * releases of its worst case — the CPU the class may need within one cycle. Above
+ * cycle_c the layout does not fit the target. */
+int64_t plc_config_class_demand_ns(const PlcConfig *cfg, int c, int64_t *own);
+/* 1 if any program of a class has measured instructions (a cost table or its own). */
+int plc_config_has_instructions(const PlcConfig *cfg);
 
 /* "log" / "service" and "fixed" / "measured" / "reported": parse (0, or -1) and name. */
 int plc_parse_reaction(const char *s, PlcReaction *out);

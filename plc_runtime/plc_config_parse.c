@@ -33,6 +33,8 @@ typedef struct Parser {
     int nseen;
     int system_seen;
     int program_section_seen[PLC_MAX_PROGRAMS];
+    char cost_table[512];   /* [system] cost_table as given, "" if none */
+    int cost_table_line;
     ParseError *err;
 } Parser;
 
@@ -268,6 +270,18 @@ static int get_reaction(Parser *p, const char *key, const char *val, PlcReaction
 
 /* --- keys of each section --------------------------------------------------------------- */
 
+/* A program's instruction count: a decimal integer 0..PLC_INSTRUCTIONS_MAX. 0 or -1. */
+static int get_instructions(const char *val, int64_t *out)
+{
+    char *end;
+    errno = 0;
+    long long v = strtoll(val, &end, 10);
+    if (end == val || *end || errno || v < 0 || v > PLC_INSTRUCTIONS_MAX)
+        return -1;
+    *out = v;
+    return 0;
+}
+
 static int system_key(Parser *p, const char *key, const char *val)
 {
     PlcConfig *cfg = p->cfg;
@@ -295,6 +309,14 @@ static int system_key(Parser *p, const char *key, const char *val)
         return get_double(p, key, val, &cfg->cpu_factor);
     if (strcmp(key, "ns_per_instruction") == 0)
         return get_double(p, key, val, &cfg->ns_per_instruction);
+    if (strcmp(key, "cost_table") == 0) {
+        if (!val[0] || strlen(val) >= sizeof p->cost_table)
+            return FAIL(p, PARSE_ERR_VALUE, key, "bad cost_table '%s' (a file name, < %d chars)",
+                        val, (int)sizeof p->cost_table);
+        snprintf(p->cost_table, sizeof p->cost_table, "%s", val);
+        p->cost_table_line = p->line;
+        return 0;
+    }
     if (strcmp(key, "cpu") == 0 || strcmp(key, "nonrt_cpu") == 0) {
         if (get_int(p, key, val, -1, 1023, &v))
             return -1;
@@ -367,6 +389,10 @@ static int program_key(Parser *p, const char *key, const char *val)
     long v;
     if (strcmp(key, "cost") == 0)
         return get_duration(p, key, val, &pc->cost_ns);
+    if (strcmp(key, "instructions") == 0)
+        return get_instructions(val, &pc->instructions) == 0 ? 0
+             : FAIL(p, PARSE_ERR_VALUE, key, "bad instructions '%s' (a count 0..%lld)", val,
+                    (long long)PLC_INSTRUCTIONS_MAX);
     pc->load.defined = 1;
     if (strcmp(key, "busy") == 0)
         return get_duration(p, key, val, &pc->load.busy_ns);
@@ -386,8 +412,8 @@ static int program_key(Parser *p, const char *key, const char *val)
         pc->load.seed = (uint32_t)v;
         return 0;
     }
-    return FAIL(p, PARSE_ERR_UNKNOWN, key, "unknown key '%s' in [program %s] (cost, busy, jitter, "
-                "spike, spike_every, seed)", key, pc->name);
+    return FAIL(p, PARSE_ERR_UNKNOWN, key, "unknown key '%s' in [program %s] (cost, instructions, "
+                "busy, jitter, spike, spike_every, seed)", key, pc->name);
 }
 
 static int fault_key(Parser *p, const char *key, const char *val)
@@ -557,6 +583,87 @@ static int check_io(Parser *p)
     return 0;
 }
 
+/* --- the cost table ([system] cost_table = FILE) ---------------------------------------- */
+
+/* The file (plc_runtime/README.md, "Measured costs"): one [instructions] section of
+ * `PROGRAM = N` lines, the measured worst-case instructions of one cycle of each program
+ * (tasks/costs.cfg, written by `make bench-costs`). It may name programs the layout does
+ * not run (one table serves several layouts); a program with its own cost or instructions
+ * keeps them. */
+typedef struct CostTable {
+    Parser *p;
+    const char *path;
+    FILE *f;
+    int lineno;             /* line last handed to inih (this inih gives the handler none) */
+    int failed;
+} CostTable;
+
+static char *cost_table_line(char *buf, int n, void *user)
+{
+    CostTable *t = user;
+    char *r = fgets(buf, n, t->f);
+    if (r) {
+        char *c = strpbrk(buf, "#;"); /* comments anywhere on a line, as in the task table */
+        if (c)
+            strcpy(c, "\n");
+        t->lineno++;
+    }
+    return r;
+}
+
+static int cost_table_key(void *user, const char *section, const char *key, const char *val)
+{
+    CostTable *t = user;
+    int lineno = t->lineno;
+    int64_t n;
+    if (strcmp(section, "instructions") != 0) {
+        parse_error_set(t->p->err, PARSE_ERR_UNKNOWN, t->path, lineno, section, key,
+                        "unknown section [%s] in the cost table (expected [instructions])", section);
+        t->failed = 1;
+        return 0;
+    }
+    if (!plc_valid_program_name(key) || get_instructions(val, &n) != 0) {
+        parse_error_set(t->p->err, PARSE_ERR_VALUE, t->path, lineno, section, key,
+                        "bad cost table line '%s = %s' (PROGRAM = instructions 0..%lld)", key, val,
+                        (long long)PLC_INSTRUCTIONS_MAX);
+        t->failed = 1;
+        return 0;
+    }
+    int i = plc_config_find_program(t->p->cfg, key);
+    PlcProgramCfg *pc = i >= 0 ? &t->p->cfg->program[i] : NULL;
+    if (pc && pc->cost_ns < 0 && pc->instructions < 0 && !pc->load.defined)
+        pc->instructions = n;
+    return 1;
+}
+
+/* Relative to the folder of the table that names it, so an installed pair works anywhere. */
+static int load_cost_table(Parser *p)
+{
+    char path[1024];
+    const char *slash = strrchr(p->source, '/');
+    if (!p->cost_table[0])
+        return 0;
+    if (p->cost_table[0] == '/' || !slash)
+        snprintf(path, sizeof path, "%s", p->cost_table);
+    else
+        snprintf(path, sizeof path, "%.*s/%s", (int)(slash - p->source), p->source, p->cost_table);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return fail(p, PARSE_ERR_IO, p->cost_table_line, "system", "cost_table",
+                    "cost_table %s: cannot open: %s", path, strerror(errno));
+    CostTable t = {p, path, f, 0, 0};
+    int rc = ini_parse_stream(cost_table_line, &t, cost_table_key, &t);
+    fclose(f);
+    if (t.failed) {
+        p->failed = 1;
+        return -1;
+    }
+    if (rc != 0)
+        return fail(p, PARSE_ERR_SYNTAX, p->cost_table_line, "system", "cost_table",
+                    "cost_table %s: line %d: expected 'PROGRAM = instructions'", path, rc);
+    return 0;
+}
+
 /* --- entry points ------------------------------------------------------------------------ */
 
 static int run_parser(Parser *p)
@@ -578,7 +685,9 @@ static int run_parser(Parser *p)
     p->section[0] = '\0';
     if (check_classes(p) != 0 || check_programs_and_faults(p) != 0)
         return -1;
-    return check_io(p);
+    if (check_io(p) != 0)
+        return -1;
+    return load_cost_table(p);
 }
 
 static void parser_init(Parser *p, PlcConfig *cfg, const char *source, ParseError *err)

@@ -252,6 +252,40 @@ static void print_table(const PlcConfig *cfg)
     }
 }
 
+/* The worst-case load of each class on the emulated target (plc_config_class_demand_ns),
+ * when the table has measured costs (a cost_table or `instructions`): printed, and a
+ * warning on stderr (exit status unchanged) for each class with programs whose demand
+ * exceeds its cycle. A table of fixed costs and loads only gets neither (a load's spike,
+ * counted at every release, would make the bound meaningless). Returns the warnings. */
+static int check_load(const PlcConfig *cfg)
+{
+    char a[32], b[32], d[32];
+    int measured = plc_config_has_instructions(cfg), over = 0;
+    if (!measured)
+        return 0;
+    printf("worst case on the X20CP1486 (%g ns per instruction; own + higher classes' "
+           "demand within one cycle):\n", cfg->ns_per_instruction);
+    for (int c = 0; c < PLC_CLASS_COUNT; c++) {
+        const PlcClassCfg *k = &cfg->cls[c];
+        int64_t own, demand;
+        if (!k->defined)
+            continue;
+        demand = plc_config_class_demand_ns(cfg, c, &own);
+        printf("  Cyclic #%d - [%s]: own %s, demand %s = %.1f %% of its cycle\n", c + 1,
+               plc_format_duration(k->cycle_ns, a, sizeof a),
+               plc_format_duration(own, b, sizeof b), plc_format_duration(demand, d, sizeof d),
+               100.0 * (double)demand / (double)k->cycle_ns);
+        if (k->nprograms > 0 && demand > k->cycle_ns) {
+            fprintf(stderr, "plc: warning: task class #%d does not fit the target: worst-case "
+                    "demand %s (its programs %s + higher classes) exceeds its cycle %s\n", c + 1,
+                    plc_format_duration(demand, d, sizeof d), plc_format_duration(own, b, sizeof b),
+                    plc_format_duration(k->cycle_ns, a, sizeof a));
+            over++;
+        }
+    }
+    return over;
+}
+
 static int cmd_check(const Options *o)
 {
     PlcConfig cfg;
@@ -259,6 +293,7 @@ static int cmd_check(const Options *o)
     if (!rt)
         return 1;
     print_table(&cfg);
+    check_load(&cfg);
     printf("ok\n");
     plc_runtime_destroy(rt);
     return 0;

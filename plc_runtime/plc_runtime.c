@@ -242,12 +242,7 @@ static int64_t fault_extra_ns(const PlcRuntime *rt, int prog, uint64_t cycle)
 
 static int64_t fixed_cost_ns(const PlcRuntime *rt, int prog)
 {
-    const PlcProgramCfg *pc = &rt->cfg.program[prog];
-    if (pc->cost_ns >= 0)
-        return pc->cost_ns;
-    if (pc->load.defined)
-        return pc->load.busy_ns;
-    return rt->cfg.default_cost_ns;
+    return plc_config_program_cost_ns(&rt->cfg, prog);
 }
 
 int64_t plc_class_run_program(PlcRuntime *rt, int c, int slot)

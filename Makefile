@@ -52,7 +52,7 @@ include codegen/codegen.mk
 include tests/tests.mk
 include tests/bench/dynmodel.mk
 include mk/boundaries.mk
-include mk/portable.mk
+include mk/portable.mk mk/layouts.mk
 include tests/sanitize.mk tests/fuzz/fuzz.mk
 
 .PHONY: binaries

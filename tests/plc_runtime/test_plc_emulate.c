@@ -273,6 +273,9 @@ static PlcRuntime *figure81_with_fault(PlcReaction reaction, FILE *log)
     assert_int_equal(plc_config_parse_file(&cfg, "tasks/tasks.cfg", &perr), 0); /* Figure 8.1 */
     /* Its classes and programs, not its fieldbus: this runtime test links no I/O driver. */
     memset(&cfg.io, 0, sizeof cfg.io);
+    /* Nor its measured costs (tasks/costs.cfg): every program at the 10 us default. */
+    for (int i = 0; i < cfg.nprograms; i++)
+        cfg.program[i].instructions = -1;
     cfg.reaction = reaction;
     /* Class #1 costs 8 x 10 us; +800 us on cycle 1000 ends it 880 us after its release,
      * past cycle + tolerance (800 us). */

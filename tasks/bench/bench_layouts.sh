@@ -1,0 +1,48 @@
+#!/bin/sh
+# bench_layouts.sh -- `make bench-layouts` (part of `make bench`): the measured cost table,
+# the instructions of one class-#1 cycle of each shipped layout against the targets of
+# issue 9 (<= 15,000 with the exact model as feed-forward, the thesis layout; <= 30,000 with
+# both dynamic models in class #1 as well), the worst-case demand `plc check` derives from
+# the table, and the emulated X20CP1486 profile of both layouts (the application on the
+# twin, at rest after power-on: the profile's net times are the table's costs).
+# usage: bench_layouts.sh PLC [SECONDS]
+set -eu
+PLC=${1:-build/bin/plc}
+SECONDS_RUN=${2:-10}
+TABLE=tasks/costs.cfg
+echo "== cost table $TABLE (make bench-costs rewrites it)"
+grep -v '^$' "$TABLE" | grep -v '^# [a-z`(]' || true
+# The class-#1 programs of a layout, summed from the table: an upper bound of one cycle
+# (each program at its own worst case).
+class1_sum() {
+    awk -v table="$TABLE" '
+        BEGIN { while ((getline l < table) > 0) { sub(/#.*/, "", l); if (split(l, w, "=") == 2) {
+                    gsub(/ /, "", w[1]); gsub(/ /, "", w[2]); n[w[1]] = w[2] } } }
+        /^\[/ { in1 = ($0 ~ /^\[class 1\]/) }
+        in1 && /^programs *=/ { sub(/^programs *= */, ""); sub(/#.*/, ""); gsub(/,/, " ")
+            for (i = 1; i <= NF; i++) s += n[$i] }
+        END { print s + 0 }' "$1"
+}
+verdict() { [ "$1" -le "$2" ] && echo "within the target" || echo "OVER the target"; }
+echo
+echo "== one class-#1 cycle (instructions, x86-64 gcc -O2)"
+t=$(class1_sum tasks/tasks.cfg)
+c=$(class1_sum tasks/tasks-class1.cfg)
+echo "thesis layout (tasks.cfg), sum of the class-#1 worst cases: $t (target <= 15000, exact model as feed-forward): $(verdict "$t" 15000)"
+echo "both models in class #1 (tasks-class1.cfg), sum of the worst cases: $c (target <= 30000): $(verdict "$c" 30000)"
+grep '^# one class-#1 cycle' "$TABLE" | sed 's/^# /measured /' || true
+for cfg in tasks/tasks.cfg tasks/tasks-class1.cfg; do
+    echo
+    echo "== plc check --config $cfg"
+    "$PLC" check --config "$cfg" 2>&1 | sed -n '/^worst case/,$p'
+done
+for cfg in tasks/tasks.cfg tasks/tasks-class1.cfg; do
+    echo
+    echo "== emulated X20CP1486, $cfg, $SECONDS_RUN s"
+    start=$(date +%s.%N)
+    rc=0
+    "$PLC" run --config "$cfg" --emulate x20cp1486 --duration "$SECONDS_RUN" --quiet || rc=$?
+    end=$(date +%s.%N)
+    awk -v a="$start" -v b="$end" -v s="$SECONDS_RUN" -v rc="$rc" 'BEGIN {
+        printf "exit %d; %g virtual s in %.2f s host = %.0fx real time\n", rc, s, b - a, s / (b - a) }'
+done

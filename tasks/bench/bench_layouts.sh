@@ -11,7 +11,7 @@ PLC=${1:-build/bin/plc}
 SECONDS_RUN=${2:-10}
 TABLE=tasks/costs.cfg
 echo "== cost table $TABLE (make bench-costs rewrites it)"
-grep -v '^$' "$TABLE" | grep -v '^# [a-z`(]' || true
+sed -n '/^\[instructions\]/,$p' "$TABLE"
 # The class-#1 programs of a layout, summed from the table: an upper bound of one cycle
 # (each program at its own worst case).
 class1_sum() {
@@ -30,7 +30,8 @@ t=$(class1_sum tasks/tasks.cfg)
 c=$(class1_sum tasks/tasks-class1.cfg)
 echo "thesis layout (tasks.cfg), sum of the class-#1 worst cases: $t (target <= 15000, exact model as feed-forward): $(verdict "$t" 15000)"
 echo "both models in class #1 (tasks-class1.cfg), sum of the worst cases: $c (target <= 30000): $(verdict "$c" 30000)"
-grep '^# one class-#1 cycle' "$TABLE" | sed 's/^# /measured /' || true
+echo "measured, per test program (the test_main1_twin median: a closed-loop move with the exact model):"
+sed -n '/^# one class-#1 cycle/,/^$/p' "$TABLE" | sed -n 's/^#   /  /p'
 for cfg in tasks/tasks.cfg tasks/tasks-class1.cfg; do
     echo
     echo "== plc check --config $cfg"

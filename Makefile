@@ -53,6 +53,7 @@ include codegen/codegen.mk
 include tests/tests.mk
 include tests/bench/dynmodel.mk
 include mk/boundaries.mk
+include mk/portable.mk mk/layouts.mk
 include tests/sanitize.mk tests/fuzz/fuzz.mk
 
 .PHONY: binaries
@@ -77,7 +78,7 @@ run: $(SETUP) binaries
 	$(BUILD)/bin/delta demo
 	$(BUILD)/bin/plc demo tour --profile
 
-test: $(SETUP) check-boundaries check-vectors binaries $(TEST_BINS)
+test: $(SETUP) check-boundaries check-portable check-vectors binaries $(TEST_BINS)
 	BUILD=$(BUILD) ./tests/run_tests.sh
 
 bench: $(SETUP) binaries $(BENCH_TARGETS)

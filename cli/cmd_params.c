@@ -26,20 +26,12 @@ static int params_check(const char *path)
     RobotParameter param;
     ParseError err;
     char text[PARSE_ERROR_TEXT_MAX];
-    FILE *f = fopen(path, "r");
-    /* Unreadable (missing, a folder, no permission): the tool's convention for a bad
-     * argument, exit status 1; a readable file that is refused: exit status 2. */
-    if (!f || (fgetc(f) == EOF && ferror(f))) {
-        fprintf(stderr, "delta: %s: cannot read: %s\n", path, strerror(errno));
-        if (f)
-            fclose(f);
-        return CLI_EXIT_USAGE;
-    }
-    fclose(f);
     robot_param_default(&param);
     if (robot_param_load(path, &param, &err) != 0) {
         fprintf(stderr, "delta: %s: %s\n", path, cli_param_error_text(&err, text, sizeof(text)));
-        return CLI_EXIT_FAILED;
+        /* Unreadable (missing, no permission, a folder, a FIFO or device): the tool's
+         * convention for a bad argument, exit status 1; a readable file that is refused: 2. */
+        return err.code == PARSE_ERR_IO ? CLI_EXIT_USAGE : CLI_EXIT_FAILED;
     }
     printf("ok\n");
     return CLI_EXIT_OK;

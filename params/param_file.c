@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include "params/param_file.h"
 
@@ -48,6 +49,14 @@ static int section_known(const LoadState *s, const char *section)
     return 0;
 }
 
+/* After a header's ']': only blanks or a comment. */
+static int header_rest_empty(const char *rest)
+{
+    while (*rest == ' ' || *rest == '\t' || *rest == '\r' || *rest == '\n')
+        rest++;
+    return *rest == '\0' || *rest == ';' || *rest == '#';
+}
+
 /* A "[name]" header line: inih takes the text up to the first ']' as it stands. */
 static void check_section_header(LoadState *s, const char *text)
 {
@@ -58,6 +67,14 @@ static void check_section_header(LoadState *s, const char *text)
         text++;
     if (*text != '[' || (end = strchr(text, ']')) == NULL)
         return; /* not a header, or a malformed one that inih reports */
+    if (!header_rest_empty(end + 1)) {
+        /* inih would take "[masses] MassLoad = 0.3" as the header alone and drop the key. */
+        parse_error_set(&s->err, PARSE_ERR_SYNTAX, s->path, s->line, NULL, NULL,
+                        "text after the section header: one '[section]' or 'name = value' "
+                        "per line");
+        s->failed = 1;
+        return;
+    }
     n = (size_t)(end - text - 1);
     if (n >= sizeof(name))
         n = sizeof(name) - 1;
@@ -71,16 +88,54 @@ static void check_section_header(LoadState *s, const char *text)
     }
 }
 
-/* fgets for inih that counts lines, so errors can name them, and stops at the first
- * error. Lines longer than inih's buffer are an error rather than silently split. */
+/* One line into str (at most num - 1 bytes and the NUL), as fgets, but byte by byte so that
+ * what fgets would hide is an error naming the line: a NUL byte (inih would end the line
+ * there and drop the rest) and a carriage return not followed by a line feed (a file with
+ * old Mac line ends would be one long line whose keys inih silently drops). Returns the
+ * number of bytes, -1 at the end of the file, -2 on such an error (s->err set). */
+static int get_line(LoadState *s, char *str, int num)
+{
+    int n = 0, c = EOF;
+    while (n < num - 1 && (c = getc(s->file)) != EOF) {
+        if (c == '\0') {
+            parse_error_set(&s->err, PARSE_ERR_SYNTAX, s->path, s->next_line, NULL, NULL,
+                            "a NUL byte in the line (not a text file?)");
+            return -2;
+        }
+        if (c == '\r') {
+            int next = getc(s->file);
+            if (next != '\n') {
+                parse_error_set(&s->err, PARSE_ERR_SYNTAX, s->path, s->next_line, NULL, NULL,
+                                "a carriage return without a line feed: lines must end in "
+                                "LF or CR LF");
+                return -2;
+            }
+            c = '\n'; /* CR LF reads as LF */
+        }
+        str[n++] = (char)c;
+        if (c == '\n')
+            break;
+    }
+    str[n] = '\0';
+    return (n == 0 && c == EOF) ? -1 : n;
+}
+
+/* The line reader inih calls: counts lines, so errors can name them, and stops at the
+ * first error. Lines longer than inih's buffer are an error rather than silently split. */
 static char *read_line(char *str, int num, void *stream)
 {
     LoadState *s = stream;
-    size_t n;
-    if (s->failed || fgets(str, num, s->file) == NULL)
+    int n;
+    if (s->failed)
         return NULL;
+    n = get_line(s, str, num);
+    if (n == -1)
+        return NULL;
+    if (n == -2) {
+        s->failed = 1;
+        return NULL;
+    }
     s->line = s->next_line;
-    n = strlen(str);
     if (n > 0 && str[n - 1] == '\n') {
         s->next_line++;
     } else if (!feof(s->file)) {
@@ -202,6 +257,40 @@ static int parse_file(LoadState *s, const char *path)
     return s->failed ? -1 : 0;
 }
 
+/* Opens PATH for reading only if it is a regular file: a FIFO would block the reader for
+ * ever, a directory or device is no parameter file. The open does not block (O_NONBLOCK),
+ * the check is on the file opened (fstat, no race with a rename), then reads block again. */
+static const char *file_kind(mode_t m)
+{
+    return S_ISDIR(m) ? "a directory" : S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device"
+         : S_ISBLK(m) ? "a block device" : S_ISSOCK(m) ? "a socket" : "not a regular file";
+}
+
+static FILE *open_regular(const char *path, ParseError *err)
+{
+    struct stat st;
+    FILE *f;
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
+                        strerror(errno));
+        return NULL;
+    }
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "%s: not a regular file (%s)",
+                        path, file_kind(st.st_mode));
+        close(fd);
+        return NULL;
+    }
+    if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 || !(f = fdopen(fd, "r"))) {
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
+                        strerror(errno));
+        close(fd);
+        return NULL;
+    }
+    return f;
+}
+
 int robot_param_load(const char *path, RobotParameter *param, ParseError *err)
 {
     return robot_param_load_sections(path, param, NULL, err);
@@ -223,12 +312,9 @@ int robot_param_load_sections(const char *path, RobotParameter *param,
     s.path = path;
     s.work = *param;
     s.extra = extra;
-    s.file = fopen(path, "r");
-    if (!s.file) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
-                        strerror(errno));
+    s.file = open_regular(path, err);
+    if (!s.file)
         return -1;
-    }
     rc = parse_file(&s, path);
     fclose(s.file);
     if (rc != 0) {

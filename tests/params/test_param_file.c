@@ -285,6 +285,91 @@ static void test_syntax_error_and_long_line(void **state)
     expect_load_error(text, 2, "", "", PARSE_ERR_SYNTAX, "longer than");
 }
 
+/* What inih would drop silently (issue 10), refused naming the line: old Mac line ends
+ * (CR only: the whole file one line), text after a section header, a NUL byte. CR LF is an
+ * ordinary line end. */
+static void test_cr_line_ends(void **state)
+{
+    RobotParameter P;
+    ParseError err;
+    char path[300];
+    (void)state;
+    expect_load_error("[masses]\rMassLoad = 0.3\r", 1, "", "", PARSE_ERR_SYNTAX,
+                      "carriage return without a line feed");
+    in_dir("crlf.params", path, sizeof(path));
+    write_text(path, "[masses]\r\nMassLoad = 0.3\r\n");
+    robot_param_default(&P);
+    if (robot_param_load(path, &P, &err) != 0)
+        fail_msg("%s", err.reason);
+    assert_true(P.MassLoad == 0.3);
+}
+
+static void test_text_after_section_header(void **state)
+{
+    RobotParameter P;
+    ParseError err;
+    char path[300];
+    (void)state;
+    expect_load_error("[masses] MassLoad = 0.3\n", 1, "", "", PARSE_ERR_SYNTAX,
+                      "text after the section header");
+    in_dir("comment.params", path, sizeof(path));
+    write_text(path, "[masses]   ; the masses [kg]\nMassLoad = 0.3\n");
+    robot_param_default(&P);
+    if (robot_param_load(path, &P, &err) != 0)
+        fail_msg("%s", err.reason);
+    assert_true(P.MassLoad == 0.3);
+}
+
+/* TEXT of N bytes (NULs included) must fail on LINE with a NUL reason, the set untouched. */
+static void expect_nul_refused(const char *text, size_t n, int line)
+{
+    RobotParameter P, before;
+    ParseError err;
+    char path[300];
+    FILE *f;
+    in_dir("nul.params", path, sizeof(path));
+    f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, n, f), n);
+    assert_int_equal(fclose(f), 0);
+    robot_param_default(&P);
+    before = P;
+    assert_int_equal(robot_param_load(path, &P, &err), -1);
+    assert_memory_equal(&before, &P, sizeof(P));
+    assert_int_equal(err.code, PARSE_ERR_SYNTAX);
+    assert_int_equal(err.line, line);
+    assert_non_null(strstr(err.reason, "NUL byte"));
+}
+
+static void test_nul_byte(void **state)
+{
+    static const char last_line[] = "[masses]\nMassLoad = 0.3\0junk";
+    (void)state;
+    expect_nul_refused(last_line, sizeof(last_line) - 1, 2);
+    expect_nul_refused("\0", 1, 1);
+}
+
+/* A FIFO (or a device) is refused by its kind at once; opening it used to block for ever.
+ * The alarm turns a regression into a failure instead of a hang. */
+static void test_fifo_refused(void **state)
+{
+    RobotParameter P;
+    ParseError err;
+    char path[300];
+    (void)state;
+    in_dir("fifo.params", path, sizeof(path));
+    unlink(path);
+    assert_int_equal(mkfifo(path, 0600), 0);
+    alarm(10);
+    assert_int_equal(robot_param_load(path, &P, &err), -1);
+    alarm(0);
+    unlink(path);
+    assert_int_equal(err.code, PARSE_ERR_IO);
+    assert_non_null(strstr(err.reason, "not a regular file (a FIFO)"));
+    assert_int_equal(robot_param_load("/dev/null", &P, &err), -1);
+    assert_non_null(strstr(err.reason, "not a regular file (a character device)"));
+}
+
 /* A set the validator rejects: the message carries the line the field was set on. */
 static void test_invalid_set_names_line(void **state)
 {
@@ -328,10 +413,11 @@ static void test_unreadable_file(void **state)
     assert_int_equal(err.line, 0);
     assert_non_null(strstr(err.reason, "cannot open"));
     assert_non_null(strstr(err.reason, path));
-    /* A folder opens for reading but cannot be read. */
+    /* A folder is no parameter file: refused by its kind before any read. */
     assert_int_equal(robot_param_load(dir, &P, &err), -1);
     assert_memory_equal(&before, &P, sizeof(P));
-    assert_non_null(strstr(err.reason, "cannot read"));
+    assert_int_equal(err.code, PARSE_ERR_IO);
+    assert_non_null(strstr(err.reason, "not a regular file (a directory)"));
 }
 
 /* --- failing saves ----------------------------------------------------------------- */
@@ -467,6 +553,10 @@ int main(void)
         T(test_bad_number),
         T(test_duplicate_key),
         T(test_syntax_error_and_long_line),
+        T(test_cr_line_ends),
+        T(test_text_after_section_header),
+        T(test_nul_byte),
+        T(test_fifo_refused),
         T(test_invalid_set_names_line),
         T(test_invalid_inherited_field_has_no_line),
         T(test_unreadable_file),

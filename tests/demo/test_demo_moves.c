@@ -16,6 +16,8 @@
 
 #include <cmocka.h>
 
+#include "tests/support/cli_run.h"
+
 #define PAYLOAD "--plant plc_runtime/twin/examples/plant-payload.params"
 
 /* MODEL.md: MotorTorqueMax 8 N m (the drives clip there; the plant's torque is
@@ -34,13 +36,8 @@ static char out[1 << 15];
 static int run(const char *args)
 {
     char cmd[1024];
-    snprintf(cmd, sizeof cmd, "%s demo %s 2>&1", plc, args);
-    FILE *p = popen(cmd, "r");
-    assert_non_null(p);
-    size_t n = fread(out, 1, sizeof out - 1, p);
-    out[n] = '\0';
-    int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    assert_true(snprintf(cmd, sizeof cmd, "demo %s", args) < (int)sizeof cmd);
+    return cli_run(plc, cmd, out, sizeof out);
 }
 
 /* The number after "key": (the first of an array), index i of an array. */

@@ -13,6 +13,8 @@
 
 #include <cmocka.h>
 
+#include "tests/support/cli_run.h"
+
 static char plc[512];
 static char bad_plant[512];
 static char out[1 << 14];
@@ -20,19 +22,13 @@ static char out[1 << 14];
 static int run(const char *args)
 {
     char cmd[1024];
-    snprintf(cmd, sizeof cmd, "%s experiment %s 2>&1", plc, args);
-    FILE *p = popen(cmd, "r");
-    assert_non_null(p);
-    size_t n = fread(out, 1, sizeof out - 1, p);
-    out[n] = '\0';
-    int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    assert_true(snprintf(cmd, sizeof cmd, "experiment %s", args) < (int)sizeof cmd);
+    return cli_run(plc, cmd, out, sizeof out);
 }
 
 static void expect_out(const char *text)
 {
-    if (!strstr(out, text))
-        fail_msg("output lacks '%s':\n%s", text, out);
+    cli_expect(out, text);
 }
 
 static int setup(void **state)

@@ -14,25 +14,19 @@
 
 #include <cmocka.h>
 
+#include "tests/support/cli_run.h"
+
 static char plc[512], file[256];
 static char out[1 << 16];
 
 static int run(const char *args)
 {
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "%s %s 2>&1", plc, args);
-    FILE *p = popen(cmd, "r");
-    assert_non_null(p);
-    size_t n = fread(out, 1, sizeof out - 1, p);
-    out[n] = '\0';
-    int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return cli_run(plc, args, out, sizeof out);
 }
 
 static void expect_out(const char *text)
 {
-    if (!strstr(out, text))
-        fail_msg("output lacks '%s':\n%s", text, out);
+    cli_expect(out, text);
 }
 
 static int setup(void **state)

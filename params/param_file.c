@@ -1,6 +1,6 @@
 /* param_file.c -- the human-editable parameter file: INI sections and keys exactly as in
  * the field table robot_param_fields[], read with libinih over a copy of the current set
- * and validated before use; written atomically (temporary file, fsync, rename). Errors
+ * and validated before use; written atomically (common/atomic_file.h). Errors
  * are ParseError records (file, line, section, key, code, reason). */
 #include <errno.h>
 #include <fcntl.h>
@@ -12,6 +12,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "common/atomic_file.h"
 #include "params/param_file.h"
 
 /* Enough for the table (about 60 fields); a larger table is caught at load time. */
@@ -373,63 +374,36 @@ static int write_params(FILE *f, const RobotParameter *param)
     return 0;
 }
 
-/* Makes the rename itself durable; a failure here loses nothing already written. */
-static void sync_directory(const char *path)
-{
-    char dir[4096];
-    const char *slash = strrchr(path, '/');
-    int fd;
-    if (!slash)
-        snprintf(dir, sizeof(dir), ".");
-    else if (slash == path)
-        snprintf(dir, sizeof(dir), "/");
-    else
-        snprintf(dir, sizeof(dir), "%.*s", (int)(slash - path), path);
-    fd = open(dir, O_RDONLY);
-    if (fd >= 0) {
-        (void)fsync(fd);
-        close(fd);
-    }
-}
-
+/* The text is made in memory, then common/atomic_file.h replaces PATH with it (exclusive
+ * temporary in the target's folder, mode kept, a symlink written through, a FIFO, folder or
+ * device refused, stale temporaries of killed saves removed). */
 int robot_param_save(const char *path, const RobotParameter *param, ParseError *err)
 {
-    char tmp[4096];
-    FILE *f;
-    int bad, saved_errno;
+    char why[PARSE_ERROR_REASON_MAX];
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    int bad;
 
-    if (snprintf(tmp, sizeof(tmp), "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof(tmp)) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot save %s: path too long",
-                        path);
-        return -1;
-    }
-    f = fopen(tmp, "w");
     if (!f) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot create %s: %s", tmp,
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot save %s: %s", path,
                         strerror(errno));
         return -1;
     }
-    errno = 0;
-    bad = write_params(f, param) != 0 || fflush(f) != 0 || fsync(fileno(f)) != 0;
-    saved_errno = errno;
-    if (fclose(f) != 0 && !bad) {
-        bad = 1;
-        saved_errno = errno;
-    }
+    bad = write_params(f, param) != 0;
+    bad = fclose(f) != 0 || bad;
     if (bad) {
-        remove(tmp);
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot write %s: %s", tmp,
-                        strerror(saved_errno ? saved_errno : EIO));
+        free(text);
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot save %s: out of memory",
+                        path);
         return -1;
     }
-    if (rename(tmp, path) != 0) {
-        saved_errno = errno;
-        remove(tmp);
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot replace %s: %s", path,
-                        strerror(saved_errno));
+    bad = atomic_file_replace(path, text, len, why, sizeof why) != 0;
+    free(text);
+    if (bad) {
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "%s", why);
         return -1;
     }
-    sync_directory(path);
     parse_error_set(err, PARSE_OK, path, 0, NULL, NULL, "ok");
     return 0;
 }

@@ -4,6 +4,8 @@
  * all before it. A file is applied whole or not at all; it is replaced by rename only. */
 #include "plc_runtime/plc_retain.h"
 
+#include "common/atomic_file.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -81,21 +83,6 @@ static int consistent_copy(PlcRuntime *rt, PlcArena *img, PlcArena *scratch, cha
     return 0;
 }
 
-static int write_all(int fd, const void *p, size_t n)
-{
-    const uint8_t *b = p;
-    while (n > 0) {
-        ssize_t w = write(fd, b, n);
-        if (w < 0 && errno == EINTR)
-            continue;
-        if (w <= 0)
-            return -1;
-        b += w;
-        n -= (size_t)w;
-    }
-    return 0;
-}
-
 /* The file's bytes: header, payload from img, checksum. Caller frees. */
 static uint8_t *encode(const PlcPvTable *t, const PlcArena *img, size_t *out_len)
 {
@@ -123,46 +110,6 @@ static uint8_t *encode(const PlcPvTable *t, const PlcArena *img, size_t *out_len
     return buf;
 }
 
-/* Write bytes to path through path.tmp.PID: O_EXCL, fsync, rename, fsync of the folder. */
-static int replace_file(const char *path, const uint8_t *buf, size_t len, char *err, size_t elen)
-{
-    char tmp[PLC_RETAIN_PATH_MAX + 32], dir[PLC_RETAIN_PATH_MAX];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd < 0 && errno == EEXIST) { /* left by a process of this pid that was killed */
-        unlink(tmp);
-        fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    }
-    if (fd < 0) {
-        snprintf(err, elen, "cannot create %s: %s", tmp, strerror(errno));
-        return -1;
-    }
-    if (write_all(fd, buf, len) != 0 || fsync(fd) != 0) {
-        snprintf(err, elen, "cannot write %s: %s", tmp, strerror(errno));
-        close(fd);
-        unlink(tmp);
-        return -1;
-    }
-    close(fd);
-    if (rename(tmp, path) != 0) {
-        snprintf(err, elen, "cannot rename %s to %s: %s", tmp, path, strerror(errno));
-        unlink(tmp);
-        return -1;
-    }
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        slash[slash == dir ? 1 : 0] = '\0';
-    else
-        snprintf(dir, sizeof dir, ".");
-    int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dfd >= 0) { /* the rename itself durable */
-        fsync(dfd);
-        close(dfd);
-    }
-    return 0;
-}
-
 int plc_retain_save(PlcRuntime *rt, const char *path, char *err, size_t len)
 {
     if (!rt || !path || !path[0]) {
@@ -182,7 +129,7 @@ int plc_retain_save(PlcRuntime *rt, const char *path, char *err, size_t len)
         rc = -1;
     }
     if (rc == 0)
-        rc = replace_file(path, buf, n, err, len);
+        rc = atomic_file_replace(path, buf, n, err, len); /* common/atomic_file.h */
     if (rc == 0)
         rt->retain.saves++;
     free(buf);

@@ -13,6 +13,7 @@
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <cmocka.h>
 #include "params/param_file.h"
@@ -456,21 +457,31 @@ static void assert_old_file_intact(const char *path)
     assert_string_equal(text, old_text);
 }
 
-/* The temporary file cannot be created (a folder is in its way): PATH keeps its text. */
+/* The temporary file cannot be created (no file descriptor left: the temporary's name is
+ * unique now, so nothing can be put in its way): PATH keeps its text. */
 static void test_failed_create_keeps_file(void **state)
 {
     RobotParameter P;
     ParseError err;
-    char path[300], tmp[340];
+    char path[300];
+    struct rlimit old, none;
+    int rc, lowest;
     (void)state;
     in_dir("keep.params", path, sizeof(path));
     write_text(path, old_text);
-    tmp_name(path, tmp, sizeof(tmp));
-    assert_int_equal(mkdir(tmp, 0700), 0);
     robot_param_default(&P);
-    assert_int_equal(robot_param_save(path, &P, &err), -1);
+    lowest = dup(0); /* the next descriptor open() would give */
+    assert_true(lowest >= 0);
+    close(lowest);
+    assert_int_equal(getrlimit(RLIMIT_NOFILE, &old), 0);
+    none = old;
+    none.rlim_cur = (rlim_t)lowest;
+    assert_int_equal(setrlimit(RLIMIT_NOFILE, &none), 0);
+    rc = robot_param_save(path, &P, &err);
+    setrlimit(RLIMIT_NOFILE, &old);
+    assert_int_equal(rc, -1);
+    assert_non_null(strstr(err.reason, "cannot create"));
     assert_old_file_intact(path);
-    rmdir(tmp);
     assert_int_equal(entries_in_dir(), 1);
 }
 
@@ -502,7 +513,8 @@ static void test_failed_write_keeps_file(void **state)
     assert_int_equal(entries_in_dir(), 1);
 }
 
-/* The rename fails (PATH is a folder): the fully written temporary file is removed. */
+/* PATH is a folder: refused by its kind before anything is written (a rename over it used
+ * to be tried and fail); the folder stays and no temporary is left. */
 static void test_failed_rename_removes_temp(void **state)
 {
     RobotParameter P;
@@ -514,7 +526,8 @@ static void test_failed_rename_removes_temp(void **state)
     assert_int_equal(mkdir(path, 0700), 0);
     robot_param_default(&P);
     assert_int_equal(robot_param_save(path, &P, &err), -1);
-    assert_non_null(strstr(err.reason, "cannot replace"));
+    assert_int_equal(err.code, PARSE_ERR_IO);
+    assert_non_null(strstr(err.reason, "not a regular file (a directory)"));
     assert_int_equal(stat(path, &st), 0);
     assert_true(S_ISDIR(st.st_mode));
     assert_int_equal(entries_in_dir(), 1);
@@ -535,6 +548,117 @@ static void test_save_replaces_file(void **state)
     memset(&loaded, 0, sizeof(loaded));
     assert_int_equal(robot_param_load(path, &loaded, &err), 0);
     assert_memory_equal(&P, &loaded, sizeof(P));
+    assert_int_equal(entries_in_dir(), 1);
+}
+
+/* --- issue 10, item 5: how a save treats the file it replaces ------------------------ */
+
+/* Two saves in a row over a file of mode 0600: the mode stays 0600 (it used to become
+ * 0644, opening a private file to every user) and no temporary is left. */
+static void test_save_keeps_mode(void **state)
+{
+    RobotParameter P, loaded;
+    ParseError err;
+    char path[300];
+    struct stat st;
+    (void)state;
+    in_dir("private.params", path, sizeof(path));
+    write_text(path, old_text);
+    assert_int_equal(chmod(path, 0600), 0);
+    robot_param_default(&P);
+    assert_int_equal(robot_param_save(path, &P, &err), 0);
+    P.MassLoad = 0.3;
+    assert_int_equal(robot_param_save(path, &P, &err), 0);
+    assert_int_equal(stat(path, &st), 0);
+    assert_int_equal(st.st_mode & 07777, 0600);
+    assert_int_equal(robot_param_load(path, &loaded, &err), 0);
+    assert_memory_equal(&P, &loaded, sizeof(P));
+    assert_int_equal(entries_in_dir(), 1);
+}
+
+/* A symbolic link is written through: the link stays a link (it used to be replaced by a
+ * regular file), the file it names gets the new set. */
+static void test_save_through_symlink(void **state)
+{
+    RobotParameter P, loaded;
+    ParseError err;
+    char real[300], link[300];
+    struct stat st;
+    (void)state;
+    in_dir("real.params", real, sizeof(real));
+    in_dir("link.params", link, sizeof(link));
+    write_text(real, old_text);
+    assert_int_equal(symlink("real.params", link), 0); /* relative, as an installer makes it */
+    robot_param_default(&P);
+    P.MassLoad = 0.3;
+    assert_int_equal(robot_param_save(link, &P, &err), 0);
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    memset(&loaded, 0, sizeof(loaded));
+    assert_int_equal(robot_param_load(real, &loaded, &err), 0);
+    assert_memory_equal(&P, &loaded, sizeof(P));
+    assert_int_equal(entries_in_dir(), 2);
+}
+
+/* A PID that has ended: a child's, reaped. */
+static long dead_pid(void)
+{
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0)
+        _exit(0);
+    assert_int_equal(waitpid(pid, NULL, 0), pid);
+    return (long)pid;
+}
+
+/* The temporaries of a killed save (its PID no longer alive; the naming of today and the one
+ * before issue 10) are removed by the next save; a live saver's one is kept. */
+static void test_stale_temporaries_removed(void **state)
+{
+    RobotParameter P;
+    ParseError err;
+    char path[300], stale[340], legacy[340], live[340];
+    long pid = dead_pid();
+    (void)state;
+    in_dir("x.params", path, sizeof(path));
+    write_text(path, old_text);
+    snprintf(stale, sizeof(stale), "%s/.x.params.tmp.%ld.abc123", dir, pid);
+    snprintf(legacy, sizeof(legacy), "%s.tmp.%ld", path, pid);
+    snprintf(live, sizeof(live), "%s/.x.params.tmp.1.abc123", dir); /* init never ends */
+    write_text(stale, "[masses]\n");
+    write_text(legacy, "[masses]\n");
+    write_text(live, "[masses]\n");
+    robot_param_default(&P);
+    assert_int_equal(robot_param_save(path, &P, &err), 0);
+    assert_int_equal(access(stale, F_OK), -1);
+    assert_int_equal(access(legacy, F_OK), -1);
+    assert_int_equal(access(live, F_OK), 0);
+    assert_int_equal(entries_in_dir(), 2);
+}
+
+/* A FIFO as the target: refused by its kind, without blocking (alarm: a regression fails
+ * instead of hanging), the FIFO left a FIFO (it used to be replaced), no temporary left.
+ * (A device is refused by the same check; not tried here: a regression run as root would
+ * replace /dev/null. The folder case is test_failed_rename_removes_temp.) */
+static void test_save_refuses_non_regular(void **state)
+{
+    RobotParameter P;
+    ParseError err;
+    char path[300];
+    struct stat st;
+    int rc;
+    (void)state;
+    in_dir("fifo.params", path, sizeof(path));
+    assert_int_equal(mkfifo(path, 0600), 0);
+    robot_param_default(&P);
+    alarm(10);
+    rc = robot_param_save(path, &P, &err);
+    alarm(0);
+    assert_int_equal(rc, -1);
+    assert_int_equal(err.code, PARSE_ERR_IO);
+    assert_non_null(strstr(err.reason, "not a regular file (a FIFO)"));
+    assert_int_equal(lstat(path, &st), 0);
+    assert_true(S_ISFIFO(st.st_mode));
     assert_int_equal(entries_in_dir(), 1);
 }
 
@@ -565,6 +689,10 @@ int main(void)
         T(test_failed_write_keeps_file),
         T(test_failed_rename_removes_temp),
         T(test_save_replaces_file),
+        T(test_save_keeps_mode),
+        T(test_save_through_symlink),
+        T(test_stale_temporaries_removed),
+        T(test_save_refuses_non_regular),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

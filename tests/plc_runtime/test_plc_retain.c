@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <signal.h>
+#include <dirent.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -227,6 +229,31 @@ static void test_damaged_file_is_refused(void **state)
 
 /* --- a kill while saving ------------------------------------------------------------------ */
 
+/* Temporaries of path in its folder (/tmp): .NAME.tmp.PID.XXXXXX of saver pid (0: any);
+ * remove: unlink them. */
+static int temps_of(pid_t pid, int remove)
+{
+    char prefix[300], full[600];
+    const char *base = strrchr(path, '/') + 1;
+    int n = 0;
+    struct dirent *e;
+    DIR *d = opendir("/tmp");
+    assert_non_null(d);
+    if (pid)
+        snprintf(prefix, sizeof prefix, ".%s.tmp.%ld.", base, (long)pid);
+    else
+        snprintf(prefix, sizeof prefix, ".%s.tmp.", base);
+    while ((e = readdir(d)) != NULL)
+        if (strncmp(e->d_name, prefix, strlen(prefix)) == 0) {
+            n++;
+            snprintf(full, sizeof full, "/tmp/%s", e->d_name);
+            if (remove)
+                unlink(full);
+        }
+    closedir(d);
+    return n;
+}
+
 /* The child saves version 1, 2, 3, ... as fast as it can until it is killed. */
 static void saver_child(void)
 {
@@ -270,12 +297,126 @@ static void test_kill_during_saves_leaves_a_complete_file(void **state)
         last = k;
         rt->log_file = NULL;
         plc_runtime_destroy(rt);
-        char tmp[300];
-        snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)pid);
-        mid_save += unlink(tmp) == 0;       /* what a kill between create and rename leaves */
+        mid_save += temps_of(pid, 0) > 0;   /* what a kill between create and rename leaves */
     }
+    /* The next save removes the temporaries of every killed saver (their PIDs have ended). */
+    PlcRuntime *rt = start(robot_param_type(), 0, NULL);
+    char err[512];
+    if (plc_retain_save(rt, path, err, sizeof err) != 0)
+        fail_msg("save after the kills: %s", err);
+    plc_runtime_destroy(rt);
+    assert_int_equal(temps_of(0, 0), 0);
     print_message("last version restored after a kill: %lld; %d of 12 kills hit a save between "
                   "create and rename\n", last, mid_save);
+}
+
+/* --- issue 10, item 5: how a save treats the file it replaces --------------------------- */
+
+static void save_ok(PlcRuntime *rt)
+{
+    char err[512];
+    if (plc_retain_save(rt, path, err, sizeof err) != 0)
+        fail_msg("save: %s", err);
+}
+
+/* Two saves in a row over a file of mode 0600: the mode stays (it used to become 0644), no
+ * temporary is left. */
+static void test_save_keeps_mode(void **state)
+{
+    (void)state;
+    first_run();
+    assert_int_equal(chmod(path, 0600), 0);
+    PlcRuntime *rt = start(robot_param_type(), 0, NULL);
+    save_ok(rt);
+    set_version(rt, 8);
+    save_ok(rt);
+    plc_runtime_destroy(rt);
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    assert_int_equal(st.st_mode & 07777, 0600);
+    assert_int_equal(temps_of(0, 1), 0);
+}
+
+/* The RETAIN file as a symbolic link: written through, the link stays a link, the file it
+ * names holds the new version (read back through the link by a warm restart). */
+static void test_save_through_symlink(void **state)
+{
+    (void)state;
+    char real[300];
+    snprintf(real, sizeof real, "%s.real", path);
+    first_run();
+    assert_int_equal(rename(path, real), 0);
+    assert_int_equal(symlink(real, path), 0);
+    PlcRuntime *rt = start(robot_param_type(), 0, NULL);
+    assert_int_equal(version_in(rt), 7);
+    set_version(rt, 9);
+    save_ok(rt);
+    plc_runtime_destroy(rt);
+    struct stat st;
+    assert_int_equal(lstat(path, &st), 0);
+    int is_link = S_ISLNK(st.st_mode);
+    rt = start(robot_param_type(), 0, NULL);
+    long long k = version_in(rt);
+    plc_runtime_destroy(rt);
+    unlink(real);
+    assert_true(is_link);
+    assert_int_equal(k, 9);
+    assert_int_equal(temps_of(0, 1), 0);
+}
+
+/* A temporary of a killed saver (its PID ended; also the naming before issue 10) is removed
+ * by the next save. */
+static void test_stale_temporary_removed(void **state)
+{
+    (void)state;
+    pid_t dead = fork();
+    assert_true(dead >= 0);
+    if (dead == 0)
+        _exit(0);
+    assert_int_equal(waitpid(dead, NULL, 0), dead);
+    char stale[400], legacy[400];
+    snprintf(stale, sizeof stale, "/tmp/.%s.tmp.%ld.abc123", strrchr(path, '/') + 1, (long)dead);
+    snprintf(legacy, sizeof legacy, "%s.tmp.%ld", path, (long)dead);
+    FILE *f = fopen(stale, "w");
+    assert_non_null(f);
+    fclose(f);
+    f = fopen(legacy, "w");
+    assert_non_null(f);
+    fclose(f);
+    first_run();
+    int left = access(stale, F_OK) == 0, left_legacy = access(legacy, F_OK) == 0;
+    unlink(stale);
+    unlink(legacy);
+    assert_false(left);
+    assert_false(left_legacy);
+}
+
+/* A FIFO or a folder where the RETAIN file should be: refused with its kind, without blocking
+ * (alarm: a regression fails instead of hanging), left as it was. */
+static void test_save_refuses_non_regular(void **state)
+{
+    (void)state;
+    PlcRuntime *rt = start(robot_param_type(), 1, NULL);
+    char err[512];
+    struct stat st;
+    assert_int_equal(mkfifo(path, 0600), 0);
+    alarm(10);
+    int rc = plc_retain_save(rt, path, err, sizeof err);
+    alarm(0);
+    assert_int_equal(rc, -1);
+    assert_non_null(strstr(err, "not a regular file (a FIFO)"));
+    assert_int_equal(lstat(path, &st), 0);
+    assert_true(S_ISFIFO(st.st_mode));
+    unlink(path);
+    assert_int_equal(mkdir(path, 0700), 0);
+    rc = plc_retain_save(rt, path, err, sizeof err);
+    int still_dir = stat(path, &st) == 0 && S_ISDIR(st.st_mode);
+    rmdir(path);
+    plc_runtime_destroy(rt);
+    assert_int_equal(rc, -1);
+    assert_non_null(strstr(err, "not a regular file (a directory)"));
+    assert_true(still_dir);
+    assert_int_equal(temps_of(0, 1), 0);
 }
 
 /* Real time: the supervisor saves every period while the classes run. */
@@ -318,6 +459,10 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_another_layout_is_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_damaged_file_is_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_kill_during_saves_leaves_a_complete_file, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_save_keeps_mode, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_save_through_symlink, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stale_temporary_removed, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_save_refuses_non_regular, setup, teardown),
         cmocka_unit_test_setup_teardown(test_real_time_saves_periodically, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -88,7 +88,7 @@ static void test_retain_option_misuse(void **state)
     /* A folder that does not exist: the run goes on, the save says why, exit 1 at the end. */
     assert_int_equal(run("run --config plc_runtime/examples/load.cfg --emulate x20cp1486 "
                          "--cycles 3 --quiet --retain /nonexistent/dir/x.ret"), 1);
-    expect_out("cannot create /nonexistent/dir/x.ret.tmp.");
+    expect_out("cannot create /nonexistent/dir/.x.ret.tmp.");
 }
 
 int main(void)

@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "common/atomic_file.h"
+#include "common/ini_lines.h"
 #include "params/param_file.h"
 
 /* Enough for the table (about 60 fields); a larger table is caught at load time. */
@@ -50,75 +51,19 @@ static int section_known(const LoadState *s, const char *section)
     return 0;
 }
 
-/* After a header's ']': only blanks or a comment. */
-static int header_rest_empty(const char *rest)
-{
-    while (*rest == ' ' || *rest == '\t' || *rest == '\r' || *rest == '\n')
-        rest++;
-    return *rest == '\0' || *rest == ';' || *rest == '#';
-}
-
 /* A "[name]" header line: inih takes the text up to the first ']' as it stands. */
 static void check_section_header(LoadState *s, const char *text)
 {
     char name[64];
-    const char *end;
-    size_t n;
-    while (*text == ' ' || *text == '\t')
-        text++;
-    if (*text != '[' || (end = strchr(text, ']')) == NULL)
-        return; /* not a header, or a malformed one that inih reports */
-    if (!header_rest_empty(end + 1)) {
-        /* inih would take "[masses] MassLoad = 0.3" as the header alone and drop the key. */
-        parse_error_set(&s->err, PARSE_ERR_SYNTAX, s->path, s->line, NULL, NULL,
-                        "text after the section header: one '[section]' or 'name = value' "
-                        "per line");
+    int h = ini_header(text, name, sizeof name, s->path, s->line, &s->err);
+    if (h < 0) {
         s->failed = 1;
-        return;
-    }
-    n = (size_t)(end - text - 1);
-    if (n >= sizeof(name))
-        n = sizeof(name) - 1;
-    memcpy(name, text + 1, n);
-    name[n] = '\0';
-    if (!section_known(s, name)) {
+    } else if (h > 0 && !section_known(s, name)) {
         parse_error_set(&s->err, PARSE_ERR_UNKNOWN, s->path, s->line, name, NULL,
                         "unknown section [%s] (known: geometry, masses, inertias, drives, "
                         "friction, limits, workspace)", name);
         s->failed = 1;
     }
-}
-
-/* One line into str (at most num - 1 bytes and the NUL), as fgets, but byte by byte so that
- * what fgets would hide is an error naming the line: a NUL byte (inih would end the line
- * there and drop the rest) and a carriage return not followed by a line feed (a file with
- * old Mac line ends would be one long line whose keys inih silently drops). Returns the
- * number of bytes, -1 at the end of the file, -2 on such an error (s->err set). */
-static int get_line(LoadState *s, char *str, int num)
-{
-    int n = 0, c = EOF;
-    while (n < num - 1 && (c = getc(s->file)) != EOF) {
-        if (c == '\0') {
-            parse_error_set(&s->err, PARSE_ERR_SYNTAX, s->path, s->next_line, NULL, NULL,
-                            "a NUL byte in the line (not a text file?)");
-            return -2;
-        }
-        if (c == '\r') {
-            int next = getc(s->file);
-            if (next != '\n') {
-                parse_error_set(&s->err, PARSE_ERR_SYNTAX, s->path, s->next_line, NULL, NULL,
-                                "a carriage return without a line feed: lines must end in "
-                                "LF or CR LF");
-                return -2;
-            }
-            c = '\n'; /* CR LF reads as LF */
-        }
-        str[n++] = (char)c;
-        if (c == '\n')
-            break;
-    }
-    str[n] = '\0';
-    return (n == 0 && c == EOF) ? -1 : n;
 }
 
 /* The line reader inih calls: counts lines, so errors can name them, and stops at the
@@ -129,7 +74,7 @@ static char *read_line(char *str, int num, void *stream)
     int n;
     if (s->failed)
         return NULL;
-    n = get_line(s, str, num);
+    n = ini_get_line(s->file, str, num, s->path, s->next_line, &s->err);
     if (n == -1)
         return NULL;
     if (n == -2) {
@@ -258,40 +203,6 @@ static int parse_file(LoadState *s, const char *path)
     return s->failed ? -1 : 0;
 }
 
-/* Opens PATH for reading only if it is a regular file: a FIFO would block the reader for
- * ever, a directory or device is no parameter file. The open does not block (O_NONBLOCK),
- * the check is on the file opened (fstat, no race with a rename), then reads block again. */
-static const char *file_kind(mode_t m)
-{
-    return S_ISDIR(m) ? "a directory" : S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device"
-         : S_ISBLK(m) ? "a block device" : S_ISSOCK(m) ? "a socket" : "not a regular file";
-}
-
-static FILE *open_regular(const char *path, ParseError *err)
-{
-    struct stat st;
-    FILE *f;
-    int fd = open(path, O_RDONLY | O_NONBLOCK);
-    if (fd < 0) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
-                        strerror(errno));
-        return NULL;
-    }
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "%s: not a regular file (%s)",
-                        path, file_kind(st.st_mode));
-        close(fd);
-        return NULL;
-    }
-    if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 || !(f = fdopen(fd, "r"))) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
-                        strerror(errno));
-        close(fd);
-        return NULL;
-    }
-    return f;
-}
-
 int robot_param_load(const char *path, RobotParameter *param, ParseError *err)
 {
     return robot_param_load_sections(path, param, NULL, err);
@@ -313,7 +224,7 @@ int robot_param_load_sections(const char *path, RobotParameter *param,
     s.path = path;
     s.work = *param;
     s.extra = extra;
-    s.file = open_regular(path, err);
+    s.file = ini_open_regular(path, err);
     if (!s.file)
         return -1;
     rc = parse_file(&s, path);

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include "common/ini_lines.h"
 #include "plc_runtime/twin/drive_params.h"
 
 #define F(name) #name, offsetof(AcoposParams, name)
@@ -146,17 +147,13 @@ static int section_index(const char *name)
 static void check_section_header(LoadState *s, const char *text)
 {
     char name[PARSE_ERROR_NAME_MAX];
-    const char *end;
-    size_t n;
-    while (*text == ' ' || *text == '\t')
-        text++;
-    if (*text != '[' || (end = strchr(text, ']')) == NULL)
+    int h = ini_header(text, name, sizeof name, s->path, s->line, &s->err);
+    if (h < 0) {
+        s->failed = 1;
         return;
-    n = (size_t)(end - text - 1);
-    if (n >= sizeof name)
-        n = sizeof name - 1;
-    memcpy(name, text + 1, n);
-    name[n] = '\0';
+    }
+    if (h == 0)
+        return;
     s->section = section_index(name);
     if (s->section < 0) {
         parse_error_set(&s->err, PARSE_ERR_UNKNOWN, s->path, s->line, name, NULL,
@@ -165,14 +162,22 @@ static void check_section_header(LoadState *s, const char *text)
     }
 }
 
+/* The line reader inih calls (common/ini_lines.h): counts lines, so errors can name them,
+ * stops at the first error; a line longer than inih's buffer is an error, not split. */
 static char *read_line(char *str, int num, void *stream)
 {
     LoadState *s = stream;
-    size_t n;
-    if (s->failed || fgets(str, num, s->file) == NULL)
+    int n;
+    if (s->failed)
         return NULL;
+    n = ini_get_line(s->file, str, num, s->path, s->next_line, &s->err);
+    if (n == -1)
+        return NULL;
+    if (n == -2) {
+        s->failed = 1;
+        return NULL;
+    }
     s->line = s->next_line;
-    n = strlen(str);
     if (n > 0 && str[n - 1] == '\n') {
         s->next_line++;
     } else if (!feof(s->file)) {
@@ -312,12 +317,9 @@ int drive_params_load(const char *path, DriveParamSet *set, ParseError *err)
     s.next_line = 1;
     s.path = path;
     s.section = -1;
-    s.file = fopen(path, "r");
-    if (!s.file) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
-                        strerror(errno));
+    s.file = ini_open_regular(path, err);
+    if (!s.file)
         return -1;
-    }
     rc = parse_file(&s);
     fclose(s.file);
     if (rc == 0)

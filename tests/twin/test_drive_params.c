@@ -125,6 +125,16 @@ static void test_refusals(void **state)
     assert_non_null(strstr(e.reason, "cannot open"));
     /* syntax: a line that is neither header nor key = value */
     expect_refusal(ALL, "this is not a line\n", PARSE_ERR_SYNTAX, 19, "", "", "syntax error");
+    /* what inih would drop silently (common/ini_lines.h, as the parameter file): text after a
+     * section header, a CR without LF */
+    expect_refusal(ALL, "[axis2] speed_kv = 2.5\n", PARSE_ERR_SYNTAX, 19, "", "",
+                   "text after the section header");
+    expect_refusal(ALL, "[axis2]\rspeed_kv = 2.5\n", PARSE_ERR_SYNTAX, 19, "", "",
+                   "carriage return without a line feed");
+    /* a FIFO or device is refused by its kind, without blocking */
+    assert_int_equal(drive_params_load("/dev/null", &set, &e), -1);
+    assert_int_equal(e.code, PARSE_ERR_IO);
+    assert_non_null(strstr(e.reason, "not a regular file (a character device)"));
     /* unknown section, unknown key with a suggestion, key before any section */
     expect_refusal(ALL, "[axis5]\n", PARSE_ERR_UNKNOWN, 19, "axis5", "", "unknown section [axis5]");
     expect_refusal(ALL, "[axis1]\nSpeed_KV = 1\n", PARSE_ERR_UNKNOWN, 20, "axis1", "Speed_KV",

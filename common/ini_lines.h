@@ -1,0 +1,112 @@
+/* ini_lines.h -- the line reader under the project's INI files read with libinih (the
+ * parameter file, the drive table): opens only a regular file, and refuses, naming the line,
+ * what inih would drop silently -- a NUL byte, a CR without LF, text after a "[section]".
+ * Header-only, C library and POSIX only, so params/ and plc_runtime/twin/ share it. */
+#ifndef COMMON_INI_LINES_H
+#define COMMON_INI_LINES_H
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "common/parse_error.h"
+
+static inline const char *ini_file_kind(mode_t m)
+{
+    return S_ISDIR(m) ? "a directory" : S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device"
+         : S_ISBLK(m) ? "a block device" : S_ISSOCK(m) ? "a socket" : "not a regular file";
+}
+
+/* Opens PATH for reading only if it is a regular file: a FIFO would block the reader for
+ * ever, a directory or device is no such file. The open does not block (O_NONBLOCK), the
+ * check is on the file opened (fstat, no race with a rename), then reads block again.
+ * NULL with *err (PARSE_ERR_IO) otherwise. */
+static inline FILE *ini_open_regular(const char *path, ParseError *err)
+{
+    struct stat st;
+    FILE *f;
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
+                        strerror(errno));
+        return NULL;
+    }
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "%s: not a regular file (%s)",
+                        path, ini_file_kind(st.st_mode));
+        close(fd);
+        return NULL;
+    }
+    if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 || !(f = fdopen(fd, "r"))) {
+        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
+                        strerror(errno));
+        close(fd);
+        return NULL;
+    }
+    return f;
+}
+
+/* One line (line number LINE) into str (at most num - 1 bytes and the NUL), as fgets, but
+ * byte by byte so that what fgets would hide is an error: a NUL byte (inih would end the line
+ * there and drop the rest) and a carriage return not followed by a line feed (a file with old
+ * Mac line ends would be one long line whose keys inih silently drops). CR LF reads as LF.
+ * Returns the number of bytes, -1 at the end of the file, -2 on such an error (*err set). */
+static inline int ini_get_line(FILE *f, char *str, int num, const char *path, int line,
+                               ParseError *err)
+{
+    int n = 0, c = EOF;
+    while (n < num - 1 && (c = getc(f)) != EOF) {
+        if (c == '\0') {
+            parse_error_set(err, PARSE_ERR_SYNTAX, path, line, NULL, NULL,
+                            "a NUL byte in the line (not a text file?)");
+            return -2;
+        }
+        if (c == '\r') {
+            if (getc(f) != '\n') {
+                parse_error_set(err, PARSE_ERR_SYNTAX, path, line, NULL, NULL,
+                                "a carriage return without a line feed: lines must end in "
+                                "LF or CR LF");
+                return -2;
+            }
+            c = '\n';
+        }
+        str[n++] = (char)c;
+        if (c == '\n')
+            break;
+    }
+    str[n] = '\0';
+    return (n == 0 && c == EOF) ? -1 : n;
+}
+
+/* A "[name]" header line: its name into name (cut to len - 1) and 1; 0 when the line is no
+ * header (or a malformed one that inih reports); -1 with *err when text follows the ']'
+ * (inih would take "[masses] MassLoad = 0.3" as the header alone and drop the key). */
+static inline int ini_header(const char *text, char *name, size_t len, const char *path,
+                             int line, ParseError *err)
+{
+    const char *end, *rest;
+    size_t n;
+    while (*text == ' ' || *text == '\t')
+        text++;
+    if (*text != '[' || (end = strchr(text, ']')) == NULL)
+        return 0;
+    for (rest = end + 1; *rest == ' ' || *rest == '\t' || *rest == '\r' || *rest == '\n';)
+        rest++;
+    if (*rest != '\0' && *rest != ';' && *rest != '#') {
+        parse_error_set(err, PARSE_ERR_SYNTAX, path, line, NULL, NULL,
+                        "text after the section header: one '[section]' or 'name = value' "
+                        "per line");
+        return -1;
+    }
+    n = (size_t)(end - text - 1);
+    if (n >= len)
+        n = len - 1;
+    memcpy(name, text + 1, n);
+    name[n] = '\0';
+    return 1;
+}
+
+#endif

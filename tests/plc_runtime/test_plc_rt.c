@@ -82,7 +82,10 @@ static void test_rt_cycles_in_order(void **state)
     assert_int_equal(plc_register_program(&b), 0);
     assert_int_equal(plc_register_program(&w1), 0);
     assert_int_equal(plc_register_program(&w2), 0);
-    PlcRuntime *rt = start("[system]\ntick = 1 ms\n"
+    /* reaction = log: a host stall of more than 2 ms (seen under TSan on a loaded machine)
+     * must not put the run into service mode and end it early; order and placement are
+     * what this test checks, the cycle-time supervision has tests of its own below. */
+    PlcRuntime *rt = start("[system]\ntick = 1 ms\nreaction = log\n"
                            "[class 1]\ncycle = 2 ms\ntolerance = 2 ms\nprograms = A, B, W1\n"
                            "[class 2]\ncycle = 4 ms\ntolerance = 4 ms\nprograms = W2\n");
     cpu_set_t before, after;

@@ -85,6 +85,36 @@ void plc_pv_table_seal(PlcPvTable *t)
         memcpy(pr->buf[0].b + v->offset, t->initial.b + v->offset, v->size);
         memcpy(pr->buf[1].b + v->offset, t->initial.b + v->offset, v->size);
     }
+    /* Whole words: every variable starts on a word boundary, so the bytes between a range's
+     * end and the next boundary are padding that no variable owns. */
+    for (int p = 0; p < PLC_PRODUCERS; p++)
+        for (int k = 0; k < t->producer[p].nranges; k++) {
+            PlcRange *r = &t->producer[p].range[k];
+            r->size = (r->size + PLC_IMAGE_ALIGN - 1) / PLC_IMAGE_ALIGN * PLC_IMAGE_ALIGN;
+        }
+}
+
+/* The shared buffers are written and read word by word with relaxed atomic accesses: a
+ * reader may copy a buffer while its writer overwrites it (the generation check then throws
+ * the copy away), and in C11 that overlap is only defined for atomic objects. On x86 and ARM
+ * a relaxed word access is a plain load or store, so this costs what a copy loop costs. */
+static void publish_words(uint8_t *shared, const uint8_t *own, uint32_t size)
+{
+    uint64_t *dst = (uint64_t *)(void *)shared;
+    for (uint32_t i = 0; i < size / 8; i++) {
+        uint64_t w;
+        memcpy(&w, own + 8 * i, 8);
+        __atomic_store_n(&dst[i], w, __ATOMIC_RELAXED);
+    }
+}
+
+static void copy_words(uint8_t *own, const uint8_t *shared, uint32_t size)
+{
+    const uint64_t *src = (const uint64_t *)(const void *)shared;
+    for (uint32_t i = 0; i < size / 8; i++) {
+        uint64_t w = __atomic_load_n(&src[i], __ATOMIC_RELAXED);
+        memcpy(own + 8 * i, &w, 8);
+    }
 }
 
 void plc_pv_publish(PlcPvTable *t, int p, const PlcArena *image)
@@ -99,7 +129,8 @@ void plc_pv_publish(PlcPvTable *t, int p, const PlcArena *image)
     __atomic_thread_fence(__ATOMIC_RELEASE);
     uint8_t *dst = pr->buf[(g + 1) & 1].b;
     for (int k = 0; k < pr->nranges; k++)
-        memcpy(dst + pr->range[k].offset, image->b + pr->range[k].offset, pr->range[k].size);
+        publish_words(dst + pr->range[k].offset, image->b + pr->range[k].offset,
+                      pr->range[k].size);
     __atomic_store_n(&pr->gen, g + 1, __ATOMIC_RELEASE);
 }
 
@@ -112,7 +143,8 @@ int plc_pv_copy_producer(PlcPvTable *t, int p, PlcArena *image, PlcArena *scratc
         uint64_t g1 = __atomic_load_n(&pr->gen, __ATOMIC_ACQUIRE);
         const uint8_t *src = pr->buf[g1 & 1].b;
         for (int k = 0; k < pr->nranges; k++)
-            memcpy(scratch->b + pr->range[k].offset, src + pr->range[k].offset, pr->range[k].size);
+            copy_words(scratch->b + pr->range[k].offset, src + pr->range[k].offset,
+                       pr->range[k].size);
         __atomic_thread_fence(__ATOMIC_ACQUIRE);
         if (__atomic_load_n(&pr->gen, __ATOMIC_RELAXED) == g1) {
             for (int k = 0; k < pr->nranges; k++)

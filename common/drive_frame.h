@@ -16,12 +16,35 @@
                                         * switches off; set by the bus master when the PLC stops cycling */
 typedef enum DriveMode { DRIVE_MODE_POSITION = 0,  /* cascade of Fig. 6.1: s_set + torque_load feed-forward */
                          DRIVE_MODE_TORQUE = 1 } DriveMode; /* loops off, current from torque_load only (9.1) */
+/* The parameter channel (the acyclic ParID service that MC_BR_WriteParID uses, carried in the
+ * cyclic frame): a DriveCommand.par_seq different from the last one the drive saw asks it to
+ * write par_value to parameter par_id; the drive answers in DriveStatus with par_ack = that
+ * seq, par_result (DriveParResult) and par_value = the value now in force (a read-back). One
+ * request per frame; the value holds until the next write (or the drive's power-on, which
+ * restores the drive table). par_seq 0 is "no request". Values SI, motor side. */
+typedef enum DriveParId {
+    DRIVE_PAR_NONE = 0,
+    DRIVE_PAR_FF_KV_TORQUE = 1,   /* N m s/rad: Fig. 6.4 kv_torque, speed-proportional losses */
+    DRIVE_PAR_FF_INERTIA = 2,     /* kg m^2: Fig. 6.4 inertia (motor side) */
+    DRIVE_PAR_FF_TORQUE_POS = 3,  /* N m: Fig. 6.4 torque_pos, added while v_feed > 0 (>= 0) */
+    DRIVE_PAR_FF_TORQUE_NEG = 4   /* N m: Fig. 6.4 torque_neg, added while v_feed < 0 (<= 0) */
+} DriveParId;
+#define DRIVE_PAR_COUNT 5
+typedef enum DriveParResult {
+    DRIVE_PAR_OK = 0,
+    DRIVE_PAR_UNKNOWN_ID = 1,     /* no such parameter */
+    DRIVE_PAR_OUT_OF_RANGE = 2    /* not finite or outside the parameter's range: not written */
+} DriveParResult;
+
 typedef struct DriveCommand {
     uint32_t control;
     int32_t mode;           /* DriveMode */
     double s_set;           /* rad, motor side: the cyclic set position (MC_BR_MoveCyclicPosition) */
     double torque_load;     /* N m, motor side: feed-forward of Fig. 6.4 (MC_BR_CyclicWrite) */
     double home_position;   /* rad, motor side, taken on the DRIVE_CTRL_SET_HOME edge */
+    uint32_t par_seq;       /* parameter channel: a new value is a new write request, 0 none */
+    int32_t par_id;         /* DriveParId */
+    double par_value;       /* the value to write */
 } DriveCommand;
 /* DriveStatus.status bits (drive -> PLC) */
 #define DRIVE_ST_READY        0x01u /* power on, no fault: may be enabled */
@@ -44,6 +67,9 @@ typedef struct DriveStatus {
     double torque_act;      /* N m, motor side: the drive's torque = its torque constant x its current */
     double lag_error;       /* rad, motor side: s_set - s_act as the position loop sees it */
     double torque_feed;     /* N m: the feed-forward in use (Fig. 6.4 output) */
+    uint32_t par_ack;       /* parameter channel: the par_seq last answered, 0 none yet */
+    int32_t par_result;     /* DriveParResult of that request */
+    double par_value;       /* the value in force of its par_id after it (read-back) */
 } DriveStatus;
 
 #endif

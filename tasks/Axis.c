@@ -8,6 +8,7 @@
 
 #include "plc_runtime/plc_api.h"
 #include "tasks/AxisConfig.h"
+#include "tasks/axis_ff.h"
 #include "tasks/axis_interface.h"
 #include "tasks/axis_start.h"
 #include "tasks/motion/mc_blocks.h"
@@ -35,6 +36,7 @@ typedef struct AxisProgram {
     MC_ReadActualPosition_typ read_position;
     MC_ReadActualTorque_typ read_torque;
     MC_BR_ReadCyclicPosition_typ read_cyclic;
+    AxisFf ff;                            /* the drive's Fig. 6.4 parameters */
 } AxisProgram;
 
 static AxisProgram axes[AXIS_COUNT] = {{.index = 0}, {.index = 1}, {.index = 2}, {.index = 3}};
@@ -90,6 +92,7 @@ static int axis_init(PlcContext *ctx, void *user)
     p->read_position = (MC_ReadActualPosition_typ){.Axis = ax, .Enable = 1};
     p->read_torque = (MC_ReadActualTorque_typ){.Axis = ax, .Enable = 1};
     p->read_cyclic = (MC_BR_ReadCyclicPosition_typ){.Axis = ax, .Enable = 1};
+    axis_ff_init(&p->ff, ax);
     p->power_old = 0;
     p->refused = 0;
     p->blocked = 0;
@@ -117,6 +120,14 @@ static void start_rules(PlcContext *ctx, AxisProgram *p)
     p->power_old = power;
 }
 
+static void ff_wanted(const AxisRequest *rq, double want[AXIS_FF_PARAMS])
+{
+    want[0] = rq->ff_kv_torque;
+    want[1] = rq->ff_inertia;
+    want[2] = rq->ff_torque_pos;
+    want[3] = rq->ff_torque_neg;
+}
+
 static void run_blocks(AxisProgram *p)
 {
     const AxisRequest *rq = p->req;
@@ -141,6 +152,11 @@ static void run_blocks(AxisProgram *p)
     MC_ReadActualPosition(&p->read_position);
     MC_ReadActualTorque(&p->read_torque);
     MC_BR_ReadCyclicPosition(&p->read_cyclic);
+    if (p->axis.bound) {   /* an axis without a drive has no parameters to write */
+        double want[AXIS_FF_PARAMS];
+        ff_wanted(rq, want);
+        axis_ff_step(&p->ff, want);
+    }
 }
 
 /* The error to show: the axis error, else a start refusal, else a block's refusal. */
@@ -196,6 +212,14 @@ static void publish(AxisProgram *p)
     s->torque_act = p->read_torque.Torque;
     s->lag_error = ax->bound ? ax->st->lag_error : 0.0;
     s->s_set = ax->bound ? ax->cmd->s_set : 0.0;
+    double want[AXIS_FF_PARAMS];
+    ff_wanted(p->req, want);
+    s->ff_synced = (uint8_t)(ax->bound && axis_ff_synced(&p->ff, want));
+    s->ff_error_id = p->ff.error_id;
+    s->ff_kv_torque = p->ff.have[0];
+    s->ff_inertia = p->ff.have[1];
+    s->ff_torque_pos = p->ff.have[2];
+    s->ff_torque_neg = p->ff.have[3];
 }
 
 static void axis_cyclic(PlcContext *ctx, void *user)

@@ -17,14 +17,19 @@
 #include "tasks/main/main1_interface.h"
 #include "tasks/main/model_choice.h"
 #include "tasks/main/motors.h"
+#include "tasks/main/param_ff.h"
 #include "tasks/main/state_machine.h"
 #include "tasks/model_interface.h"
+#include "tasks/motion/mc_error.h"
 
 #define RESET_PULSE_CYCLES 3
 /* Cycle times of the model classes in the thesis layout (Figure 8.1, tasks/tasks.cfg): the
  * delay of 12.2 that aligns their torques with the set position (delay_align.h). */
 #define DM1_CLASS_NS 3200000
 #define DM2_CLASS_NS 62400000   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
+/* s: an FF_SOURCE waits this long for the drives to confirm their Fig. 6.4 parameters (four
+ * writes of 2 bus cycles each; each write has its own MC_PARID_TIMEOUT_S of 50 ms). */
+#define FF_WRITE_TIMEOUT_S 0.25
 
 typedef struct Main1 {
     MainCore core;
@@ -50,6 +55,14 @@ typedef struct Main1 {
     uint32_t generation;           /* of the set core uses */
     int32_t ff;                    /* ModelFfSource */
     double switchspeed;
+    ParamFf pff;                   /* the parameter feed-forward of the set in force (9.5) */
+    int pff_ok;                    /* pff computed (the model answers at home) */
+    int pending_ff;                /* an FF_SOURCE waits for the drives' confirmation */
+    uint32_t pending_ff_counter;
+    double pending_ff_t;
+    int32_t ff_before;             /* restored when the drives refuse the new values */
+    double switchspeed_before;
+    char ff_reason[MAIN1_TEXT_MAX];
     MainModel model;
     int pending_param;             /* a PARAM_SET waits for its verdict */
     uint32_t pending_counter, param_counter;
@@ -151,6 +164,7 @@ static int main1_init(PlcContext *ctx, void *user)
         return -1;
     }
     m->generation = m->param->generation;
+    m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;
     delay_align_init(&m->align, 0);
     return 0;
 }
@@ -195,7 +209,42 @@ static void answer(Main1 *m, uint32_t counter, const char *reason)
     r->answered++;
 }
 
-static const char *cmd_ff(Main1 *m, const MainCommand *c)
+/* The drive's Fig. 6.4 parameters axis i should have: the 9.5 values while ff = param, else 0
+ * (6.2: the models' torque_load carries the whole feed-forward). */
+static void ff_wanted(const Main1 *m, int i, double want[4])
+{
+    int on = m->ff == MODEL_FF_PARAM && m->pff_ok;
+    want[0] = on ? m->pff.kv_torque[i] : 0.0;
+    want[1] = on ? m->pff.inertia[i] : 0.0;
+    want[2] = on ? m->pff.torque_pos[i] : 0.0;
+    want[3] = on ? m->pff.torque_neg[i] : 0.0;
+}
+
+/* 1: every axis with a drive has the wanted parameters in force, 0: still writing, -1: a
+ * drive refused them (m->ff_reason says which axis). Axis_0i.state is one cycle old: the
+ * values it confirms are compared with this cycle's request, not its ff_synced alone. */
+static int drives_ff_state(Main1 *m)
+{
+    int state = 1;
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        const AxisState *a = m->ax[i];
+        double want[4];
+        if (!a->bound)
+            continue;
+        ff_wanted(m, i, want);
+        if (a->ff_error_id) {
+            snprintf(m->ff_reason, sizeof m->ff_reason, "ff source: axis %d: %s", i + 1,
+                     mc_error_text(a->ff_error_id));
+            return -1;
+        }
+        if (!a->ff_synced || a->ff_kv_torque != want[0] || a->ff_inertia != want[1] ||
+            a->ff_torque_pos != want[2] || a->ff_torque_neg != want[3])
+            state = 0;
+    }
+    return state;
+}
+
+static const char *cmd_ff(Main1 *m, const MainCommand *c, int *later)
 {
     if (c->ff < MODEL_FF_NONE || c->ff > MODEL_FF_EXACT)
         return "ff source: must be 0 none, 1 param, 2 dm or 3 exact";
@@ -205,9 +254,40 @@ static const char *cmd_ff(Main1 *m, const MainCommand *c)
         return "ff source: change it at rest only";
     if (c->ff == MODEL_FF_DM && (!m->dm[0] || !m->dm[1]))
         return "ff source: the dynamic models (NeWmoving, NewDynamic) do not run";
+    if (c->ff == MODEL_FF_PARAM && !m->pff_ok)
+        return "ff source: param: the model has no static torque at home for this parameter set";
+    m->ff_before = m->ff;
+    m->switchspeed_before = m->switchspeed;
     m->ff = c->ff;
     m->switchspeed = c->switchspeed;
+    if (drives_ff_state(m) != 1) {   /* the Fig. 6.4 parameters change: answered when written */
+        m->pending_ff = 1;
+        m->pending_ff_counter = c->counter;
+        m->pending_ff_t = 0.0;
+        *later = 1;
+    }
     return NULL;
+}
+
+/* An FF_SOURCE waiting for the drives: accepted once they confirm; refused (the old source and
+ * its parameters back in force) when a drive refuses or does not answer in time. */
+static void ff_pending(Main1 *m)
+{
+    int r = drives_ff_state(m);
+    m->pending_ff_t += m->T;
+    if (r == 0 && m->pending_ff_t > FF_WRITE_TIMEOUT_S) {
+        snprintf(m->ff_reason, sizeof m->ff_reason,
+                 "ff source: the drives did not confirm the feed-forward parameters");
+        r = -1;
+    }
+    if (r == 0)
+        return;
+    m->pending_ff = 0;
+    if (r < 0) {
+        m->ff = m->ff_before;
+        m->switchspeed = m->switchspeed_before;
+    }
+    answer(m, m->pending_ff_counter, r > 0 ? NULL : m->ff_reason);
 }
 
 static void request_initial(Main1 *m)
@@ -250,7 +330,7 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
         motors_off(&m->motors);
         return NULL;
     case CMD_FF_SOURCE:
-        return cmd_ff(m, c);
+        return cmd_ff(m, c, later);
     case CMD_PARAM_SET:
         if (!main_core_at_rest(&m->core) || m->core.state == STATE_ERROR)
             return "parameter set: only at rest in STATE_WAIT";
@@ -272,6 +352,8 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
     for (int i = 0; i < AXIS_COUNT; i++)
         if (m->ax[i]->bound && m->ax[i]->error && c->code != CMD_STOP)
             return "an axis reports an error: reset first";
+    if (c->code != CMD_STOP && c->code != CMD_JOG_SPEED && drives_ff_state(m) != 1)
+        return "feed-forward: the drives' Fig. 6.4 parameters are not in force (FF_SOURCE)";
     return main_core_command(&m->core, c);
 }
 
@@ -300,6 +382,10 @@ static void handshake(Main1 *m)
         param_pending(m);
         return;
     }
+    if (m->pending_ff) {
+        ff_pending(m);
+        return;
+    }
     if (!m->cmd || m->cmd->counter == m->reply->ack_counter)
         return;
     MainCommand c = *m->cmd;
@@ -320,6 +406,7 @@ static void follow_params(PlcContext *ctx, Main1 *m)
         return;
     }
     m->generation = m->param->generation;
+    m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;   /* written by Axis_0i */
     request_initial(m);
 }
 
@@ -360,7 +447,9 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
     int delay = 0;
     uint64_t seq = m->sp->seq;
     int on = m->motors.phase == MOTORS_ON && m->core.state != STATE_ERROR;
-    if (on && m->model == MODEL_EXACT) {
+    if (on && m->model == MODEL_PARAM) {   /* 9.5: the gravity torque at angle 0, constant */
+        memcpy(tau, m->pff.torque_load, sizeof tau);
+    } else if (on && m->model == MODEL_EXACT) {
         DynStatus st = dyn_inverse_dynamics(m->core.P, js->theta, js->dtheta, js->ddtheta, 1, tau);
         if (st != DYN_OK) {
             for (int i = 0; i < 4; i++)
@@ -405,6 +494,12 @@ static void write_requests(Main1 *m)
         rq->stop_decel = 0.0;   /* the axis' configured deceleration */
         rq->s_set = m->cfg[i]->gear_ratio * m->out.theta[i];
         rq->torque_load = m->out.tau[i];
+        double want[4];
+        ff_wanted(m, i, want);
+        rq->ff_kv_torque = want[0];
+        rq->ff_inertia = want[1];
+        rq->ff_torque_pos = want[2];
+        rq->ff_torque_neg = want[3];
     }
     if (m->reset_pulse > 0)
         m->reset_pulse--;

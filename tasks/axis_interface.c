@@ -15,8 +15,12 @@ static const PlcMember request_members[] = {
     PLC_MEMBER(AxisRequest, s_set, &plc_type_lreal, "rad"),
     PLC_MEMBER(AxisRequest, torque_load, &plc_type_lreal, "N m"),
     PLC_MEMBER(AxisRequest, stop_decel, &plc_type_lreal, "rad/s^2"),
+    PLC_MEMBER(AxisRequest, ff_kv_torque, &plc_type_lreal, "N m s/rad"),
+    PLC_MEMBER(AxisRequest, ff_inertia, &plc_type_lreal, "kg m^2"),
+    PLC_MEMBER(AxisRequest, ff_torque_pos, &plc_type_lreal, "N m"),
+    PLC_MEMBER(AxisRequest, ff_torque_neg, &plc_type_lreal, "N m"),
 };
-const PlcType axis_request_type = PLC_STRUCT_TYPE(AxisRequest, request_members, 8);
+const PlcType axis_request_type = PLC_STRUCT_TYPE(AxisRequest, request_members, 12);
 
 static const PlcEnumValue state_values[] = {
     {"Disabled", MC_STATE_DISABLED}, {"Standstill", MC_STATE_STANDSTILL},
@@ -47,8 +51,14 @@ static const PlcMember state_members[] = {
     PLC_MEMBER(AxisState, torque_act, &plc_type_lreal, "N m"),
     PLC_MEMBER(AxisState, lag_error, &plc_type_lreal, "rad"),
     PLC_MEMBER(AxisState, s_set, &plc_type_lreal, "rad"),
+    PLC_MEMBER(AxisState, ff_synced, &plc_type_bool, ""),
+    PLC_MEMBER(AxisState, ff_error_id, &plc_type_uint, ""),
+    PLC_MEMBER(AxisState, ff_kv_torque, &plc_type_lreal, "N m s/rad"),
+    PLC_MEMBER(AxisState, ff_inertia, &plc_type_lreal, "kg m^2"),
+    PLC_MEMBER(AxisState, ff_torque_pos, &plc_type_lreal, "N m"),
+    PLC_MEMBER(AxisState, ff_torque_neg, &plc_type_lreal, "N m"),
 };
-const PlcType axis_state_type = PLC_STRUCT_TYPE(AxisState, state_members, 18);
+const PlcType axis_state_type = PLC_STRUCT_TYPE(AxisState, state_members, 24);
 
 static const PlcMember config_members[] = {
     PLC_MEMBER(AxisConfigData, gear_ratio, &plc_type_lreal, ""),

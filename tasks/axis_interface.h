@@ -22,6 +22,14 @@ typedef struct AxisRequest {
     double s_set;           /* rad, motor side: the cyclic set position */
     double torque_load;     /* N m, motor side: the feed-forward of Fig. 6.4 */
     double stop_decel;      /* rad/s^2, motor side: MC_Stop.Deceleration (0: config.stop_decel) */
+    /* The drive's Fig. 6.4 feed-forward parameters wanted (levels, motor side): Axis_0i writes
+     * a value to the drive (MC_BR_WriteParID) whenever it differs from the one confirmed. All
+     * 0 (thesis 6.2: the models' torque_load carries everything) unless the drive's parameter
+     * feed-forward of 9.5 is chosen. */
+    double ff_kv_torque;    /* N m s/rad: speed-proportional losses */
+    double ff_inertia;      /* kg m^2 */
+    double ff_torque_pos;   /* N m (>= 0): Coulomb torque while the set speed is > 0 */
+    double ff_torque_neg;   /* N m (<= 0): ... while it is < 0 */
 } AxisRequest;
 
 /* What the axis reports, every cycle. */
@@ -44,6 +52,14 @@ typedef struct AxisState {
     double torque_act;      /* N m: actual torque */
     double lag_error;       /* rad: lag error as the drive sees it */
     double s_set;           /* rad: the set position handed to the drive this cycle */
+    /* The Fig. 6.4 parameters in force in the drive (its read-back after each write). */
+    uint8_t ff_synced;      /* BOOL: all four confirmed and equal to the request's */
+    uint16_t ff_error_id;   /* UINT: the last write's refusal (MC_ErrorID), 0: none; kept
+                             * until the request changes (no retry of a refused value) */
+    double ff_kv_torque;    /* N m s/rad */
+    double ff_inertia;      /* kg m^2 */
+    double ff_torque_pos;   /* N m */
+    double ff_torque_neg;   /* N m */
 } AxisState;
 
 /* The axis' parameters, as AxisConfig set them (read only for everyone else). */

@@ -142,6 +142,41 @@ static double quick_stop_ramp(AcoposDrive *d)
     return d->s_set + d->qs_speed * TS_POSITION;
 }
 
+/* The Fig. 6.4 parameters the channel may write, with the drive table's ranges (drive_params.c:
+ * ff_torque_neg is added while v_feed < 0, so it is <= 0). */
+static double *par_field(AcoposDrive *d, int32_t id, double *lo, double *hi)
+{
+    switch (id) {
+    case DRIVE_PAR_FF_KV_TORQUE: *lo = 0, *hi = 1; return &d->p.ff_kv_torque;
+    case DRIVE_PAR_FF_INERTIA: *lo = 0, *hi = 1; return &d->p.ff_inertia;
+    case DRIVE_PAR_FF_TORQUE_POS: *lo = 0, *hi = 100; return &d->p.ff_torque_pos;
+    case DRIVE_PAR_FF_TORQUE_NEG: *lo = -100, *hi = 0; return &d->p.ff_torque_neg;
+    default: return NULL;
+    }
+}
+
+/* One request of the parameter channel, answered at once: a refused value leaves the old one. */
+static void parameter_channel(AcoposDrive *d, const DriveCommand *cmd)
+{
+    double lo = 0, hi = 0, *f;
+    if (cmd->par_seq == 0 || cmd->par_seq == d->par_seq)
+        return;
+    d->par_seq = cmd->par_seq;
+    f = par_field(d, cmd->par_id, &lo, &hi);
+    if (!f) {
+        d->par_result = DRIVE_PAR_UNKNOWN_ID;
+        d->par_value = 0;
+        return;
+    }
+    if (isfinite(cmd->par_value) && cmd->par_value >= lo && cmd->par_value <= hi) {
+        *f = cmd->par_value;
+        d->par_result = DRIVE_PAR_OK;
+    } else {
+        d->par_result = DRIVE_PAR_OUT_OF_RANGE;
+    }
+    d->par_value = *f;
+}
+
 /* ENABLE, FAULT_RESET, SET_HOME, QUICKSTOP and the switch-off sequence, once per sample. */
 static void state_machine(AcoposDrive *d, const DriveCommand *cmd, double theta)
 {
@@ -303,6 +338,7 @@ double acopos_sample(AcoposDrive *d, const DriveCommand *cmd, double theta_m_tru
         d->measured = 1;
     }
 
+    parameter_channel(d, cmd);
     state_machine(d, cmd, theta_m_true);
     brake(d, cmd);
     torque_mode = torque_mode && !d->qs_active; /* a quick stop is a position-mode ramp */
@@ -361,4 +397,7 @@ void acopos_status(const AcoposDrive *d, DriveStatus *st)
     st->torque_act = d->p.torque_constant * d->i_act;
     st->lag_error = d->lag_error;
     st->torque_feed = d->torque_feed;
+    st->par_ack = d->par_seq;
+    st->par_result = d->par_result;
+    st->par_value = d->par_value;
 }

@@ -49,6 +49,12 @@
  *   controller switched off, in position mode whatever the commanded mode. The speed and lag
  *   monitoring stay. Afterwards DRIVE_ST_QUICKSTOP stays set, and a new switch-on needs QUICKSTOP low
  *   and an ENABLE rising edge (as after a fault). A QUICKSTOP while disabled keeps the drive off.
+ * Parameter channel (common/drive_frame.h, the ParID service of MC_BR_WriteParID): a new par_seq
+ * in the frame writes par_value to one of the Fig. 6.4 parameters ff_kv_torque, ff_inertia,
+ * ff_torque_pos, ff_torque_neg (p.ff_*) in the sample the frame arrives, in any drive state, if
+ * it is finite and inside the drive table's range of that field (drive_params.c); the answer
+ * (par_ack, par_result, the value in force) is in the status of that bus cycle. The PLC owns
+ * these values once it writes them; acopos_init restores the table's (a power-on).
  * DRIVE_MODE_TORQUE: position and speed loops off, i_ref = torque_load / torque_constant (the
  * torque-constant experiment of 9.1); limits, brake and monitoring other than the lag error stay.
  *
@@ -144,6 +150,10 @@ typedef struct AcoposDrive {          /* plain struct, no heap; fields are the d
     int qs_active;                    /* ramping / holding under DRIVE_CTRL_QUICKSTOP */
     int qs_done;                      /* a quick stop switched the drive off (DRIVE_ST_QUICKSTOP) */
     double qs_speed;                  /* rad/s: the ramp's set speed */
+    /* parameter channel */
+    uint32_t par_seq;                 /* the last request seen (and answered) */
+    int32_t par_result;               /* DriveParResult of it */
+    double par_value;                 /* the value in force of its parameter after it */
 } AcoposDrive;
 
 /* p: one axis of a table that passed drive_params_validate (the drive keeps a copy). */

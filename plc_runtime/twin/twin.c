@@ -25,8 +25,11 @@ static const PlcMember COMMAND_MEMBERS[] = {
     PLC_MEMBER(DriveCommand, s_set, &plc_type_lreal, "rad"),
     PLC_MEMBER(DriveCommand, torque_load, &plc_type_lreal, "N m"),
     PLC_MEMBER(DriveCommand, home_position, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveCommand, par_seq, &plc_type_udint, ""),
+    PLC_MEMBER(DriveCommand, par_id, &plc_type_dint, ""),
+    PLC_MEMBER(DriveCommand, par_value, &plc_type_lreal, ""),
 };
-const PlcType twin_type_drive_command = PLC_STRUCT_TYPE(DriveCommand, COMMAND_MEMBERS, 5);
+const PlcType twin_type_drive_command = PLC_STRUCT_TYPE(DriveCommand, COMMAND_MEMBERS, 8);
 
 static const PlcMember STATUS_MEMBERS[] = {
     PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),
@@ -36,8 +39,11 @@ static const PlcMember STATUS_MEMBERS[] = {
     PLC_MEMBER(DriveStatus, torque_act, &plc_type_lreal, "N m"),
     PLC_MEMBER(DriveStatus, lag_error, &plc_type_lreal, "rad"),
     PLC_MEMBER(DriveStatus, torque_feed, &plc_type_lreal, "N m"),
+    PLC_MEMBER(DriveStatus, par_ack, &plc_type_udint, ""),
+    PLC_MEMBER(DriveStatus, par_result, &plc_type_dint, ""),
+    PLC_MEMBER(DriveStatus, par_value, &plc_type_lreal, ""),
 };
-const PlcType twin_type_drive_status = PLC_STRUCT_TYPE(DriveStatus, STATUS_MEMBERS, 7);
+const PlcType twin_type_drive_status = PLC_STRUCT_TYPE(DriveStatus, STATUS_MEMBERS, 10);
 
 /* --- the composition -------------------------------------------------------------------- */
 

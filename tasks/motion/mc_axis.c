@@ -47,6 +47,12 @@ int mc_axis_bind(MC_Axis *ax, DriveCommand *cmd, const DriveStatus *st,
     cmd->s_set = ax->s_cmd;
     cmd->torque_load = 0.0;
     cmd->home_position = par->home_position;
+    /* The parameter channel continues after the drive's last answer: a restarted PLC's first
+     * request is new to a drive that kept running. */
+    ax->par_seq = st->par_ack;
+    cmd->par_seq = st->par_ack;
+    cmd->par_id = DRIVE_PAR_NONE;
+    cmd->par_value = 0.0;
     return 0;
 }
 

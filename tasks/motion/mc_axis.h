@@ -61,6 +61,8 @@ typedef struct MC_Axis {
     double ramp_decel;          /* rad/s^2: > 0 while a stop ramp runs */
     int stop_hold;              /* MC_Stop holds the axis in Stopping (its Execute is high) */
     uint32_t motion_id;         /* incremented when a block takes the motion: older ones abort */
+    uint32_t par_seq;           /* the parameter channel's last request (MC_BR_WriteParID) */
+    int par_busy;               /* ... and it waits for its answer */
 } MC_Axis;
 
 /* Binds ax to a drive's frame and parameters; brake_master NULL for an own brake. The set

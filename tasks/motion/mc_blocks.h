@@ -89,6 +89,28 @@ typedef struct MC_BR_CyclicWrite_typ {
 } MC_BR_CyclicWrite_typ;
 void MC_BR_CyclicWrite(MC_BR_CyclicWrite_typ *fb);
 
+/* B&R: writes one drive parameter over the parameter channel (common/drive_frame.h), here the
+ * Fig. 6.4 feed-forward parameters (DriveParId). On the rising edge of Execute the request
+ * goes out with this cycle's frame; Done when the drive answers OK (ValueRead: its read-back),
+ * Error with MC_ERR_PARID_REFUSED (DriveResult says why; the old value stays in force),
+ * MC_ERR_PARID_TIMEOUT after MC_PARID_TIMEOUT_S, MC_ERR_BAD_INPUT for a non-finite Value.
+ * Any axis state: a drive takes parameters with its controller off too. One write at a time
+ * per axis (a second block's edge while one is Busy is refused with MC_ERR_STATE). */
+#define MC_PARID_TIMEOUT_S 0.05  /* the answer takes 2 bus cycles; 50 ms is a drive gone */
+typedef struct MC_BR_WriteParID_typ {
+    MC_Axis *Axis;
+    uint8_t Execute;
+    int32_t ParID;          /* DriveParId */
+    double Value;           /* SI, motor side */
+    uint8_t Done, Busy, Error;
+    uint16_t ErrorID;
+    int32_t DriveResult;    /* DriveParResult of the drive's answer */
+    double ValueRead;       /* the value in force after the answer */
+    uint8_t execute_old;
+    uint32_t seq, cycles;
+} MC_BR_WriteParID_typ;
+void MC_BR_WriteParID(MC_BR_WriteParID_typ *fb);
+
 /* --- read blocks (Enable): Valid while the value is current --- */
 typedef struct MC_ReadStatus_typ {
     MC_Axis *Axis;

@@ -12,8 +12,11 @@ static const PlcMember command_members[] = {
     PLC_MEMBER(DriveCommand, s_set, &plc_type_lreal, "rad"),
     PLC_MEMBER(DriveCommand, torque_load, &plc_type_lreal, "N m"),
     PLC_MEMBER(DriveCommand, home_position, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveCommand, par_seq, &plc_type_udint, ""),
+    PLC_MEMBER(DriveCommand, par_id, &plc_type_dint, ""),
+    PLC_MEMBER(DriveCommand, par_value, &plc_type_lreal, ""),
 };
-const PlcType mc_drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, 5);
+const PlcType mc_drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, 8);
 
 static const PlcMember status_members[] = {
     PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),
@@ -23,5 +26,8 @@ static const PlcMember status_members[] = {
     PLC_MEMBER(DriveStatus, torque_act, &plc_type_lreal, "N m"),
     PLC_MEMBER(DriveStatus, lag_error, &plc_type_lreal, "rad"),
     PLC_MEMBER(DriveStatus, torque_feed, &plc_type_lreal, "N m"),
+    PLC_MEMBER(DriveStatus, par_ack, &plc_type_udint, ""),
+    PLC_MEMBER(DriveStatus, par_result, &plc_type_dint, ""),
+    PLC_MEMBER(DriveStatus, par_value, &plc_type_lreal, ""),
 };
-const PlcType mc_drive_status_type = PLC_STRUCT_TYPE(DriveStatus, status_members, 7);
+const PlcType mc_drive_status_type = PLC_STRUCT_TYPE(DriveStatus, status_members, 10);

@@ -188,7 +188,7 @@ static void test_torque_mode_and_current_lag(void **state)
 {
     AcoposDrive d;
     AxisPlant pl = PL;
-    DriveCommand c = {ON, DRIVE_MODE_TORQUE, 5.0, 1.5, 0};
+    DriveCommand c = {ON, DRIVE_MODE_TORQUE, 5.0, 1.5, 0, 0, 0, 0};
     DriveStatus st;
     double iref = 1.5 / P.torque_constant, i = 0, w0, t_run;
     int n;
@@ -336,7 +336,7 @@ static void test_speed_limit_and_overspeed(void **state)
 static void test_resolver_quantisation(void **state)
 {
     AcoposDrive d;
-    DriveCommand c = {0, 0, 0, 0, 0};
+    DriveCommand c = {0};
     DriveStatus st;
     double q = 2 * PI / P.resolver_counts, prev = 0;
     int k, closed, steps = 0;
@@ -362,7 +362,7 @@ static void test_resolver_quantisation(void **state)
 static void test_power_up_away_from_zero(void **state)
 {
     AcoposDrive d;
-    DriveCommand c = {0, 0, 0, 0, 0};
+    DriveCommand c = {0};
     DriveStatus st;
     const double theta = 11.0; /* rad, motor side */
     int k, closed;
@@ -383,7 +383,7 @@ static void test_brake_delay(void **state)
 {
     AcoposDrive d;
     AxisPlant pl = PL;
-    DriveCommand c = {DRIVE_CTRL_ENABLE, 0, 0, 0, 0};
+    DriveCommand c = {.control = DRIVE_CTRL_ENABLE};
     int k, closed = 0, n;
     (void)state;
     acopos_init(&d, &P);

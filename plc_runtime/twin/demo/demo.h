@@ -20,7 +20,9 @@ typedef struct DemoFigures {
     double max_pos_error_m, rms_pos_error_m; /* FK(set angles at the drives) vs FK(actual angles) */
     double peak_torque_nm[DEMO_AXES];  /* |the plant's motor torque| */
     double peak_speed_rad_s[DEMO_AXES];/* |the plant's motor speed| */
-    double rms_ff_error_nm[DEMO_AXES]; /* torque_load sent vs the plant's inverse dynamics */
+    double rms_ff_error_nm[DEMO_AXES]; /* the drives' feed-forward (Fig. 6.4 torque_feed: the
+                                        * torque_load sent + the drive's parameter terms) vs
+                                        * the plant's inverse dynamics */
     double duration_s;             /* the motion window: from the command until the set
                                     * positions at the drives stop changing (12.2's delay
                                     * included); the error figures are over this window, the

@@ -67,7 +67,9 @@ typedef struct Demo {
     double sum_e2;           /* sum of squared TCP errors of the segment */
     double sum_ff2[DEMO_AXES];
     long nff;
-    double s_hist[3][DEMO_AXES], tl_hist[3][DEMO_AXES]; /* the last three commands taken */
+    double need[DEMO_AXES];  /* the torque the plant needs at the command the drives take now */
+    int need_ok;
+    double s_hist[3][DEMO_AXES]; /* the set positions of the last three commands taken */
     long ncmd;
     const char *drive_path, *plant_path;
 } Demo;
@@ -183,14 +185,13 @@ static int tcp(const double s_m[DEMO_AXES], double p[3])
 static void observe(const DriveCommand cmd[DRIVE_AXES])
 {
     const RobotParameter *P = &D.tw.pp.robot;
-    /* the commands taken by the bus: the feed-forward sent with each set position */
+    /* the commands taken by the bus */
     memmove(D.s_hist[0], D.s_hist[1], 2 * sizeof D.s_hist[0]);
-    memmove(D.tl_hist[0], D.tl_hist[1], 2 * sizeof D.tl_hist[0]);
     for (int i = 0; i < DEMO_AXES; i++) {
         D.s_hist[2][i] = cmd[i].s_set;
-        D.tl_hist[2][i] = cmd[i].torque_load;
     }
     D.ncmd++;
+    D.need_ok = 0;
     if (D.measuring < 0)
         return;
     DemoFigures *f = &D.res->seg[D.measuring];
@@ -219,25 +220,33 @@ static void observe(const DriveCommand cmd[DRIVE_AXES])
         D.sum_e2 += e * e;
         f->samples++;
     }
-    /* The torque the plant needs at the command before the newest (central differences of
-     * the set positions, arm side), its own model with friction, against the torque_load
-     * that command carried. */
+    /* The torque the plant needs at the command before the newest, the one the drives take
+     * in this bus cycle (central differences of the set positions, arm side), its own model
+     * with friction; observe_feed compares it with the feed-forward the drives make of it. */
     if (D.ncmd >= 3) {
-        double th[4], dth[4], ddth[4], need[4];
+        double th[4], dth[4], ddth[4];
         for (int i = 0; i < DEMO_AXES; i++) {
             double r = gear(P, i);
             th[i] = D.s_hist[1][i] / r;
             dth[i] = (D.s_hist[2][i] - D.s_hist[0][i]) / (2 * T_BUS * r);
             ddth[i] = (D.s_hist[2][i] - 2 * D.s_hist[1][i] + D.s_hist[0][i]) / (T_BUS * T_BUS * r);
         }
-        if (dyn_inverse_dynamics(P, th, dth, ddth, 1, need) == DYN_OK) {
-            for (int i = 0; i < DEMO_AXES; i++) {
-                double d = D.tl_hist[1][i] - need[i];
-                D.sum_ff2[i] += d * d;
-            }
-            D.nff++;
-        }
+        D.need_ok = dyn_inverse_dynamics(P, th, dth, ddth, 1, D.need) == DYN_OK;
     }
+}
+
+/* After the bus cycle: the feed-forward torque each drive used for that command (Fig. 6.4's
+ * torque_feed: the torque_load it carried, plus the drive's own parameter terms when they are
+ * set) against the torque needed. */
+static void observe_feed(void)
+{
+    if (!D.need_ok || D.measuring < 0)
+        return;
+    for (int i = 0; i < DEMO_AXES; i++) {
+        double d = D.tw.st_now[i].torque_feed - D.need[i];
+        D.sum_ff2[i] += d * d;
+    }
+    D.nff++;
 }
 
 static void begin_segment(int seg)
@@ -398,6 +407,7 @@ static void demo_driver_cycle(PlcIoBus *bus, int64_t t_ns, void *user)
         memcpy(&cmd[i], plc_io_output(bus, D.tw.h_cmd[i]), sizeof cmd[i]);
     observe(cmd);
     twin_bus_cycle(&D.tw, cmd, st);
+    observe_feed();
     for (int i = 0; i < DRIVE_AXES; i++)
         memcpy(plc_io_input(bus, D.tw.h_st[i]), &st[i], sizeof st[i]);
     hmi();

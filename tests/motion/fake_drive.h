@@ -1,6 +1,7 @@
 /* fake_drive.h -- a tiny stand-in for one ACOPOS drive on the bus, for the axis-layer tests:
  * one bus cycle of delay each way (as the drive frame specifies), the position loop as an
- * ideal first-order lag, brake, enable, FAULT_RESET and SET_HOME edges, injectable faults. */
+ * ideal first-order lag, brake, enable, FAULT_RESET and SET_HOME edges, injectable faults,
+ * the parameter channel (the Fig. 6.4 parameters kept, a refusing or silent drive injectable). */
 #ifndef FAKE_DRIVE_H
 #define FAKE_DRIVE_H
 
@@ -22,6 +23,11 @@ typedef struct FakeDrive {
     int homed;
     int off;                /* the drive switches its controller off by itself (e.g. STO) */
     uint32_t ctrl_old;
+    double par[DRIVE_PAR_COUNT]; /* the parameters by DriveParId (1..4: Fig. 6.4) */
+    uint32_t par_seq;       /* the last request answered */
+    uint32_t par_writes;    /* values written */
+    int par_refuse;         /* test: every write is refused (DRIVE_PAR_OUT_OF_RANGE) */
+    int par_mute;           /* test: requests are never answered */
 } FakeDrive;
 
 static inline void fake_drive_init(FakeDrive *d, double pos)
@@ -55,6 +61,19 @@ static inline void fake_drive_step(FakeDrive *d, const DriveCommand *handed, Dri
         d->fault = 0;
     int enabled = (c->control & DRIVE_CTRL_ENABLE) && !d->fault && !d->off;
     int brake_open = enabled && (c->control & DRIVE_CTRL_BRAKE_RELEASE);
+    if (c->par_seq && c->par_seq != d->par_seq && !d->par_mute) {
+        int known = c->par_id > DRIVE_PAR_NONE && c->par_id < DRIVE_PAR_COUNT;
+        d->par_seq = c->par_seq;
+        d->meas.par_result = !known ? DRIVE_PAR_UNKNOWN_ID
+                             : d->par_refuse || !isfinite(c->par_value) ? DRIVE_PAR_OUT_OF_RANGE
+                                                                       : DRIVE_PAR_OK;
+        if (d->meas.par_result == DRIVE_PAR_OK) {
+            d->par[c->par_id] = c->par_value;
+            d->par_writes++;
+        }
+        d->meas.par_value = known ? d->par[c->par_id] : 0.0;
+        d->meas.par_ack = d->par_seq;
+    }
     if (rise & DRIVE_CTRL_SET_HOME) {
         d->offset = c->home_position - d->pos;
         d->homed = 1;

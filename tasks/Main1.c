@@ -220,12 +220,14 @@ static void ff_wanted(const Main1 *m, int i, double want[4])
     want[3] = on ? m->pff.torque_neg[i] : 0.0;
 }
 
-/* 1: every axis with a drive has the wanted parameters in force, 0: still writing, -1: a
- * drive refused them (m->ff_reason says which axis). Axis_0i.state is one cycle old: the
- * values it confirms are compared with this cycle's request, not its ff_synced alone. */
+/* 1: every axis with a drive has the wanted parameters in force, 0: still writing (a drive
+ * that did not answer is retried: m->ff_reason names it), -1: a drive refused them
+ * (m->ff_reason says which axis). Axis_0i.state is one cycle old: the values it confirms are
+ * compared with this cycle's request, not its ff_synced alone. */
 static int drives_ff_state(Main1 *m)
 {
     int state = 1;
+    m->ff_reason[0] = '\0';
     for (int i = 0; i < AXIS_COUNT; i++) {
         const AxisState *a = m->ax[i];
         double want[4];
@@ -235,7 +237,10 @@ static int drives_ff_state(Main1 *m)
         if (a->ff_error_id) {
             snprintf(m->ff_reason, sizeof m->ff_reason, "ff source: axis %d: %s", i + 1,
                      mc_error_text(a->ff_error_id));
-            return -1;
+            if (a->ff_error_id != MC_ERR_PARID_TIMEOUT)
+                return -1;
+            state = 0;
+            continue;
         }
         if (!a->ff_synced || a->ff_kv_torque != want[0] || a->ff_inertia != want[1] ||
             a->ff_torque_pos != want[2] || a->ff_torque_neg != want[3])
@@ -276,8 +281,9 @@ static void ff_pending(Main1 *m)
     int r = drives_ff_state(m);
     m->pending_ff_t += m->T;
     if (r == 0 && m->pending_ff_t > FF_WRITE_TIMEOUT_S) {
-        snprintf(m->ff_reason, sizeof m->ff_reason,
-                 "ff source: the drives did not confirm the feed-forward parameters");
+        if (!m->ff_reason[0])
+            snprintf(m->ff_reason, sizeof m->ff_reason,
+                     "ff source: the drives did not confirm the feed-forward parameters");
         r = -1;
     }
     if (r == 0)

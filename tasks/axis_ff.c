@@ -17,17 +17,20 @@ static int differs(const AxisFf *f, const double want[AXIS_FF_PARAMS], int k)
     return !(f->known & (1u << k)) || f->have[k] != want[k];
 }
 
-/* The first value to write, -1 when all are in force or the request is the refused one. */
+/* The first value to write, -1 when all are in force or the request is the refused one. A
+ * refused request is not sent again (the drive would refuse it again); an unanswered one is
+ * (the drive may be back), and its error stays until the values are in force. */
 static int next_write(AxisFf *f, const double want[AXIS_FF_PARAMS])
 {
-    if (f->error_id) {
-        if (memcmp(f->refused, want, sizeof f->refused) == 0)
-            return -1;
-        f->error_id = 0;   /* a new request: try again */
-    }
+    int same = memcmp(f->refused, want, sizeof f->refused) == 0;
+    if (f->error_id == MC_ERR_PARID_REFUSED && same)
+        return -1;
+    if (f->error_id && !same)
+        f->error_id = 0;   /* a new request */
     for (int k = 0; k < AXIS_FF_PARAMS; k++)
         if (differs(f, want, k))
             return k;
+    f->error_id = 0;       /* everything asked for is in force */
     return -1;
 }
 
@@ -43,6 +46,8 @@ static void finish(AxisFf *f)
     if (w->Error) {
         f->error_id = w->ErrorID;
         memcpy(f->refused, f->started, sizeof f->refused);
+        if (w->ErrorID == MC_ERR_PARID_TIMEOUT)   /* it may have been taken, or not */
+            f->known &= (uint8_t)~(1u << f->k);
     }
     w->Execute = 0;   /* Execute falls: the next write is a new edge */
     MC_BR_WriteParID(w);

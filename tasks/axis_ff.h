@@ -15,9 +15,11 @@ typedef struct AxisFf {
     int k;                          /* the parameter being written, -1: none */
     uint8_t known;                  /* bit k: have[k] is the drive's read-back */
     double have[AXIS_FF_PARAMS];    /* in force in the drive */
-    uint16_t error_id;              /* the last refusal, 0: none */
+    uint16_t error_id;              /* the last write's error, 0: none (MC_ERR_PARID_REFUSED:
+                                     * until the request changes; MC_ERR_PARID_TIMEOUT: until
+                                     * a retry has the values in force) */
     double started[AXIS_FF_PARAMS]; /* the request the write in flight belongs to */
-    double refused[AXIS_FF_PARAMS]; /* the request that was refused: not retried */
+    double refused[AXIS_FF_PARAMS]; /* the request of that error */
 } AxisFf;
 
 /* Nothing confirmed yet: the first cycles write the whole request (the PLC owns the values,

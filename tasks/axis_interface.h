@@ -54,8 +54,9 @@ typedef struct AxisState {
     double s_set;           /* rad: the set position handed to the drive this cycle */
     /* The Fig. 6.4 parameters in force in the drive (its read-back after each write). */
     uint8_t ff_synced;      /* BOOL: all four confirmed and equal to the request's */
-    uint16_t ff_error_id;   /* UINT: the last write's refusal (MC_ErrorID), 0: none; kept
-                             * until the request changes (no retry of a refused value) */
+    uint16_t ff_error_id;   /* UINT: the last write's error (MC_ErrorID), 0: none; a refusal
+                             * is kept until the request changes (not sent again), a timeout
+                             * until a retry (one per MC_PARID_TIMEOUT_S) is answered */
     double ff_kv_torque;    /* N m s/rad */
     double ff_inertia;      /* kg m^2 */
     double ff_torque_pos;   /* N m */

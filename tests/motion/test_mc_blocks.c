@@ -488,11 +488,85 @@ static void test_home_while_moving_and_idle_reset(void **state)
     assert_int_equal(ax.state, MC_STATE_SYNCHRONIZED_MOTION);
 }
 
+/* MC_BR_WriteParID over the parameter channel: the request goes out with the cycle of the edge,
+ * the drive takes it in the next bus step and its answer arrives one step later (Busy for 2
+ * cycles, Done in the 2nd with the read-back); on a Disabled axis too. A refusal is Error
+ * MC_ERR_PARID_REFUSED with the drive's result and the value that stays; a second block's edge
+ * while one is in flight is refused (MC_ERR_STATE); a silent drive is MC_ERR_PARID_TIMEOUT after
+ * MC_PARID_TIMEOUT_S; a non-finite value never leaves the PLC (MC_ERR_BAD_INPUT). */
+static void test_write_parid(void **state)
+{
+    (void)state;
+    MC_BR_WriteParID_typ w = {.Axis = &ax, .Execute = 1, .ParID = DRIVE_PAR_FF_INERTIA,
+                              .Value = 5.2e-4};
+    assert_int_equal(ax.state, MC_STATE_DISABLED);
+    MC_BR_WriteParID(&w);
+    assert_true(w.Busy);
+    assert_int_equal(cmd.par_id, DRIVE_PAR_FF_INERTIA);
+    MC_BR_WriteParID_typ other = {.Axis = &ax, .Execute = 1, .ParID = DRIVE_PAR_FF_TORQUE_POS,
+                                  .Value = 0.17};
+    MC_BR_WriteParID(&other);
+    assert_true(other.Error);
+    assert_int_equal(other.ErrorID, MC_ERR_STATE);
+    int cycles = 0;
+    while (w.Busy && cycles < 10) {
+        bus();
+        MC_BR_WriteParID(&w);
+        cycles++;
+    }
+    assert_int_equal(cycles, 2);
+    assert_true(w.Done && !w.Error);
+    assert_true(w.ValueRead == 5.2e-4 && drv.par[DRIVE_PAR_FF_INERTIA] == 5.2e-4);
+    w.Execute = 0;
+    MC_BR_WriteParID(&w);
+    assert_false(w.Done);
+
+    drv.par_refuse = 1;   /* refused: the old value stays and is reported */
+    w.Execute = 1;
+    w.Value = 1e-3;
+    MC_BR_WriteParID(&w);
+    for (int k = 0; k < 10 && w.Busy; k++) {
+        bus();
+        MC_BR_WriteParID(&w);
+    }
+    assert_true(w.Error);
+    assert_int_equal(w.ErrorID, MC_ERR_PARID_REFUSED);
+    assert_int_equal(w.DriveResult, DRIVE_PAR_OUT_OF_RANGE);
+    assert_true(w.ValueRead == 5.2e-4);
+    w.Execute = 0;
+    MC_BR_WriteParID(&w);
+    drv.par_refuse = 0;
+
+    drv.par_mute = 1;   /* no answer: the timeout */
+    w.Execute = 1;
+    MC_BR_WriteParID(&w);
+    cycles = 0;
+    while (w.Busy && cycles < 1000) {
+        bus();
+        MC_BR_WriteParID(&w);
+        cycles++;
+    }
+    assert_true(w.Error);
+    assert_int_equal(w.ErrorID, MC_ERR_PARID_TIMEOUT);
+    assert_int_equal(cycles, (int)(MC_PARID_TIMEOUT_S / T + 0.5) + 1);
+    w.Execute = 0;
+    MC_BR_WriteParID(&w);
+    drv.par_mute = 0;
+
+    uint32_t seq = cmd.par_seq;   /* not finite: refused before the frame */
+    w.Execute = 1;
+    w.Value = NAN;
+    MC_BR_WriteParID(&w);
+    assert_true(w.Error && !w.Busy);
+    assert_int_equal(w.ErrorID, MC_ERR_BAD_INPUT);
+    assert_int_equal(cmd.par_seq, seq);
+}
+
 static void test_error_texts_are_distinct(void **state)
 {
     (void)state;
     static const uint16_t ids[] = {1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010,
-                                   1011, 1012, 1013, 1014, 1101, 1102, 1103, 1104, 1105};
+                                   1011, 1012, 1013, 1014, 1015, 1016, 1101, 1102, 1103, 1104, 1105};
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
         assert_string_not_equal(mc_error_text(ids[i]), "unknown error");
         for (size_t j = 0; j < i; j++)
@@ -519,6 +593,7 @@ int main(void)
         cmocka_unit_test_setup(test_read_blocks, setup),
         cmocka_unit_test_setup(test_drive_warning_is_not_an_error, setup),
         cmocka_unit_test_setup(test_home_while_moving_and_idle_reset, setup),
+        cmocka_unit_test_setup(test_write_parid, setup),
         cmocka_unit_test(test_error_texts_are_distinct),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -180,6 +180,95 @@ static void test_fig64_parameters(void **state)
     assert_true(lag < 2 * exact.lag_max + 2 * 6.283185307179586 / P.resolver_counts);
 }
 
+/* The parameter channel (drive_frame.h): a new par_seq writes one Fig. 6.4 parameter in any
+ * state and is answered with its read-back in the same bus cycle's status; the same seq again
+ * is not a new write; a value outside the drive table's range (drive_params.c), a non-finite
+ * one or an unknown ParID is refused and the old value stays; a power-on (acopos_init) brings
+ * the table's values back. Written over the channel, the four parameters act exactly as the
+ * same values in the table (the move of test_fig64_parameters, bit for bit). */
+static DriveStatus par_write(AcoposDrive *d, AxisPlant *pl, DriveCommand *c, uint32_t seq, int id,
+                             double v)
+{
+    DriveStatus st;
+    c->par_seq = seq;
+    c->par_id = id;
+    c->par_value = v;
+    run(d, pl, c, ACOPOS_POSITION_DIV);
+    acopos_status(d, &st);
+    return st;
+}
+
+static double fig64_move(AcoposDrive *d, AxisPlant *pl, DriveCommand *c)
+{
+    double lag = 0;
+    for (int k = 0; k < (int)((MOVE_T + 0.1) / TS); k++) {
+        double s, v, a;
+        DriveStatus st;
+        if (k % ACOPOS_POSITION_DIV == 0) {
+            move_ref(k * TS, &s, &v, &a);
+            c->s_set = s;
+        }
+        axis_sample(d, pl, c);
+        acopos_status(d, &st);
+        lag = fmax(lag, fabs(st.lag_error));
+    }
+    return lag;
+}
+
+static void test_parameter_channel(void **state)
+{
+    AcoposDrive d;
+    AxisPlant pl = PL;
+    DriveCommand c = {0};
+    DriveStatus st;
+    (void)state;
+    acopos_init(&d, &P);   /* the table: all four 0 (thesis 6.2) */
+    st = par_write(&d, &pl, &c, 1, DRIVE_PAR_FF_INERTIA, PL.J);   /* disabled: taken too */
+    assert_int_equal(st.par_ack, 1);
+    assert_int_equal(st.par_result, DRIVE_PAR_OK);
+    assert_true(st.par_value == PL.J && d.p.ff_inertia == PL.J);
+    st = par_write(&d, &pl, &c, 1, DRIVE_PAR_FF_INERTIA, 2 * PL.J);  /* same seq: no write */
+    assert_true(st.par_value == PL.J && d.p.ff_inertia == PL.J);
+    st = par_write(&d, &pl, &c, 2, DRIVE_PAR_FF_INERTIA, 1.5);       /* over 1 kg m^2 */
+    assert_int_equal(st.par_ack, 2);
+    assert_int_equal(st.par_result, DRIVE_PAR_OUT_OF_RANGE);
+    assert_true(st.par_value == PL.J && d.p.ff_inertia == PL.J);
+    st = par_write(&d, &pl, &c, 3, DRIVE_PAR_FF_TORQUE_NEG, 0.17);   /* torque_neg must be <= 0 */
+    assert_int_equal(st.par_result, DRIVE_PAR_OUT_OF_RANGE);
+    assert_true(d.p.ff_torque_neg == 0.0);
+    st = par_write(&d, &pl, &c, 4, DRIVE_PAR_FF_KV_TORQUE, NAN);
+    assert_int_equal(st.par_result, DRIVE_PAR_OUT_OF_RANGE);
+    assert_true(d.p.ff_kv_torque == 0.0);
+    st = par_write(&d, &pl, &c, 5, 99, 1.0);
+    assert_int_equal(st.par_result, DRIVE_PAR_UNKNOWN_ID);
+    acopos_init(&d, &P);
+    assert_true(d.p.ff_inertia == 0.0);
+
+    /* the move with the values written over the channel == the same values in the table */
+    AcoposParams p = P;
+    AcoposDrive d1, d2;
+    AxisPlant pl1, pl2;
+    DriveCommand c1, c2;
+    p.ff_inertia = PL.J;
+    p.ff_kv_torque = PL.b;
+    p.ff_torque_pos = PL.fc;
+    p.ff_torque_neg = -PL.fc;
+    start(&d1, &pl1, &p, &c1);
+    start(&d2, &pl2, &P, &c2);
+    static const int ids[4] = {DRIVE_PAR_FF_INERTIA, DRIVE_PAR_FF_KV_TORQUE,
+                               DRIVE_PAR_FF_TORQUE_POS, DRIVE_PAR_FF_TORQUE_NEG};
+    const double vals[4] = {PL.J, PL.b, PL.fc, -PL.fc};
+    for (int k = 0; k < 4; k++) {   /* at rest: the same bus cycles for the first drive */
+        st = par_write(&d2, &pl2, &c2, (uint32_t)k + 1, ids[k], vals[k]);
+        assert_int_equal(st.par_result, DRIVE_PAR_OK);
+        run(&d1, &pl1, &c1, ACOPOS_POSITION_DIV);
+    }
+    assert_true(memcmp(&d1.p, &d2.p, sizeof d1.p) == 0);
+    double lag1 = fig64_move(&d1, &pl1, &c1), lag2 = fig64_move(&d2, &pl2, &c2);
+    assert_true(lag1 == lag2);
+    assert_true(pl1.theta == pl2.theta);
+}
+
 /* The current loop is the lag i_n = i_ref (1 - exp(-n TS / current_tau)) exactly (the drive
  * discretises it exactly): 1e-12 relative. Torque mode (9.1): the loops are off, the current is
  * torque_load / torque_constant, whatever s_set says; a plant whose true torque constant is 3x
@@ -571,6 +660,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_feed_forward_divides_lag_error),
         cmocka_unit_test(test_fig64_parameters),
+        cmocka_unit_test(test_parameter_channel),
         cmocka_unit_test(test_torque_mode_and_current_lag),
         cmocka_unit_test(test_torque_limit_is_a_warning),
         cmocka_unit_test(test_lag_error_fault),

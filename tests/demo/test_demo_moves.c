@@ -119,7 +119,7 @@ static void test_thesis_100_exact_and_none(void **state)
 static void test_thesis_160_param(void **state)
 {
     (void)state;
-    check_move("thesis-160 --ff param", 2.2e-4);      /* measured 1.44e-4 m */
+    check_move("thesis-160 --ff param", 8.2e-5);      /* measured 5.43e-5 m (none: 1.44e-4) */
 }
 
 static void test_thesis_circle(void **state)
@@ -138,7 +138,7 @@ static void test_payload_unknown(void **state)
     double ex = check_move("thesis-100 --ff exact " PAYLOAD, 2.5e-5); /* measured 1.66e-5 m */
     double no = check_move("thesis-100 --ff none " PAYLOAD, 1.4e-4);  /* measured 8.78e-5 m */
     assert_true(ex < no);   /* a model of the wrong mass still helps (5.3x measured) */
-    check_move("thesis-160 --ff param " PAYLOAD, 2.6e-4);   /* measured 1.67e-4 m */
+    check_move("thesis-160 --ff param " PAYLOAD, 1.2e-4);   /* measured 7.53e-5 m */
     check_move("thesis-circle --ff dm " PAYLOAD, 2.0e-4);   /* measured 1.32e-4 m */
 }
 

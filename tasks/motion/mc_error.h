@@ -23,7 +23,7 @@ typedef enum MC_ErrorID {
     MC_ERR_POWER_TIMEOUT = 1012, /* the drive did not report enabled with open brake in time */
     MC_ERR_HOME_TIMEOUT = 1013,  /* the drive did not report homed at the position in time */
     MC_ERR_RESET_FAILED = 1014,  /* the drive's fault persists after FAULT_RESET (cause not gone) */
-    MC_ERR_PARID_REFUSED = 1015, /* the drive refused a parameter write (unknown ParID, out of range) */
+    MC_ERR_PARID_REFUSED = 1015, /* the drive refused a parameter write (unknown ParID, range) */
     MC_ERR_PARID_TIMEOUT = 1016, /* the drive did not answer a parameter write in time */
     /* axis errors: the axis goes to ErrorStop */
     MC_ERR_DRIVE_FAULT = 1101,   /* the drive latched a fault; drive_error says which */

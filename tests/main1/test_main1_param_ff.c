@@ -219,12 +219,13 @@ static void test_drive_silent(void **state)
     MainReply r = h_reply();
     assert_int_equal(r.ack_counter, H.counter);
     assert_false(r.accepted);
-    assert_string_equal(r.reason, "ff source: axis 1: drive did not answer the parameter write in time");
+    assert_string_equal(r.reason,
+                        "ff source: axis 1: drive did not answer the parameter write in time");
     assert_int_equal(h_status().ff, MODEL_FF_NONE);
     r = h_move(-0.1, -0.75, 0.3, 80.0);
     assert_false(r.accepted);
-    assert_string_equal(r.reason,
-                        "feed-forward: the drives' Fig. 6.4 parameters are not in force (FF_SOURCE)");
+    assert_string_equal(
+        r.reason, "feed-forward: the drives' Fig. 6.4 parameters are not in force (FF_SOURCE)");
     assert_int_equal(h_status().state, STATE_WAIT);
     H.drv[0].par_mute = 0;
     assert_true(ff(MODEL_FF_NONE).accepted);   /* a new request: written and confirmed */

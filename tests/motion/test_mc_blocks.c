@@ -566,7 +566,8 @@ static void test_error_texts_are_distinct(void **state)
 {
     (void)state;
     static const uint16_t ids[] = {1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010,
-                                   1011, 1012, 1013, 1014, 1015, 1016, 1101, 1102, 1103, 1104, 1105};
+                                   1011, 1012, 1013, 1014, 1015, 1016,
+                                   1101, 1102, 1103, 1104, 1105};
     for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
         assert_string_not_equal(mc_error_text(ids[i]), "unknown error");
         for (size_t j = 0; j < i; j++)

@@ -68,7 +68,8 @@ static double speed_step(int axis, const AcoposParams *p, double *t_rise)
 {
     AcoposDrive d;
     AxisPlant pl = axis_plant(axis, p->torque_constant);
-    DriveCommand c = {.control = DRIVE_CTRL_ENABLE | DRIVE_CTRL_BRAKE_RELEASE, .mode = DRIVE_MODE_POSITION};
+    DriveCommand c = {.control = DRIVE_CTRL_ENABLE | DRIVE_CTRL_BRAKE_RELEASE,
+                      .mode = DRIVE_MODE_POSITION};
     double w0 = 0, dmax = 0, dmin = 0, dfin = 0, t10 = -1, t90 = -1, dl[6000];
     int k, n0 = 0, nf = 0, m = 0;
     acopos_init(&d, p);
@@ -123,7 +124,8 @@ static StepResponse position_step(int axis, const AcoposParams *p, FILE *trace)
 {
     AcoposDrive d;
     AxisPlant pl = axis_plant(axis, p->torque_constant);
-    DriveCommand c = {.control = DRIVE_CTRL_ENABLE | DRIVE_CTRL_BRAKE_RELEASE, .mode = DRIVE_MODE_POSITION};
+    DriveCommand c = {.control = DRIVE_CTRL_ENABLE | DRIVE_CTRL_BRAKE_RELEASE,
+                      .mode = DRIVE_MODE_POSITION};
     StepResponse r = {0, 0, 0, 0};
     double t10 = -1, t90 = -1, xmax = 0, band, fin = 0;
     int k, nfin = 0;

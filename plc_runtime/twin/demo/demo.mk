@@ -21,7 +21,8 @@ $(PLC_BIN) $(PLC_INSTALL_DIR)/plc: $(DEMO_LIB)
 
 # The tests run the plc binary (emulated, deterministic); they link robot/ for the figures they
 # predict from MODEL.md (test_demo_param_ff.c).
-$(BUILD)/tests/demo/test_%: tests/demo/test_%.c $(PLC_BIN) $(ROBOT_LIB) $(GENERATED_LIB) | $(SETUP_DEB)
+$(BUILD)/tests/demo/test_%: tests/demo/test_%.c $(PLC_BIN) $(ROBOT_LIB) $(GENERATED_LIB) \
+    | $(SETUP_DEB)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(ROBOT_LIB) $(GENERATED_LIB) -lcmocka \
 	    $(ROBOT_LDLIBS) $(GENERATED_LDLIBS) -lm

@@ -4,7 +4,8 @@
  * frame's parameter channel; the fake drives of main1_harness.h keep what they are given):
  * param writes them and is answered once every drive confirmed, dm / exact / none clear
  * them (6.2), a change while moving is refused and writes nothing, a drive that refuses or
- * does not answer gets the change refused with the old source and its values in force. */
+ * does not answer gets the change refused with the old source and its values in force; a new
+ * parameter set changes the values in the drives. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -235,6 +236,44 @@ static void test_drive_silent(void **state)
     h_finish();
 }
 
+/* A new parameter set (PARAM_SET, at rest) while ff = param: its values go to the drives.
+ * A 0.25 kg payload (MODEL.md's mismatch case) and a Coulomb torque of 0.2 N m: torque_pos /
+ * neg follow the set, the inertia and the home torque grow with the payload (it hangs on the
+ * elbows: both are the model's at home, as param_ff_compute gives them for that set). */
+static void test_new_parameter_set(void **state)
+{
+    (void)state;
+    h_start(h_table_no_dm);
+    h_motors_on(MODEL_FF_PARAM);
+    RobotParameter P;
+    ParamFf f;
+    robot_param_default(&P);
+    P.MassLoad = 0.35;
+    P.FrictionCoulomb = 0.2;
+    assert_int_equal(param_ff_compute(&P, &f), 0);
+    assert_true(f.inertia[0] > defaults().inertia[0]);
+    assert_true(f.torque_load[0] < defaults().torque_load[0]);
+    AppParamRequest rq = {.counter = ++H.param_counter, .P = P};
+    PlcTx tx;
+    assert_int_equal(plc_client_begin(H.rt, &tx), PLC_OK);
+    assert_int_equal(plc_client_tx_write(&tx, H.pv_prq, &app_param_request_type, &rq), PLC_OK);
+    assert_int_equal(plc_client_commit(&tx), PLC_OK);
+    /* ParamCheck (class #8, 500 ms) answers within two of its cycles */
+    MainReply r = h_send((MainCommand){.code = CMD_PARAM_SET}, 2600);
+    assert_true(r.accepted);
+    h_cycles(20);   /* up to 13 writes of 2 cycles, one at a time per axis: 8 cycles */
+    for (int i = 0; i < 3; i++) {
+        assert_true(H.drv[i].par[DRIVE_PAR_FF_TORQUE_POS] == 0.2);
+        assert_true(H.drv[i].par[DRIVE_PAR_FF_TORQUE_NEG] == -0.2);
+        assert_true(H.drv[i].par[DRIVE_PAR_FF_INERTIA] == f.inertia[i]);
+        assert_true(h_axis(i).ff_synced);
+    }
+    h_cycles(3);
+    near(h_status().torque_ff[0], f.torque_load[0], 1e-12);
+    assert_true(h_move(-0.1, -0.75, 0.3, 80.0).accepted);
+    h_finish();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,6 +282,7 @@ int main(void)
         cmocka_unit_test(test_refused_while_moving),
         cmocka_unit_test(test_drive_refuses),
         cmocka_unit_test(test_drive_silent),
+        cmocka_unit_test(test_new_parameter_set),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

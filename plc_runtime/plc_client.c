@@ -3,6 +3,7 @@
  * under ext_lock and commit publishes it in one hand-over, so a class latches all or none. */
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include "plc_runtime/plc_runtime.h"
 
@@ -226,14 +227,32 @@ uint64_t plc_client_violations(PlcRuntime *rt)
     return rt ? __atomic_load_n(&rt->violations, __ATOMIC_ACQUIRE) : 0;
 }
 
-/* Emulated only: the scheduler (plc_emulate.c) re-arms the classes at its next bus instant; it
- * keeps elapsed_ns at the virtual now while the non-cyclic world runs (PlcRunLimits.between).
- * The real-time class threads have left their loops in service mode: no restart there yet. */
+/* Emulated: at once (the caller is the non-cyclic world between bus instants). Real time,
+ * while plc_rt_run runs: the supervisor leaves service mode in its own thread (where it
+ * entered it), so this asks it and waits (polling, at most its 5 ms period). */
 int plc_client_service_reset(PlcRuntime *rt)
 {
-    if (!rt || !rt->emulated)
+    if (!rt)
         return PLC_ERR_STATE;
-    return plc_runtime_service_reset(rt, rt->elapsed_ns);
+    if (rt->emulated || !__atomic_load_n(&rt->wake, __ATOMIC_ACQUIRE))
+        return plc_runtime_service_reset(rt, rt->elapsed_ns); /* no class thread running */
+    if (!__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE))
+        return PLC_ERR_STATE;
+    uint32_t before = __atomic_load_n(&rt->service_resets, __ATOMIC_ACQUIRE);
+    int idle = 0;
+    if (!__atomic_compare_exchange_n(&rt->reset_request, &idle, 1, 0, __ATOMIC_ACQ_REL,
+                                     __ATOMIC_ACQUIRE))
+        return PLC_ERR_STATE; /* another client's reset is under way */
+    const struct timespec poll = {0, 1000000L};
+    while (__atomic_load_n(&rt->service_resets, __ATOMIC_ACQUIRE) == before) {
+        int asked = 1;
+        if (!__atomic_load_n(&rt->wake, __ATOMIC_ACQUIRE) &&
+            __atomic_compare_exchange_n(&rt->reset_request, &asked, 0, 0, __ATOMIC_ACQ_REL,
+                                        __ATOMIC_ACQUIRE))
+            return PLC_ERR_STATE; /* the run ended before the supervisor took it */
+        nanosleep(&poll, NULL);
+    }
+    return PLC_OK;
 }
 
 void plc_runtime_print_vars(PlcRuntime *rt, FILE *f)

@@ -54,10 +54,14 @@ int plc_client_write_lreal(PlcRuntime *rt, int pv, double value);
  * 1 while in service mode, else 0; the violations so far (the records: the runtime's log). */
 int plc_client_service_mode(PlcRuntime *rt);
 uint64_t plc_client_violations(PlcRuntime *rt);
-/* Leave service mode: the cyclic classes restart on their grid (emulated: at the next bus
- * instant; real time: not supported, PLC_ERR_STATE — restart the process). The application
- * sees the safe stop in its own state (its error list) and re-powers its axes. PLC_OK,
- * PLC_ERR_STATE when not in service mode. */
+/* Leave service mode: the cyclic classes restart on their grid, the cycles in between not
+ * run and not violations, the safe-stop hooks armed again, the violation count kept; the I/O
+ * driver sees plc_io_service_mode drop (the twin's drives stay off until the application
+ * re-powers them). Emulated: at the next bus instant. Real time (from any non-cyclic thread
+ * while plc_rt_run runs): the supervisor leaves service mode within its 5 ms period, this
+ * call waits for it, and every class starts again at its first release 20 ms on. The
+ * application sees the safe stop in its own state (its error list) and re-powers its axes.
+ * PLC_OK, PLC_ERR_STATE when not in service mode (or another client's reset is under way). */
 int plc_client_service_reset(PlcRuntime *rt);
 
 /* --- failures raised by the programs, newest first --- */

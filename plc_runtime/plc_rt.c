@@ -20,6 +20,8 @@
 #define TRACE_EVENTS_PER_CLASS 200000
 #define START_DELAY_NS 20000000LL   /* time for every thread to be in place before cycle 1 */
 #define SUPERVISOR_PERIOD_NS 5000000LL
+#define SERVICE_POLL_NS 1000000LL   /* a class thread in service mode looks for a reset */
+#define RESUME_DELAY_NS 20000000LL  /* after a reset: time for every thread to be in place */
 
 typedef struct RtEvent { uint64_t cycle; int slot; int64_t start, end; } RtEvent;
 
@@ -33,6 +35,8 @@ typedef struct RtClass {
     volatile uint64_t cycle;    /* the last cycle started, 0 before the first */
     volatile int64_t release, start;
     volatile uint64_t flagged;  /* last cycle recorded as a violation */
+    volatile uint32_t gen;      /* the service resets this class has resumed after: the
+                                 * watchdog leaves it alone while rt->service_resets differs */
     int64_t prog_end[PLC_MAX_CLASS_PROGRAMS];
     RtEvent *events;
     size_t nevents, cap;
@@ -47,6 +51,7 @@ typedef struct Rt {
     int io_created;
     volatile int stop;
     sem_t wake;                 /* posted on service mode: the supervisor acts at once */
+    volatile int64_t resume_ns; /* the last service reset: no class restarts before it */
     int counted;                /* class whose cycles --cycles counts */
     uint64_t max_cycles;        /* 0: no limit */
     int dma_fd;                 /* /dev/cpu_dma_latency held at 0, or -1 */
@@ -169,6 +174,36 @@ static void run_cycle(Rt *r, RtClass *k, uint64_t cycle, int64_t release, int64_
 
 typedef struct ThreadArg { Rt *r; RtClass *k; } ThreadArg;
 
+/* Service mode: the class waits (polling, off its grid) until the supervisor has left it,
+ * then resumes on its grid at its first release at or after the reset's resume time; the
+ * cycles in between are not run (numbered on, so a cycle's number stays its place on the
+ * grid) and not violations. The cycle to run next, or 0 when asked to stop. */
+static uint64_t wait_reset(Rt *r, RtClass *k)
+{
+    PlcRuntime *rt = k->rt;
+    int64_t period = rt->cfg.cls[k->c].cycle_ns;
+    for (;;) {
+        uint32_t gen = __atomic_load_n(&rt->service_resets, __ATOMIC_ACQUIRE);
+        if (gen != __atomic_load_n(&k->gen, __ATOMIC_RELAXED) &&
+            !__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE)) {
+            int64_t now = plc_mono_ns() - rt->epoch_ns;
+            int64_t at = __atomic_load_n(&r->resume_ns, __ATOMIC_RELAXED);
+            if (at < now + SERVICE_POLL_NS)
+                at = now + SERVICE_POLL_NS; /* noticed late: still a release ahead */
+            uint64_t next = (uint64_t)((at + period - 1) / period) + 1; /* release >= at */
+            /* The cycles skipped count as flagged: the watchdog must not call them late. */
+            uint64_t f = __atomic_load_n(&k->flagged, __ATOMIC_ACQUIRE);
+            while (f < next - 1 && !__atomic_compare_exchange_n(&k->flagged, &f, next - 1, 0,
+                                                                __ATOMIC_ACQ_REL, __ATOMIC_ACQUIRE))
+                ;
+            __atomic_store_n(&k->gen, gen, __ATOMIC_RELEASE); /* the watchdog looks again */
+            return next;
+        }
+        if (sleep_until(r, plc_mono_ns() + SERVICE_POLL_NS) != 0)
+            return 0;
+    }
+}
+
 static void *class_main(void *arg)
 {
     ThreadArg *ta = arg;
@@ -177,16 +212,26 @@ static void *class_main(void *arg)
     PlcRuntime *rt = k->rt;
     int64_t period = rt->cfg.cls[k->c].cycle_ns;
     int64_t epoch = rt->epoch_ns;
+    uint64_t ran = 0;
     block_stop_signals();
     prefault_stack();
     for (uint64_t cycle = 1; !__atomic_load_n(&r->stop, __ATOMIC_ACQUIRE); cycle++) {
         int64_t release = (int64_t)(cycle - 1) * period;
         if (sleep_until(r, epoch + release) != 0)
             break;
-        if (__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE))
-            break; /* service mode: the cyclic classes stop */
+        if (__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE) ||
+            __atomic_load_n(&rt->service_resets, __ATOMIC_ACQUIRE) !=
+                __atomic_load_n(&k->gen, __ATOMIC_RELAXED)) {
+            /* Service mode: the cyclic classes stop until a reset (a reset that came while
+             * this class was still in its overrun cycle is seen here too). */
+            uint64_t next = wait_reset(r, k);
+            if (next == 0)
+                break;
+            cycle = next - 1; /* the loop's increment: next, slept for at the top */
+            continue;
+        }
         run_cycle(r, k, cycle, release, epoch);
-        if (k->c == r->counted && r->max_cycles && cycle >= r->max_cycles)
+        if (k->c == r->counted && r->max_cycles && ++ran >= r->max_cycles)
             break; /* exactly --cycles cycles of the counted class */
     }
     __atomic_store_n(&k->done, 1, __ATOMIC_RELEASE); /* no next cycle to watch */
@@ -253,8 +298,10 @@ static void *watchdog_main(void *arg)
         for (int c = 0; c < PLC_CLASS_COUNT; c++) {
             RtClass *k = &r->cls[c];
             if (!k->created || __atomic_load_n(&k->done, __ATOMIC_ACQUIRE) ||
-                __atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE))
-                continue;
+                __atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE) ||
+                __atomic_load_n(&k->gen, __ATOMIC_ACQUIRE) !=
+                    __atomic_load_n(&rt->service_resets, __ATOMIC_ACQUIRE))
+                continue; /* stopped, or not yet back on its grid after a reset */
             if (__atomic_load_n(&k->running, __ATOMIC_ACQUIRE))
                 watch_running(r, k, now);
             else
@@ -279,7 +326,7 @@ static void *io_main(void *arg)
     int64_t period = rt->cfg.cls[0].cycle_ns, lead = period / 2, epoch = rt->epoch_ns;
     block_stop_signals();
     prefault_stack();
-    for (uint64_t k = 1; !r->stop; k++) {
+    for (uint64_t k = 1; !__atomic_load_n(&r->stop, __ATOMIC_ACQUIRE); k++) {
         int64_t release = (int64_t)(k - 1) * period;
         if (sleep_until(r, epoch + release - lead) != 0)
             break;
@@ -465,7 +512,7 @@ static void prepare(Rt *r, PlcTrace *trace, PlcRtReport *rep)
     }
     sem_init(&r->wake, 0, 0);
     rt->wake_arg = &r->wake;
-    rt->wake = wake_supervisor;
+    __atomic_store_n(&rt->wake, wake_supervisor, __ATOMIC_RELEASE); /* a run is on */
 }
 
 /* One thread per configured class, then the watchdog; 0 or the pthread error. */
@@ -503,7 +550,20 @@ static int start_threads(Rt *r, ThreadArg *args, PlcRtReport *rep)
     return rc;
 }
 
-/* The supervisor: logs, service mode and the limits, every 5 ms or at once when woken. */
+/* A reset asked for by plc_client_service_reset (another thread): left here, in the thread
+ * that entered service mode and calls the hooks. The classes resume RESUME_DELAY_NS on. */
+static void service_reset(Rt *r, int64_t now)
+{
+    PlcRuntime *rt = r->rt;
+    if (!__atomic_load_n(&rt->reset_request, __ATOMIC_ACQUIRE))
+        return;
+    __atomic_store_n(&r->resume_ns, now + RESUME_DELAY_NS, __ATOMIC_RELAXED);
+    plc_runtime_service_reset(rt, now); /* publishes resume_ns with the new reset count */
+    __atomic_store_n(&rt->reset_request, 0, __ATOMIC_RELEASE);
+}
+
+/* The supervisor: logs, service mode, resets and the limits, every 5 ms or at once when
+ * woken. */
 static void supervise(Rt *r, const PlcRunLimits *lim)
 {
     PlcRuntime *rt = r->rt;
@@ -512,6 +572,7 @@ static void supervise(Rt *r, const PlcRunLimits *lim)
         plc_runtime_drain_logs(rt);
         if (__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE))
             plc_runtime_enter_service_mode(rt, plc_mono_ns() - rt->epoch_ns);
+        service_reset(r, plc_mono_ns() - rt->epoch_ns);
         plc_retain_tick(rt, now);
         if (limits_reached(r, lim, r->counted, now))
             return;
@@ -532,7 +593,7 @@ static void release(Rt *r)
 {
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
         free(r->cls[c].events);
-    r->rt->wake = NULL; /* the semaphore goes with this run */
+    __atomic_store_n(&r->rt->wake, NULL, __ATOMIC_RELEASE); /* the semaphore goes with this run */
     munlockall();
     if (r->dma_fd >= 0)
         close(r->dma_fd);

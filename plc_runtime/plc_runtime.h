@@ -114,6 +114,7 @@ struct PlcRuntime {
     int nsafe_stop;
     volatile int service_mode;
     volatile uint32_t service_resets;        /* times service mode was left (plc_client_service_reset) */
+    volatile int reset_request;              /* real time: a client asks the supervisor to reset */
     int safe_stop_called;
     int64_t service_ns;                      /* when the safe-stop hooks were called */
     int started;                             /* inits done */

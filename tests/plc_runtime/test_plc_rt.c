@@ -22,6 +22,8 @@
 
 #include <cmocka.h>
 
+#include "plc_runtime/plc_client.h"
+#include "plc_runtime/plc_iodriver.h"
 #include "plc_runtime/plc_rt.h"
 #include "tests/plc_runtime/plc_rt_lock.h"
 #include "plc_runtime/plc_runtime.h"
@@ -231,6 +233,139 @@ static void test_rt_overrun_log_only(void **state)
     assert_true(rt->prof[0].hist_overflow >= 1);
     plc_runtime_destroy(rt);
     plc_registry_clear();
+}
+
+/* Leaving service mode in real time: run 3 of class #1 (cycle = tolerance = 40 ms, the
+ * 80 ms budget of the overrun tests above) blocks 240 ms and puts the runtime into service
+ * mode; a client thread resets it while that cycle still blocks; the class resumes on its
+ * grid (cycle numbers on, no cycle released before the reset, the cycles not run no
+ * violations), the I/O driver sees service mode come and go, and the 3rd cycle after the
+ * resume overruns again: a second violation, service mode again, the safe-stop hook called
+ * again (armed by the reset). A host stall past 80 ms would add a violation: repeated. */
+#define RS_MAX 64
+static struct {
+    uint64_t cyc[RS_MAX];       /* cycle numbers of the runs, in order */
+    volatile int n;             /* runs so far */
+    int seen[8], nseen;         /* plc_io_service_mode as the bus saw it, on each change */
+    int reset_rc, reset_again_rc;
+    int64_t reset_ns;           /* runtime time when the reset returned */
+    int runs_at_reset;
+} RS;
+
+static void rs_cyclic(PlcContext *ctx, void *u)
+{
+    (void)u;
+    int n = RS.n;
+    if (n < RS_MAX)
+        RS.cyc[n] = plc_cycle_count(ctx);
+    __atomic_store_n(&RS.n, n + 1, __ATOMIC_RELEASE);
+    struct timespec ts = {0, BURN_MS * MS};
+    if (n + 1 == 3 || n + 1 == 6)
+        nanosleep(&ts, NULL); /* the overruns on purpose */
+}
+
+static int rs_drv_init(PlcIoSetup *io, const char *const *options, void *user)
+{
+    (void)options;
+    (void)user;
+    return plc_io_declare_input(io, "rs.in", &plc_type_lreal, "") >= 0 ? 0 : -1;
+}
+
+static void rs_drv_cycle(PlcIoBus *bus, int64_t t_ns, void *user)
+{
+    (void)t_ns;
+    (void)user;
+    int sm = plc_io_service_mode(bus);
+    if (RS.nseen < 8 && (RS.nseen == 0 || RS.seen[RS.nseen - 1] != sm))
+        RS.seen[RS.nseen++] = sm;
+}
+
+/* The client: waits for service mode, lets 100 ms pass (2.5 bus cycles: the driver sees it,
+ * and run 3 still blocks), then resets (twice: the second finds none). */
+static void *rs_client(void *arg)
+{
+    PlcRuntime *rt = arg;
+    const struct timespec poll = {0, 1000000L}, pause = {0, 100 * MS};
+    for (int i = 0; i < 3000 && !plc_client_service_mode(rt); i++)
+        nanosleep(&poll, NULL);
+    nanosleep(&pause, NULL);
+    RS.reset_rc = plc_client_service_reset(rt);
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    RS.reset_ns = (int64_t)now.tv_sec * 1000000000LL + now.tv_nsec -
+                  __atomic_load_n(&rt->epoch_ns, __ATOMIC_RELAXED);
+    RS.runs_at_reset = __atomic_load_n(&RS.n, __ATOMIC_ACQUIRE);
+    RS.reset_again_rc = plc_client_service_reset(rt);
+    return NULL;
+}
+
+static PlcRuntime *run_reset_once(void)
+{
+    plc_registry_clear();
+    plc_io_registry_clear();
+    safe_stops = 0;
+    memset(&RS, 0, sizeof RS);
+    PlcProgram o = {"O", o_init, rs_cyclic, NULL, NULL};
+    PlcIoDriver d = {"rs", rs_drv_init, rs_drv_cycle, NULL, NULL};
+    assert_int_equal(plc_register_program(&o), 0);
+    assert_int_equal(plc_io_register_driver(&d), 0);
+    PlcRuntime *rt = start("[system]\ntick = 1 ms\nreaction = service\n"
+                           "[class 1]\ncycle = 40 ms\ntolerance = 40 ms\nprograms = O\n"
+                           "[io]\ndriver = rs\n");
+    pthread_t client;
+    assert_int_equal(pthread_create(&client, NULL, rs_client, rt), 0);
+    /* 3 x 40 ms, the 240 ms overrun, the resume, 3 cycles, the second overrun: ~0.8 s. */
+    PlcRunLimits lim = {0, 1500 * MS, NULL};
+    PlcRtReport rep;
+    assert_int_equal(plc_rt_run(rt, &lim, NULL, &rep), 0);
+    assert_int_equal(pthread_join(client, NULL), 0);
+    return rt;
+}
+
+static void test_rt_service_reset(void **state)
+{
+    (void)state;
+    PlcRuntime *rt = NULL;
+    for (int attempt = 1; attempt <= RT_ATTEMPTS; attempt++) {
+        if (rt)
+            plc_runtime_destroy(rt);
+        rt = run_reset_once();
+        if (rt->violations == 2 && rt->viol[0].cycle == 3)
+            break;
+        print_message("host stall: %llu violation(s), the first on cycle %llu; again\n",
+                      (unsigned long long)rt->violations, (unsigned long long)rt->viol[0].cycle);
+    }
+    assert_int_equal(RS.reset_rc, PLC_OK);
+    assert_int_equal(RS.reset_again_rc, PLC_ERR_STATE); /* service mode already left */
+    assert_int_equal(rt->service_resets, 1);
+    /* Runs 1-3 before service mode, 4-6 after the reset, none after the second overrun. */
+    assert_int_equal(RS.n, 6);
+    print_message("reset at %.1f ms after %d runs; resumed on cycle %llu\n",
+                  (double)RS.reset_ns / 1e6, RS.runs_at_reset, (unsigned long long)RS.cyc[3]);
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(RS.cyc[i], (uint64_t)i + 1);
+    /* Back on the grid: cycle numbers on, consecutive again, and the first released after
+     * the reset (the cycles in between, incl. those run 3 kept from starting, not run). */
+    assert_true((int64_t)(RS.cyc[3] - 1) * CYCLE_MS * MS >= RS.reset_ns);
+    assert_int_equal(RS.cyc[4], RS.cyc[3] + 1);
+    assert_int_equal(RS.cyc[5], RS.cyc[3] + 2);
+    /* Two violations, each on its overrunning cycle: the cycles not run are none. */
+    assert_int_equal(rt->violations, 2);
+    assert_int_equal(rt->viol[0].cycle, 3);
+    assert_int_equal(rt->viol[1].cycle, RS.cyc[5]);
+    assert_int_equal(rt->viol[1].release_ns, (int64_t)(RS.cyc[5] - 1) * CYCLE_MS * MS);
+    assert_true(rt->service_mode);          /* the second one was not reset */
+    assert_int_equal(safe_stops, 2);        /* the reset armed the hooks again */
+    /* The bus ran throughout and saw service mode come, go with the reset, and come again. */
+    assert_int_equal(RS.nseen, 4);
+    assert_int_equal(RS.seen[0], 0);
+    assert_int_equal(RS.seen[1], 1);
+    assert_int_equal(RS.seen[2], 0);
+    assert_int_equal(RS.seen[3], 1);
+    plc_runtime_exit(rt);
+    plc_runtime_destroy(rt);
+    plc_registry_clear();
+    plc_io_registry_clear();
 }
 
 /* The cycles that class #1's 240 ms cycle 3 keeps from starting, and with SCHED_FIFO class
@@ -503,6 +638,7 @@ int main(void)
         cmocka_unit_test(test_rt_cycles_in_order),
         cmocka_unit_test(test_rt_overrun_service_mode),
         cmocka_unit_test(test_rt_overrun_log_only),
+        cmocka_unit_test(test_rt_service_reset),
         cmocka_unit_test(test_rt_cycles_kept_from_starting),
         cmocka_unit_test(test_rt_preemption),
         cmocka_unit_test(test_rt_stop_flag_then_exit_functions),

@@ -46,10 +46,22 @@ BENCH_TARGETS += plc-bench
 plc-bench: $(PLC_BIN)
 	plc_runtime/bench/bench.sh $(PLC_BIN) $(PLC_BENCH_SECONDS) $(PLC_BENCH_ROUNDS)
 
+# make bench: the whole application in real time with the twin (cyclictest, then plc run, each
+# PLC_APP_BENCH_SECONDS) and the closed loop's emulated speed (plc_runtime/bench/bench_app.sh).
+PLC_APP_BENCH_SECONDS ?= 60
+BENCH_TARGETS += bench-app-rt
+.PHONY: bench-app-rt
+bench-app-rt: $(PLC_BIN)
+	plc_runtime/bench/bench_app.sh $(PLC_BIN) $(PLC_APP_BENCH_SECONDS)
+
 # make install PREFIX=... [DESTDIR=...]: the binary, the application's task table
-# (PLC_APP_CONFIG as $(SYSCONFDIR)/plc/plc.cfg, an existing one kept), the example load
-# configuration, the README and a systemd unit. The installed plc is linked apart, its
-# plc_main.c compiled with the installed table as PLC_DEFAULT_CONFIG.
+# (PLC_APP_CONFIG as $(SYSCONFDIR)/plc/plc.cfg, an existing one kept), the twin's drive table
+# and plant file ($(SYSCONFDIR)/plc/acopos.params, plant.params, existing ones kept), the
+# example load configuration, the README and a systemd unit. The installed plc is linked
+# apart: its plc_main.c compiled with the installed table as PLC_DEFAULT_CONFIG, and its own
+# objects of the twin, the demo and the experiments compiled with the installed files as
+# their defaults, linked before the libraries (whose members with the source tree's paths
+# are then never pulled in), so it needs nothing of the source tree.
 SYSCONFDIR ?= $(PREFIX)/etc
 PLC_DOCDIR ?= $(PREFIX)/share/doc/plc
 PLC_UNITDIR ?= $(PREFIX)/lib/systemd/system
@@ -60,8 +72,28 @@ $(PLC_INSTALL_DIR)/plc_main.config-path: plc-path-force
 	@[ "$$(cat $@ 2>/dev/null)" = '$(PLC_INSTALL_CONFIG)' ] || echo '$(PLC_INSTALL_CONFIG)' > $@
 $(PLC_INSTALL_DIR)/plc_main.o: plc_runtime/plc_main.c $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
 	$(CC) $(CPPFLAGS) -DPLC_DEFAULT_CONFIG='"$(PLC_INSTALL_CONFIG)"' $(ALL_CFLAGS) -c $< -o $@
-$(PLC_INSTALL_DIR)/plc: $(PLC_INSTALL_DIR)/plc_main.o $(PLC_APP_OBJS) $(PLC_LIB) $(PLC_APP_LIBS)
-	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(PLC_APP_OBJS) \
+PLC_INSTALL_DRIVE_PARAMS = $(SYSCONFDIR)/plc/acopos.params
+PLC_INSTALL_PLANT = $(SYSCONFDIR)/plc/plant.params
+PLC_INSTALL_DEFAULTS = -DTWIN_DEFAULT_DRIVE_PARAMS='"$(PLC_INSTALL_DRIVE_PARAMS)"' \
+    -DTWIN_DEFAULT_PLANT='"$(PLC_INSTALL_PLANT)"' \
+    -DDEMO_DEFAULT_DRIVE_PARAMS='"$(PLC_INSTALL_DRIVE_PARAMS)"' \
+    -DDEMO_DEFAULT_PLANT='"$(PLC_INSTALL_PLANT)"' -DDEMO_DEFAULT_CONFIG='"$(PLC_INSTALL_CONFIG)"' \
+    -DEXPER_DEFAULT_DRIVE_PARAMS='"$(PLC_INSTALL_DRIVE_PARAMS)"'
+PLC_INSTALL_OBJS = $(PLC_INSTALL_DIR)/twin.o $(PLC_INSTALL_DIR)/demo_run.o \
+                   $(PLC_INSTALL_DIR)/exper_cli.o
+# Every path derives from SYSCONFDIR, as the table's: the same stamp rebuilds them.
+PLC_INSTALL_COMPILE = $(CC) $(CPPFLAGS) $(PLC_INSTALL_DEFAULTS) $(ALL_CFLAGS) -c $< -o $@
+$(PLC_INSTALL_DIR)/twin.o: plc_runtime/twin/twin.c $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
+	$(PLC_INSTALL_COMPILE)
+$(PLC_INSTALL_DIR)/demo_run.o: plc_runtime/twin/demo/demo_run.c \
+                               $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
+	$(PLC_INSTALL_COMPILE)
+$(PLC_INSTALL_DIR)/exper_cli.o: plc_runtime/twin/experiments/exper_cli.c \
+                                $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
+	$(PLC_INSTALL_COMPILE)
+$(PLC_INSTALL_DIR)/plc: $(PLC_INSTALL_DIR)/plc_main.o $(PLC_INSTALL_OBJS) $(PLC_APP_OBJS) $(PLC_LIB) \
+                        $(PLC_APP_LIBS)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(PLC_INSTALL_OBJS) $(PLC_APP_OBJS) \
 	    $(PLC_APP_LIBS) $(PLC_LIB) $(PLC_APP_LDLIBS) $(PLC_LDLIBS)
 install: plc-install
 .PHONY: plc-install
@@ -75,6 +107,11 @@ plc-install: $(PLC_INSTALL_DIR)/plc
 	    install -m 644 $(PLC_APP_CONFIG) $(DESTDIR)$(PLC_INSTALL_CONFIG); \
 	    echo "installed the task table $(PLC_APP_CONFIG) as $(DESTDIR)$(PLC_INSTALL_CONFIG)"; \
 	fi
+	@for f in plc_runtime/twin/acopos.params plc_runtime/twin/plant.params; do \
+	    to=$(DESTDIR)$(SYSCONFDIR)/plc/$$(basename $$f); \
+	    if [ -e $$to ]; then echo "keeping existing $$to"; \
+	    else install -m 644 $$f $$to && echo "installed the twin's $$f as $$to"; fi; \
+	done
 	install -m 644 plc_runtime/examples/load.cfg $(DESTDIR)$(PLC_DOCDIR)/examples/load.cfg
 	install -m 644 plc_runtime/README.md $(DESTDIR)$(PLC_DOCDIR)/README.md
 	sed -e 's|@BINDIR@|$(PREFIX)/bin|g' -e 's|@SYSCONFDIR@|$(SYSCONFDIR)|g' \

@@ -12,7 +12,7 @@
 
 #include "plc_runtime/plc_iodriver.h"
 
-/* The source tree's drive table: twin.mk passes its absolute path. */
+/* The source tree's drive table: twin.mk passes its absolute path (make install: the installed one). */
 #ifndef TWIN_DEFAULT_DRIVE_PARAMS
 #define TWIN_DEFAULT_DRIVE_PARAMS "plc_runtime/twin/acopos.params"
 #endif
@@ -174,6 +174,10 @@ static int twin_driver_init(PlcIoSetup *io, const char *const *options, void *us
         plc_io_fail(io, "drive_params: %s", parse_error_text(&perr, text, sizeof text));
         return -1;
     }
+#ifdef TWIN_DEFAULT_PLANT /* the installed plc: the installed plant file (make install) */
+    if (!ppath)
+        ppath = TWIN_DEFAULT_PLANT;
+#endif
     plant_params_default(&pp);
     if (ppath && plant_params_load(ppath, &pp, &perr) != 0) {
         plc_io_fail(io, "plant: %s", parse_error_text(&perr, text, sizeof text));

@@ -301,21 +301,58 @@ static void test_make_install(void **state)
     assert_int_equal(access("/tmp/plc_inst/share/doc/plc/examples/load.cfg", R_OK), 0);
     /* The installed default is the Figure 8.1 table, every program of it registered. */
     assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg"), 0);
-    /* The installed plc reads the installed table without --config, not the source tree's. */
+    /* The twin's drive table and plant file, installed as they are in the source tree. */
+    static const char *const twin_files[][2] = {
+        {"plc_runtime/twin/acopos.params", "/tmp/plc_inst/etc/plc/acopos.params"},
+        {"plc_runtime/twin/plant.params", "/tmp/plc_inst/etc/plc/plant.params"}};
+    for (int i = 0; i < 2; i++) {
+        slurp(twin_files[i][0]);
+        memcpy(shipped, out, sizeof shipped);
+        slurp(twin_files[i][1]);
+        assert_string_equal(out, shipped);
+    }
+    /* The installed plc, started from an empty directory, reads the installed table without
+     * --config and the twin's installed files, none of the source tree's: the whole
+     * application runs on the twin. */
+    assert_int_equal(system("rm -rf /tmp/plc_inst_cwd && mkdir /tmp/plc_inst_cwd"), 0);
     char saved[512];
     memcpy(saved, plc, sizeof saved);
-    snprintf(plc, sizeof plc, "/tmp/plc_inst/bin/plc");
+    snprintf(plc, sizeof plc, "cd /tmp/plc_inst_cwd && /tmp/plc_inst/bin/plc");
     int rc = run("run --emulate x20cp1486 --cycles 10");
+    int rc_app = rc;
+    static char app_out[sizeof out];
+    memcpy(app_out, out, sizeof app_out);
+    /* A broken installed file is the one refused: the installed plc reads these two. */
+    int rc_bad[2];
+    static char bad_out[2][2048];
+    for (int i = 0; i < 2 && rc_app == 0; i++) {
+        write_file(twin_files[i][1], "[broken]\n");
+        rc_bad[i] = run("run --emulate x20cp1486 --cycles 10");
+        memcpy(bad_out[i], out, sizeof bad_out[i] - 1); /* the error is in its first line */
+        slurp(twin_files[i][0]);
+        write_file(twin_files[i][1], out);
+    }
     memcpy(plc, saved, sizeof saved);
-    assert_int_equal(rc, 0);
+    memcpy(out, app_out, sizeof out);
+    assert_int_equal(rc_app, 0);
     expect_out("config /tmp/plc_inst/etc/plc/plc.cfg; cost model");
-    /* A second install keeps the table the user edited. */
+    expect_out("I/O driver twin: 10 bus cycles");
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(rc_bad[i], 1);
+        cli_expect(bad_out[i], twin_files[i][1]);
+        cli_expect(bad_out[i], ":1: unknown section [broken]");
+    }
+    /* A second install keeps the table and the twin's files the user edited. */
     write_file("/tmp/plc_inst/etc/plc/plc.cfg", "# edited\n");
+    write_file("/tmp/plc_inst/etc/plc/plant.params", "; edited\n");
     snprintf(cmd, sizeof cmd, "make -s BUILD=%s plc-install PREFIX=/tmp/plc_inst > /dev/null 2>&1",
              build ? build : "build");
     assert_int_equal(system(cmd), 0);
     slurp("/tmp/plc_inst/etc/plc/plc.cfg");
     assert_string_equal(out, "# edited\n");
+    slurp("/tmp/plc_inst/etc/plc/plant.params");
+    assert_string_equal(out, "; edited\n");
+    assert_int_equal(system("rm -rf /tmp/plc_inst_cwd"), 0);
     assert_int_equal(system("rm -rf /tmp/plc_inst"), 0);
 }
 

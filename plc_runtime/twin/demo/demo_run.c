@@ -362,6 +362,10 @@ static int demo_driver_init(PlcIoSetup *io, const char *const *options, void *us
         }
     const char *dpath = plc_io_option(options, "drive_params");
     const char *ppath = D.plant_path ? D.plant_path : plc_io_option(options, "plant");
+#ifdef DEMO_DEFAULT_PLANT /* the installed plc: the installed plant file (make install) */
+    if (!ppath)
+        ppath = DEMO_DEFAULT_PLANT;
+#endif
     if (drive_params_load(dpath ? dpath : DEMO_DEFAULT_DRIVE_PARAMS, &dp, &perr) != 0) {
         plc_io_fail(io, "drive_params: %s", parse_error_text(&perr, text, sizeof text));
         return -1;

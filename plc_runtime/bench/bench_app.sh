@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# bench_app.sh -- the thesis application (`make bench`, target bench-app-rt; prints figures, not
+# a timed test):
+#  1. real time on the 2 cores: cyclictest (rt-tests) for SECONDS at class #1's interval
+#     (0.4 ms), priority (SCHED_FIFO 90) and CPU (1), then `plc run` with the application's
+#     own table (tasks/tasks.cfg: every program, the twin on the non-real-time CPU 0) for
+#     SECONDS with reaction log (a host stall is counted, the run goes on): its cycle-time
+#     violations, the twin's late and skipped bus cycles, and class #1's start latency (the
+#     runtime's histogram) against cyclictest's of the same invocation;
+#  2. the closed loop (application + twin) in emulated X20CP1486 time: `plc demo thesis-100
+#     --ff exact` and `plc demo tour`, emulated seconds per wall second.
+# usage: bench_app.sh PLC_BIN [SECONDS]
+set -euo pipefail
+plc=${1:?usage: bench_app.sh PLC_BIN [SECONDS]}
+secs=${2:-${PLC_APP_BENCH_SECONDS:-60}}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# One real-time run at a time on this machine (tests/plc_runtime/plc_rt_lock.h).
+if command -v flock >/dev/null; then
+    exec 9>/tmp/plc_runtime_realtime.lock
+    flock 9
+fi
+if ! command -v cyclictest >/dev/null; then
+    echo "bench: cyclictest not found (Debian package rt-tests, mk/debian-packages.txt)" >&2
+    exit 1
+fi
+
+echo "== the application in real time: ${secs} s cyclictest, then ${secs} s plc run (tasks/tasks.cfg, twin)"
+echo "kernel: $(uname -r); $(grep -c ^processor /proc/cpuinfo) CPUs; load average $(cut -d' ' -f1-3 /proc/loadavg)"
+cyclictest -p 90 -i 400 -a 1 -t 1 -m -q -D "$secs" -h 1000 > "$tmp/ct.txt" 2>/dev/null
+"$plc" run --duration "$secs" --reaction log --quiet --profile "$tmp/plc.json" \
+    > /dev/null 2> "$tmp/plc.err" || true   # status 2: violations, reported below
+
+python3 - "$tmp" <<'PY'
+import json, os, sys
+tmp = sys.argv[1]
+
+def quantile(hist, q):
+    n = sum(hist.values())
+    want, seen = int(q * (n - 1)) + 1, 0
+    for b in sorted(hist):
+        seen += hist[b]
+        if seen >= want:
+            return b
+    return None
+
+def cyclictest(path):
+    hist, mx, over = {}, None, 0
+    for line in open(path):
+        if line.startswith("# Max Latencies:"):
+            mx = int(line.split(":")[1].split()[0])
+        elif line.startswith("# Histogram Overflows:"):
+            over = int(line.split(":")[1].split()[0])
+        elif line[:1].isdigit():
+            b, c = line.split()[:2]
+            if int(c):
+                hist[int(b)] = int(c)
+    if over:
+        hist[1000] = hist.get(1000, 0) + over
+    return hist, mx
+
+path = os.path.join(tmp, "plc.json")
+if not os.path.exists(path):
+    print("plc run wrote no profile:")
+    print(open(os.path.join(tmp, "plc.err")).read())
+    sys.exit(1)
+d = json.load(open(path))
+k = d["classes"][0]
+ph = {b: c for b, c in k["histogram_us"]}
+if k["histogram_overflow"]:
+    ph[1000] = k["histogram_overflow"]
+pm = int(k["latency_us"]["max"])
+ch, cm = cyclictest(os.path.join(tmp, "ct.txt"))
+io = d.get("io", {})
+print("plc run: %.1f s, class #1 %d cycles, %d cycle-time violations (all classes %d); "
+      "twin: %d bus cycles, %d late, %d skipped, host time per bus cycle mean %.1f us, max %.1f us"
+      % (d["elapsed_s"], k["cycles"], k["violations"], d["violations"], io.get("bus_cycles", 0),
+         io.get("late", 0), io.get("skipped", 0), io.get("cycle_us", {}).get("mean", 0),
+         io.get("cycle_us", {}).get("max", 0)))
+for c in d["classes"]:
+    if c["violations"]:
+        print("  class #%d: %d violations of %d cycles" % (c["class"], c["violations"], c["cycles"]))
+print("%-12s %9s %10s %8s %10s %8s" % ("start latency", "samples", "median_us", "p99_us", "p99.9_us", "max_us"))
+for name, h, m in (("cyclictest", ch, cm), ("plc class#1", ph, pm)):
+    if h:
+        print("%-13s %9d %10d %8d %10d %8d" % (name, sum(h.values()), quantile(h, 0.5),
+              quantile(h, 0.99), quantile(h, 0.999), m))
+if ch and ph:
+    print("ratio plc/cyclictest: median %.2f, p99.9 %.2f, max %.2f"
+          % (quantile(ph, 0.5) / max(quantile(ch, 0.5), 1),
+             quantile(ph, 0.999) / max(quantile(ch, 0.999), 1), pm / max(cm, 1)))
+print("(1 us bins up to 999 us; 1000 means >= 1 ms)")
+PY
+
+echo "== the closed loop (application + twin) in emulated X20CP1486 time"
+for move in "thesis-100 --ff exact" "tour"; do
+    start=$(date +%s.%N)
+    # shellcheck disable=SC2086 # the move and its options as words
+    "$plc" demo $move --profile > "$tmp/demo.txt" 2>&1 || true
+    end=$(date +%s.%N)
+    virt=$(sed -n 's/.*(virtual time), \([0-9.]*\) s virtual.*/\1/p' "$tmp/demo.txt" | head -1)
+    ok=$(grep -c '"reached": true' "$tmp/demo.txt" || true)
+    all=$(grep -c '"reached"' "$tmp/demo.txt" || true)
+    python3 -c "import sys; v, a, b = float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]); \
+print('plc demo %-22s %.2f s emulated in %.2f s wall: %.1fx real time (%s of %s motions reached)' \
+% (sys.argv[1], v, b - a, v / (b - a), sys.argv[5], sys.argv[6]))" \
+        "$move" "${virt:-0}" "$start" "$end" "$ok" "$all"
+done

@@ -43,7 +43,8 @@ BENCH_TARGETS += bench-axis
 
 # Main1's closed-loop test against the twin (tests/main1/test_main1_twin.c) links the twin
 # too (its libraries named by file: twin.mk is read after this fragment).
-MAIN1_TWIN_TEST := $(BUILD)/tests/main1/test_main1_twin $(BUILD)/tests/main1/test_main1_safestop
+MAIN1_TWIN_TEST := $(BUILD)/tests/main1/test_main1_twin $(BUILD)/tests/main1/test_main1_safestop \
+                   $(BUILD)/tests/main1/test_main1_rt_reset
 $(MAIN1_TWIN_TEST): $(BUILD)/tests/main1/%: tests/main1/%.c $(TASKS_LIB) $(BUILD)/lib/libtwin.a \
                     $(BUILD)/lib/libtwin_drive.a $(BUILD)/lib/libtwin_plant.a | $(SETUP_DEB)
 	@mkdir -p $(@D)

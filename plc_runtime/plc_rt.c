@@ -1,6 +1,6 @@
 /* plc_rt.c -- the real-time scheduler: class threads, the watchdog, the I/O driver's bus
- * thread and the supervising main loop (non-real-time CPU: drains logs, enters service mode,
- * watches the limits). */
+ * thread and the supervising main loop (non-real-time CPU: drains logs, enters service mode
+ * and leaves it on a client's reset, watches the limits). */
 #define _GNU_SOURCE
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_clock.h"

@@ -161,9 +161,10 @@ void plc_runtime_violation(PlcRuntime *rt, int c, uint64_t cycle, int program,
 /* Stop the cyclic classes and call the safe-stop hooks (once), at runtime time now_ns.
  * Non-cyclic context. */
 void plc_runtime_enter_service_mode(PlcRuntime *rt, int64_t now_ns);
-/* Leave service mode (plc_client_service_reset): logged, the cyclic classes restart on the
- * grid at the scheduler's next class-#1 instant, the safe-stop hooks armed again. PLC_OK, or
- * PLC_ERR_STATE when not in service mode. */
+/* Leave service mode (plc_client_service_reset; in real time called by the supervisor
+ * thread on a client's reset_request): logged, the cyclic classes restart on the grid at the
+ * scheduler's next instant (real time: plc_rt.c's resume time), the safe-stop hooks armed
+ * again. PLC_OK, or PLC_ERR_STATE when not in service mode. */
 int plc_runtime_service_reset(PlcRuntime *rt, int64_t now_ns);
 /* Name of a configured program by index, or what a violation record's PLC_PROG_* means. */
 const char *plc_runtime_program_name(const PlcRuntime *rt, int program);

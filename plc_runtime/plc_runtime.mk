@@ -46,13 +46,23 @@ BENCH_TARGETS += plc-bench
 plc-bench: $(PLC_BIN)
 	plc_runtime/bench/bench.sh $(PLC_BIN) $(PLC_BENCH_SECONDS) $(PLC_BENCH_ROUNDS)
 
-# make bench: the whole application in real time with the twin (cyclictest, then plc run, each
-# PLC_APP_BENCH_SECONDS) and the closed loop's emulated speed (plc_runtime/bench/bench_app.sh).
+# make bench: the whole application in real time with the twin, commanded through its moves
+# (cyclictest, then tests/twin/bench_app_rt.c, each PLC_APP_BENCH_SECONDS), and the closed
+# loop's emulated speed (plc_runtime/bench/bench_app.sh). The libraries by path: their
+# fragments are read after this one.
 PLC_APP_BENCH_SECONDS ?= 60
+APP_RT_BENCH := $(BUILD)/bench/bench_app_rt
+APP_RT_BENCH_LIBS = $(BUILD)/lib/libtasks.a $(BUILD)/lib/libtwin.a $(BUILD)/lib/libtwin_drive.a \
+                    $(BUILD)/lib/libtwin_plant.a $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a \
+                    $(BUILD)/lib/libgenerated.a $(PLC_LIB)
+$(APP_RT_BENCH): tests/twin/bench_app_rt.c $(APP_RT_BENCH_LIBS) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(APP_RT_BENCH_LIBS) $(PLC_APP_LDLIBS) \
+	    $(PLC_LDLIBS)
 BENCH_TARGETS += bench-app-rt
 .PHONY: bench-app-rt
-bench-app-rt: $(PLC_BIN)
-	plc_runtime/bench/bench_app.sh $(PLC_BIN) $(PLC_APP_BENCH_SECONDS)
+bench-app-rt: $(PLC_BIN) $(APP_RT_BENCH)
+	plc_runtime/bench/bench_app.sh $(PLC_BIN) $(APP_RT_BENCH) $(PLC_APP_BENCH_SECONDS)
 
 # make install PREFIX=... [DESTDIR=...]: the binary, the application's task table
 # (PLC_APP_CONFIG as $(SYSCONFDIR)/plc/plc.cfg, an existing one kept), the twin's drive table

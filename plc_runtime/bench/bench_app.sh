@@ -2,17 +2,19 @@
 # bench_app.sh -- the thesis application (`make bench`, target bench-app-rt; prints figures, not
 # a timed test):
 #  1. real time on the 2 cores: cyclictest (rt-tests) for SECONDS at class #1's interval
-#     (0.4 ms), priority (SCHED_FIFO 90) and CPU (1), then `plc run` with the application's
-#     own table (tasks/tasks.cfg: every program, the twin on the non-real-time CPU 0) for
-#     SECONDS with reaction log (a host stall is counted, the run goes on): its cycle-time
-#     violations, the twin's late and skipped bus cycles, and class #1's start latency (the
-#     runtime's histogram) against cyclictest's of the same invocation;
+#     (0.4 ms), priority (SCHED_FIFO 90) and CPU (1), then the application's own table
+#     (tasks/tasks.cfg: every program, the twin on the non-real-time CPU 0) for SECONDS under
+#     plc_rt_run, commanded through the 9.6 move and back home again and again
+#     (tests/twin/bench_app_rt.c), with reaction log (a host stall is counted, the run goes
+#     on): the motions, its cycle-time violations, the twin's late and skipped bus cycles, and
+#     class #1's start latency (the runtime's histogram) against cyclictest's;
 #  2. the closed loop (application + twin) in emulated X20CP1486 time: `plc demo thesis-100
 #     --ff exact` and `plc demo tour`, emulated seconds per wall second.
-# usage: bench_app.sh PLC_BIN [SECONDS]
+# usage: bench_app.sh PLC_BIN BENCH_APP_RT_BIN [SECONDS]
 set -euo pipefail
-plc=${1:?usage: bench_app.sh PLC_BIN [SECONDS]}
-secs=${2:-${PLC_APP_BENCH_SECONDS:-60}}
+plc=${1:?usage: bench_app.sh PLC_BIN BENCH_APP_RT_BIN [SECONDS]}
+app=${2:?usage: bench_app.sh PLC_BIN BENCH_APP_RT_BIN [SECONDS]}
+secs=${3:-${PLC_APP_BENCH_SECONDS:-60}}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
@@ -26,11 +28,10 @@ if ! command -v cyclictest >/dev/null; then
     exit 1
 fi
 
-echo "== the application in real time: ${secs} s cyclictest, then ${secs} s plc run (tasks/tasks.cfg, twin)"
+echo "== the application in real time: ${secs} s cyclictest, then ${secs} s of moves (tasks/tasks.cfg, twin)"
 echo "kernel: $(uname -r); $(grep -c ^processor /proc/cpuinfo) CPUs; load average $(cut -d' ' -f1-3 /proc/loadavg)"
 cyclictest -p 90 -i 400 -a 1 -t 1 -m -q -D "$secs" -h 1000 > "$tmp/ct.txt" 2>/dev/null
-"$plc" run --duration "$secs" --reaction log --quiet --profile "$tmp/plc.json" \
-    > /dev/null 2> "$tmp/plc.err" || true   # status 2: violations, reported below
+"$app" "$secs" "$tmp/plc.json" 2> "$tmp/plc.err" || true
 
 python3 - "$tmp" <<'PY'
 import json, os, sys
@@ -62,7 +63,7 @@ def cyclictest(path):
 
 path = os.path.join(tmp, "plc.json")
 if not os.path.exists(path):
-    print("plc run wrote no profile:")
+    print("bench_app_rt wrote no profile:")
     print(open(os.path.join(tmp, "plc.err")).read())
     sys.exit(1)
 d = json.load(open(path))
@@ -73,7 +74,7 @@ if k["histogram_overflow"]:
 pm = int(k["latency_us"]["max"])
 ch, cm = cyclictest(os.path.join(tmp, "ct.txt"))
 io = d.get("io", {})
-print("plc run: %.1f s, class #1 %d cycles, %d cycle-time violations (all classes %d); "
+print("run: %.1f s, class #1 %d cycles, %d cycle-time violations (all classes %d); "
       "twin: %d bus cycles, %d late, %d skipped, host time per bus cycle mean %.1f us, max %.1f us"
       % (d["elapsed_s"], k["cycles"], k["violations"], d["violations"], io.get("bus_cycles", 0),
          io.get("late", 0), io.get("skipped", 0), io.get("cycle_us", {}).get("mean", 0),

@@ -36,6 +36,15 @@ static const char *default_config(void)
 
 static volatile sig_atomic_t stop_requested;
 static void on_signal(int sig) { (void)sig; stop_requested = 1; }
+/* SIGUSR1, real time: the operator's reset of service mode, done by the supervisor (plc_rt.c;
+ * a lock-free store: async-signal-safe). */
+static PlcRuntime *reset_rt;
+static void on_reset(int sig)
+{
+    (void)sig;
+    if (reset_rt)
+        __atomic_store_n(&reset_rt->reset_request, 1, __ATOMIC_RELEASE);
+}
 
 typedef struct Options {
     const char *config, *profile, *trace, *retain;
@@ -68,7 +77,7 @@ static void usage(FILE *f)
           "without --config: $PLC_CONFIG, else the application's table " PLC_DEFAULT_CONFIG "\n"
           "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n"
           "SIGINT, SIGTERM, SIGHUP and SIGPIPE end a run as its limit would: exit functions,\n"
-          "profile, status 0 or 2\n",
+          "profile, status 0 or 2; SIGUSR1 leaves service mode (real time: the classes restart)\n",
           f);
 }
 
@@ -368,7 +377,12 @@ static int run_timeline(const Options *o, PlcRuntime *rt, PlcTrace *tp, double *
         plc_doctor_summary(&doc, why, sizeof why);
         if (why[0]) /* a warning: said under --quiet too, e.g. into the journal */
             fprintf(stderr, "plc: warning: not real-time ready (%s): see `plc doctor`\n", why);
+        reset_rt = rt;
+        sa.sa_handler = on_reset; /* the operator's reset of service mode */
+        sigaction(SIGUSR1, &sa, NULL);
         int rc = plc_rt_run(rt, &lim, tp, &rep);
+        signal(SIGUSR1, SIG_IGN);
+        reset_rt = NULL;
         if (!o->quiet)
             fprintf(stderr, "plc: real-time mode: %s, memory %s\n",
                     rep.realtime ? "SCHED_FIFO threads" : "ordinary threads",

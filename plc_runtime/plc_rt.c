@@ -4,6 +4,7 @@
 #define _GNU_SOURCE
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_clock.h"
+#include "plc_runtime/plc_log.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -75,7 +76,7 @@ static int sleep_until(Rt *r, int64_t abs_ns)
     return __atomic_load_n(&r->stop, __ATOMIC_ACQUIRE) ? -1 : 0;
 }
 
-/* Ctrl-C / SIGTERM are the supervisor's business: the PLC threads never take them. */
+/* Ctrl-C / SIGTERM / SIGUSR1 are the supervisor's business: the PLC threads never take them. */
 static void block_stop_signals(void)
 {
     sigset_t set;
@@ -84,6 +85,7 @@ static void block_stop_signals(void)
     sigaddset(&set, SIGTERM);
     sigaddset(&set, SIGHUP);  /* plc_main.c stops on these too */
     sigaddset(&set, SIGPIPE);
+    sigaddset(&set, SIGUSR1); /* plc_main.c: the operator's service reset */
     pthread_sigmask(SIG_BLOCK, &set, NULL);
 }
 
@@ -550,15 +552,21 @@ static int start_threads(Rt *r, ThreadArg *args, PlcRtReport *rep)
     return rc;
 }
 
-/* A reset asked for by plc_client_service_reset (another thread): left here, in the thread
- * that entered service mode and calls the hooks. The classes resume RESUME_DELAY_NS on. */
+/* A reset asked for by plc_client_service_reset (another thread) or a signal handler
+ * (`plc run`'s SIGUSR1): left here, in the thread that entered service mode and calls the
+ * hooks. The classes resume RESUME_DELAY_NS on. */
 static void service_reset(Rt *r, int64_t now)
 {
     PlcRuntime *rt = r->rt;
     if (!__atomic_load_n(&rt->reset_request, __ATOMIC_ACQUIRE))
         return;
-    __atomic_store_n(&r->resume_ns, now + RESUME_DELAY_NS, __ATOMIC_RELAXED);
-    plc_runtime_service_reset(rt, now); /* publishes resume_ns with the new reset count */
+    if (__atomic_load_n(&rt->service_mode, __ATOMIC_ACQUIRE)) {
+        __atomic_store_n(&r->resume_ns, now + RESUME_DELAY_NS, __ATOMIC_RELAXED);
+        plc_runtime_service_reset(rt, now); /* publishes resume_ns with the new reset count */
+    } else if (rt->log_file) {
+        plc_log_time(rt->log_file, now);
+        fprintf(rt->log_file, " service reset asked for: not in service mode, nothing to do\n");
+    }
     __atomic_store_n(&rt->reset_request, 0, __ATOMIC_RELEASE);
 }
 

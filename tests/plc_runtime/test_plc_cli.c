@@ -250,6 +250,49 @@ static void test_service_mode_keeps_process_alive(void **state)
     expect_out("cycle-time violations: 1 (service mode)");
 }
 
+/* The operator's reset in real time: the same overrun, then SIGUSR1 (as `systemctl kill -s
+ * USR1 plc`) leaves service mode, class #1 cycles again, SIGTERM ends the run: status 2 (the
+ * violation stays counted), the reset logged, more cycles than the three before it. */
+static void test_sigusr1_leaves_service_mode(void **state)
+{
+    (void)state;
+    write_file("/tmp/plc_cli_reset.cfg", "[system]\ntick = 1 ms\nreaction = service\n"
+                                         "[class 1]\ncycle = 40 ms\ntolerance = 40 ms\n"
+                                         "programs = Empty\n[program Empty]\nbusy = 0 us\n"
+                                         "[fault]\nprogram = Empty\nextra = 240 ms\ncycles = 3\n");
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        freopen("/tmp/plc_cli_reset.txt", "w", stdout);
+        dup2(fileno(stdout), fileno(stderr));
+        execl(plc, plc, "run", "--config", "/tmp/plc_cli_reset.cfg", "--quiet", "--profile",
+              "/tmp/plc_cli_reset.json", (char *)NULL);
+        _exit(127);
+    }
+    struct timespec ts = {0, 700000000L}; /* 20 ms start + 80 ms + 240 ms burn, and margin */
+    nanosleep(&ts, NULL);
+    int st;
+    assert_int_equal(waitpid(pid, &st, WNOHANG), 0); /* still running, in service mode */
+    kill(pid, SIGUSR1);
+    nanosleep(&ts, NULL); /* the restart 20 ms on, then 40 ms cycles */
+    kill(pid, SIGTERM);
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    assert_true(WIFEXITED(st));
+    assert_int_equal(WEXITSTATUS(st), 2);
+    slurp("/tmp/plc_cli_reset.txt");
+    expect_out("cycle 3, program Empty running");
+    expect_out("SERVICE MODE: cyclic task classes stopped");
+    expect_out("SERVICE RESET: leaving service mode");
+    slurp("/tmp/plc_cli_reset.json");
+    expect_out("\"service_mode\":false");
+    const char *c = strstr(out, "\"cycles\":");
+    assert_non_null(c);
+    assert_true(atoi(c + 9) > 3); /* class #1 ran again after the reset */
+    remove("/tmp/plc_cli_reset.txt");
+    remove("/tmp/plc_cli_reset.json");
+    remove("/tmp/plc_cli_reset.cfg");
+}
+
 static void test_sigterm_stops_cleanly(void **state)
 {
     (void)state;
@@ -441,6 +484,7 @@ int main(void)
         cmocka_unit_test(test_emulated_run_profile_and_trace),
         cmocka_unit_test(test_fault_makes_exit_status_2),
         cmocka_unit_test(test_service_mode_keeps_process_alive),
+        cmocka_unit_test(test_sigusr1_leaves_service_mode),
         cmocka_unit_test(test_sigterm_stops_cleanly),
         cmocka_unit_test(test_ctrl_c_stops_cleanly),
         cmocka_unit_test(test_realtime_trace),

@@ -5,7 +5,9 @@
  * twin's drives quick-stop and switch off; the client resets the runtime, Main1's RESET and
  * MOTORS_ON re-power the axes, and a move reaches its target. Outcomes only: no timing is
  * asserted. Class #1's budget is 80 ms (cycle 0.4 ms + tolerance 79.6 ms), as in
- * test_plc_rt's overrun tests: above a loaded VM's host stalls, far below the 240 ms. */
+ * test_plc_rt's overrun tests: above a loaded VM's host stalls, far below the 240 ms; a run
+ * a host stall disturbed (a violation not planned, or a lag-error stop of the move in a run
+ * with a start over 1 ms late) is repeated, at most 3 runs, the last one asserted. */
 #define _GNU_SOURCE /* flock (plc_rt_lock.h) */
 #include <math.h>
 #include <pthread.h>
@@ -33,6 +35,7 @@
 #define STALL_MS 240
 #define REACH_TOL_M 1e-4 /* as tests/main1/test_main1_twin.c: resolver + settling */
 #define RT_ATTEMPTS 3
+#define MOVE_ERROR "the move stopped by an error"
 
 static const char *const TABLE =
     "[system]\nreaction = service\n"
@@ -171,14 +174,14 @@ static const char *script(Client *c)
     if (!status(c).motors_on && !motors_on(c))
         return "motors on after the reset";
     if (!command(c, (MainCommand){.code = CMD_MOVE, .target = {TARGET[0], TARGET[1], TARGET[2]},
-                                  .acc = 50.0}))
+                                  .acc = 20.0})) /* slow: less lag from a host stall */
         return "move after the reset";
     int moved = 0;
     for (k = 0; k < 5000; k++) {
         MainStatus s = status(c);
         moved |= s.state != STATE_WAIT;
         if (s.error)
-            return "the move stopped by an error";
+            return MOVE_ERROR;
         if (moved && s.state == STATE_WAIT)
             break;
         sleep_ms(1);
@@ -252,10 +255,16 @@ static void test_reset_then_move_in_real_time(void **state)
             plc_runtime_destroy(rt);
         }
         rt = run_once(&cfg, &c);
-        if (rt->violations == 1 && rt->viol[0].cycle == stall_cycle)
+        /* A shorter stall (> 1 ms late start) while the arms move fast stops the move by a
+         * lag error (at v rad/s, a frozen set position lags v * stall): the host's, too. */
+        int stalled_move = c.failed && strcmp(c.failed, MOVE_ERROR) == 0 &&
+                           rt->prof[0].latency.max_ns > 1 * MS;
+        if (rt->violations == 1 && rt->viol[0].cycle == stall_cycle && !stalled_move)
             break;
-        print_message("host stall: %llu violation(s), the planned one on cycle %llu; again\n",
-                      (unsigned long long)rt->violations, (unsigned long long)stall_cycle);
+        print_message("host stall: %llu violation(s), the planned one on cycle %llu, max start "
+                      "latency %.1f ms, failed step: %s; again\n",
+                      (unsigned long long)rt->violations, (unsigned long long)stall_cycle,
+                      (double)rt->prof[0].latency.max_ns / 1e6, c.failed ? c.failed : "none");
     }
     print_message("failed step: %s; reset %d; drives off %d; safe stop listed %d; final error "
                   "%.2e m\n", c.failed ? c.failed : "none", c.reset_rc, c.all_off,

@@ -114,6 +114,7 @@ struct PlcRuntime {
     int nsafe_stop;
     volatile int service_mode;
     volatile uint32_t service_resets;        /* times service mode was left (plc_client_service_reset) */
+    volatile int reset_request;              /* real time: a client asks the supervisor to reset */
     int safe_stop_called;
     int64_t service_ns;                      /* when the safe-stop hooks were called */
     int started;                             /* inits done */
@@ -160,9 +161,10 @@ void plc_runtime_violation(PlcRuntime *rt, int c, uint64_t cycle, int program,
 /* Stop the cyclic classes and call the safe-stop hooks (once), at runtime time now_ns.
  * Non-cyclic context. */
 void plc_runtime_enter_service_mode(PlcRuntime *rt, int64_t now_ns);
-/* Leave service mode (plc_client_service_reset): logged, the cyclic classes restart on the
- * grid at the scheduler's next class-#1 instant, the safe-stop hooks armed again. PLC_OK, or
- * PLC_ERR_STATE when not in service mode. */
+/* Leave service mode (plc_client_service_reset; in real time called by the supervisor
+ * thread on a client's reset_request): logged, the cyclic classes restart on the grid at the
+ * scheduler's next instant (real time: plc_rt.c's resume time), the safe-stop hooks armed
+ * again. PLC_OK, or PLC_ERR_STATE when not in service mode. */
 int plc_runtime_service_reset(PlcRuntime *rt, int64_t now_ns);
 /* Name of a configured program by index, or what a violation record's PLC_PROG_* means. */
 const char *plc_runtime_program_name(const PlcRuntime *rt, int program);

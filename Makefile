@@ -47,6 +47,7 @@ include plc_runtime/twin/plant.mk
 include plc_runtime/twin/twin.mk
 include plc_runtime/twin/experiments/experiments.mk
 include plc_runtime/twin/demo/demo.mk
+include tests/killsave/killsave.mk
 include tests/support/support.mk
 include cli/cli.mk
 include codegen/codegen.mk

@@ -12,12 +12,16 @@
  *   most) is replaced, in that file's folder, and the link stays a link;
  * - a target that exists and is not a regular file (FIFO, directory, device, socket) is refused
  *   with its kind, nothing written, nothing opened;
- * - before each save, temporaries of that target whose saver PID is no longer alive (a killed
- *   save: .NAME.tmp.PID.XXXXXX, and the older naming NAME.tmp.PID) are removed. */
+ * - before each save, the stale temporaries of that target (a killed save:
+ *   .NAME.tmp.PID.XXXXXX, and the older naming NAME.tmp.PID) are removed: a saver holds an
+ *   flock on its temporary from the create until after the rename, the kernel drops it when
+ *   the saver dies; a temporary no one holds is stale when its PID has ended, or when it is
+ *   older than ATOMIC_FILE_STALE_S (60 s: the PID was reused by another process). */
 #ifndef COMMON_ATOMIC_FILE_H
 #define COMMON_ATOMIC_FILE_H
 
 #include <dirent.h>
+#include <sys/file.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -30,14 +34,14 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "common/regular_file.h"
+
 #define ATOMIC_FILE_PATH_MAX 4096
 #define ATOMIC_FILE_LINKS_MAX 40 /* as the kernel's own limit on a path's symbolic links */
-
-static inline const char *atomic_file_kind(mode_t m)
-{
-    return S_ISDIR(m) ? "a directory" : S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device"
-         : S_ISBLK(m) ? "a block device" : S_ISSOCK(m) ? "a socket" : "not a regular file";
-}
+/* s: a temporary nobody holds locked and at least this old is stale even when its PID names
+ * a live process (the PID was reused). A live saver holds its lock from a few microseconds
+ * after the create until after the rename, so the age only covers that gap. */
+#define ATOMIC_FILE_STALE_S 60
 
 /* The file PATH finally names, its symbolic links followed: into out. 0, or -1 with errno. */
 static inline int atomic_file_resolve(const char *path, char *out, size_t n)
@@ -92,6 +96,26 @@ static inline int atomic_file_dead(long pid)
     return pid > 0 && kill((pid_t)pid, 0) != 0 && errno == ESRCH;
 }
 
+/* Whether the temporary p (of saver pid) is stale: no one holds its lock (a live saver holds
+ * it, flock, released by the kernel when the saver dies), and its saver has ended or the
+ * file is older than ATOMIC_FILE_STALE_S (its PID now names another process). Where the
+ * file system has no flock the PID alone decides, as before. 1 stale, 0 not (or not a
+ * regular file: left alone). On 1 the caller unlinks it while *fd keeps the lock. */
+static inline int atomic_file_stale(const char *p, long pid, int *fd)
+{
+    struct stat st;
+    *fd = open(p, O_RDWR | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (*fd < 0) /* a read-only mode: an exclusive flock needs no write access locally */
+        *fd = open(p, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (*fd < 0)
+        return 0;
+    if (fstat(*fd, &st) != 0 || !S_ISREG(st.st_mode))
+        return 0;
+    if (flock(*fd, LOCK_EX | LOCK_NB) != 0)
+        return errno == EWOULDBLOCK ? 0 : atomic_file_dead(pid);
+    return atomic_file_dead(pid) || time(NULL) - st.st_mtime > ATOMIC_FILE_STALE_S;
+}
+
 /* Removes the temporaries of base in dir left by savers no longer alive (best effort). */
 static inline void atomic_file_clean(const char *dir, const char *base)
 {
@@ -102,7 +126,9 @@ static inline void atomic_file_clean(const char *dir, const char *base)
         return;
     while ((e = readdir(d)) != NULL) {
         const char *n = e->d_name, *end;
+        char p[ATOMIC_FILE_PATH_MAX];
         long pid = 0;
+        int fd;
         if (n[0] == '.' && strncmp(n + 1, base, bl) == 0 && strncmp(n + 1 + bl, ".tmp.", 5) == 0) {
             pid = atomic_file_pid(n + bl + 6, '.', &end);
             if (pid && strlen(end + 1) != 6)
@@ -110,11 +136,12 @@ static inline void atomic_file_clean(const char *dir, const char *base)
         } else if (strncmp(n, base, bl) == 0 && strncmp(n + bl, ".tmp.", 5) == 0) {
             pid = atomic_file_pid(n + bl + 5, '\0', &end); /* the naming before issue 10 */
         }
-        if (atomic_file_dead(pid)) {
-            char p[ATOMIC_FILE_PATH_MAX];
-            if (snprintf(p, sizeof p, "%s/%s", dir, n) < (int)sizeof p)
-                (void)unlink(p);
-        }
+        if (!pid || snprintf(p, sizeof p, "%s/%s", dir, n) >= (int)sizeof p)
+            continue;
+        if (atomic_file_stale(p, pid, &fd))
+            (void)unlink(p);
+        if (fd >= 0)
+            close(fd);
     }
     closedir(d);
 }
@@ -170,7 +197,7 @@ static inline int atomic_file_replace(const char *path, const void *buf, size_t 
     exists = stat(target, &st) == 0;
     if (exists && !S_ISREG(st.st_mode)) {
         atomic_file_say(why, wn, "%s: not a regular file (%s): not saved", path,
-                 atomic_file_kind(st.st_mode));
+                 regular_file_kind(st.st_mode));
         return -1;
     }
     atomic_file_split(target, dir, sizeof dir, &base);
@@ -198,6 +225,9 @@ static inline int atomic_file_replace(const char *path, const void *buf, size_t 
         atomic_file_say(why, wn, "cannot create %s: %s", tmp, strerror(errno));
         return -1;
     }
+    /* Held until the temporary's name is gone: a cleaner (atomic_file_clean) never removes
+     * a temporary that is locked. Best effort: without flock the PID rule alone applies. */
+    (void)flock(fd, LOCK_EX);
     if (exists) {
         if (fchown(fd, st.st_uid, st.st_gid) != 0) { /* only root may give a file away */
         }
@@ -212,18 +242,12 @@ static inline int atomic_file_replace(const char *path, const void *buf, size_t 
         atomic_file_say(why, wn, "cannot write %s: %s", tmp, strerror(e));
         goto fail;
     }
-    if (close(fd) != 0) {
-        fd = -1;
-        e = errno;
-        atomic_file_say(why, wn, "cannot write %s: %s", tmp, strerror(e));
-        goto fail;
-    }
-    fd = -1;
     if (rename(tmp, target) != 0) {
         e = errno;
         atomic_file_say(why, wn, "cannot replace %s: %s", path, strerror(e));
         goto fail;
     }
+    close(fd); /* after the fsync the bytes are on disk: close has nothing left to report */
     int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd >= 0) { /* the rename itself durable; a failure here loses nothing written */
         (void)fsync(dfd);

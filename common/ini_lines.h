@@ -13,34 +13,26 @@
 #include <unistd.h>
 
 #include "common/parse_error.h"
+#include "common/regular_file.h"
 
-static inline const char *ini_file_kind(mode_t m)
-{
-    return S_ISDIR(m) ? "a directory" : S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device"
-         : S_ISBLK(m) ? "a block device" : S_ISSOCK(m) ? "a socket" : "not a regular file";
-}
-
-/* Opens PATH for reading only if it is a regular file: a FIFO would block the reader for
- * ever, a directory or device is no such file. The open does not block (O_NONBLOCK), the
- * check is on the file opened (fstat, no race with a rename), then reads block again.
- * NULL with *err (PARSE_ERR_IO) otherwise. */
+/* Opens PATH for reading only if it is a regular file (common/regular_file.h: the open does
+ * not block on a FIFO, the check is on the file opened). NULL with *err (PARSE_ERR_IO)
+ * otherwise: "cannot open P: reason" or "P: not a regular file (a FIFO)". */
 static inline FILE *ini_open_regular(const char *path, ParseError *err)
 {
-    struct stat st;
+    const char *kind;
     FILE *f;
-    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    int fd = regular_file_open(path, &kind);
     if (fd < 0) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
-                        strerror(errno));
+        if (kind)
+            parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL,
+                            "%s: not a regular file (%s)", path, kind);
+        else
+            parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
+                            strerror(errno));
         return NULL;
     }
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "%s: not a regular file (%s)",
-                        path, ini_file_kind(st.st_mode));
-        close(fd);
-        return NULL;
-    }
-    if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 || !(f = fdopen(fd, "r"))) {
+    if (!(f = fdopen(fd, "r"))) {
         parse_error_set(err, PARSE_ERR_IO, path, 0, NULL, NULL, "cannot open %s: %s", path,
                         strerror(errno));
         close(fd);

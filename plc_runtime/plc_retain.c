@@ -5,6 +5,7 @@
 #include "plc_runtime/plc_retain.h"
 
 #include "common/atomic_file.h"
+#include "common/regular_file.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -137,30 +138,44 @@ int plc_retain_save(PlcRuntime *rt, const char *path, char *err, size_t len)
     return rc;
 }
 
-/* The whole file in a buffer (caller frees); NULL with errno. */
-static uint8_t *slurp(const char *path, size_t *len)
+#define FILE_MAX ((size_t)64 << 20)   /* bytes: far above any RETAIN layout */
+
+/* The whole file in a buffer (caller frees); NULL with errno, or with *kind naming what
+ * path is when it is no regular file (a FIFO would block the start for ever: not opened
+ * for blocking reads, common/regular_file.h). */
+static uint8_t *slurp(const char *path, size_t *len, const char **kind)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
+    int fd = regular_file_open(path, kind);
+    if (fd < 0)
         return NULL;
     size_t cap = 4096, n = 0;
     uint8_t *buf = malloc(cap);
-    for (size_t r; buf; n += r) {
+    while (buf) {
         if (n == cap) {
-            uint8_t *b = cap > (size_t)64 << 20 ? NULL : realloc(buf, cap * 2);
+            uint8_t *b = cap >= FILE_MAX ? NULL : realloc(buf, cap * 2);
             if (!b) {
                 free(buf);
                 buf = NULL;
+                errno = cap >= FILE_MAX ? EFBIG : ENOMEM;
                 break;
             }
             buf = b;
             cap *= 2;
         }
-        r = fread(buf + n, 1, cap - n, f);
-        if (r == 0)
+        ssize_t r = read(fd, buf + n, cap - n);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r < 0) {
+            int e = errno;
+            free(buf);
+            buf = NULL;
+            errno = e;
+        }
+        if (r <= 0)
             break;
+        n += (size_t)r;
     }
-    fclose(f);
+    close(fd);
     *len = n;
     return buf;
 }
@@ -206,7 +221,13 @@ static int validate(const PlcPvTable *t, const char *path, const uint8_t *buf, s
 int plc_retain_restore(PlcRuntime *rt, const char *path, char *err, size_t len)
 {
     size_t n = 0;
-    uint8_t *buf = slurp(path, &n);
+    const char *kind = NULL;
+    uint8_t *buf = slurp(path, &n, &kind);
+    if (!buf && kind) {
+        snprintf(err, len, "%s: not a regular file (%s): refused, RETAIN variables start from "
+                 "their initial values", path, kind);
+        return -1;
+    }
     if (!buf) {
         if (errno == ENOENT)
             return 0;

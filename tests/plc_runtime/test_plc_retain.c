@@ -13,6 +13,8 @@
 #include <string.h>
 #include <signal.h>
 #include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -419,6 +421,91 @@ static void test_save_refuses_non_regular(void **state)
     assert_int_equal(temps_of(0, 1), 0);
 }
 
+/* A FIFO or a folder given as the RETAIN file at a warm start: refused with its kind at once
+ * (a FIFO used to block the start for ever: alarm makes a regression fail, not hang), the
+ * initial values used, the FIFO left as it was. */
+static void test_restore_refuses_non_regular(void **state)
+{
+    (void)state;
+    char text[2048];
+    struct stat st;
+    assert_int_equal(mkfifo(path, 0600), 0);
+    FILE *log = tmpfile();
+    alarm(10);
+    PlcRuntime *rt = start(robot_param_type(), 0, log);
+    alarm(0);
+    assert_int_equal(version_in(rt), 0);
+    plc_test_read_log(log, text, sizeof text);
+    rt->log_file = NULL;
+    plc_runtime_destroy(rt);
+    int still_fifo = lstat(path, &st) == 0 && S_ISFIFO(st.st_mode);
+    unlink(path);
+    if (!strstr(text, "not a regular file (a FIFO): refused, RETAIN variables start from their "
+                      "initial values"))
+        fail_msg("the log does not name the FIFO: %s", text);
+    assert_true(still_fifo);
+    assert_int_equal(mkdir(path, 0700), 0);
+    log = tmpfile();
+    rt = start(robot_param_type(), 0, log);
+    assert_int_equal(version_in(rt), 0);
+    plc_test_read_log(log, text, sizeof text);
+    rt->log_file = NULL;
+    plc_runtime_destroy(rt);
+    rmdir(path);
+    if (!strstr(text, "not a regular file (a directory): refused"))
+        fail_msg("the log does not name the directory: %s", text);
+}
+
+/* A temporary in /tmp named for path's saver pid, its modification time age_s ago. */
+static void make_temp(char *name, size_t n, long pid, const char *sfx, int age_s)
+{
+    snprintf(name, n, "/tmp/.%s.tmp.%ld.%s", strrchr(path, '/') + 1, pid, sfx);
+    FILE *f = fopen(name, "w");
+    assert_non_null(f);
+    fputs("partial", f);
+    fclose(f);
+    struct timespec t[2];
+    clock_gettime(CLOCK_REALTIME, &t[0]);
+    t[0].tv_sec -= age_s;
+    t[1] = t[0];
+    assert_int_equal(utimensat(AT_FDCWD, name, t, 0), 0);
+}
+
+/* PID reuse: a killed saver's PID may name another, unrelated, live process by the time of
+ * the next save. Its temporary (no one holds its lock, an hour old) is removed all the same
+ * (it used to stay as long as that process lived); a temporary whose saver holds its lock
+ * stays however old, and a fresh one of a live PID stays (a saver between its create and its
+ * lock). */
+static void test_stale_temporary_of_reused_pid_removed(void **state)
+{
+    (void)state;
+    pid_t other = fork();   /* the process that now has the PID: alive, saves nothing */
+    assert_true(other >= 0);
+    if (other == 0) {
+        pause();
+        _exit(0);
+    }
+    char reused[400], locked[400], fresh[400];
+    make_temp(reused, sizeof reused, other, "reused", 3600);
+    make_temp(locked, sizeof locked, (long)getpid(), "locked", 3600);
+    make_temp(fresh, sizeof fresh, other, "fresh0", 0);
+    int fd = open(locked, O_RDWR);
+    assert_true(fd >= 0);
+    assert_int_equal(flock(fd, LOCK_EX), 0);   /* as a saver holds it while it writes */
+    first_run();
+    int left_reused = access(reused, F_OK) == 0, left_locked = access(locked, F_OK) == 0,
+        left_fresh = access(fresh, F_OK) == 0;
+    close(fd);
+    kill(other, SIGKILL);
+    waitpid(other, NULL, 0);
+    unlink(reused);
+    unlink(locked);
+    unlink(fresh);
+    assert_false(left_reused);
+    assert_true(left_locked);
+    assert_true(left_fresh);
+}
+
 /* Real time: the supervisor saves every period while the classes run. */
 static void test_real_time_saves_periodically(void **state)
 {
@@ -463,6 +550,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_save_through_symlink, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_temporary_removed, setup, teardown),
         cmocka_unit_test_setup_teardown(test_save_refuses_non_regular, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_restore_refuses_non_regular, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_stale_temporary_of_reused_pid_removed, setup, teardown),
         cmocka_unit_test_setup_teardown(test_real_time_saves_periodically, setup, teardown),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

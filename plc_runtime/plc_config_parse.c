@@ -5,6 +5,8 @@
  * Every refusal is a ParseError (file, line, section, key, code, reason). */
 #include "plc_runtime/plc_config.h"
 
+#include "common/ini_lines.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -21,8 +23,8 @@ typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT, SEC_IO }
 typedef struct Parser {
     PlcConfig *cfg;
     const char *source;
-    const char *text;       /* the text being read: a string ... */
-    FILE *file;             /* ... or an open file */
+    const char *text;       /* the text being read, when a string (then file reads it) */
+    FILE *file;             /* what the line reader reads */
     long bytes;             /* read so far from file */
     int line;               /* line last handed to inih */
     int failed;
@@ -171,47 +173,42 @@ static int parse_section(Parser *p, char *head)
 
 /* --- the line reader inih calls ------------------------------------------------------------ */
 
-static int next_char(Parser *p)
-{
-    if (p->file) {
-        int c = getc(p->file);
-        if (c != EOF)
-            p->bytes++;
-        return c;
-    }
-    return *p->text ? (unsigned char)*p->text++ : EOF;
-}
-
 /* One whole line into str (num bytes, at least PLC_CONFIG_LINE_MAX + 2 as set in
- * run_parser): the comment cut, a section header taken here and handed on blank, a
- * key line checked to have '=' before any ':' (inih would split at either). NULL at the
+ * run_parser), read by common/ini_lines.h as the parameter file and the drive table are (a
+ * NUL byte, a CR without LF and text after a section header refused naming the line, CR LF
+ * an ordinary line end): the comment cut, a section header taken here and handed on blank,
+ * a key line checked to have '=' before any ':' (inih would split at either). NULL at the
  * end of the text or after an error. */
 static char *read_line(char *str, int num, void *stream)
 {
     Parser *p = stream;
-    int n = 0, c = EOF, too_long = 0;
+    char name[PARSE_ERROR_NAME_MAX];
     if (p->failed)
         return NULL;
-    while ((c = next_char(p)) != EOF && c != '\n') {
-        if (c == '\0')
-            return fail(p, PARSE_ERR_SYNTAX, p->line + 1, p->section, NULL,
-                        "contains a NUL byte (not a text file)"), NULL;
-        if (n < PLC_CONFIG_LINE_MAX && n < num - 2)
-            str[n++] = (char)c;
-        else
-            too_long = 1;
+    int n = ini_get_line(p->file, str, PLC_CONFIG_LINE_MAX + 2 < num ? PLC_CONFIG_LINE_MAX + 2 : num,
+                         p->source, p->line + 1, p->err);
+    if (n == -2) {
+        p->failed = 1;
+        return NULL;
     }
-    if (n == 0 && c == EOF && !too_long)
+    if (n == -1)
         return NULL;
     p->line++;
-    if (too_long)
+    p->bytes += n;
+    int ended = str[n - 1] == '\n';
+    if (n - ended > PLC_CONFIG_LINE_MAX || (!ended && n >= num - 1)) {
         return FAIL(p, PARSE_ERR_SYNTAX, NULL, "line too long (at most %d characters)",
                     PLC_CONFIG_LINE_MAX), NULL;
-    if (p->file && p->bytes > PLC_CONFIG_FILE_MAX)
+    }
+    if (!p->text && p->bytes > PLC_CONFIG_FILE_MAX)
         return fail(p, PARSE_ERR_IO, 0, NULL, NULL, "file larger than %d bytes",
                     PLC_CONFIG_FILE_MAX), NULL;
-    str[n] = '\0';
+    str[n - ended] = '\0';
     char *hash = strpbrk(str, "#;");
+    if (ini_header(str, name, sizeof name, p->source, p->line, p->err) < 0) {
+        p->failed = 1;   /* "[class 1] cycle = 1 ms": inih would drop the key */
+        return NULL;
+    }
     if (hash)
         *hash = '\0';
     char *s = trim(str);
@@ -601,14 +598,22 @@ typedef struct CostTable {
 static char *cost_table_line(char *buf, int n, void *user)
 {
     CostTable *t = user;
-    char *r = fgets(buf, n, t->f);
-    if (r) {
-        char *c = strpbrk(buf, "#;"); /* comments anywhere on a line, as in the task table */
-        if (c)
-            strcpy(c, "\n");
-        t->lineno++;
+    char name[PARSE_ERROR_NAME_MAX];
+    if (t->failed)
+        return NULL;
+    int r = ini_get_line(t->f, buf, n, t->path, t->lineno + 1, t->p->err);
+    if (r == -2 || (r > 0 && ini_header(buf, name, sizeof name, t->path, t->lineno + 1,
+                                        t->p->err) < 0)) {
+        t->failed = 1;   /* the reason (common/ini_lines.h) names the cost table's line */
+        return NULL;
     }
-    return r;
+    if (r == -1)
+        return NULL;
+    char *c = strpbrk(buf, "#;"); /* comments anywhere on a line, as in the task table */
+    if (c)
+        strcpy(c, "\n");
+    t->lineno++;
+    return buf;
 }
 
 static int cost_table_key(void *user, const char *section, const char *key, const char *val)
@@ -647,10 +652,19 @@ static int load_cost_table(Parser *p)
         snprintf(path, sizeof path, "%s", p->cost_table);
     else
         snprintf(path, sizeof path, "%.*s/%s", (int)(slash - p->source), p->source, p->cost_table);
-    FILE *f = fopen(path, "r");
-    if (!f)
+    const char *kind; /* a FIFO named there must not block the start: common/regular_file.h */
+    int fd = regular_file_open(path, &kind);
+    FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
+    if (!f) {
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        if (kind)
+            return fail(p, PARSE_ERR_IO, p->cost_table_line, "system", "cost_table",
+                        "cost_table %s: not a regular file (%s)", path, kind);
         return fail(p, PARSE_ERR_IO, p->cost_table_line, "system", "cost_table",
-                    "cost_table %s: cannot open: %s", path, strerror(errno));
+                    "cost_table %s: cannot open: %s", path, strerror(e));
+    }
     CostTable t = {p, path, f, 0, 0};
     int rc = ini_parse_stream(cost_table_line, &t, cost_table_key, &t);
     fclose(f);
@@ -706,7 +720,13 @@ int plc_config_parse_string(PlcConfig *cfg, const char *text, const char *source
     Parser p;
     parser_init(&p, cfg, source, err);
     p.text = text;
-    return run_parser(&p);
+    /* The same reader as a file's (common/ini_lines.h reads a FILE). */
+    p.file = fmemopen((void *)text, strlen(text), "r");
+    if (!p.file)
+        return fail(&p, PARSE_ERR_IO, 0, NULL, NULL, "cannot read: %s", strerror(errno));
+    int rc = run_parser(&p);
+    fclose(p.file);
+    return rc;
 }
 
 /* What a path that is not a regular file is, for the refusal. */

@@ -316,7 +316,7 @@ static void test_file_errors(void **state)
     fwrite(CLASS1 "\0", 1, sizeof CLASS1, f);
     fclose(f);
     assert_int_equal(parse_path(path), -1);
-    assert_non_null(strstr(err, "plc_test_config_file.cfg:4: contains a NUL byte (not a text file)"));
+    assert_non_null(strstr(err, "plc_test_config_file.cfg:4: a NUL byte in the line (not a text file?)"));
     assert_int_equal(perr.code, PARSE_ERR_SYNTAX);
     /* PLC_CONFIG_FILE_MAX (1048575) bytes are read; one byte more is refused. */
     write_padded(path, PLC_CONFIG_FILE_MAX);
@@ -417,6 +417,82 @@ static void test_unknown_program_refused_at_start(void **state)
     plc_registry_clear();
 }
 
+/* The hidden inputs of issue 10, read by the line reader the parameter file and the drive
+ * table use (common/ini_lines.h), so each is refused with the same text naming the line:
+ * CR-only line ends (once refused as a "malformed section header" or a bad value, whichever
+ * line the CRs joined), text after a section header (once "malformed section header"), a
+ * NUL byte; CR LF stays an ordinary line end, a comment after a header is allowed. */
+static void test_hidden_inputs(void **state)
+{
+    (void)state;
+    expect_error("[class 1]\rcycle = 0.4 ms\rtolerance = 0.4 ms\r", "bad.cfg:1:",
+                 "a carriage return without a line feed: lines must end in LF or CR LF");
+    expect_error(CLASS1 "programs = A\rB\n", "bad.cfg:4:", "a carriage return without a line feed");
+    expect_error("[class 1] cycle = 0.4 ms\ntolerance = 0.4 ms\n", "bad.cfg:1:",
+                 "text after the section header: one '[section]' or 'name = value' per line");
+    expect_error(CLASS1 "[class 2] tolerance = 0 ms\n", "bad.cfg:4:", "text after the section header");
+    static const char nul[] = CLASS1 "programs = A\0B\n";
+    memset(&perr, 0, sizeof perr);
+    assert_int_equal(plc_config_parse_string(&cfg, nul, "bad.cfg", &perr), 0); /* a C string ends */
+    assert_int_equal(plc_config_parse_string(&cfg, "[class 1]\r\ncycle = 0.4 ms\r\n"
+                                             "tolerance = 0.4 ms\r\nprograms = A\r\n", "crlf.cfg",
+                                             &perr), 0);
+    assert_int_equal(cfg.cls[0].cycle_ns, 400000);
+    assert_int_equal(cfg.cls[0].nprograms, 1);
+    assert_int_equal(plc_config_parse_string(&cfg, "[class 1] # the fast one\ncycle = 0.4 ms\n"
+                                             "tolerance = 0.4 ms\n", "c.cfg", &perr), 0);
+    /* In a file the NUL is seen, wherever it is on the line. */
+    const char *path = "/tmp/plc_test_config_hidden.cfg";
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fwrite(nul, 1, sizeof nul - 1, f);
+    fclose(f);
+    assert_int_equal(parse_path(path), -1);
+    assert_non_null(strstr(err, "plc_test_config_hidden.cfg:4: a NUL byte in the line (not a text file?)"));
+    remove(path);
+}
+
+/* The cost table a table names ([system] cost_table) is read by the same reader: a FIFO
+ * there is refused at once (it used to block the start for ever; alarm makes a regression
+ * fail, not hang), a CR-only line is refused naming the cost table's line. */
+static void test_cost_table_hidden_inputs(void **state)
+{
+    (void)state;
+    const char *table = "/tmp/plc_test_cost_owner.cfg", *costs = "/tmp/plc_test_costs.cfg";
+    FILE *f = fopen(table, "w");
+    assert_non_null(f);
+    fputs("[system]\ncost_table = plc_test_costs.cfg\n" CLASS1 "programs = A\n", f);
+    fclose(f);
+    remove(costs);
+    assert_int_equal(mkfifo(costs, 0600), 0);
+    alarm(10);
+    int rc = parse_path(table);
+    alarm(0);
+    remove(costs);
+    assert_int_equal(rc, -1);
+    if (!strstr(err, "cost_table /tmp/plc_test_costs.cfg: not a regular file (a FIFO)"))
+        fail_msg("%s", err);
+    f = fopen(costs, "w");
+    assert_non_null(f);
+    fputs("[instructions]\rA = 100\r", f);
+    fclose(f);
+    rc = parse_path(table);
+    remove(costs);
+    assert_int_equal(rc, -1);
+    if (!strstr(err, "plc_test_costs.cfg:1: a carriage return without a line feed"))
+        fail_msg("%s", err);
+    f = fopen(costs, "w");
+    assert_non_null(f);
+    fputs("[instructions] A = 100\n", f);
+    fclose(f);
+    rc = parse_path(table);
+    remove(costs);
+    remove(table);
+    assert_int_equal(rc, -1);
+    if (!strstr(err, "plc_test_costs.cfg:1: text after the section header"))
+        fail_msg("%s", err);
+}
+
 static void test_durations_and_faults(void **state)
 {
     (void)state;
@@ -469,6 +545,8 @@ int main(void)
         cmocka_unit_test(test_structured_errors),
         cmocka_unit_test(test_unknown_program_refused_at_start),
         cmocka_unit_test(test_durations_and_faults),
+        cmocka_unit_test(test_hidden_inputs),
+        cmocka_unit_test(test_cost_table_hidden_inputs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

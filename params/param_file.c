@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "common/atomic_file.h"
+#include "common/finite_number.h"
 #include "common/ini_lines.h"
 #include "params/param_file.h"
 
@@ -117,17 +118,6 @@ static void unknown_key(LoadState *s, const char *section, const char *name)
                     "unknown key '%s' in [%s]", name, section);
 }
 
-/* Strict: the whole value must be one finite number (strtod, nothing after it). */
-static int parse_number(const char *text, double *out)
-{
-    char *end;
-    double v = strtod(text, &end);
-    if (end == text || *end != '\0' || !isfinite(v))
-        return -1;
-    *out = v;
-    return 0;
-}
-
 static int on_key(void *user, const char *section, const char *name, const char *value)
 {
     LoadState *s = user;
@@ -156,7 +146,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
         parse_error_set(&s->err, PARSE_ERR_DUPLICATE, s->path, s->line, f->section, f->name,
                         "duplicate key (first set on line %d)", s->set_on_line[idx]);
         s->failed = 1;
-    } else if (parse_number(value, &v) != 0) {
+    } else if (parse_finite_number(value, &v) != 0) {
         parse_error_set(&s->err, PARSE_ERR_VALUE, s->path, s->line, f->section, f->name,
                         "'%.60s' is not a finite number", value);
         s->failed = 1;

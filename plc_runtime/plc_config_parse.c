@@ -5,6 +5,7 @@
  * Every refusal is a ParseError (file, line, section, key, code, reason). */
 #include "plc_runtime/plc_config.h"
 
+#include "common/finite_number.h"
 #include "common/ini_lines.h"
 
 #include <ctype.h>
@@ -249,9 +250,8 @@ static int get_int(Parser *p, const char *key, const char *val, long lo, long hi
 
 static int get_double(Parser *p, const char *key, const char *val, double *out)
 {
-    char *end;
-    double v = strtod(val, &end);
-    if (end == val || *end != '\0' || !(v > 0) || v > PLC_FACTOR_MAX)
+    double v = 0;
+    if (parse_finite_number(val, &v) != 0 || !(v > 0) || v > PLC_FACTOR_MAX)
         return FAIL(p, PARSE_ERR_VALUE, key, "bad value '%s' for '%s' (a positive number up to %g)",
                     val, key, PLC_FACTOR_MAX);
     *out = v;

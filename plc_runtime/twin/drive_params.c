@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include "common/finite_number.h"
 #include "common/ini_lines.h"
 #include "plc_runtime/twin/drive_params.h"
 
@@ -210,7 +211,6 @@ static int on_key(void *user, const char *section, const char *name, const char 
     LoadState *s = user;
     const DriveParamField *f;
     int idx, sec = s->section;
-    char *end;
     double v;
 
     if (s->failed)
@@ -228,13 +228,12 @@ static int on_key(void *user, const char *section, const char *name, const char 
         return 1;
     }
     idx = (int)(f - drive_param_fields);
-    v = strtod(value, &end);
     if (s->set_on_line[sec][idx]) {
         parse_error_set(&s->err, PARSE_ERR_DUPLICATE, s->path, s->line, section, name,
                         "duplicate key %s in [%s] (first set on line %d)", name, section,
                         s->set_on_line[sec][idx]);
         s->failed = 1;
-    } else if (end == value || *end != '\0' || !isfinite(v)) {
+    } else if (parse_finite_number(value, &v) != 0) {
         parse_error_set(&s->err, PARSE_ERR_VALUE, s->path, s->line, section, name,
                         "[%s] %s: '%.60s' is not a finite number", section, name, value);
         s->failed = 1;

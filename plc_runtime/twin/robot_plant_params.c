@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "common/finite_number.h"
 #include "params/param_file.h"
 #include "plc_runtime/twin/robot_plant.h"
 
@@ -89,7 +90,6 @@ static int motor_key(const char *name, int *axis)
 static int on_key(void *user, const char *section, const char *name, const char *value)
 {
     MotorsLoad *s = user;
-    char *end;
     double v;
     int kind, axis = 0;
     if (s->failed || strcmp(section, MOTORS) != 0)
@@ -108,8 +108,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
         s->failed = 1;
         return 1;
     }
-    v = strtod(value, &end);
-    if (end == value || *end != '\0' || !isfinite(v)) {
+    if (parse_finite_number(value, &v) != 0) {
         parse_error_set(&s->err, PARSE_ERR_VALUE, s->path, s->line, MOTORS, name,
                         "'%.60s' is not a finite number", value);
         s->failed = 1;

@@ -6,7 +6,9 @@
  * The same program is the application (`--child FILE PERIOD_MS`) and the test: the parent
  * starts a child, kills it after a random delay, checks the file it left (its own decoder
  * of the RETAIN format, independent of plc_retain.c) and the next child's warm restart.
- * KILLSAVE_KILLS (default 300) and KILLSAVE_SEED change the campaign (`make kill-soak`). */
+ * The same again in real time (`--child-rt`, fewer kills: the 500 ms of ParamCheck are real).
+ * KILLSAVE_KILLS (default 300), KILLSAVE_RT_KILLS (12) and KILLSAVE_SEED change the
+ * campaigns (`make kill-soak`). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -16,6 +18,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <pthread.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
@@ -32,10 +35,12 @@
 #include "plc_runtime/plc_config.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_retain.h"
+#include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
 #include "plc_runtime/twin/twin.h"
 #include "robot/robot_param.h"
 #include "tasks/app_params.h"
+#include "tests/plc_runtime/plc_rt_lock.h"
 #include "tasks/main/main1_interface.h"
 #include "tasks/model_interface.h"
 
@@ -43,16 +48,22 @@
 #define KILLSAVE_CONFIG "tasks/tasks.cfg"
 #endif
 
-/* Saves every 20 ms of emulated time: ParamCheck (class #8, 500 ms) lets Main1 apply a set
- * every 0.5 s, so each set is saved 25 times and most wall time of a child is spent inside
- * saves (fsync, ~1.5 ms each here): a third of the random kills land between a temporary's
- * creation and its rename (counted below), a new set comes every ~50 ms of wall time. */
-#define SAVE_PERIOD_MS 20
-/* Kill moments: uniform in [0, KILL_WINDOW_MS] after the start. The child's start (task
- * table, twin, every init, the warm restore) takes ~15 ms here, the first set is applied
- * ~35 ms later: the window covers a start, a few sets and the saves between them. */
-#define KILL_WINDOW_MS 150
+/* Saves every 50 ms of emulated time: ParamCheck (class #8, 500 ms) lets Main1 apply a set
+ * every 0.5 s, so each set is saved 10 times, and most wall time of a child is spent inside
+ * saves (fsync, ~1.5 ms each here, far more when other jobs use the disk). */
+#define SAVE_PERIOD_MS 50
+/* Kill moments, emulated: 1 in 8 at a random time 0-KILL_WINDOW_MS after the start (the
+ * start itself -- task table, twin, every init, the warm restore -- takes ~15 ms, the first
+ * save comes ~10 ms later); the others after a random number 0..KILL_SAVES_MAX of finished
+ * saves plus up to 2 ms: 1.25 sets per kill on average, whatever the disk's speed. */
+#define KILL_WINDOW_MS 40
+#define KILL_SAVES_MAX 25
 #define DEFAULT_KILLS 300
+/* Real time: ParamCheck's 500 ms are real, so a kill comes 0-1.2 s after the start (two
+ * sets on average); the supervisor saves every 5 ms (every 20 ms it would rarely be hit). */
+#define RT_SAVE_PERIOD_MS 5
+#define RT_KILL_WINDOW_MS 1200
+#define DEFAULT_RT_KILLS 12
 
 /* --- the two parameter sets: generation g has set (g odd ? A : B) ---------------------- */
 
@@ -138,10 +149,11 @@ static int tx_write(int pv, const PlcType *type, const void *value)
     return plc_client_commit(&tx) == PLC_OK ? 0 : -1;
 }
 
-/* The HMI and the supervisor's RETAIN tick, at every bus instant (emulated thread). */
-static void between(PlcRuntime *rt, int64_t t_ns, void *user)
+/* The HMI: reads the set in force (said when it changes) and Main1's reply, commits the
+ * next set when the last one is answered. Emulated: at every bus instant, after which the
+ * supervisor's RETAIN tick runs (t_ns >= 0); real time: the client thread's loop. */
+static void hmi(PlcRuntime *rt, int64_t t_ns)
 {
-    (void)user;
     ModelParamSet S;
     MainReply rp;
     if (plc_client_read(rt, C.pv_param, &model_type_param_set, &S) != 0 ||
@@ -154,11 +166,15 @@ static void between(PlcRuntime *rt, int64_t t_ns, void *user)
         say("applied %u %s", S.generation, why ? why : "ok");
         C.seen_gen = S.generation;
     }
-    /* The save copies the same publication just read (one thread: nothing runs between). */
-    plc_retain_tick(rt, t_ns);
-    if (rt->retain.saves != C.saves) {
-        C.saves = rt->retain.saves;
-        say("durable %u", S.generation);
+    if (t_ns >= 0) {
+        /* The save copies the same publication just read (one thread: nothing runs between),
+         * so a finished save is known to hold S. In real time the supervisor saves on its
+         * own thread; there the file decoded after the kill is what is known durable. */
+        plc_retain_tick(rt, t_ns);
+        if (rt->retain.saves != C.saves) {
+            C.saves = rt->retain.saves;
+            say("durable %u", S.generation);
+        }
     }
     if (C.waiting && rp.ack_counter == C.cmd_counter) {
         if (!rp.accepted) {
@@ -181,9 +197,28 @@ static void between(PlcRuntime *rt, int64_t t_ns, void *user)
     }
 }
 
-/* The application until it is killed. Lines: "start G verdict" (after the warm restore),
- * "commit G", "applied G verdict", "durable G", or "FAIL why" (exit 3). */
-static int child_main(const char *file, int period_ms)
+static void between(PlcRuntime *rt, int64_t t_ns, void *user)
+{
+    (void)user;
+    hmi(rt, t_ns);
+}
+
+/* Real time: the HMI every millisecond on its own thread, beside the task classes, the
+ * bus thread and the supervisor (which saves RETAIN every period, plc_rt.c). */
+static void *client_thread(void *arg)
+{
+    PlcRuntime *rt = arg;
+    for (;;) {
+        hmi(rt, -1);
+        nanosleep(&(struct timespec){0, 1000000}, NULL);
+    }
+    return NULL;
+}
+
+/* The application until it is killed, emulated or (realtime) in real time. Lines: "start G
+ * verdict" (after the warm restore), "commit G", "applied G verdict", "durable G"
+ * (emulated), or "FAIL why" (exit 3). */
+static int child_main(const char *file, int period_ms, int realtime)
 {
     PlcConfig cfg;
     ParseError perr;
@@ -198,7 +233,11 @@ static int child_main(const char *file, int period_ms)
         say("FAIL %s", parse_error_text(&perr, text, sizeof text));
         return 3;
     }
-    C.rt = plc_runtime_create(&cfg, 1, err, sizeof err);
+    /* Real time on a shared VM: a late cycle is logged, not the shipped table's service mode,
+     * so that the application goes on taking parameter sets (the saves go on either way). */
+    if (realtime)
+        cfg.reaction = PLC_REACT_LOG;
+    C.rt = plc_runtime_create(&cfg, !realtime, err, sizeof err);
     if (!C.rt) {
         say("FAIL %s", err);
         return 3;
@@ -217,7 +256,8 @@ static int child_main(const char *file, int period_ms)
         return 3;
     }
     fflush(mem);
-    C.rt->log_file = NULL;    /* the restore's line is read; the rest is not this test's */
+    /* The restore's line is read; the rest (late cycles in real time) is not this test's. */
+    C.rt->log_file = realtime ? fopen("/dev/null", "w") : NULL;
     const char *restored = strstr(log, "warm restart: RETAIN variables restored");
     if (!restored && !strstr(log, "no retain file yet")) {
         char *nl = strchr(log, '\n');
@@ -237,9 +277,19 @@ static int child_main(const char *file, int period_ms)
     const char *why = set_verdict(&S);
     say("start %u %s %s", S.generation, restored ? "restored" : "fresh", why ? why : "ok");
     C.seen_gen = S.generation;
-    plc_runtime_set_between(C.rt, between, NULL);
     PlcRunLimits lim = {0, 3600LL * 1000000000LL, &C.stop};
-    plc_emulate_run(C.rt, &lim, NULL);
+    if (realtime) {
+        PlcRtReport rep;
+        pthread_t th;
+        if (pthread_create(&th, NULL, client_thread, C.rt) != 0) {
+            say("FAIL cannot start the client thread");
+            return 3;
+        }
+        plc_rt_run(C.rt, &lim, NULL, &rep);
+    } else {
+        plc_runtime_set_between(C.rt, between, NULL);
+        plc_emulate_run(C.rt, &lim, NULL);
+    }
     say("FAIL the run ended (service mode %d, %llu violations)", C.rt->service_mode,
         (unsigned long long)C.rt->violations);
     return 3;
@@ -309,11 +359,11 @@ typedef struct Run {
     size_t len;
 } Run;
 
-static void spawn(Run *r)
+static void spawn(Run *r, int realtime)
 {
     int p[2];
     char period[16];
-    snprintf(period, sizeof period, "%d", SAVE_PERIOD_MS);
+    snprintf(period, sizeof period, "%d", realtime ? RT_SAVE_PERIOD_MS : SAVE_PERIOD_MS);
     assert_int_equal(pipe(p), 0);
     r->len = 0;
     r->out[0] = '\0';
@@ -323,7 +373,7 @@ static void spawn(Run *r)
         dup2(p[1], 1);
         close(p[0]);
         close(p[1]);
-        execl(self, self, "--child", file, period, (char *)NULL);
+        execl(self, self, realtime ? "--child-rt" : "--child", file, period, (char *)NULL);
         _exit(127);
     }
     close(p[1]);
@@ -441,11 +491,22 @@ static void check_file(Tally *t, int round)
         t->last_durable = S.generation;   /* on disk now: what a restart must find at least */
 }
 
-static void test_sigkill_during_persistence(void **state)
+/* More of what the child wrote, without waiting. */
+static void peek(Run *r)
 {
-    (void)state;
-    const char *k = getenv("KILLSAVE_KILLS"), *s = getenv("KILLSAVE_SEED");
-    int kills = k ? atoi(k) : DEFAULT_KILLS;
+    int fl = fcntl(r->fd, F_GETFL);
+    fcntl(r->fd, F_SETFL, fl | O_NONBLOCK);
+    ssize_t n = read(r->fd, r->out + r->len, sizeof r->out - 1 - r->len);
+    fcntl(r->fd, F_SETFL, fl);
+    r->len += n > 0 ? (size_t)n : 0;
+    r->out[r->len] = '\0';
+}
+
+/* kills rounds of start, random wait, SIGKILL, checks; then one more start that checks the
+ * last kill's file and saves once. */
+static void campaign(int realtime, int kills, double window_ms)
+{
+    const char *s = getenv("KILLSAVE_SEED");
     unsigned seed = s ? (unsigned)strtoul(s, NULL, 10) : (unsigned)time(NULL);
     assert_true(kills > 0);
     srand(seed);
@@ -458,19 +519,32 @@ static void test_sigkill_during_persistence(void **state)
     clock_gettime(CLOCK_MONOTONIC, &w0);
     for (int round = 0; round <= kills; round++) {
         Run r;
-        spawn(&r);
-        if (round < kills) {
-            sleep_ms(KILL_WINDOW_MS * (double)rand() / RAND_MAX);
-        } else {   /* the last start checks the last kill's file, until its first save */
-            for (int waited = 0; waited < 5000 && !strstr(r.out, "durable "); waited++) {
-                sleep_ms(1);
-                int fl = fcntl(r.fd, F_GETFL);
-                fcntl(r.fd, F_SETFL, fl | O_NONBLOCK);
-                ssize_t n = read(r.fd, r.out + r.len, sizeof r.out - 1 - r.len);
-                fcntl(r.fd, F_SETFL, fl);
-                r.len += n > 0 ? (size_t)n : 0;
-                r.out[r.len] = '\0';
+        spawn(&r, realtime);
+        if (round < kills && (realtime || rand() % 8 == 0)) {
+            sleep_ms(window_ms * (double)rand() / RAND_MAX);
+        } else if (round < kills) {
+            /* Emulated: after a random number of finished saves, then up to 2 ms more (into
+             * the emulation or the next save), so the sets reached do not depend on how fast
+             * the disk syncs today. */
+            int want = rand() % (KILL_SAVES_MAX + 1), seen = 0;
+            for (int waited = 0; seen < want && waited < 20000; waited++) {
+                sleep_ms(0.5);
+                peek(&r);
+                seen = 0;
+                for (const char *q = r.out; (q = strstr(q, "durable ")) != NULL; q++)
+                    seen++;
+                if (strstr(r.out, "FAIL"))
+                    break;
             }
+            sleep_ms(2.0 * (double)rand() / RAND_MAX);
+        } else {   /* the last start: until its start line and its first save */
+            for (int waited = 0; waited < 5000 && !strstr(r.out, realtime ? "start " : "durable ");
+                 waited++) {
+                sleep_ms(1);
+                peek(&r);
+            }
+            if (realtime)   /* the supervisor's save: several periods after the start */
+                sleep_ms(10 * RT_SAVE_PERIOD_MS);
         }
         kill(r.pid, SIGKILL);
         int st;
@@ -487,29 +561,32 @@ static void test_sigkill_during_persistence(void **state)
         account(&t, r.out, round);
         check_file(&t, round);
         if (round == kills) {
-            assert_non_null(strstr(r.out, "durable "));
+            assert_non_null(strstr(r.out, "start "));
             last = r.pid;
         }
     }
     clock_gettime(CLOCK_MONOTONIC, &w1);
     double wall = (double)(w1.tv_sec - w0.tv_sec) + (double)(w1.tv_nsec - w0.tv_nsec) * 1e-9;
-    print_message("SIGKILL during persistence: %d kills in %.1f s (seed %u), %d of them between "
-                  "a temporary's creation and its rename; %d warm restarts restored the file, "
-                  "%d found none yet; %ld sets applied (last generation %u), %ld saves finished; "
-                  "corrupt files %d, mixed or invalid sets %d, older than the last save %d, "
-                  "never committed %d, refused or failed %d\n", t.kills, wall, seed,
-                  t.killed_mid_save, t.starts_restored, t.starts_fresh, t.applied, t.max_gen,
-                  t.saves, t.corrupt, t.mixed, t.older, t.newer, t.refused);
+    print_message("SIGKILL during persistence (%s): %d kills in %.1f s (seed %u), %d of them "
+                  "between a temporary's creation and its rename; %d warm restarts restored the "
+                  "file, %d found none yet; %ld sets applied (last generation %u), %ld saves "
+                  "reported finished; corrupt files %d, mixed or invalid sets %d, older than the "
+                  "last save %d, never committed %d, refused or failed %d\n",
+                  realtime ? "real time" : "emulated", t.kills, wall, seed, t.killed_mid_save,
+                  t.starts_restored, t.starts_fresh, t.applied, t.max_gen, t.saves, t.corrupt,
+                  t.mixed, t.older, t.newer, t.refused);
     assert_int_equal(t.corrupt, 0);
     assert_int_equal(t.mixed, 0);
     assert_int_equal(t.older, 0);
     assert_int_equal(t.newer, 0);
     assert_int_equal(t.refused, 0);
     /* The campaign did what it claims: the set changed again and again across the kills
-     * (here ~1 set per kill; fewer when other jobs slow the fsyncs down) and kills hit
-     * saves: a run where neither happens shows nothing. */
-    assert_true(t.max_gen >= 4);
-    assert_true(t.killed_mid_save > 0);
+     * (emulated ~1 set per kill, fewer when other jobs slow the fsyncs down; real time one
+     * per ParamCheck cycle of 500 ms) and, emulated, kills hit saves (real time: a save is
+     * ~5 % of the time, counted, not required): a run where neither happens shows nothing. */
+    assert_true(t.max_gen >= (realtime ? 3u : 4u));
+    if (!realtime)
+        assert_true(t.killed_mid_save > 0);
     /* The last child's first save removed every killed saver's temporary (only its own, if
      * its kill hit its next save, may remain). */
     assert_int_equal(temps(0) - temps(last), 0);
@@ -518,16 +595,42 @@ static void test_sigkill_during_persistence(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+static int env_count(const char *name, int fallback)
+{
+    const char *v = getenv(name);
+    return v ? atoi(v) : fallback;
+}
+
+static void test_sigkill_during_persistence(void **state)
+{
+    (void)state;
+    campaign(0, env_count("KILLSAVE_KILLS", DEFAULT_KILLS), KILL_WINDOW_MS);
+}
+
+/* The same in real time: the task classes, the bus and the supervisor's saves on their own
+ * threads, the client on another, so the save's copy races the publications it must take
+ * whole (the seqlock hand-over, plc_pv_copy_producer). One real-time test at a time on the
+ * machine (plc_rt_lock). */
+static void test_sigkill_during_persistence_real_time(void **state)
+{
+    (void)state;
+    plc_rt_lock();
+    campaign(1, env_count("KILLSAVE_RT_KILLS", DEFAULT_RT_KILLS), RT_KILL_WINDOW_MS);
+}
+
 int main(int argc, char **argv)
 {
     if (argc == 4 && strcmp(argv[1], "--child") == 0)
-        return child_main(argv[2], atoi(argv[3]));
+        return child_main(argv[2], atoi(argv[3]), 0);
+    if (argc == 4 && strcmp(argv[1], "--child-rt") == 0)
+        return child_main(argv[2], atoi(argv[3]), 1);
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
     if (n <= 0)
         return 1;
     self[n] = '\0';
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sigkill_during_persistence),
+        cmocka_unit_test(test_sigkill_during_persistence_real_time),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -58,7 +58,13 @@
  * saves plus up to 2 ms: 1.25 sets per kill on average, whatever the disk's speed. */
 #define KILL_WINDOW_MS 40
 #define KILL_SAVES_MAX 25
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+/* Under the sanitizers (make test-sanitize) each start is ~3 times slower: they look at
+ * the same code paths with fewer kills, the counts are the plain build's. */
+#define DEFAULT_KILLS 100
+#else
 #define DEFAULT_KILLS 300
+#endif
 /* Real time: ParamCheck's 500 ms are real, so a kill comes 0-1.2 s after the start (two
  * sets on average); the supervisor saves every 5 ms (every 20 ms it would rarely be hit). */
 #define RT_SAVE_PERIOD_MS 5

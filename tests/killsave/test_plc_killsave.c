@@ -55,7 +55,8 @@
 /* Kill moments, emulated: 1 in 8 at a random time 0-KILL_WINDOW_MS after the start (the
  * start itself -- task table, twin, every init, the warm restore -- takes ~15 ms, the first
  * save comes ~10 ms later); the others after a random number 0..KILL_SAVES_MAX of finished
- * saves plus up to 2 ms: 1.25 sets per kill on average, whatever the disk's speed. */
+ * saves plus a random part of one save period: 1.25 sets per kill on average, whatever the
+ * disk's speed. */
 #define KILL_WINDOW_MS 40
 #define KILL_SAVES_MAX 25
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -497,6 +498,13 @@ static void check_file(Tally *t, int round)
         t->last_durable = S.generation;   /* on disk now: what a restart must find at least */
 }
 
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
 /* More of what the child wrote, without waiting. */
 static void peek(Run *r)
 {
@@ -529,20 +537,29 @@ static void campaign(int realtime, int kills, double window_ms)
         if (round < kills && (realtime || rand() % 8 == 0)) {
             sleep_ms(window_ms * (double)rand() / RAND_MAX);
         } else if (round < kills) {
-            /* Emulated: after a random number of finished saves, then up to 2 ms more (into
-             * the emulation or the next save), so the sets reached do not depend on how fast
-             * the disk syncs today. */
+            /* Emulated: after a random number of finished saves, then a random part of one
+             * save period more (into the emulation or the next save: the period as this
+             * child runs it, measured), so the sets reached and the share of kills inside a
+             * save depend neither on the disk's speed today nor on the build's. */
             int want = rand() % (KILL_SAVES_MAX + 1), seen = 0;
-            for (int waited = 0; seen < want && waited < 20000; waited++) {
-                sleep_ms(0.5);
+            double t_first = 0, t_want = 0, period_ms = 2.0;
+            for (int waited = 0; seen < want && waited < 40000; waited++) {
+                sleep_ms(0.25);
                 peek(&r);
+                int before = seen;
                 seen = 0;
                 for (const char *q = r.out; (q = strstr(q, "durable ")) != NULL; q++)
                     seen++;
+                if (before == 0 && seen > 0)
+                    t_first = now_ms();
+                if (seen >= want)
+                    t_want = now_ms();
                 if (strstr(r.out, "FAIL"))
                     break;
             }
-            sleep_ms(2.0 * (double)rand() / RAND_MAX);
+            if (want >= 3 && seen > 1)
+                period_ms = (t_want - t_first) / (seen - 1);
+            sleep_ms(period_ms * (double)rand() / RAND_MAX);
         } else {   /* the last start: until its start line and its first save */
             for (int waited = 0; waited < 5000 && !strstr(r.out, realtime ? "start " : "durable ");
                  waited++) {

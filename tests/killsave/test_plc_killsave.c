@@ -613,9 +613,18 @@ static void campaign(int realtime, int kills, double window_ms)
     /* The last child's first save removed every killed saver's temporary (only its own, if
      * its kill hit its next save, may remain). */
     assert_int_equal(temps(0) - temps(last), 0);
+}
+
+/* The campaign's folder goes, whatever the outcome. */
+static int remove_dir(void **state)
+{
+    (void)state;
     char cmd[600];
+    if (!dir[0] || strncmp(dir, "/tmp/plc_killsave.", 18) != 0)
+        return 0;
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(system(cmd), 0);
+    dir[0] = '\0';
+    return system(cmd) == 0 ? 0 : -1;
 }
 
 static int env_count(const char *name, int fallback)
@@ -652,8 +661,8 @@ int main(int argc, char **argv)
         return 1;
     self[n] = '\0';
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sigkill_during_persistence),
-        cmocka_unit_test(test_sigkill_during_persistence_real_time),
+        cmocka_unit_test_teardown(test_sigkill_during_persistence, remove_dir),
+        cmocka_unit_test_teardown(test_sigkill_during_persistence_real_time, remove_dir),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

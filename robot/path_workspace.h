@@ -2,15 +2,21 @@
  * points lie in the workspace cylinder and every point the drives would get (the path
  * sampled at the cycle time) is reachable within the arm limits. For Main1 and the CLI.
  *
- * Cyclic use: no allocation, no I/O, and the work of one call is bounded by its budget of
- * points (one inverse kinematics each, ~0.3 µs), so a long move is checked over a few
- * cycles: path_ws_begin() once, then path_ws_run(&c, budget) each cycle until it answers
+ * Cyclic use: no allocation, no I/O, and the work of one call is bounded by its budget
+ * (cost units, below), so a long move is checked over a few cycles: path_ws_begin() once, then path_ws_run(&c, budget) each cycle until it answers
  * something else than PATH_WS_PENDING. A failure names the point, its time and the arm.
  *
  * Which points: a point-to-point move runs on a straight line, and the cylinder is convex,
  * so its two end points suffice for the cylinder test; reachability within the arm limits
  * is not convex, so it is checked at every sampled point. A jog or a circle (any other
- * PathSegment) is checked at every sampled point up to its end time, cylinder and limits. */
+ * PathSegment) is checked at every sampled point up to its end time, cylinder and limits.
+ *
+ * Cost: the inverse kinematics of a point is ~3,100 instructions (x86-64, mostly libm's
+ * atan2 / asin / sin / cos). The check decides most points without it (PathWsFast): the same
+ * reachability test as kin_inverse (bit for bit the same K and rho), then each arm's angle
+ * as a unit vector (sqrt only) against the limit interval with a margin; a point within the
+ * margin of a limit, or near the reach, or near the elbow's branch switch, goes to
+ * kin_inverse itself, so every answer is the inverse kinematics' answer. */
 #ifndef PATH_WORKSPACE_H
 #define PATH_WORKSPACE_H
 
@@ -42,8 +48,25 @@ typedef struct PathWsFailure {
     double p[3];       /* m, the point, base frame */
 } PathWsFailure;
 
+/* The constants of the fast test for one parameter set (path_ws_fast_init). */
+typedef struct PathWsFast {
+    const RobotParameter *P;
+    int usable;               /* 0: every point goes to kin_inverse (limits outside [-pi, pi]) */
+    double c[3], s[3];        /* cos, sin of arm i's angle, as kin_to_arm computes them */
+    double L, cphi, sphi;     /* m, the elbow's lever and the angle its offset l4r makes */
+    double cmid, smid, cwid;  /* cos, sin of the limits' mid angle, cos of their half width */
+    long long ik_points;      /* points that needed kin_inverse (statistics, tests) */
+} PathWsFast;
+
+/* Cost units of one point in path_ws_run's budget: a point decided by the fast test costs 1,
+ * one that needed kin_inverse PATH_WS_IK_UNITS (callgrind, x86-64 gcc -O2: ~560 instructions
+ * a point with the sampler's step, ~3,700 with kin_inverse; tasks/README.md "Measured
+ * costs"). */
+#define PATH_WS_IK_UNITS 7
+
 typedef struct PathWsCheck {
     const RobotParameter *P;  /* must stay valid and unchanged until the check is done */
+    PathWsFast fast;
     PathSampler smp;          /* the sampled points, a copy of the segment inside */
     int stage;                /* next: 0 start, 1 end, 2 samples; 3 done */
     PathWsStatus status;      /* the answer once done (OK or FAILED) */
@@ -58,12 +81,20 @@ const char *path_ws_status_str(PathWsStatus s);
 PathWsStatus path_ws_begin(PathWsCheck *c, const RobotParameter *P, const PathSegment *seg,
                            double dt);
 
-/* Checks at most budget points. Returns PENDING (call again), OK, FAILED (c->fail), or
+/* Checks points while the cost units spent in this call are below budget (a point costs 1,
+ * or PATH_WS_IK_UNITS when it needed kin_inverse; so at most budget points, and at most
+ * budget - 1 + PATH_WS_IK_UNITS units). Returns PENDING (call again), OK, FAILED (c->fail), or
  * BAD_INPUT (c NULL, not begun, or budget < 1). Once done, answers the same again. */
 PathWsStatus path_ws_run(PathWsCheck *c, long long budget);
 
 /* One point: in the cylinder when `cylinder` is nonzero, then reachable within the arm
  * limits. KIN_OK, or the failing status with *arm (0 for the cylinder test). */
 KinStatus path_ws_point(const RobotParameter *P, const double p[3], int cylinder, int *arm);
+
+/* The fast test's constants for P (P must stay valid and unchanged while f is used). */
+void path_ws_fast_init(PathWsFast *f, const RobotParameter *P);
+/* path_ws_point's answer (the same status and arm, always), cheaper: *ik is set to 1 when
+ * the point needed kin_inverse, else 0 (ik may be NULL). */
+KinStatus path_ws_point_fast(PathWsFast *f, const double p[3], int cylinder, int *arm, int *ik);
 
 #endif

@@ -30,13 +30,17 @@ typedef struct ErrorHandling {
     uint32_t reset_seen;
     volatile int safe_stop;    /* set by the hook (supervisor thread), read here */
     int safe_stop_listed;
+    int models_looked_up;
 } ErrorHandling;
 
 static ErrorHandling eh;
 
 static void copy(char *dst, size_t n, const char *src)
 {
-    snprintf(dst, n, "%s", src);
+    size_t k = 0;   /* bounded, NUL-terminated; not snprintf (~700 instructions a call) */
+    for (; src[k] && k + 1 < n; k++)
+        dst[k] = src[k];
+    dst[k] = '\0';
 }
 
 static void record(PlcContext *ctx, const char *source, int32_t code, int stops, const char *text)
@@ -106,38 +110,48 @@ static int eh_init(PlcContext *ctx, void *user)
     return plc_register_safe_stop(ctx, safe_stop_hook, p) == 0 ? 0 : -1;
 }
 
+/* The texts are formatted only when an error is recorded: a snprintf costs ~700 instructions,
+ * four a cycle were half of ErrorHandling's class-#1 cost (tasks/README.md, Measured costs). */
 static void check_axes(PlcContext *ctx)
 {
-    char src[16], text[ERROR_TEXT_MAX];
+    static const char *const src[AXIS_COUNT] = {"Axis_00", "Axis_01", "Axis_02", "Axis_03"};
+    char text[ERROR_TEXT_MAX];
     for (int i = 0; i < AXIS_COUNT; i++) {
         const AxisState *s = eh.ax[i];
-        snprintf(src, sizeof src, "Axis_0%d", i % 10);
         if (s->state == MC_STATE_ERRORSTOP && eh.axis_state_old[i] != MC_STATE_ERRORSTOP) {
             snprintf(text, sizeof text, "axis %d ErrorStop: %.60s", (i + 1) % 10, s->error_text);
-            record(ctx, src, s->error_id, 1, text);
+            record(ctx, src[i], s->error_id, 1, text);
         }
         eh.axis_state_old[i] = s->state;
         int over = s->power_on && fabs(s->lag_error) > ERROR_LAG_LIMIT_MOTOR;
         if (over && !eh.lag_over[i]) {
             snprintf(text, sizeof text, "axis %d lag error %.3f rad over %.3f rad", (i + 1) % 10,
                      s->lag_error, ERROR_LAG_LIMIT_MOTOR);
-            record(ctx, src, ERR_CODE_LAG, 1, text);
+            record(ctx, src[i], ERR_CODE_LAG, 1, text);
         }
         eh.lag_over[i] = over;
     }
 }
 
-static void check_models(PlcContext *ctx)
+/* The models' outputs, declared by inits that run after class #1's: looked up once, on the
+ * first cycle (every init has run by then; a layout without a model keeps NULL). */
+static void find_models(PlcContext *ctx)
 {
     static const char *const names[2] = {MODEL_PV_DM1, MODEL_PV_DM2};
+    for (int k = 0; k < 2; k++) {
+        const void *v;
+        if (view(ctx, names[k], &model_type_output, &v) == 0)
+            eh.dm[k] = v;
+    }
+    eh.models_looked_up = 1;
+}
+
+static void check_models(PlcContext *ctx)
+{
     static const char *const src[2] = {"NeWmoving", "NewDynamic"};
     for (int k = 0; k < 2; k++) {
-        if (!eh.dm[k]) {
-            const void *v;
-            if (view(ctx, names[k], &model_type_output, &v) != 0)
-                continue;
-            eh.dm[k] = v;
-        }
+        if (!eh.dm[k])
+            continue;
         int d = eh.dm[k]->diverged;
         if (d && !eh.diverged_old[k])
             record(ctx, src[k], ERR_CODE_DIVERGED, 0,
@@ -147,10 +161,13 @@ static void check_models(PlcContext *ctx)
     }
 }
 
-/* Failures of every class, oldest new one first; an ERROR or FATAL stops the axes. */
+/* Failures of every class, oldest new one first; an ERROR or FATAL stops the axes. The
+ * newest alone first: nothing new (nearly every cycle) costs one copy, not four. */
 static void check_failures(PlcContext *ctx)
 {
     PlcFailure f[FAILURES_PER_CYCLE];
+    if (plc_failures_latest(ctx, f, 1) < 1 || f[0].seq <= eh.failure_seq)
+        return;
     int n = plc_failures_latest(ctx, f, FAILURES_PER_CYCLE);
     for (int k = n - 1; k >= 0; k--) {
         if (f[k].seq <= eh.failure_seq)
@@ -180,6 +197,8 @@ static void eh_cyclic(PlcContext *ctx, void *user)
         record(ctx, "runtime", ERR_CODE_SAFE_STOP, 1,
                "cycle-time violation: safe stop, the axes decelerate (MC_Stop)");
     }
+    if (!eh.models_looked_up)
+        find_models(ctx);
     check_axes(ctx);
     check_models(ctx);
     check_failures(ctx);

@@ -26,6 +26,18 @@
 #define DM1_CLASS_NS 3200000
 #define DM2_CLASS_NS 62400000   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
 
+/* The exact model's last evaluation: at rest (STATE_WAIT, STATE_CHECK_WORKSPACE, ...) the
+ * set values do not change, so the same torque is reused instead of ~3,800 instructions of
+ * closed-form dynamics a cycle (tasks/README.md, Measured costs). Same inputs, same output:
+ * bit for bit what a new evaluation would give. */
+typedef struct ExactMemo {
+    int valid;
+    uint32_t generation;           /* of the parameter set it used */
+    double theta[4], dtheta[4], ddtheta[4];
+    double tau[4];                 /* N m, motor side */
+    DynStatus status;
+} ExactMemo;
+
 typedef struct Main1 {
     MainCore core;
     Motors motors;
@@ -61,6 +73,7 @@ typedef struct Main1 {
     DelayAlign align;
     uint64_t dm_seq_seen[2];
     DelayAlignOut out;             /* what goes to the axes this cycle */
+    ExactMemo exact;               /* the exact model's last inputs and torque */
 } Main1;
 
 static Main1 m1;
@@ -191,7 +204,10 @@ static void answer(Main1 *m, uint32_t counter, const char *reason)
     MainReply *r = m->reply;
     r->ack_counter = counter;
     r->accepted = reason == NULL;
-    snprintf(r->reason, sizeof r->reason, "%s", reason ? reason : "");
+    size_t n = 0;   /* a plain bounded copy: snprintf costs ~700 instructions a command */
+    for (; reason && reason[n] && n + 1 < sizeof r->reason; n++)
+        r->reason[n] = reason[n];
+    r->reason[n] = '\0';
     r->answered++;
 }
 
@@ -350,6 +366,25 @@ static void clamp(const Main1 *m, double tau[4])
         tau[i] = tau[i] > lim ? lim : tau[i] < -lim ? -lim : tau[i];
 }
 
+static DynStatus exact_model(Main1 *m, double tau[4])
+{
+    const JointSet *js = &m->core.js;
+    ExactMemo *x = &m->exact;
+    if (!x->valid || x->generation != m->generation ||
+        memcmp(x->theta, js->theta, sizeof x->theta) != 0 ||
+        memcmp(x->dtheta, js->dtheta, sizeof x->dtheta) != 0 ||
+        memcmp(x->ddtheta, js->ddtheta, sizeof x->ddtheta) != 0) {
+        x->status = dyn_inverse_dynamics(m->core.P, js->theta, js->dtheta, js->ddtheta, 1, x->tau);
+        memcpy(x->theta, js->theta, sizeof x->theta);
+        memcpy(x->dtheta, js->dtheta, sizeof x->dtheta);
+        memcpy(x->ddtheta, js->ddtheta, sizeof x->ddtheta);
+        x->generation = m->generation;
+        x->valid = 1;
+    }
+    memcpy(tau, x->tau, sizeof x->tau);
+    return x->status;
+}
+
 /* The torque of the source in force, aligned with the set position it belongs to (12.2):
  * the exact model from this cycle's set values (delay 0), a dynamic model's output by the
  * seq it was computed from, delayed by its class' latency (delay_align.h). */
@@ -361,7 +396,7 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
     uint64_t seq = m->sp->seq;
     int on = m->motors.phase == MOTORS_ON && m->core.state != STATE_ERROR;
     if (on && m->model == MODEL_EXACT) {
-        DynStatus st = dyn_inverse_dynamics(m->core.P, js->theta, js->dtheta, js->ddtheta, 1, tau);
+        DynStatus st = exact_model(m, tau);
         if (st != DYN_OK) {
             for (int i = 0; i < 4; i++)
                 tau[i] = 0.0;

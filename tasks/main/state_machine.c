@@ -52,6 +52,7 @@ int main_core_set_params(MainCore *c, const RobotParameter *P)
     if (!P || setpoint_tcp(P, zero, home) != KIN_OK)
         return -1;
     c->P = P;
+    path_ws_fast_init(&c->ws_fast, P);
     memcpy(c->home, home, sizeof home);
     return 0;
 }
@@ -295,11 +296,14 @@ static void refuse_path(MainCore *c, const PathWsFailure *f)
 static void check_circle(MainCore *c)
 {
     const PathCircleJog *j = &c->seg.u.circle;
-    for (int k = 0; k < MAIN_WS_BUDGET && c->ws_circle_next < MAIN_CIRCLE_POINTS; k++) {
+    /* the budget in path_ws_run's units: a point 1, one that needed kin_inverse more */
+    for (int units = 0; units < MAIN_WS_BUDGET && c->ws_circle_next < MAIN_CIRCLE_POINTS;) {
         double phi = j->phi0 + MAIN_TWO_PI * c->ws_circle_next / MAIN_CIRCLE_POINTS;
         PathWsFailure f = {PATH_WS_SAMPLE, KIN_OK, 0, 0.0,
                            {j->c[0] + j->r * sin(phi), j->c[1], j->c[2] + j->r * cos(phi)}};
-        f.reason = path_ws_point(c->P, f.p, 1, &f.arm);
+        int ik;
+        f.reason = path_ws_point_fast(&c->ws_fast, f.p, 1, &f.arm, &ik);
+        units += ik ? PATH_WS_IK_UNITS : 1;
         if (f.reason != KIN_OK) {
             refuse_path(c, &f);
             return;
@@ -440,7 +444,7 @@ static void line_border(MainCore *c)
     double p[3] = {c->smp.p[0] + ahead * j->u[0], c->smp.p[1] + ahead * j->u[1],
                    c->smp.p[2] + ahead * j->u[2]};
     int arm;
-    if (path_ws_point(c->P, p, 1, &arm) != KIN_OK)
+    if (path_ws_point_fast(&c->ws_fast, p, 1, &arm, NULL) != KIN_OK)
         schedule_stop(c, c->t + c->T, "jog stopped at the workspace border");
 }
 

@@ -12,7 +12,13 @@
 #include "tasks/main/main1_interface.h"
 #include "tasks/main/setpoint.h"
 
-#define MAIN_WS_BUDGET 40        /* workspace points per cycle (~0.3 us each on the host) */
+/* STATE_CHECK_WORKSPACE's budget a cycle in path_ws_run's cost units (path_workspace.h: a
+ * point 1, ~560 instructions; a point that needs kin_inverse 7). From the measured class-#1
+ * cycle (tasks/README.md, Measured costs): the rest of a check cycle is ~5,400 instructions
+ * (Main1 at rest ~2,700, Axis_00..03 ~2,200, ErrorHandling ~500), so the check may take
+ * 9,600 of the 15,000 of issue 9: 11 units a cycle, worst (11 - 1 + 7) x 560 = 9,500. That is
+ * 11 points a cycle, 4.4 ms of check per 100 ms of path sampled at 0.4 ms. */
+#define MAIN_WS_BUDGET 11
 #define MAIN_CIRCLE_POINTS 360   /* points of a circle's workspace check (1 degree apart) */
 #define MAIN_TWO_PI 6.283185307179586
 
@@ -26,6 +32,7 @@ typedef struct MainCore {
     PathSegment seg;
     double t;                 /* s: time on seg of the last sample */
     PathWsCheck ws;           /* STATE_CHECK_WORKSPACE of a move */
+    PathWsFast ws_fast;       /* the point test of P (circle check, a line jog's border) */
     int ws_circle_next;       /* circle check: next point, MAIN_CIRCLE_POINTS when done */
     int jog;                  /* 1 line, 2 circle (the jog pending or in force) */
     double jog_vf, jog_acc;   /* target speed and acceleration of the jog in force */

@@ -20,11 +20,7 @@
 #include "tasks/main/state_machine.h"
 #include "tasks/model_interface.h"
 
-#define RESET_PULSE_CYCLES 3
-/* Cycle times of the model classes in the thesis layout (Figure 8.1, tasks/tasks.cfg): the
- * delay of 12.2 that aligns their torques with the set position (delay_align.h). */
-#define DM1_CLASS_NS 3200000
-#define DM2_CLASS_NS 62400000   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
+#define RESET_PULSE_CYCLES 3   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
 
 /* The exact model's last evaluation: at rest (STATE_WAIT, STATE_CHECK_WORKSPACE, ...) the
  * set values do not change, so the same torque is reused instead of ~3,800 instructions of
@@ -55,6 +51,7 @@ typedef struct Main1 {
     ModelSetpoint *sp;
     ModelInitialRequest *initial;
     const ModelOutput *dm[2];
+    int dm_class[2];               /* the task class that declared it (the table's layout) */
     const ErrorStatus *eh;
     const AppParamRequest *prq;
     const AppParamVerdict *verdict;
@@ -174,9 +171,15 @@ static void late_lookups(PlcContext *ctx, Main1 *m)
 {
     static const char *const dm_names[2] = {MODEL_PV_DM1, MODEL_PV_DM2};
     const void *v;
-    for (int k = 0; k < 2; k++)
-        if (view(ctx, dm_names[k], &model_type_output, &v) == 0)
+    for (int k = 0; k < 2; k++) {
+        PlcPvInfo info;
+        int h = plc_pv_find(ctx, dm_names[k]);
+        if (h >= 0 && plc_pv_view(ctx, h, &model_type_output, &v) == 0 &&
+            plc_pv_info(ctx, h, &info) == 0) {
             m->dm[k] = v;
+            m->dm_class[k] = info.owner_class;
+        }
+    }
     if (view(ctx, ERROR_STATUS_PV, &error_status_type, &v) == 0)
         m->eh = v;
     if (view(ctx, APP_PARAM_VERDICT_PV, &app_param_verdict_type, &v) == 0)
@@ -385,6 +388,19 @@ static DynStatus exact_model(Main1 *m, double tau[4])
     return x->status;
 }
 
+/* 12.2's delay D of dynamic model k's torque, from where the task table put the model: in
+ * Main1's own class (tasks-class1.cfg) it runs after Main1 in the same cycle, so the torque
+ * of seq s is seen in the next cycle, D = 1; in another class D = delay_align_delay(that
+ * class' cycle, Main1's), 9 for class #3 at 3.2 ms, 157 for class #5 at 62.4 ms. -1 while
+ * the model has not published its cycle yet (the delay in force stays). */
+static int model_delay(PlcContext *ctx, const Main1 *m, int k)
+{
+    if (m->dm_class[k] == plc_task_class(ctx))
+        return 1;
+    int64_t ns = m->dm[k]->cycle_ns;
+    return ns > 0 ? delay_align_delay(ns, plc_cycle_time_ns(ctx)) : -1;
+}
+
 /* The torque of the source in force, aligned with the set position it belongs to (12.2):
  * the exact model from this cycle's set values (delay 0), a dynamic model's output by the
  * seq it was computed from, delayed by its class' latency (delay_align.h). */
@@ -405,7 +421,7 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
     } else if (on && (m->model == MODEL_DM1 || m->model == MODEL_DM2)) {
         int k = m->model == MODEL_DM1 ? 0 : 1;
         const ModelOutput *o = m->dm[k];
-        delay = delay_align_delay(k == 0 ? DM1_CLASS_NS : DM2_CLASS_NS, plc_cycle_time_ns(ctx));
+        delay = model_delay(ctx, m, k);
         seq = 0;
         if (o->valid && o->seq != m->dm_seq_seen[k]) {
             memcpy(tau, o->tau, sizeof tau);
@@ -414,7 +430,8 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
         }
     }
     clamp(m, tau);
-    delay_align_set_delay(&m->align, delay);
+    if (delay >= 0)
+        delay_align_set_delay(&m->align, delay);
     delay_align_push_set(&m->align, m->sp->seq, js->theta);
     if (seq)
         delay_align_push_torque(&m->align, seq, tau);

@@ -88,5 +88,6 @@ static const PlcMember output_members[] = {
     PLC_MEMBER(ModelOutput, valid, &plc_type_bool, ""),
     PLC_MEMBER(ModelOutput, diverged, &plc_type_bool, ""),
     PLC_MEMBER(ModelOutput, started_from, &plc_type_usint, ""),
+    PLC_MEMBER(ModelOutput, cycle_ns, &plc_type_lint, "ns"),
 };
-const PlcType model_type_output = PLC_STRUCT_TYPE(ModelOutput, output_members, 16);
+const PlcType model_type_output = PLC_STRUCT_TYPE(ModelOutput, output_members, 17);

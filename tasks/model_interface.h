@@ -130,6 +130,8 @@ typedef struct ModelOutput {
     uint8_t diverged;         /* 1: DIVERGED (sticky until the next restart) */
     uint8_t started_from;     /* ModelStart: where the state of this run came from */
     uint8_t reserved[4];
+    int64_t cycle_ns;         /* ns: the configured cycle of the class the model runs in
+                                 (Main1's delay compensation, 12.2); 0 before its first cycle */
 } ModelOutput;
 
 /* ModelOutput.started_from. */

@@ -64,6 +64,7 @@ void model_program_cyclic(PlcContext *ctx, ModelProgram *m)
     }
     ModelEvent ev = model_runner_cycle(&m->runner, m->setpoint, m->param, m->initial, m->other,
                                        m->out);
+    m->out->cycle_ns = plc_cycle_time_ns(ctx);   /* where the table put us: Main1's delay */
     switch (ev) {
     case MODEL_EV_FAILED:
         plc_fail(ctx, m->out->status == DYNMODEL_NOT_CONVERGED ? PLC_FAIL_WARNING : PLC_FAIL_ERROR,

@@ -37,6 +37,12 @@ static const char *const h_table =
     "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = FakeDM1\n"
     "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = FakeDM2\n"
     "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
+/* tasks/tasks-class1.cfg's layout: both dynamic models in class #1, after Main1. */
+static const char *const h_table_class1 =
+    "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+    "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, FakeDM1, "
+    "FakeDM2, ErrorHandling\n"
+    "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
 /* Without the dynamic models (a layout that has none). */
 static const char *const h_table_no_dm =
     "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
@@ -52,6 +58,7 @@ typedef struct Harness {
     uint32_t counter, param_counter;
     uint64_t cycle;
     ModelOutput dm_out[2];     /* what the fake models publish */
+    double dm_tau_per_seq;     /* N m: nonzero, the fake models' torque encodes their seq */
     ModelOutput *dm_pv[2];
     int c3, c5, c8;            /* class indices of #3, #5, #8 in the table (-1: none) */
     int twin;                  /* the table has [io] driver = twin: the twin is the bus */
@@ -103,6 +110,10 @@ static inline void h_fakedm_cyclic(PlcContext *ctx, void *user)
     *H.dm_pv[k] = H.dm_out[k];
     H.dm_pv[k]->seq = seq;
     H.dm_pv[k]->active = sel == (k == 0 ? MODEL_SEL_DM1 : MODEL_SEL_DM2);
+    H.dm_pv[k]->cycle_ns = plc_cycle_time_ns(ctx);   /* as model_program publishes it */
+    if (H.dm_tau_per_seq != 0.0)   /* a torque that names its seq: tau[i] = (i + 1) c seq */
+        for (int i = 0; i < 4; i++)
+            H.dm_pv[k]->tau[i] = (i + 1) * H.dm_tau_per_seq * (double)seq;
 }
 
 static inline int h_class_index(int class_no)

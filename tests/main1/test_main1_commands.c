@@ -167,6 +167,42 @@ static void test_dm_torque_aligned(void **state)
     h_finish();
 }
 
+/* 12.2 in tasks/tasks-class1.cfg's layout: both models in class #1 after Main1, so the
+ * torque computed from seq s is there in the next cycle and D = 1, taken from where the table
+ * put the model (its class, its published cycle), not the 9 cycles of class #3. Every fake
+ * torque encodes the seq it was computed from: in each cycle the axes get the set position of
+ * seq s (Main1's newest - 1) with the torque of that same seq s, never an older one. */
+static void test_dm_torque_aligned_class1_layout(void **state)
+{
+    (void)state;
+    h_start(h_table_class1);
+    h_motors_on(MODEL_FF_DM);
+    H.dm_tau_per_seq = 1e-4;   /* N m per seq: < 2 N m over this test's < 5000 seqs */
+    H.dm_out[0].valid = H.dm_out[1].valid = 1;
+    int pv_sp = plc_client_find(H.rt, MODEL_PV_SETPOINT);
+    assert_true(pv_sp >= 0);
+    assert_true(h_move(-0.1, -0.75, 0.1, 80.0).accepted);
+    h_until_state(STATE_MOVING, 100);
+    const int D = 1;
+    double theta[64][4];
+    for (int k = 0; k < 64; k++) {
+        h_cycle();
+        ModelSetpoint sp;
+        assert_int_equal(plc_client_read(H.rt, pv_sp, &model_type_setpoint, &sp), 0);
+        MainStatus s = h_status();
+        memcpy(theta[k], s.theta, sizeof theta[k]);
+        assert_int_equal(s.state, STATE_MOVING);
+        assert_true(s.model == MODEL_DM1 || s.model == MODEL_DM2);
+        if (k < D + 2)
+            continue;
+        for (int i = 0; i < 3; i++)   /* the set position of seq newest - D ... */
+            assert_true(fabs(h_axis(i).s_set - 22.0 * theta[k - D][i]) < 1e-12);
+        for (int i = 0; i < 4; i++)   /* ... with the torque computed from that seq */
+            assert_true(s.torque_ff[i] == (i + 1) * 1e-4 * (double)(sp.seq - D));
+    }
+    h_finish();
+}
+
 /* DynModel1 diverges during a move: the exact model takes over at once, the error list says
  * so, the move goes on (no stop). */
 static void test_divergence_fallback(void **state)
@@ -202,6 +238,7 @@ int main(void)
         cmocka_unit_test(test_handshake),
         cmocka_unit_test(test_model_choice_in_states),
         cmocka_unit_test(test_dm_torque_aligned),
+        cmocka_unit_test(test_dm_torque_aligned_class1_layout),
         cmocka_unit_test(test_divergence_fallback),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -259,6 +259,80 @@ static void test_single_point(void **state)
     assert_int_equal(path_ws_point(&P, wide, 0, &arm), KIN_OK);
 }
 
+/* Both answers for p, cylinder and not: the fast test's status and arm are kin_inverse's
+ * (path_ws_point), always. Returns 1 when the fast test needed kin_inverse. */
+static int same_answer(PathWsFast *f, const RobotParameter *P, const double p[3])
+{
+    int used = 0;
+    for (int cyl = 0; cyl < 2; cyl++) {
+        int arm_s = -1, arm_f = -1, ik = -1;
+        KinStatus slow = path_ws_point(P, p, cyl, &arm_s);
+        KinStatus fast = path_ws_point_fast(f, p, cyl, &arm_f, &ik);
+        if (slow != fast || arm_s != arm_f)
+            fail_msg("(%.17g, %.17g, %.17g) cylinder %d: kin_inverse %d arm %d, fast %d arm %d",
+                     p[0], p[1], p[2], cyl, slow, arm_s, fast, arm_f);
+        used |= ik;
+    }
+    return used;
+}
+
+/* The fast point test (no atan2 / asin) gives kin_inverse's answer: on 20,000 points around
+ * the workspace for the default set, for narrow limits (many points near a limit) and for
+ * limits outside [-pi, pi] (the fast test unusable: every point to kin_inverse); on points
+ * placed at a limit (FK of theta = ThetaMax + d, d from -1e-6 to 1e-6 rad), where the ones
+ * within ~1e-9 rad must go to kin_inverse. And it decides nearly all points of the workspace
+ * itself (< 2 % to kin_inverse for the default set), which is the cost path_ws_run's budget
+ * is made for (path_workspace.h). */
+static void test_fast_test_is_kin_inverse(void **state)
+{
+    static const double margins[] = {-1e-6, -1e-8, -1e-10, -1e-12, 0.0, 1e-12, 1e-10, 1e-8, 1e-6};
+    RobotParameter sets[3];
+    (void)state;
+    robot_param_default(&sets[0]);
+    sets[1] = sets[0];
+    sets[1].ThetaMin = -0.2;   /* rad: a narrow range, most of the box near or over a limit */
+    sets[1].ThetaMax = 0.9;
+    sets[2] = sets[0];
+    sets[2].ThetaMin = -4.0;   /* below -pi: the circular test would not be the interval */
+    for (int k = 0; k < 3; k++) {
+        const RobotParameter *P = &sets[k];
+        PathWsFast f;
+        unsigned long long x = 12345;
+        long long ok = 0, ik_ok = 0;
+        path_ws_fast_init(&f, P);
+        assert_int_equal(f.usable, k != 2);
+        for (int n = 0; n < 20000; n++) {
+            double p[3], r[3];
+            for (int i = 0; i < 3; i++) {   /* LCG (Knuth MMIX): deterministic */
+                x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+                r[i] = (double)(x >> 11) / 9007199254740992.0;
+            }
+            p[0] = -0.6 + 1.2 * r[0];   /* m: the cylinder (r 0.45 m) and around it */
+            p[1] = -1.1 + 0.6 * r[1];
+            p[2] = -0.6 + 1.2 * r[2];
+            int arm, used = same_answer(&f, P, p);
+            if (path_ws_point(P, p, 0, &arm) == KIN_OK) {
+                ok++;
+                ik_ok += used;
+            }
+        }
+        assert_true(ok > 1000);
+        if (k == 0)
+            assert_true(ik_ok * 50 < ok);
+        if (k == 2)
+            assert_int_equal(ik_ok, ok);
+        for (size_t m = 0; m < sizeof margins / sizeof margins[0]; m++) {
+            double th[3] = {P->ThetaMax + margins[m], 0.3, 0.4}, p[3];
+            if (k == 2)
+                th[0] = 1.0 + margins[m];   /* not a limit here: just agreement */
+            assert_int_equal(kin_forward(P, th, p, NULL), KIN_OK);
+            int used = same_answer(&f, P, p);
+            if (k != 2 && fabs(margins[m]) <= 1e-10)
+                assert_int_equal(used, 1);   /* within the margin: kin_inverse decides */
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -270,6 +344,7 @@ int main(void)
         cmocka_unit_test(test_done_answers_the_same_again),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_single_point),
+        cmocka_unit_test(test_fast_test_is_kin_inverse),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -31,6 +31,9 @@ c=$(class1_sum tasks/tasks-class1.cfg)
 echo "thesis layout (tasks.cfg), sum of the class-#1 worst cases: $t (target <= 15000, exact model as feed-forward): $(verdict "$t" 15000)"
 echo "both models in class #1 (tasks-class1.cfg), sum of the worst cases: $c (target <= 30000): $(verdict "$c" 30000)"
 echo "measured, per test program (the test_main1_twin median: a closed-loop move with the exact model):"
+w=$(sed -n 's/^#   main1\/test_main1_twin: \([0-9]*\) .*/\1/p' "$TABLE")
+[ -n "$w" ] && echo "measured worst cycle of the closed-loop move with the exact model (test_main1_twin): $w (target <= 15000): $(verdict "$w" 15000)"
+echo "(the sums charge every worst case at once: both models, Jacobian1's own rates, Initial, an error entry; tasks/README.md, Measured costs, per state)"
 sed -n '/^# one class-#1 cycle/,/^$/p' "$TABLE" | sed -n 's/^#   /  /p'
 for cfg in tasks/tasks.cfg tasks/tasks-class1.cfg; do
     echo

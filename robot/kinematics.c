@@ -40,9 +40,29 @@ static void set_arm(KinInfo *info, int arm)
         info->arm = arm;
 }
 
+/* cos and sin of arm i's angle i * KIN_TWO_PI_3 as libm (glibc 2.36) gives them for that
+ * double, as hex literals: the same bits, so every result stays what it was, without the
+ * two libm calls per rotation (a tenth of the inverse kinematics' instructions; Main1 rotates
+ * 9-12 times a cycle). Another i is computed. */
+static const double kin_arm_cos[3] = {0x1p+0, -0x1.0000000000002p-1, -0x1.ffffffffffff9p-2};
+static const double kin_arm_sin[3] = {0x0p+0, 0x1.bb67ae8584ca9p-1, -0x1.bb67ae8584cacp-1};
+
+static void arm_rotation(int i, double *c, double *s)
+{
+    if (i >= 0 && i < 3) {
+        *c = kin_arm_cos[i];
+        *s = kin_arm_sin[i];
+    } else {
+        double a = i * KIN_TWO_PI_3;
+        *c = cos(a);
+        *s = sin(a);
+    }
+}
+
 void kin_to_arm(int i, const double v[3], double v_arm[3])
 {
-    double a = i * KIN_TWO_PI_3, c = cos(a), s = sin(a);
+    double c, s;
+    arm_rotation(i, &c, &s);
     double x = v[0], y = v[1], z = v[2];
     v_arm[0] = x * c - z * s;
     v_arm[1] = y;
@@ -51,7 +71,8 @@ void kin_to_arm(int i, const double v[3], double v_arm[3])
 
 void kin_from_arm(int i, const double v_arm[3], double v[3])
 {
-    double a = i * KIN_TWO_PI_3, c = cos(a), s = sin(a);
+    double c, s;
+    arm_rotation(i, &c, &s);
     double x = v_arm[0], y = v_arm[1], z = v_arm[2];
     v[0] = x * c + z * s;
     v[1] = y;
@@ -152,16 +173,14 @@ KinStatus kin_forward(const RobotParameter *P, const double theta[3], double p[3
 
 /* One arm: solve |B - E(theta)| = l3 for theta, elbow radially outward. The elbow lies
  * on a circle of radius L about the shoulder at angle q = theta + phi. */
-static KinStatus inverse_arm(const RobotParameter *P, int i, const double p[3],
-                             double *theta)
+static KinStatus inverse_arm(const RobotParameter *P, int i, const double p[3], double L,
+                             double phi, double *theta)
 {
-    double pa[3], dy, dz, dx, L, phi, K, rho, delta, q1, q2, q;
+    double pa[3], dy, dz, dx, K, rho, delta, q1, q2, q;
     kin_to_arm(i, p, pa);
     dx = pa[0];
     dy = pa[1];
     dz = pa[2] + P->lmitt - P->RAD;
-    L = sqrt(P->l4 * P->l4 + P->l4r * P->l4r);
-    phi = atan2(P->l4r, P->l4);
     /* |D - L(0,-sin q, cos q)|^2 = l3^2  <=>  dy sin q - dz cos q = K */
     K = (P->l3 * P->l3 - dx * dx - dy * dy - dz * dz - L * L) / (2.0 * L);
     rho = sqrt(dy * dy + dz * dz);
@@ -182,11 +201,13 @@ KinStatus kin_inverse_raw(const RobotParameter *P, const double p[3], double the
                           KinInfo *info)
 {
     int i;
+    /* the elbow's lever L and offset angle phi, the same for every arm: once per call */
+    double L = sqrt(P->l4 * P->l4 + P->l4r * P->l4r), phi = atan2(P->l4r, P->l4);
     set_arm(info, 0);
     if (!robot_all_finite(p, 3))
         return KIN_BAD_INPUT;
     for (i = 0; i < 3; i++) {
-        if (inverse_arm(P, i, p, &theta[i]) != KIN_OK) {
+        if (inverse_arm(P, i, p, L, phi, &theta[i]) != KIN_OK) {
             set_arm(info, i + 1);
             return KIN_UNREACHABLE;
         }

@@ -67,10 +67,15 @@ typedef struct Main1 {
     int was_at_home;
     int refused_old;
     double theta_act[4];
+    int fk_valid;                  /* status->p_act is FK(theta_act) of fk_generation */
+    uint32_t fk_generation;
+    int initial_due;               /* back home: ask Initial next cycle (at rest, cheap) */
     DelayAlign align;
     uint64_t dm_seq_seen[2];
     DelayAlignOut out;             /* what goes to the axes this cycle */
     ExactMemo exact;               /* the exact model's last inputs and torque */
+    uint64_t model_since_seq;      /* first setpoint seq of the model in force */
+    uint64_t rest_since_seq;       /* first setpoint seq of the rest in force (0: moving) */
 } Main1;
 
 static Main1 m1;
@@ -189,14 +194,23 @@ static void late_lookups(PlcContext *ctx, Main1 *m)
 
 /* --- inputs -------------------------------------------------------------------------- */
 
+/* The actual TCP by FK (~1,000 instructions): again only when an actual angle or the
+ * parameter set changed (at rest the resolvers stand still: the same angles, the same TCP). */
 static void read_actual(Main1 *m)
 {
+    double theta[4];
     for (int i = 0; i < AXIS_COUNT; i++) {
         double g = m->cfg[i]->gear_ratio;
-        m->theta_act[i] = g > 0.0 ? m->ax[i]->s_act / g : 0.0;
+        theta[i] = g > 0.0 ? m->ax[i]->s_act / g : 0.0;
     }
+    if (m->fk_valid && m->fk_generation == m->generation &&
+        memcmp(theta, m->theta_act, sizeof theta) == 0)
+        return;
+    memcpy(m->theta_act, theta, sizeof theta);
     double p[3];
-    if (setpoint_tcp(m->core.P, m->theta_act, p) == KIN_OK)
+    m->fk_valid = setpoint_tcp(m->core.P, m->theta_act, p) == KIN_OK;
+    m->fk_generation = m->generation;
+    if (m->fk_valid)
         memcpy(m->status->p_act, p, sizeof p);
 }
 
@@ -359,6 +373,8 @@ static void choose_model(Main1 *m)
         in.dm_ok = dm_ok(m, want);
         want = model_choice(&in);
     }
+    if (want != m->model)   /* the seq publish_setpoint gives this cycle's set values */
+        m->model_since_seq = m->sp->seq + 1;
     m->model = want;
 }
 
@@ -369,9 +385,8 @@ static void clamp(const Main1 *m, double tau[4])
         tau[i] = tau[i] > lim ? lim : tau[i] < -lim ? -lim : tau[i];
 }
 
-static DynStatus exact_model(Main1 *m, double tau[4])
+static DynStatus exact_at(Main1 *m, const JointSet *js, double tau[4])
 {
-    const JointSet *js = &m->core.js;
     ExactMemo *x = &m->exact;
     if (!x->valid || x->generation != m->generation ||
         memcmp(x->theta, js->theta, sizeof x->theta) != 0 ||
@@ -386,6 +401,36 @@ static DynStatus exact_model(Main1 *m, double tau[4])
     }
     memcpy(tau, x->tau, sizeof x->tau);
     return x->status;
+}
+
+static DynStatus exact_model(Main1 *m, double tau[4])
+{
+    return exact_at(m, &m->core.js, tau);
+}
+
+/* DynModel2 is chosen when the robot comes to rest, and its first torque reaches the axes up
+ * to a class-#5 cycle plus D = 157 cycles later (~125 ms). Until then the aligner would hold
+ * the newest older torque: DynModel1's from the last samples of the braking ramp, inertia
+ * included, pressing on the arms at rest (on the 9.6 circle up to 1e-4 m after 0.1 s,
+ * depending on where the stop falls in class #5's cycle). While the set position sent is a
+ * rest pose and its torque predates DynModel2's selection, the static torque at that pose
+ * (the exact model, zero rates: what DynModel2 computes there, tests/models: 1.6e-8 N m)
+ * bridges the gap. */
+static void bridge_dm2(PlcContext *ctx, Main1 *m)
+{
+    if (m->model != MODEL_DM2 || m->out.tau_seq >= m->model_since_seq ||
+        m->out.seq < m->rest_since_seq || !main_core_at_rest(&m->core))
+        return;
+    JointSet rest;
+    memset(&rest, 0, sizeof rest);
+    memcpy(rest.theta, m->out.theta, sizeof rest.theta);
+    double tau[4];
+    if (exact_at(m, &rest, tau) != DYN_OK) {
+        plc_log(ctx, PLC_LOG_WARN, "Main1: static torque at rest: exact model failed");
+        return;
+    }
+    clamp(m, tau);
+    memcpy(m->out.tau, tau, sizeof tau);
 }
 
 /* 12.2's delay D of dynamic model k's torque, from where the task table put the model: in
@@ -443,6 +488,8 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
     }
     if (!on)   /* not commanding: nothing to align, the set value follows the axis */
         memcpy(m->out.theta, js->theta, sizeof m->out.theta);
+    else
+        bridge_dm2(ctx, m);
 }
 
 /* --- outputs ------------------------------------------------------------------------- */
@@ -483,6 +530,10 @@ static void publish_setpoint(PlcContext *ctx, Main1 *m)
     s->model = sel;
     s->param_generation = m->generation;
     s->at_rest = (uint8_t)main_core_at_rest(&m->core);
+    if (!s->at_rest)
+        m->rest_since_seq = 0;
+    else if (m->rest_since_seq == 0)
+        m->rest_since_seq = s->seq;
     s->rates_valid = 1;
 }
 
@@ -531,9 +582,18 @@ static void main1_cyclic(PlcContext *ctx, void *user)
         if (m->core.state == STATE_WAIT)   /* not commanding: the set values follow the axes */
             main_core_take_actual(&m->core, m->theta_act);
     }
+    /* Initial's answer (~10,000 instructions, in this cycle) is asked for the cycle after the
+     * home arrival, not with the last moving sample; a path accepted with that sample waits
+     * one cycle at rest (tasks/README.md, Measured costs). */
+    int hold = 0;
+    if (m->initial_due) {
+        m->initial_due = 0;
+        request_initial(m);
+        hold = m->core.state == STATE_CHECK_WORKSPACE || m->core.state == STATE_REF_CHANGE;
+    }
     if (m->core.state == STATE_ERROR)      /* MC_Stop moves the axes: follow them */
         main_core_take_actual(&m->core, m->theta_act);
-    else if (m->motors.phase == MOTORS_ON)
+    else if (m->motors.phase == MOTORS_ON && !hold)
         main_core_step(&m->core);
     handshake(m);
     if (m->core.refused && !m->refused_old)   /* 7.1: the refusal is a message; reset clears it */
@@ -541,7 +601,7 @@ static void main1_cyclic(PlcContext *ctx, void *user)
     m->refused_old = m->core.refused;
     int home = main_core_at_home(&m->core);
     if (home && !m->was_at_home && m->motors.phase == MOTORS_ON)
-        request_initial(m);                /* 7.1: initialised when returning home */
+        m->initial_due = 1;                /* 7.1: initialised when returning home */
     m->was_at_home = home;
     choose_model(m);
     publish_setpoint(ctx, m);

@@ -1,6 +1,7 @@
 /* test_main1_twin.c -- closed loop: Main1, ErrorHandling and the real axis programs against
  * the digital twin (plc_runtime/twin: four simulated ACOPOS drives and the robot plant) as the
- * I/O driver, cycle by cycle on the emulated timeline (the bus cycle, then class #1). Motors
+ * I/O driver, cycle by cycle on the emulated timeline (the bus cycle, then class #1, the
+ * thesis layout's class-#1 programs: make bench-costs measures its cycles). Motors
  * on in the 8.3 order, the 9.6.1 move (80 m/s^2) with the exact model as feed-forward and
  * without: both reach the target, the lag error with the exact model at least 5x smaller. */
 #include <setjmp.h>
@@ -15,7 +16,8 @@
 
 static const char *const twin_table =
     "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
-    "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling\n"
+    "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Jacobian1, Initial, "
+    "ErrorHandling\n"
     "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n";
 
 typedef struct MoveFigures {

@@ -2,7 +2,8 @@
 # item 7): tasks/tasks.cfg (thesis Figure 8.1) and tasks/tasks-class1.cfg (both dynamic
 # models in class #1) read tasks/costs.cfg through `cost_table = costs.cfg`.
 #  - make bench-costs: re-measures the table under callgrind (tasks/bench/bench_costs.sh,
-#    about 3 min) and rewrites tasks/costs.cfg — commit it with the change that moved it;
+#    about 15 min: the tests, then `plc demo` in both layouts for the application's class-#1
+#    cycle) and rewrites tasks/costs.cfg — commit it with the change that moved it;
 #  - make bench-layouts (part of make bench): the table, the class-#1 cycle against the
 #    targets, plc check's worst case and the emulated profile of both layouts;
 #  - make install / plc-install also installs costs.cfg (always: it belongs to this build)
@@ -15,7 +16,7 @@ COST_BENCH_TESTS := main1/test_main1_move main1/test_main1_jog main1/test_main1_
     models/test_model_programs models/test_jacobian1
 
 .PHONY: bench-costs bench-layouts plc-install-layouts
-bench-costs: $(COST_BENCH_TESTS:%=$(BUILD)/tests/%)
+bench-costs: $(COST_BENCH_TESTS:%=$(BUILD)/tests/%) $(PLC_BIN)
 	./tasks/bench/bench_costs.sh $(BUILD) $(LAYOUT_COST_TABLE)
 
 bench-layouts: $(PLC_BIN)

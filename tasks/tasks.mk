@@ -42,10 +42,13 @@ bench-axis: $(AXIS_BENCH)
 BENCH_TARGETS += bench-axis
 
 # Main1's closed-loop test against the twin (tests/main1/test_main1_twin.c) links the twin
-# too (its libraries named by file: twin.mk is read after this fragment).
+# too (its libraries named by file: twin.mk is read after this fragment; every library it
+# links is a prerequisite, or a changed robot/ would leave it stale for make bench-costs).
 MAIN1_TWIN_TEST := $(BUILD)/tests/main1/test_main1_twin $(BUILD)/tests/main1/test_main1_safestop
 $(MAIN1_TWIN_TEST): $(BUILD)/tests/main1/%: tests/main1/%.c $(TASKS_LIB) $(BUILD)/lib/libtwin.a \
-                    $(BUILD)/lib/libtwin_drive.a $(BUILD)/lib/libtwin_plant.a | $(SETUP_DEB)
+                    $(BUILD)/lib/libtwin_drive.a $(BUILD)/lib/libtwin_plant.a \
+                    $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a \
+                    $(BUILD)/lib/libplc.a | $(SETUP_DEB)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TEST_SUPPORT_LIB) $(TASKS_LIB) \
 	    $(TWIN_TEST_LIBS) $(TEST_LDLIBS) $(TWIN_TEST_LDLIBS)

@@ -70,7 +70,58 @@ for t in $TESTS; do
     measure "$t" $FNS
 done
 measure models/test_model_programs $MODEL_FNS
-awk -v out="$OUT" -v cyc="$TMP/cycles" -v tests="$(echo $TESTS)" -v vg="$(valgrind --version)" -v cc="$(${CC:-cc} --version | head -1)" '
+
+# One class-#1 cycle of the application itself: `plc demo` (power-on, homing, the move,
+# 0.1 s at rest) in a shipped layout, under callgrind. Pass 1: the class-#1 programs but the
+# models; pass 2 (a layout with the models in class #1): model_program_cyclic alone, whose
+# calls are then two per class-#1 cycle, in order (the run is deterministic), added to
+# their cycle. Not charged to the table: the programs' maxima come from the tests above.
+dumps() { # DIR: one "FN IR" line per dump, in call order
+    (cd "$1" && ls | sort -t. -k3,3n | xargs awk '
+        FNR == 1 { flush() }
+        /^desc: Trigger: --dump-after=/ { sub(/^desc: Trigger: --dump-after=/, ""); fn = $0 }
+        /^summary:/ { ir = $2 }
+        function flush() { if (fn != "") print fn, ir; fn = ""; ir = 0 }
+        END { flush() }')
+}
+measure_app() { # CONFIG MOVE FF
+    cfg=$1 move=$2 ff=$3
+    start=$(date +%s)
+    args=""
+    for f in main1_cyclic axis_cyclic jac_cyclic initial_cyclic eh_cyclic; do
+        args="$args --toggle-collect=$f --dump-after=$f"
+    done
+    mkdir "$TMP/d"
+    # shellcheck disable=SC2086
+    valgrind --tool=callgrind $args --callgrind-out-file="$TMP/d/cg.%p" "$BUILD/bin/plc" demo \
+        "$move" --ff "$ff" --config "$cfg" > "$TMP/log" 2>&1 || echo "bench_costs: plc demo $move exit $?" >&2
+    dumps "$TMP/d" > "$TMP/app1"
+    rm -rf "$TMP/d"
+    : > "$TMP/app2"
+    if sed -n '/^\[class 1\]/,/^\[/p' "$cfg" | grep -q '^programs.*NeWmoving'; then
+        mkdir "$TMP/d"
+        valgrind --tool=callgrind --toggle-collect=model_program_cyclic \
+            --dump-after=model_program_cyclic --callgrind-out-file="$TMP/d/cg.%p" \
+            "$BUILD/bin/plc" demo "$move" --ff "$ff" --config "$cfg" > "$TMP/log" 2>&1 || true
+        dumps "$TMP/d" > "$TMP/app2"
+        rm -rf "$TMP/d"
+    fi
+    r=$(awk 'FILENAME == ARGV[1] { dm[FNR] = $2; next }
+             $1 == "main1_cyclic" { if (n) print s, m; s = 0; m = 0; n++ }
+             { s += $2; if ($1 == "main1_cyclic") m = $2 }
+             $1 == "main1_cyclic" && (2 * n) in dm { s += dm[2 * n - 1] + dm[2 * n] }
+             END { if (n) print s, m }' "$TMP/app2" "$TMP/app1" | sort -n | awk '
+             { a[NR] = $1; mm[NR] = $2 }
+             END { k = int(NR * 0.99); if (k < 1) k = 1
+                   if (NR) printf "%d (Main1 %d in it; median %d, p99 %d, of %d cycles)", a[NR], mm[NR], a[int((NR + 1) / 2)], a[k], NR
+                   else printf "-" }')
+    echo "bench_costs: plc demo $move --ff $ff --config $cfg: class-#1 cycle max $r ($(( $(date +%s) - start )) s)" >&2
+    echo "plc demo $move --ff $ff --config $cfg: $r" >> "$TMP/appcycles"
+}
+: > "$TMP/appcycles"
+measure_app tasks/tasks.cfg thesis-100 exact
+measure_app tasks/tasks-class1.cfg thesis-80 dm
+awk -v out="$OUT" -v cyc="$TMP/cycles" -v app="$TMP/appcycles" -v tests="$(echo $TESTS)" -v vg="$(valgrind --version)" -v cc="$(${CC:-cc} --version | head -1)" '
     { if (!($1 in max) || $2 > max[$1]) { max[$1] = $2; where[$1] = $3 } n[$1]++ }
     END {
         split("main1_cyclic Main1|axis_cyclic Axis_00 Axis_01 Axis_02 Axis_03|jac_cyclic Jacobian1|initial_cyclic Initial|eh_cyclic ErrorHandling|dm1_cyclic NeWmoving|dm2_cyclic NewDynamic|check_cyclic ParamCheck", map, "|")
@@ -85,6 +136,9 @@ awk -v out="$OUT" -v cyc="$TMP/cycles" -v tests="$(echo $TESTS)" -v vg="$(valgri
         print "" > out
         print "# one class-#1 cycle (its programs from one Main1 call to the next), max:" > out
         while ((getline l < cyc) > 0) print "#   " l > out
+        print "" > out
+        print "# one class-#1 cycle of the application (plc demo: power-on, homing, the move, rest):" > out
+        while ((getline l < app) > 0) print "#   " l > out
         print "" > out
         print "[instructions]" > out
         printf "%-13s = %-8d # init only: no cyclic function, nothing runs per cycle\n", "AxisConfig", 0 > out

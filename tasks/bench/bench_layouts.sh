@@ -33,8 +33,15 @@ echo "both models in class #1 (tasks-class1.cfg), sum of the worst cases: $c (ta
 echo "measured, per test program (the test_main1_twin median: a closed-loop move with the exact model):"
 w=$(sed -n 's/^#   main1\/test_main1_twin: \([0-9]*\) .*/\1/p' "$TABLE")
 [ -n "$w" ] && echo "measured worst cycle of the closed-loop move with the exact model (test_main1_twin): $w (target <= 15000): $(verdict "$w" 15000)"
+echo "measured, the application (plc demo under callgrind, make bench-costs):"
+sed -n '/^# one class-#1 cycle of the application/,/^$/p' "$TABLE" | sed -n 's/^#   //p' |
+    while IFS= read -r l; do
+        n=${l#*: }; n=${n%% *}
+        case "$l" in *tasks-class1.cfg*) t=30000 ;; *) t=15000 ;; esac
+        echo "  $l: $(verdict "$n" "$t") (<= $t)"
+    done
 echo "(the sums charge every worst case at once: both models, Jacobian1's own rates, Initial, an error entry; tasks/README.md, Measured costs, per state)"
-sed -n '/^# one class-#1 cycle/,/^$/p' "$TABLE" | sed -n 's/^#   /  /p'
+sed -n '/^# one class-#1 cycle (its/,/^$/p' "$TABLE" | sed -n 's/^#   /  /p'
 for cfg in tasks/tasks.cfg tasks/tasks-class1.cfg; do
     echo
     echo "== plc check --config $cfg"

@@ -22,14 +22,22 @@
 #include "tasks/model_interface.h"
 #include "tasks/motion/mc_error.h"
 
-#define RESET_PULSE_CYCLES 3
-/* Cycle times of the model classes in the thesis layout (Figure 8.1, tasks/tasks.cfg): the
- * delay of 12.2 that aligns their torques with the set position (delay_align.h). */
-#define DM1_CLASS_NS 3200000
-#define DM2_CLASS_NS 62400000   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
+#define RESET_PULSE_CYCLES 3   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
 /* s: an FF_SOURCE waits this long for the drives to confirm their Fig. 6.4 parameters (four
  * writes of 2 bus cycles each; each write has its own MC_PARID_TIMEOUT_S of 50 ms). */
 #define FF_WRITE_TIMEOUT_S 0.25
+
+/* The exact model's last evaluation: at rest (STATE_WAIT, STATE_CHECK_WORKSPACE, ...) the
+ * set values do not change, so the same torque is reused instead of ~3,800 instructions of
+ * closed-form dynamics a cycle (tasks/README.md, Measured costs). Same inputs, same output:
+ * bit for bit what a new evaluation would give. */
+typedef struct ExactMemo {
+    int valid;
+    uint32_t generation;           /* of the parameter set it used */
+    double theta[4], dtheta[4], ddtheta[4];
+    double tau[4];                 /* N m, motor side */
+    DynStatus status;
+} ExactMemo;
 
 typedef struct Main1 {
     MainCore core;
@@ -48,6 +56,7 @@ typedef struct Main1 {
     ModelSetpoint *sp;
     ModelInitialRequest *initial;
     const ModelOutput *dm[2];
+    int dm_class[2];               /* the task class that declared it (the table's layout) */
     const ErrorStatus *eh;
     const AppParamRequest *prq;
     const AppParamVerdict *verdict;
@@ -71,9 +80,15 @@ typedef struct Main1 {
     int was_at_home;
     int refused_old;
     double theta_act[4];
+    int fk_valid;                  /* status->p_act is FK(theta_act) of fk_generation */
+    uint32_t fk_generation;
+    int initial_due;               /* back home: ask Initial next cycle (at rest, cheap) */
     DelayAlign align;
     uint64_t dm_seq_seen[2];
     DelayAlignOut out;             /* what goes to the axes this cycle */
+    ExactMemo exact;               /* the exact model's last inputs and torque */
+    uint64_t model_since_seq;      /* first setpoint seq of the model in force */
+    uint64_t rest_since_seq;       /* first setpoint seq of the rest in force (0: moving) */
 } Main1;
 
 static Main1 m1;
@@ -175,9 +190,15 @@ static void late_lookups(PlcContext *ctx, Main1 *m)
 {
     static const char *const dm_names[2] = {MODEL_PV_DM1, MODEL_PV_DM2};
     const void *v;
-    for (int k = 0; k < 2; k++)
-        if (view(ctx, dm_names[k], &model_type_output, &v) == 0)
+    for (int k = 0; k < 2; k++) {
+        PlcPvInfo info;
+        int h = plc_pv_find(ctx, dm_names[k]);
+        if (h >= 0 && plc_pv_view(ctx, h, &model_type_output, &v) == 0 &&
+            plc_pv_info(ctx, h, &info) == 0) {
             m->dm[k] = v;
+            m->dm_class[k] = info.owner_class;
+        }
+    }
     if (view(ctx, ERROR_STATUS_PV, &error_status_type, &v) == 0)
         m->eh = v;
     if (view(ctx, APP_PARAM_VERDICT_PV, &app_param_verdict_type, &v) == 0)
@@ -187,14 +208,23 @@ static void late_lookups(PlcContext *ctx, Main1 *m)
 
 /* --- inputs -------------------------------------------------------------------------- */
 
+/* The actual TCP by FK (~1,000 instructions): again only when an actual angle or the
+ * parameter set changed (at rest the resolvers stand still: the same angles, the same TCP). */
 static void read_actual(Main1 *m)
 {
+    double theta[4];
     for (int i = 0; i < AXIS_COUNT; i++) {
         double g = m->cfg[i]->gear_ratio;
-        m->theta_act[i] = g > 0.0 ? m->ax[i]->s_act / g : 0.0;
+        theta[i] = g > 0.0 ? m->ax[i]->s_act / g : 0.0;
     }
+    if (m->fk_valid && m->fk_generation == m->generation &&
+        memcmp(theta, m->theta_act, sizeof theta) == 0)
+        return;
+    memcpy(m->theta_act, theta, sizeof theta);
     double p[3];
-    if (setpoint_tcp(m->core.P, m->theta_act, p) == KIN_OK)
+    m->fk_valid = setpoint_tcp(m->core.P, m->theta_act, p) == KIN_OK;
+    m->fk_generation = m->generation;
+    if (m->fk_valid)
         memcpy(m->status->p_act, p, sizeof p);
 }
 
@@ -205,7 +235,10 @@ static void answer(Main1 *m, uint32_t counter, const char *reason)
     MainReply *r = m->reply;
     r->ack_counter = counter;
     r->accepted = reason == NULL;
-    snprintf(r->reason, sizeof r->reason, "%s", reason ? reason : "");
+    size_t n = 0;   /* a plain bounded copy: snprintf costs ~700 instructions a command */
+    for (; reason && reason[n] && n + 1 < sizeof r->reason; n++)
+        r->reason[n] = reason[n];
+    r->reason[n] = '\0';
     r->answered++;
 }
 
@@ -433,6 +466,8 @@ static void choose_model(Main1 *m)
         in.dm_ok = dm_ok(m, want);
         want = model_choice(&in);
     }
+    if (want != m->model)   /* the seq publish_setpoint gives this cycle's set values */
+        m->model_since_seq = m->sp->seq + 1;
     m->model = want;
 }
 
@@ -441,6 +476,67 @@ static void clamp(const Main1 *m, double tau[4])
     double lim = m->core.P->MotorTorqueMax;
     for (int i = 0; i < 4; i++)
         tau[i] = tau[i] > lim ? lim : tau[i] < -lim ? -lim : tau[i];
+}
+
+static DynStatus exact_at(Main1 *m, const JointSet *js, double tau[4])
+{
+    ExactMemo *x = &m->exact;
+    if (!x->valid || x->generation != m->generation ||
+        memcmp(x->theta, js->theta, sizeof x->theta) != 0 ||
+        memcmp(x->dtheta, js->dtheta, sizeof x->dtheta) != 0 ||
+        memcmp(x->ddtheta, js->ddtheta, sizeof x->ddtheta) != 0) {
+        x->status = dyn_inverse_dynamics(m->core.P, js->theta, js->dtheta, js->ddtheta, 1, x->tau);
+        memcpy(x->theta, js->theta, sizeof x->theta);
+        memcpy(x->dtheta, js->dtheta, sizeof x->dtheta);
+        memcpy(x->ddtheta, js->ddtheta, sizeof x->ddtheta);
+        x->generation = m->generation;
+        x->valid = 1;
+    }
+    memcpy(tau, x->tau, sizeof x->tau);
+    return x->status;
+}
+
+static DynStatus exact_model(Main1 *m, double tau[4])
+{
+    return exact_at(m, &m->core.js, tau);
+}
+
+/* DynModel2 is chosen when the robot comes to rest, and its first torque reaches the axes up
+ * to a class-#5 cycle plus D = 157 cycles later (~125 ms). Until then the aligner would hold
+ * the newest older torque: DynModel1's from the last samples of the braking ramp, inertia
+ * included, pressing on the arms at rest (on the 9.6 circle up to 1e-4 m after 0.1 s,
+ * depending on where the stop falls in class #5's cycle). While the set position sent is a
+ * rest pose and its torque predates DynModel2's selection, the static torque at that pose
+ * (the exact model, zero rates: what DynModel2 computes there, tests/models: 1.6e-8 N m)
+ * bridges the gap. */
+static void bridge_dm2(PlcContext *ctx, Main1 *m)
+{
+    if (m->model != MODEL_DM2 || m->out.tau_seq >= m->model_since_seq ||
+        m->out.seq < m->rest_since_seq || !main_core_at_rest(&m->core))
+        return;
+    JointSet rest;
+    memset(&rest, 0, sizeof rest);
+    memcpy(rest.theta, m->out.theta, sizeof rest.theta);
+    double tau[4];
+    if (exact_at(m, &rest, tau) != DYN_OK) {
+        plc_log(ctx, PLC_LOG_WARN, "Main1: static torque at rest: exact model failed");
+        return;
+    }
+    clamp(m, tau);
+    memcpy(m->out.tau, tau, sizeof tau);
+}
+
+/* 12.2's delay D of dynamic model k's torque, from where the task table put the model: in
+ * Main1's own class (tasks-class1.cfg) it runs after Main1 in the same cycle, so the torque
+ * of seq s is seen in the next cycle, D = 1; in another class D = delay_align_delay(that
+ * class' cycle, Main1's), 9 for class #3 at 3.2 ms, 157 for class #5 at 62.4 ms. -1 while
+ * the model has not published its cycle yet (the delay in force stays). */
+static int model_delay(PlcContext *ctx, const Main1 *m, int k)
+{
+    if (m->dm_class[k] == plc_task_class(ctx))
+        return 1;
+    int64_t ns = m->dm[k]->cycle_ns;
+    return ns > 0 ? delay_align_delay(ns, plc_cycle_time_ns(ctx)) : -1;
 }
 
 /* The torque of the source in force, aligned with the set position it belongs to (12.2):
@@ -456,7 +552,7 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
     if (on && m->model == MODEL_PARAM) {   /* 9.5: the gravity torque at angle 0, constant */
         memcpy(tau, m->pff.torque_load, sizeof tau);
     } else if (on && m->model == MODEL_EXACT) {
-        DynStatus st = dyn_inverse_dynamics(m->core.P, js->theta, js->dtheta, js->ddtheta, 1, tau);
+        DynStatus st = exact_model(m, tau);
         if (st != DYN_OK) {
             for (int i = 0; i < 4; i++)
                 tau[i] = 0.0;
@@ -465,7 +561,7 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
     } else if (on && (m->model == MODEL_DM1 || m->model == MODEL_DM2)) {
         int k = m->model == MODEL_DM1 ? 0 : 1;
         const ModelOutput *o = m->dm[k];
-        delay = delay_align_delay(k == 0 ? DM1_CLASS_NS : DM2_CLASS_NS, plc_cycle_time_ns(ctx));
+        delay = model_delay(ctx, m, k);
         seq = 0;
         if (o->valid && o->seq != m->dm_seq_seen[k]) {
             memcpy(tau, o->tau, sizeof tau);
@@ -474,7 +570,8 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
         }
     }
     clamp(m, tau);
-    delay_align_set_delay(&m->align, delay);
+    if (delay >= 0)
+        delay_align_set_delay(&m->align, delay);
     delay_align_push_set(&m->align, m->sp->seq, js->theta);
     if (seq)
         delay_align_push_torque(&m->align, seq, tau);
@@ -486,6 +583,8 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
     }
     if (!on)   /* not commanding: nothing to align, the set value follows the axis */
         memcpy(m->out.theta, js->theta, sizeof m->out.theta);
+    else
+        bridge_dm2(ctx, m);
 }
 
 /* --- outputs ------------------------------------------------------------------------- */
@@ -532,6 +631,10 @@ static void publish_setpoint(PlcContext *ctx, Main1 *m)
     s->model = sel;
     s->param_generation = m->generation;
     s->at_rest = (uint8_t)main_core_at_rest(&m->core);
+    if (!s->at_rest)
+        m->rest_since_seq = 0;
+    else if (m->rest_since_seq == 0)
+        m->rest_since_seq = s->seq;
     s->rates_valid = 1;
 }
 
@@ -580,9 +683,18 @@ static void main1_cyclic(PlcContext *ctx, void *user)
         if (m->core.state == STATE_WAIT)   /* not commanding: the set values follow the axes */
             main_core_take_actual(&m->core, m->theta_act);
     }
+    /* Initial's answer (~10,000 instructions, in this cycle) is asked for the cycle after the
+     * home arrival, not with the last moving sample; a path accepted with that sample waits
+     * one cycle at rest (tasks/README.md, Measured costs). */
+    int hold = 0;
+    if (m->initial_due) {
+        m->initial_due = 0;
+        request_initial(m);
+        hold = m->core.state == STATE_CHECK_WORKSPACE || m->core.state == STATE_REF_CHANGE;
+    }
     if (m->core.state == STATE_ERROR)      /* MC_Stop moves the axes: follow them */
         main_core_take_actual(&m->core, m->theta_act);
-    else if (m->motors.phase == MOTORS_ON)
+    else if (m->motors.phase == MOTORS_ON && !hold)
         main_core_step(&m->core);
     handshake(m);
     if (m->core.refused && !m->refused_old)   /* 7.1: the refusal is a message; reset clears it */
@@ -590,7 +702,7 @@ static void main1_cyclic(PlcContext *ctx, void *user)
     m->refused_old = m->core.refused;
     int home = main_core_at_home(&m->core);
     if (home && !m->was_at_home && m->motors.phase == MOTORS_ON)
-        request_initial(m);                /* 7.1: initialised when returning home */
+        m->initial_due = 1;                /* 7.1: initialised when returning home */
     m->was_at_home = home;
     choose_model(m);
     publish_setpoint(ctx, m);

@@ -1,39 +1,46 @@
 /* robot_plant.c -- the simulated robot: M_theta ddtheta + b = r (k_t i - tau_f - tau_brake)
- * per axis, integrated by CVODE (Adams, fixed point), with each axis in one of four modes:
- * sliding, stuck (Coulomb friction and brake hold it: no creep), or resting against its
- * lower / upper end stop. Mode changes are found by CVODE's root finding and resolved
- * exactly at the root, so friction neither chatters nor creeps. */
+ * per axis, integrated by SUNDIALS (ARKODE's explicit Runge-Kutta, or CVODE Adams as the
+ * reference), with each axis in one of four modes: sliding, stuck (Coulomb friction and
+ * brake hold it: no creep), or resting against its lower / upper end stop. Mode changes are
+ * found by the integrator's root finding and resolved exactly at the root, so friction
+ * neither chatters nor creeps. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include "plc_runtime/twin/robot_plant.h"
 #include "robot/dynamics.h"
 
-/* Tolerances (arm side). The drive sees the motor angle through a resolver (16384 counts
- * per turn: 3.8e-4 rad motor side, 1.7e-5 rad arm side with r = 22): atol 1e-10 rad is five
- * decades below a count; with rtol 1e-9 a free swing keeps its energy to ~1e-14 relative
- * (tests/twin/test_plant_motion.c) and a driven one stays within 1e-8 rad of RK4. */
-#define PLANT_RTOL 1e-9
-#define PLANT_ATOL_THETA 1e-10 /* rad */
-#define PLANT_ATOL_OMEGA 1e-8  /* rad/s */
+/* CVODE's tolerances (arm side) scale with rtol: atol rtol / 10 rad, rtol x 10 rad/s. The
+ * drive sees the motor angle through a resolver (16384 counts per turn: 3.8e-4 rad motor
+ * side, 1.7e-5 rad arm side with r = 22): at the default rtol 1e-9, atol 1e-10 rad is five
+ * decades below a count. */
 #define PLANT_MAX_STEPS 50     /* CVODE steps per call (at most 6 measured, make bench): bounded work */
+#define PLANT_ERK_MAX_STEPS 400 /* ERK steps per call: PLANT_DT_MAX / PLANT_ERK_H = 200, x 2 */
 #define PLANT_MAX_EVENTS 16    /* mode changes per call; more is chatter -> PLANT_SOLVER */
 #define NROOTS (3 * PLANT_AXES)
 
 /* Solver choice. The plant is not stiff: its fastest eigenvalues are the viscous friction
- * r^2 (FrictionTorque1 / FrictionSpeed1) / M_theta ~ 4 1/s and the gravity swing ~ 10 rad/s,
- * so with steps <= 50 us h |lambda| < 1e-3: Adams-Moulton with fixed-point iteration
- * converges in one or two sweeps and needs no Jacobian (a dense Newton solver measured 2x
- * the cost: 8 right-hand sides per Jacobian, recomputed after every re-start). A call whose
- * held currents or brakes differ from the last call's re-starts CVODE (CVodeReInit, order
- * 1, its own first step): continuing the history across such a jump measured 2.5e-6 rad
- * off an RK4 reference after 0.2 s, the re-start 6e-9 rad (tests/twin/test_plant_reference.c).
- * With unchanged inputs it continues: a free swing then keeps its energy to 1e-14 relative
- * instead of 1e-6 with a re-start per call. Mode changes re-start it too: there the
- * right-hand side itself changes. */
+ * r^2 (FrictionTorque1 / FrictionSpeed1) / M_theta ~ 4 1/s and the gravity swing ~ 10 rad/s.
+ * The twin calls it every 50 us current-loop sample with new currents: the right-hand side
+ * jumps at every call. That decides the integrator:
+ *  - ERK (the default): a one-step method keeps no history, so a jump costs nothing; one
+ *    step of Kutta's 3rd-order Runge-Kutta (3 right-hand sides) per call of 50 us, with
+ *    h |lambda| < 1e-3 and speeds ~10 rad/s arm side, has a local error ~ h^4 |d^4 theta|
+ *    / 24 ~ 1e-15 rad; measured against the CVODE reference at rtol 1e-12 in closed loop
+ *    over the 9.6 moves: tests/twin/test_twin_plant_convergence.c. Fixed steps, no error
+ *    estimate: the work per call is fixed (bounded, as cyclic code must be).
+ *  - CVODE (the reference, and the plant before): Adams-Moulton with fixed-point iteration
+ *    (no Jacobian; a dense Newton solver measured 2x the cost). A multistep history does
+ *    not survive a jump of the right-hand side: a call whose held currents or brakes differ
+ *    from the last call's re-starts CVODE (CVodeReInit, order 1, its own first step):
+ *    continuing across such a jump measured 2.5e-6 rad off an RK4 reference after 0.2 s,
+ *    the re-start 6e-9 rad (tests/twin/test_plant_reference.c). So in the twin every call
+ *    re-starts: ~6 right-hand sides and 2.6 steps per call (make bench-closed-loop).
+ * Mode changes re-start either: there the right-hand side itself changes. */
 
 typedef enum AxisMode { MODE_SLIP = 0, MODE_STICK, MODE_STOP_LO, MODE_STOP_HI } AxisMode;
 
@@ -54,9 +61,11 @@ struct RobotPlant {
     int need_reinit;
     int failed;                  /* the last call failed from rest; pose and inputs kept */
     PlantStats stats;
-    /* CVODE */
+    /* SUNDIALS: ark (ERKStep) or cvode, by pp.integrator */
     SUNContext ctx;
-    void *cvode;
+    void *cvode, *ark;
+    ARKodeButcherTable table;
+    double h;                    /* s: the ERK's fixed step in force */
     N_Vector nv_y, nv_abstol;
     SUNNonlinearSolver NLS;
 };
@@ -337,7 +346,50 @@ static int reinit(RobotPlant *pl)
 {
     memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
     pl->need_reinit = 0;
+    pl->stats.solver_resets++;
+    if (pl->ark)
+        return ERKStepReset(pl->ark, pl->t, pl->nv_y) == ARK_SUCCESS ? 0 : -1;
     return CVodeReInit(pl->cvode, pl->t, pl->nv_y) == CV_SUCCESS ? 0 : -1;
+}
+
+/* One integration towards tout (never past it: the inputs change there). *rc: 0 at tout,
+ * 1 at a root (*tret), -1 on failure; *nst the internal steps it took. */
+static void advance(RobotPlant *pl, double tout, double *tret, int *rc, long *nst)
+{
+    long n0 = 0, n1 = 0;
+    sunrealtype tr = pl->t;
+    int r;
+    *rc = -1;
+    *nst = 0;
+    if (pl->ark) {
+        /* Equal steps of at most PLANT_ERK_H that end at tout (one per 50 us call). */
+        double span = tout - pl->t, h = span / ceil(span / PLANT_ERK_H - 1e-9);
+        if (h != pl->h && ERKStepSetFixedStep(pl->ark, h) != ARK_SUCCESS)
+            return;
+        pl->h = h;
+        if (ERKStepSetStopTime(pl->ark, tout) != ARK_SUCCESS)
+            return;
+        ERKStepGetNumSteps(pl->ark, &n0);
+        r = ERKStepEvolve(pl->ark, tout, pl->nv_y, &tr, ARK_NORMAL);
+        ERKStepGetNumSteps(pl->ark, &n1);
+        *rc = r < 0 ? -1 : r == ARK_ROOT_RETURN ? 1 : 0;
+    } else {
+        if (CVodeSetStopTime(pl->cvode, tout) != CV_SUCCESS)
+            return;
+        CVodeGetNumSteps(pl->cvode, &n0);
+        r = CVode(pl->cvode, tout, pl->nv_y, &tr, CV_NORMAL);
+        CVodeGetNumSteps(pl->cvode, &n1);
+        *rc = r < 0 ? -1 : r == CV_ROOT_RETURN ? 1 : 0;
+    }
+    *tret = tr;
+    *nst = n1 - n0;
+}
+
+static int root_info(RobotPlant *pl, int found[NROOTS])
+{
+    if (pl->ark)
+        return ERKStepGetRootInfo(pl->ark, found) == ARK_SUCCESS ? 0 : -1;
+    return CVodeGetRootInfo(pl->cvode, found) == CV_SUCCESS ? 0 : -1;
 }
 
 static int all_locked(const RobotPlant *pl)
@@ -365,9 +417,9 @@ static int integrate(RobotPlant *pl, double tout, int *hit)
 {
     int events = 0;
     while (pl->t < tout) {
-        sunrealtype tret;
+        double tret;
         int rc, found[NROOTS];
-        long nst0 = 0, nst1 = 0;
+        long nst;
         if (all_locked(pl)) {
             pl->t = tout; /* nothing moves and the inputs are held: exact */
             pl->need_reinit = 1;
@@ -375,23 +427,18 @@ static int integrate(RobotPlant *pl, double tout, int *hit)
         }
         if (pl->need_reinit && reinit(pl) != 0)
             return -1;
-        /* never past tout: the inputs change there */
-        if (CVodeSetStopTime(pl->cvode, tout) != CV_SUCCESS)
-            return -1;
-        CVodeGetNumSteps(pl->cvode, &nst0);
-        rc = CVode(pl->cvode, tout, pl->nv_y, &tret, CV_NORMAL);
-        CVodeGetNumSteps(pl->cvode, &nst1);
-        pl->stats.solver_steps += nst1 - nst0;
-        if (nst1 - nst0 > pl->stats.max_solver_steps)
-            pl->stats.max_solver_steps = nst1 - nst0;
+        advance(pl, tout, &tret, &rc, &nst);
+        pl->stats.solver_steps += nst;
+        if (nst > pl->stats.max_solver_steps)
+            pl->stats.max_solver_steps = nst;
         if (rc < 0)
             return -1;
         memcpy(pl->y, N_VGetArrayPointer(pl->nv_y), sizeof pl->y);
-        pl->t = rc == CV_ROOT_RETURN ? tret : tout;
-        if (rc == CV_ROOT_RETURN) {
+        pl->t = rc == 1 ? tret : tout;
+        if (rc == 1) {
             if (++events > PLANT_MAX_EVENTS)
                 return -1;
-            if (CVodeGetRootInfo(pl->cvode, found) != CV_SUCCESS)
+            if (root_info(pl, found) != 0)
                 return -1;
             if (handle_roots(pl, found, hit) != 0)
                 return -1;
@@ -517,6 +564,10 @@ void plant_destroy(RobotPlant *pl)
         return;
     if (pl->cvode)
         CVodeFree(&pl->cvode);
+    if (pl->ark)
+        ERKStepFree(&pl->ark);
+    if (pl->table)
+        ARKodeButcherTable_Free(pl->table);
     if (pl->NLS)
         SUNNonlinSolFree(pl->NLS);
     if (pl->nv_y)
@@ -533,26 +584,43 @@ static void quiet(int code, const char *module, const char *function, char *msg,
     (void)code, (void)module, (void)function, (void)msg, (void)user;
 }
 
-static int setup_cvode(RobotPlant *pl)
+/* Kutta's third-order method (Hairer, Norsett, Wanner I, Table 1.1): c = (0, 1/2, 1),
+ * three stages, no embedding (fixed steps). */
+static ARKodeButcherTable kutta3(void)
 {
-    int dirs[NROOTS], i;
-    double *atol;
-    if (SUNContext_Create(NULL, &pl->ctx) != 0)
+    static const double c[3] = {0.0, 0.5, 1.0};
+    static const double A[9] = {0.0, 0.0, 0.0, 0.5, 0.0, 0.0, -1.0, 2.0, 0.0};
+    static const double b[3] = {1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0};
+    return ARKodeButcherTable_Create(3, 3, 0, (double *)c, (double *)A, (double *)b, NULL);
+}
+
+static int setup_erk(RobotPlant *pl, const int dirs[NROOTS])
+{
+    pl->ark = ERKStepCreate(rhs, 0.0, pl->nv_y, pl->ctx);
+    pl->table = kutta3();
+    pl->h = PLANT_ERK_H;
+    if (!pl->ark || !pl->table || ERKStepSetTable(pl->ark, pl->table) != ARK_SUCCESS ||
+        ERKStepSetFixedStep(pl->ark, pl->h) != ARK_SUCCESS ||
+        ERKStepSetUserData(pl->ark, pl) != ARK_SUCCESS ||
+        ERKStepSetMaxNumSteps(pl->ark, PLANT_ERK_MAX_STEPS) != ARK_SUCCESS ||
+        ERKStepRootInit(pl->ark, NROOTS, roots) != ARK_SUCCESS ||
+        ERKStepSetRootDirection(pl->ark, (int *)dirs) != ARK_SUCCESS ||
+        ERKStepSetNoInactiveRootWarn(pl->ark) != ARK_SUCCESS)
         return -1;
-    pl->nv_y = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
-    pl->nv_abstol = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
-    if (!pl->nv_y || !pl->nv_abstol)
-        return -1;
-    memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
-    atol = N_VGetArrayPointer(pl->nv_abstol);
+    return ERKStepSetErrHandlerFn(pl->ark, quiet, NULL) == ARK_SUCCESS ? 0 : -1;
+}
+
+static int setup_cvode(RobotPlant *pl, int dirs[NROOTS])
+{
+    double *atol = N_VGetArrayPointer(pl->nv_abstol);
+    int i;
     for (i = 0; i < PLANT_AXES; i++) {
-        atol[i] = PLANT_ATOL_THETA;
-        atol[4 + i] = PLANT_ATOL_OMEGA;
-        dirs[i] = dirs[4 + i] = dirs[8 + i] = -1; /* every event is a fall through zero */
+        atol[i] = pl->pp.rtol * 0.1;   /* rad */
+        atol[4 + i] = pl->pp.rtol * 10.0; /* rad/s */
     }
     pl->cvode = CVodeCreate(CV_ADAMS, pl->ctx);
     if (!pl->cvode || CVodeInit(pl->cvode, rhs, 0.0, pl->nv_y) != CV_SUCCESS ||
-        CVodeSVtolerances(pl->cvode, PLANT_RTOL, pl->nv_abstol) != CV_SUCCESS ||
+        CVodeSVtolerances(pl->cvode, pl->pp.rtol, pl->nv_abstol) != CV_SUCCESS ||
         CVodeSetUserData(pl->cvode, pl) != CV_SUCCESS)
         return -1;
     pl->NLS = SUNNonlinSol_FixedPoint(pl->nv_y, 0, pl->ctx);
@@ -565,6 +633,21 @@ static int setup_cvode(RobotPlant *pl)
         return -1;
     /* The plant reports failures by status; CVODE's own messages would go to stderr. */
     return CVodeSetErrHandlerFn(pl->cvode, quiet, NULL) == CV_SUCCESS ? 0 : -1;
+}
+
+static int setup_solver(RobotPlant *pl)
+{
+    int dirs[NROOTS], i;
+    if (SUNContext_Create(NULL, &pl->ctx) != 0)
+        return -1;
+    pl->nv_y = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
+    pl->nv_abstol = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
+    if (!pl->nv_y || !pl->nv_abstol)
+        return -1;
+    memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
+    for (i = 0; i < NROOTS; i++)
+        dirs[i] = -1; /* every event is a fall through zero */
+    return pl->pp.integrator == PLANT_CVODE ? setup_cvode(pl, dirs) : setup_erk(pl, dirs);
 }
 
 RobotPlant *plant_create(const PlantParams *pp, const double theta0[PLANT_AXES],
@@ -610,8 +693,8 @@ RobotPlant *plant_create(const PlantParams *pp, const double theta0[PLANT_AXES],
         return NULL;
     }
     pl->stats.rhs_evals = 0;
-    if (setup_cvode(pl) != 0) {
-        parse_error_set(err, PARSE_ERR_LIMIT, NULL, 0, NULL, NULL, "plant: CVODE set-up failed");
+    if (setup_solver(pl) != 0) {
+        parse_error_set(err, PARSE_ERR_LIMIT, NULL, 0, NULL, NULL, "plant: SUNDIALS set-up failed");
         plant_destroy(pl);
         return NULL;
     }

@@ -1,6 +1,7 @@
 /* robot_plant_params.c -- the plant's "true robot" file (plant.params): the robot
  * parameter file's sections, read and validated by params/, plus [motors] with the
- * motors' true torque constants and brake torques, read here with libinih. All or nothing. */
+ * motors' true torque constants and brake torques and [solver] (the integrator), read here
+ * with libinih. All or nothing. */
 #include <errno.h>
 #include <ini.h>
 #include <math.h>
@@ -13,6 +14,9 @@
 #define MOTORS "motors"
 #define KT_MAX 100.0     /* N m/A: far above any servo motor; catches unit slips (mN m/A) */
 #define BRAKE_MAX 1000.0 /* N m motor side */
+#define SOLVER "solver"
+#define RTOL_MIN 1e-13   /* near the double precision of a state of order 1 */
+#define RTOL_MAX 1e-6    /* looser would not resolve a resolver count (robot_plant.c) */
 
 void plant_params_default(PlantParams *pp)
 {
@@ -22,6 +26,8 @@ void plant_params_default(PlantParams *pp)
         pp->torque_constant[i] = PLANT_DEFAULT_TORQUE_CONSTANT;
         pp->brake_torque[i] = i < 3 ? PLANT_DEFAULT_BRAKE_TORQUE : PLANT_DEFAULT_BRAKE_TORQUE4;
     }
+    pp->integrator = PLANT_ERK;
+    pp->rtol = PLANT_CVODE_RTOL;
 }
 
 int plant_params_validate(const PlantParams *pp, ParseError *err)
@@ -45,6 +51,16 @@ int plant_params_validate(const PlantParams *pp, ParseError *err)
             return -1;
         }
     }
+    if (pp->integrator != PLANT_ERK && pp->integrator != PLANT_CVODE) {
+        parse_error_set(err, PARSE_ERR_VALUE, NULL, 0, SOLVER, "integrator",
+                        "integrator %d: must be erk or cvode", (int)pp->integrator);
+        return -1;
+    }
+    if (!(pp->rtol >= RTOL_MIN && pp->rtol <= RTOL_MAX)) {
+        parse_error_set(err, PARSE_ERR_VALUE, NULL, 0, SOLVER, "rtol",
+                        "rtol = %g: must be in [%g, %g]", pp->rtol, RTOL_MIN, RTOL_MAX);
+        return -1;
+    }
     return 0;
 }
 
@@ -53,6 +69,7 @@ typedef struct MotorsLoad {
     const char *path;
     int line, next_line, failed;
     int set_on_line[2][PLANT_AXES];
+    int solver_line[2];  /* [solver] integrator, rtol */
     ParseError err;
     PlantParams work;
 } MotorsLoad;
@@ -86,12 +103,56 @@ static int motor_key(const char *name, int *axis)
     return -1;
 }
 
+/* [solver] integrator = erk | cvode, rtol = number. */
+static int on_solver_key(MotorsLoad *s, const char *name, const char *value)
+{
+    int k = strcmp(name, "integrator") == 0 ? 0 : strcmp(name, "rtol") == 0 ? 1 : -1;
+    char *end;
+    double v;
+    if (k < 0) {
+        parse_error_set(&s->err, PARSE_ERR_UNKNOWN, s->path, s->line, SOLVER, name,
+                        "unknown key '%s' in [solver] (known: integrator, rtol)", name);
+        s->failed = 1;
+        return 1;
+    }
+    if (s->solver_line[k]) {
+        parse_error_set(&s->err, PARSE_ERR_DUPLICATE, s->path, s->line, SOLVER, name,
+                        "duplicate key (first set on line %d)", s->solver_line[k]);
+        s->failed = 1;
+        return 1;
+    }
+    s->solver_line[k] = s->line;
+    if (k == 0) {
+        if (strcmp(value, "erk") == 0)
+            s->work.integrator = PLANT_ERK;
+        else if (strcmp(value, "cvode") == 0)
+            s->work.integrator = PLANT_CVODE;
+        else {
+            parse_error_set(&s->err, PARSE_ERR_VALUE, s->path, s->line, SOLVER, name,
+                            "'%.60s' is not an integrator (erk, cvode)", value);
+            s->failed = 1;
+        }
+        return 1;
+    }
+    v = strtod(value, &end);
+    if (end == value || *end != '\0' || !isfinite(v)) {
+        parse_error_set(&s->err, PARSE_ERR_VALUE, s->path, s->line, SOLVER, name,
+                        "'%.60s' is not a finite number", value);
+        s->failed = 1;
+        return 1;
+    }
+    s->work.rtol = v;
+    return 1;
+}
+
 static int on_key(void *user, const char *section, const char *name, const char *value)
 {
     MotorsLoad *s = user;
     char *end;
     double v;
     int kind, axis = 0;
+    if (!s->failed && strcmp(section, SOLVER) == 0)
+        return on_solver_key(s, name, value);
     if (s->failed || strcmp(section, MOTORS) != 0)
         return 1; /* the robot's sections: params/ read them */
     kind = motor_key(name, &axis);
@@ -152,7 +213,7 @@ static int load_motors(MotorsLoad *s, ParseError *err)
 
 int plant_params_load(const char *path, PlantParams *pp, ParseError *err)
 {
-    static const char *const extra[] = {MOTORS, NULL};
+    static const char *const extra[] = {MOTORS, SOLVER, NULL};
     MotorsLoad *s;
     int rc = -1;
     /* heap, not stack: a ParseError and a parameter set are ~1.5 kB together */
@@ -173,6 +234,8 @@ int plant_params_load(const char *path, PlantParams *pp, ParseError *err)
                 kind = motor_key(err->key, &axis);
                 if (kind >= 0)
                     err->line = s->set_on_line[kind][axis];
+                else if (strcmp(err->section, SOLVER) == 0)
+                    err->line = s->solver_line[strcmp(err->key, "rtol") == 0];
             }
         } else {
             *pp = s->work;

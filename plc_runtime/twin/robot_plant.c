@@ -11,6 +11,7 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include "generated/delta_model.h"
 #include "plc_runtime/twin/robot_plant.h"
 #include "robot/dynamics.h"
 
@@ -64,6 +65,7 @@ struct RobotPlant {
     /* SUNDIALS: ark (ERKStep) or cvode, by pp.integrator */
     SUNContext ctx;
     void *cvode, *ark;
+    void *ark_free;              /* the same ERK without root functions: the fast path */
     ARKodeButcherTable table;
     double h;                    /* s: the ERK's fixed step in force */
     N_Vector nv_y, nv_abstol;
@@ -149,7 +151,7 @@ static int solve_free(const double M[16], const int free_ax[PLANT_AXES], double 
 static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],
                     double acc[PLANT_AXES], double H[PLANT_AXES])
 {
-    double M[16], b[4], th[4], dth[4], tau[4];
+    double M[16], b[4], p[3], th[4], dth[4], tau[4];
     int free_ax[PLANT_AXES], i, j;
     pl->stats.rhs_evals++;
     for (i = 0; i < PLANT_AXES; i++) {
@@ -157,7 +159,11 @@ static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AX
         dth[i] = locked[i] ? 0.0 : y[4 + i];
         free_ax[i] = !locked[i];
     }
-    if (dyn_theta_model(&pl->pp.robot, th, dth, M, b) != DYN_OK)
+    /* The generated kernel itself (dyn_theta_model's checks of the inputs and parameters are
+     * plant_create's, and the non-finite outputs are caught below): with the 4th-axis
+     * shaft range on its plate centre, as dyn_theta_model. */
+    if (delta_theta_model(&pl->pp.robot, th, dth, M, b, p) != DELTA_OK ||
+        !dyn_shaft_in_range(&pl->pp.robot, p))
         return -1;
     for (i = 0; i < PLANT_AXES; i++) {
         double fr = locked[i] ? 0.0 : slide_friction(pl, i, pl->r[i] * dth[i]);
@@ -352,6 +358,48 @@ static int reinit(RobotPlant *pl)
     return CVodeReInit(pl->cvode, pl->t, pl->nv_y) == CV_SUCCESS ? 0 : -1;
 }
 
+/* The ERK fast path, the same steps without root finding (ARKODE's root checks before and
+ * after every step cost as much as a right-hand side): only when every axis slides, where
+ * the root functions depend on the state alone (no dynamics), and none is at or below zero
+ * at the start. Afterwards their signs at the end are checked: a root function that fell
+ * through zero means an event inside the step, and the call is done again with root
+ * finding from the same state (the same arithmetic up to the root). 1: done, *nst its
+ * steps; 0: not taken or an event (y, t untouched). */
+static int advance_free(RobotPlant *pl, double tout, long *nst)
+{
+    double g0[NROOTS], g1[NROOTS], y0[2 * PLANT_AXES], *yv = N_VGetArrayPointer(pl->nv_y);
+    sunrealtype tr;
+    long n0 = 0, n1 = 0;
+    int i;
+    for (i = 0; i < PLANT_AXES; i++)
+        if (pl->mode[i] != MODE_SLIP)
+            return 0;
+    memcpy(y0, yv, sizeof y0);
+    if (roots(pl->t, pl->nv_y, g0, pl) != 0)
+        return 0;
+    for (i = 0; i < NROOTS; i++)
+        if (!(g0[i] > 0.0))
+            return 0;
+    if (ERKStepReset(pl->ark_free, pl->t, pl->nv_y) != ARK_SUCCESS ||
+        ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS ||
+        ERKStepSetStopTime(pl->ark_free, tout) != ARK_SUCCESS)
+        return 0;
+    ERKStepGetNumSteps(pl->ark_free, &n0);
+    if (ERKStepEvolve(pl->ark_free, tout, pl->nv_y, &tr, ARK_NORMAL) < 0 ||
+        roots(tout, pl->nv_y, g1, pl) != 0) {
+        memcpy(yv, y0, sizeof y0);
+        return 0;
+    }
+    for (i = 0; i < NROOTS; i++)
+        if (!(g1[i] > 0.0)) {
+            memcpy(yv, y0, sizeof y0); /* an event in the step: root finding locates it */
+            return 0;
+        }
+    ERKStepGetNumSteps(pl->ark_free, &n1);
+    *nst = n1 - n0;
+    return 1;
+}
+
 /* One integration towards tout (never past it: the inputs change there). *rc: 0 at tout,
  * 1 at a root (*tret), -1 on failure; *nst the internal steps it took. */
 static void advance(RobotPlant *pl, double tout, double *tret, int *rc, long *nst)
@@ -364,9 +412,15 @@ static void advance(RobotPlant *pl, double tout, double *tret, int *rc, long *ns
     if (pl->ark) {
         /* Equal steps of at most PLANT_ERK_H that end at tout (one per 50 us call). */
         double span = tout - pl->t, h = span / ceil(span / PLANT_ERK_H - 1e-9);
-        if (h != pl->h && ERKStepSetFixedStep(pl->ark, h) != ARK_SUCCESS)
-            return;
         pl->h = h;
+        if (advance_free(pl, tout, nst)) {
+            *tret = tout;
+            *rc = 0;
+            pl->need_reinit = 1; /* the rooted instance did not take this step */
+            return;
+        }
+        if (ERKStepSetFixedStep(pl->ark, h) != ARK_SUCCESS)
+            return;
         if (ERKStepSetStopTime(pl->ark, tout) != ARK_SUCCESS)
             return;
         ERKStepGetNumSteps(pl->ark, &n0);
@@ -566,6 +620,8 @@ void plant_destroy(RobotPlant *pl)
         CVodeFree(&pl->cvode);
     if (pl->ark)
         ERKStepFree(&pl->ark);
+    if (pl->ark_free)
+        ERKStepFree(&pl->ark_free);
     if (pl->table)
         ARKodeButcherTable_Free(pl->table);
     if (pl->NLS)
@@ -597,9 +653,16 @@ static ARKodeButcherTable kutta3(void)
 static int setup_erk(RobotPlant *pl, const int dirs[NROOTS])
 {
     pl->ark = ERKStepCreate(rhs, 0.0, pl->nv_y, pl->ctx);
+    pl->ark_free = ERKStepCreate(rhs, 0.0, pl->nv_y, pl->ctx);
     pl->table = kutta3();
     pl->h = PLANT_ERK_H;
-    if (!pl->ark || !pl->table || ERKStepSetTable(pl->ark, pl->table) != ARK_SUCCESS ||
+    if (!pl->ark_free || !pl->table || ERKStepSetTable(pl->ark_free, pl->table) != ARK_SUCCESS ||
+        ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS ||
+        ERKStepSetUserData(pl->ark_free, pl) != ARK_SUCCESS ||
+        ERKStepSetMaxNumSteps(pl->ark_free, PLANT_ERK_MAX_STEPS) != ARK_SUCCESS ||
+        ERKStepSetErrHandlerFn(pl->ark_free, quiet, NULL) != ARK_SUCCESS)
+        return -1;
+    if (!pl->ark || ERKStepSetTable(pl->ark, pl->table) != ARK_SUCCESS ||
         ERKStepSetFixedStep(pl->ark, pl->h) != ARK_SUCCESS ||
         ERKStepSetUserData(pl->ark, pl) != ARK_SUCCESS ||
         ERKStepSetMaxNumSteps(pl->ark, PLANT_ERK_MAX_STEPS) != ARK_SUCCESS ||
@@ -643,6 +706,11 @@ static int setup_solver(RobotPlant *pl)
     pl->nv_y = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
     pl->nv_abstol = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
     if (!pl->nv_y || !pl->nv_abstol)
+        return -1;
+    /* Fused vector operations (one loop for a linear combination instead of a chain of
+     * N_VScale / N_VLinearSum calls): the integrators clone nv_y, so every vector has them.
+     * With 8 components the calls, not the arithmetic, are the cost. */
+    if (N_VEnableFusedOps_Serial(pl->nv_y, SUNTRUE) != 0)
         return -1;
     memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
     for (i = 0; i < NROOTS; i++)

@@ -28,6 +28,9 @@ typedef struct DemoFigures {
                                     * included); the error figures are over this window, the
                                     * peaks also over the 0.1 s at rest after it */
     long samples;                  /* bus cycles of the window */
+    double wall_s;                 /* host seconds the motion window took (a figure of this
+                                    * host, printed with --speed only: not deterministic) */
+    double cpu_s;                  /* CPU seconds of this process in the window (--speed) */
 } DemoFigures;
 
 typedef struct DemoOptions {
@@ -36,6 +39,7 @@ typedef struct DemoOptions {
     const char *config;            /* the task table (default tasks/tasks.cfg) */
     const char *plant;             /* the true robot, or NULL (the table's, else MODEL.md's) */
     int profile;                   /* print the profile table (stdout, after the JSON) */
+    int speed;                     /* add the host time and emulated / real speed to the JSON */
 } DemoOptions;
 
 typedef struct DemoResult {
@@ -43,6 +47,7 @@ typedef struct DemoResult {
     int nseg;
     uint64_t overruns;             /* cycle-time violations of the run */
     double emulated_s;             /* the run's emulated time */
+    double wall_s;                 /* host seconds of the run (plc_emulate_run) */
     char error[1024];              /* "" or why the sequence failed (a refusal, a timeout) */
 } DemoResult;
 

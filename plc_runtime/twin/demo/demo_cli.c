@@ -1,5 +1,5 @@
 /* demo_cli.c -- `plc demo MOVE [--ff ...] [--emulate x20cp1486] [--config FILE] [--plant FILE]
- * [--profile]`: options, the run, one JSON object per measured motion on stdout. plc_main.c
+ * [--profile] [--speed]`: options, the run, one JSON object per measured motion on stdout. plc_main.c
  * dispatches here (as to plc_experiment_main); the runtime core never includes twin/. */
 #include <stdio.h>
 #include <string.h>
@@ -12,7 +12,7 @@ static const char *const FF_NAME[] = {"none", "param", "dm", "exact"};
 static void usage(FILE *f)
 {
     fputs("usage: plc demo MOVE [--ff none|param|dm|exact] [--emulate x20cp1486] [--config FILE]\n"
-          "                [--plant FILE] [--profile]\n"
+          "                [--plant FILE] [--profile] [--speed]\n"
           "MOVE: thesis-80 (home -> (-0.1, -0.75, 0.3) m at 80 m/s^2, default ff dm),\n"
           "      thesis-100 (the same at 100 m/s^2, default ff exact),\n"
           "      thesis-160 (home -> (0.3, -0.8, 0) m at 160 m/s^2, default ff param),\n"
@@ -23,6 +23,9 @@ static void usage(FILE *f)
           "timeline: deterministic, the same output every run (there is no real-time mode).\n"
           "--plant: the true robot of the twin (e.g. plc_runtime/twin/examples/plant-payload.params)\n"
           "--profile: the profile table of the run, printed before the JSON\n"
+          "--speed: adds wall_s, cpu_s, emulated_per_real and emulated_per_cpu (the motion\n"
+          "      window's emulated seconds per host second, wall and CPU) and the whole run's\n"
+          "      to each object: host figures, not deterministic\n"
           "prints one JSON object per motion: reached, max_pos_error_m, rms_pos_error_m,\n"
           "peak_torque_nm, peak_speed_rad_s, rms_ff_error_nm (per axis, motor side), overruns, ...;\n"
           "exit 0 (every motion reached), 2 (a motion not reached or an overrun), 1 (bad input)\n",
@@ -34,7 +37,7 @@ static void put4(const char *key, const double v[DEMO_AXES])
     printf(", \"%s\": [%.6g, %.6g, %.6g, %.6g]", key, v[0], v[1], v[2], v[3]);
 }
 
-static void print_json(const DemoFigures *f, const DemoResult *r)
+static void print_json(const DemoFigures *f, const DemoResult *r, int speed)
 {
     printf("{\"move\": \"%s\", \"ff\": \"%s\", \"emulated\": \"x20cp1486\", \"reached\": %s, "
            "\"in_workspace\": %s, \"final_error_m\": %.6g, \"max_pos_error_m\": %.6g, "
@@ -44,8 +47,16 @@ static void print_json(const DemoFigures *f, const DemoResult *r)
     put4("peak_torque_nm", f->peak_torque_nm);
     put4("peak_speed_rad_s", f->peak_speed_rad_s);
     put4("rms_ff_error_nm", f->rms_ff_error_nm);
-    printf(", \"duration_s\": %.4f, \"samples\": %ld, \"overruns\": %llu, \"error\": \"", f->duration_s,
+    printf(", \"duration_s\": %.4f, \"samples\": %ld, \"overruns\": %llu", f->duration_s,
            f->samples, (unsigned long long)r->overruns);
+    if (speed)   /* host figures: the motion window's, then the whole run's */
+        printf(", \"wall_s\": %.4f, \"cpu_s\": %.4f, \"emulated_per_real\": %.1f, "
+               "\"emulated_per_cpu\": %.1f, \"run_emulated_s\": %.3f, "
+               "\"run_emulated_per_real\": %.1f", f->wall_s, f->cpu_s,
+               f->wall_s > 0 ? f->duration_s / f->wall_s : 0.0,
+               f->cpu_s > 0 ? f->duration_s / f->cpu_s : 0.0, r->emulated_s,
+               r->wall_s > 0 ? r->emulated_s / r->wall_s : 0.0);
+    printf(", \"error\": \"");
     for (const char *c = r->error; *c; c++)   /* a refusal text: quotes and backslashes escaped */
         printf(*c == '"' || *c == '\\' ? "\\%c" : "%c", *c);
     printf("\"}\n");
@@ -53,7 +64,7 @@ static void print_json(const DemoFigures *f, const DemoResult *r)
 
 int plc_demo_main(int argc, char **argv)
 {
-    DemoOptions o = {NULL, -1, NULL, NULL, 0};
+    DemoOptions o = {NULL, -1, NULL, NULL, 0, 0};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int valued = strcmp(a, "--ff") == 0 || strcmp(a, "--emulate") == 0 ||
@@ -67,6 +78,8 @@ int plc_demo_main(int argc, char **argv)
             return 0;
         } else if (strcmp(a, "--profile") == 0) {
             o.profile = 1;
+        } else if (strcmp(a, "--speed") == 0) {
+            o.speed = 1;
         } else if (strcmp(a, "--ff") == 0) {
             const char *v = argv[++i];
             o.ff = -2;
@@ -107,7 +120,7 @@ int plc_demo_main(int argc, char **argv)
     }
     int ok = r.overruns == 0 && !r.error[0];
     for (int i = 0; i < r.nseg; i++) {
-        print_json(&r.seg[i], &r);
+        print_json(&r.seg[i], &r, o.speed);
         ok &= r.seg[i].reached;
     }
     if (r.error[0])

@@ -9,6 +9,20 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+
+/* Under callgrind (--collect-atstart=no) only the motion windows are counted: the bench's
+ * instructions per bus cycle during the moves (make bench-closed-loop). A client request is
+ * a few instructions and a no-op outside valgrind. */
+#if defined(__has_include)
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define DEMO_TOGGLE_COLLECT() CALLGRIND_TOGGLE_COLLECT
+#endif
+#endif
+#ifndef DEMO_TOGGLE_COLLECT
+#define DEMO_TOGGLE_COLLECT() ((void)0)
+#endif
 
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_emulate.h"
@@ -72,6 +86,7 @@ typedef struct Demo {
     double s_hist[3][DEMO_AXES]; /* the set positions of the last three commands taken */
     long ncmd;
     const char *drive_path, *plant_path;
+    double wall0, cpu0;      /* host wall and CPU time at the segment's begin [s] */
 } Demo;
 
 static Demo D;
@@ -79,6 +94,22 @@ static Demo D;
 static double gear(const RobotParameter *P, int i)
 {
     return i < 3 ? P->GearRatio : P->GearRatioAxis4;
+}
+
+/* Host time [s], wall or this process's CPU: only for the --speed figures, never for the
+ * emulated timeline. */
+static double host_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static void fail(const char *fmt, const char *a, const char *b)
@@ -206,8 +237,12 @@ static void observe(const DriveCommand cmd[DRIVE_AXES])
     int still = 1;
     for (int i = 0; i < DEMO_AXES; i++)
         still &= D.s_hist[2][i] == D.s_hist[1][i];
-    if (D.main1_done && still)
+    if (D.in_motion && D.main1_done && still) {
         D.in_motion = 0;   /* the delayed set positions (12.2) have reached the drives */
+        f->wall_s = host_s() - D.wall0;
+        f->cpu_s = cpu_s() - D.cpu0;
+        DEMO_TOGGLE_COLLECT();
+    }
     if (!D.in_motion)
         return;            /* the rest after the motion: only the peaks above */
     D.motion_cycles++;
@@ -260,6 +295,9 @@ static void begin_segment(int seg)
     D.sum_e2 = 0;
     memset(D.sum_ff2, 0, sizeof D.sum_ff2);
     D.nff = 0;
+    D.wall0 = host_s();
+    D.cpu0 = cpu_s();
+    DEMO_TOGGLE_COLLECT();
 }
 
 static void end_segment(int seg, const MainStatus *st)
@@ -489,8 +527,10 @@ int demo_run(const DemoOptions *o, DemoResult *r)
         D.done = 1;
     }
     PlcRunLimits lim = {0, script_bound_ns(), &D.stop};
+    double w0 = host_s();
     if (!D.done)
         plc_emulate_run(D.rt, &lim, NULL);
+    r->wall_s = host_s() - w0;
     if (!D.done && !r->error[0])
         snprintf(r->error, sizeof r->error, "the run ended before the sequence (service mode: %d)",
                  D.rt->service_mode);

@@ -45,3 +45,21 @@ bench-plant: $(SETUP) $(PLANT_BENCH)
 	done
 
 BENCH_TARGETS += bench-plant
+
+# The closed loop (application + twin) during the 9.6 moves: emulated s per host s and
+# callgrind instructions per bus cycle, the ERK against the former CVODE plant.
+.PHONY: bench-closed-loop
+bench-closed-loop: $(SETUP) $(BUILD)/bin/plc
+	plc_runtime/twin/bench_closed_loop.sh $(BUILD)/bin/plc
+
+BENCH_TARGETS += bench-closed-loop
+
+# The convergence test of the twin's plant integrator needs the 9.6 moves of libtestsupport
+# as well as the twin (an explicit rule: it wins over twin.mk's pattern; the libraries named
+# by file, as twin.mk and support.mk are read after this fragment).
+$(BUILD)/tests/twin/test_twin_plant_convergence: tests/twin/test_twin_plant_convergence.c \
+        $(BUILD)/lib/libtestsupport.a $(BUILD)/lib/libtwin.a $(BUILD)/lib/libtwin_drive.a \
+        $(TWIN_PLANT_LIB) $(PLC_LIB) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TEST_SUPPORT_LIB) $(TWIN_TEST_LIBS) \
+	    -lcmocka $(TEST_LDLIBS) $(TWIN_TEST_LDLIBS)

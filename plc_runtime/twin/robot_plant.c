@@ -650,6 +650,29 @@ static ARKodeButcherTable kutta3(void)
     return ARKodeButcherTable_Create(3, 3, 0, (double *)c, (double *)A, (double *)b, NULL);
 }
 
+/* ARKODE allocates its interpolation module at the first step after create: one step of a
+ * microsecond here, so that no call of plant_step allocates (cyclic code); the state goes
+ * back to t = 0 by the reset every call makes first (need_reinit). */
+static int warm_up(void *ark)
+{
+    RobotPlant *pl;
+    sunrealtype tr;
+    N_Vector y;
+    if (ERKStepGetUserData(ark, (void **)&pl) != ARK_SUCCESS)
+        return -1;
+    y = N_VClone(pl->nv_y);
+    if (!y)
+        return -1;
+    N_VScale(1.0, pl->nv_y, y);
+    int rc = ERKStepSetFixedStep(ark, 1e-6) == ARK_SUCCESS &&
+             ERKStepSetStopTime(ark, 1e-6) == ARK_SUCCESS &&
+             ERKStepEvolve(ark, 1e-6, y, &tr, ARK_NORMAL) >= 0 &&
+             ERKStepReset(ark, 0.0, pl->nv_y) == ARK_SUCCESS &&
+             ERKStepSetFixedStep(ark, pl->h) == ARK_SUCCESS;
+    N_VDestroy(y);
+    return rc ? 0 : -1;
+}
+
 static int setup_erk(RobotPlant *pl, const int dirs[NROOTS])
 {
     pl->ark = ERKStepCreate(rhs, 0.0, pl->nv_y, pl->ctx);
@@ -662,6 +685,8 @@ static int setup_erk(RobotPlant *pl, const int dirs[NROOTS])
         ERKStepSetMaxNumSteps(pl->ark_free, PLANT_ERK_MAX_STEPS) != ARK_SUCCESS ||
         ERKStepSetErrHandlerFn(pl->ark_free, quiet, NULL) != ARK_SUCCESS)
         return -1;
+    if (warm_up(pl->ark_free) != 0)
+        return -1;
     if (!pl->ark || ERKStepSetTable(pl->ark, pl->table) != ARK_SUCCESS ||
         ERKStepSetFixedStep(pl->ark, pl->h) != ARK_SUCCESS ||
         ERKStepSetUserData(pl->ark, pl) != ARK_SUCCESS ||
@@ -670,7 +695,9 @@ static int setup_erk(RobotPlant *pl, const int dirs[NROOTS])
         ERKStepSetRootDirection(pl->ark, (int *)dirs) != ARK_SUCCESS ||
         ERKStepSetNoInactiveRootWarn(pl->ark) != ARK_SUCCESS)
         return -1;
-    return ERKStepSetErrHandlerFn(pl->ark, quiet, NULL) == ARK_SUCCESS ? 0 : -1;
+    if (ERKStepSetErrHandlerFn(pl->ark, quiet, NULL) != ARK_SUCCESS)
+        return -1;
+    return warm_up(pl->ark);
 }
 
 static int setup_cvode(RobotPlant *pl, int dirs[NROOTS])
@@ -760,12 +787,12 @@ RobotPlant *plant_create(const PlantParams *pp, const double theta0[PLANT_AXES],
         free(pl);
         return NULL;
     }
-    pl->stats.rhs_evals = 0;
     if (setup_solver(pl) != 0) {
         parse_error_set(err, PARSE_ERR_LIMIT, NULL, 0, NULL, NULL, "plant: SUNDIALS set-up failed");
         plant_destroy(pl);
         return NULL;
     }
+    memset(&pl->stats, 0, sizeof pl->stats); /* the checks and the warm-up are not steps */
     pl->need_reinit = 1;
     return pl;
 }

@@ -102,6 +102,41 @@ static double slide_friction(const RobotPlant *pl, int i, double omega_m)
     return f;
 }
 
+/* Solves M x = rhs in place, all four axes free: the Cholesky factorisation of
+ * solve_free with constant bounds (the compiler unrolls it; the common case while the
+ * robot moves). Returns -1 if M is not positive definite. */
+static int solve4(const double M[16], double x[PLANT_AXES])
+{
+    double L[16], z[PLANT_AXES];
+    int i, j, k;
+    for (i = 0; i < 4; i++)
+        for (j = 0; j <= i; j++) {
+            double s = M[4 * i + j];
+            for (k = 0; k < j; k++)
+                s -= L[4 * i + k] * L[4 * j + k];
+            if (i == j) {
+                if (!(s > 0.0))
+                    return -1;
+                L[4 * i + i] = sqrt(s);
+            } else {
+                L[4 * i + j] = s / L[4 * j + j];
+            }
+        }
+    for (i = 0; i < 4; i++) {
+        double s = x[i];
+        for (k = 0; k < i; k++)
+            s -= L[4 * i + k] * z[k];
+        z[i] = s / L[4 * i + i];
+    }
+    for (i = 3; i >= 0; i--) {
+        double s = z[i];
+        for (k = i + 1; k < 4; k++)
+            s -= L[4 * k + i] * x[k];
+        x[i] = s / L[4 * i + i];
+    }
+    return 0;
+}
+
 /* Solves A x = rhs in place for the free axes (mask[i] = 1), A symmetric positive definite
  * (M_theta restricted to them): Cholesky, n <= 4. Returns -1 if not positive definite. */
 static int solve_free(const double M[16], const int free_ax[PLANT_AXES], double x[PLANT_AXES])
@@ -152,12 +187,13 @@ static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AX
                     double acc[PLANT_AXES], double H[PLANT_AXES])
 {
     double M[16], b[4], p[3], th[4], dth[4], tau[4];
-    int free_ax[PLANT_AXES], i, j;
+    int free_ax[PLANT_AXES], i, j, nlocked = 0;
     pl->stats.rhs_evals++;
     for (i = 0; i < PLANT_AXES; i++) {
         th[i] = y[i];
         dth[i] = locked[i] ? 0.0 : y[4 + i];
         free_ax[i] = !locked[i];
+        nlocked += locked[i] != 0;
     }
     /* The generated kernel itself (dyn_theta_model's checks of the inputs and parameters are
      * plant_create's, and the non-finite outputs are caught below): with the 4th-axis
@@ -170,7 +206,7 @@ static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AX
         tau[i] = pl->r[i] * (pl->tau_m[i] - fr);
         acc[i] = tau[i] - b[i];
     }
-    if (solve_free(M, free_ax, acc) != 0)
+    if ((nlocked ? solve_free(M, free_ax, acc) : solve4(M, acc)) != 0)
         return -1;
     if (H)
         for (i = 0; i < PLANT_AXES; i++) {
@@ -365,7 +401,7 @@ static int reinit(RobotPlant *pl)
  * through zero means an event inside the step, and the call is done again with root
  * finding from the same state (the same arithmetic up to the root). 1: done, *nst its
  * steps; 0: not taken or an event (y, t untouched). */
-static int advance_free(RobotPlant *pl, double tout, long *nst)
+static int advance_free(RobotPlant *pl, double tout, int nsteps, long *nst)
 {
     double g0[NROOTS], g1[NROOTS], y0[2 * PLANT_AXES], *yv = N_VGetArrayPointer(pl->nv_y);
     sunrealtype tr;
@@ -381,12 +417,15 @@ static int advance_free(RobotPlant *pl, double tout, long *nst)
         if (!(g0[i] > 0.0))
             return 0;
     if (ERKStepReset(pl->ark_free, pl->t, pl->nv_y) != ARK_SUCCESS ||
-        ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS ||
-        ERKStepSetStopTime(pl->ark_free, tout) != ARK_SUCCESS)
+        ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS)
         return 0;
     ERKStepGetNumSteps(pl->ark_free, &n0);
-    if (ERKStepEvolve(pl->ark_free, tout, pl->nv_y, &tr, ARK_NORMAL) < 0 ||
-        roots(tout, pl->nv_y, g1, pl) != 0) {
+    /* One step at a time (ARK_ONE_STEP returns the step's own solution; ARK_NORMAL would
+     * interpolate it to tout once more): the steps of h end at tout. */
+    for (i = 0; i < nsteps; i++)
+        if (ERKStepEvolve(pl->ark_free, tout, pl->nv_y, &tr, ARK_ONE_STEP) < 0)
+            break;
+    if (i < nsteps || roots(tout, pl->nv_y, g1, pl) != 0) {
         memcpy(yv, y0, sizeof y0);
         return 0;
     }
@@ -411,9 +450,9 @@ static void advance(RobotPlant *pl, double tout, double *tret, int *rc, long *ns
     *nst = 0;
     if (pl->ark) {
         /* Equal steps of at most PLANT_ERK_H that end at tout (one per 50 us call). */
-        double span = tout - pl->t, h = span / ceil(span / PLANT_ERK_H - 1e-9);
+        double span = tout - pl->t, n = ceil(span / PLANT_ERK_H - 1e-9), h = span / n;
         pl->h = h;
-        if (advance_free(pl, tout, nst)) {
+        if (advance_free(pl, tout, (int)n, nst)) {
             *tret = tout;
             *rc = 0;
             pl->need_reinit = 1; /* the rooted instance did not take this step */

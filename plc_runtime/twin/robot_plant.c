@@ -62,6 +62,15 @@ struct RobotPlant {
     int need_reinit;
     int failed;                  /* the last call failed from rest; pose and inputs kept */
     PlantStats stats;
+    /* The last dynamics() evaluation and what it depends on: a call settles the modes, then
+     * the integrator checks its roots and takes its first stage, all at the same state with
+     * the same locks (with an axis at rest, three evaluations of one result). */
+    struct {
+        int valid, rc;
+        double y[2 * PLANT_AXES], tau_m[PLANT_AXES];
+        int locked[PLANT_AXES], brake[PLANT_AXES], dir[PLANT_AXES];
+        double acc[PLANT_AXES], H[PLANT_AXES];
+    } memo;
     /* SUNDIALS: ark (ERKStep) or cvode, by pp.integrator */
     SUNContext ctx;
     void *cvode, *ark;
@@ -180,10 +189,10 @@ static int solve_free(const double M[16], const int free_ax[PLANT_AXES], double 
 }
 
 /* The dynamics with the axes of `locked` held at rest: accelerations acc (0 for locked
- * axes) and, for the locked axes, the torque H [N m arm side] the lock must take up: the
+ * axes) and, for the locked axes (0 for the others), the torque H [N m arm side] the lock must take up: the
  * net torque on the axis without its friction and brake (positive pushes theta up).
  * Sliding axes carry their friction. Returns 0, or -1 when the model refuses the state. */
-static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],
+static int evaluate(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],
                     double acc[PLANT_AXES], double H[PLANT_AXES])
 {
     double M[16], b[4], p[3], th[4], dth[4], tau[4];
@@ -208,21 +217,45 @@ static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AX
     }
     if ((nlocked ? solve_free(M, free_ax, acc) : solve4(M, acc)) != 0)
         return -1;
-    if (H)
-        for (i = 0; i < PLANT_AXES; i++) {
-            double s = 0.0;
-            if (!locked[i]) {
-                H[i] = 0.0;
-                continue;
-            }
-            for (j = 0; j < PLANT_AXES; j++)
-                s += M[4 * i + j] * acc[j];
-            H[i] = tau[i] - b[i] - s;
+    for (i = 0; i < PLANT_AXES; i++) {
+        double s = 0.0;
+        if (!locked[i]) {
+            H[i] = 0.0;
+            continue;
         }
+        for (j = 0; j < PLANT_AXES; j++)
+            s += M[4 * i + j] * acc[j];
+        H[i] = tau[i] - b[i] - s;
+    }
     for (i = 0; i < PLANT_AXES; i++)
-        if (!isfinite(acc[i]) || (H && !isfinite(H[i])))
+        if (!isfinite(acc[i]) || !isfinite(H[i]))
             return -1;
     return 0;
+}
+
+/* evaluate() through the one-entry memo: the same state, locks and inputs give the same
+ * result bit for bit, so it is reused (H always computed: 16 products). */
+static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],
+                    double acc[PLANT_AXES], double H[PLANT_AXES])
+{
+    int hit = pl->memo.valid && memcmp(pl->memo.y, y, sizeof pl->memo.y) == 0 &&
+              memcmp(pl->memo.locked, locked, sizeof pl->memo.locked) == 0 &&
+              memcmp(pl->memo.tau_m, pl->tau_m, sizeof pl->memo.tau_m) == 0 &&
+              memcmp(pl->memo.brake, pl->brake, sizeof pl->memo.brake) == 0 &&
+              memcmp(pl->memo.dir, pl->dir, sizeof pl->memo.dir) == 0;
+    if (!hit) {
+        pl->memo.rc = evaluate(pl, y, locked, pl->memo.acc, pl->memo.H);
+        memcpy(pl->memo.y, y, sizeof pl->memo.y);
+        memcpy(pl->memo.locked, locked, sizeof pl->memo.locked);
+        memcpy(pl->memo.tau_m, pl->tau_m, sizeof pl->memo.tau_m);
+        memcpy(pl->memo.brake, pl->brake, sizeof pl->memo.brake);
+        memcpy(pl->memo.dir, pl->dir, sizeof pl->memo.dir);
+        pl->memo.valid = 1;
+    }
+    memcpy(acc, pl->memo.acc, sizeof pl->memo.acc);
+    if (H)
+        memcpy(H, pl->memo.H, sizeof pl->memo.H);
+    return pl->memo.rc;
 }
 
 static void locked_mask(const RobotPlant *pl, int locked[PLANT_AXES])

@@ -1,6 +1,6 @@
 /* bench_plant.c -- the plant's cost per 50 us step (`make bench`, target bench-plant):
  * host time of plant_step over scenarios the twin runs (holding with brakes, holding on
- * the currents, a move of all axes, a slow reversal through stick-slip), with CVODE's
+ * the currents, a move of all axes, a slow reversal through stick-slip), with the solver's
  * steps and right-hand sides per step. Printed, not asserted: the twin's budget is
  * 400 us per bus cycle for 8 steps, i.e. 50 us per step at most, and 40 us the target.
  * `bench_plant SCENARIO STEPS` runs one (for callgrind --toggle-collect=plant_step). */
@@ -70,7 +70,7 @@ static void run(const char *name, Scenario sc, long n)
     }
     t1 = now_s();
     plant_stats(pl, &st);
-    printf("%-24s %6.2f us/step  worst %7.1f us  CVODE steps %4.2f/step (max %ld)  %5.2f rhs/step"
+    printf("%-24s %6.2f us/step  worst %7.1f us  solver steps %4.2f/step (max %ld)  %5.2f rhs/step"
            "  stick %ld slip %ld  not-ok %ld\n",
            name, 1e6 * (t1 - t0) / (double)n, 1e6 * worst, (double)st.solver_steps / (double)n,
            st.max_solver_steps, (double)st.rhs_evals / (double)n, st.stick_events,

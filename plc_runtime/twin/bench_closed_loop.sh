@@ -49,9 +49,11 @@ instructions() {  # $1 label, $2... extra demo options
             sed -n 's/^ *\([0-9,]*\) .*PROGRAM TOTALS.*/\1/p' | tr -d ,)
     plant=$(callgrind_annotate --inclusive=yes "$tmp/cg.out" 2>/dev/null |
             sed -n 's/^ *\([0-9,]*\) .*robot_plant.c:plant_step .*/\1/p' | head -1 | tr -d ,)
-    cycles=$(python3 -c "import json,sys; print(round(sum(json.loads(l)['duration_s'] for l in open(sys.argv[1])) / 4e-4))" "$tmp/cg.json")
+    cycles=$(python3 -c "import json, sys
+print(round(sum(json.loads(l)['duration_s'] for l in open(sys.argv[1])) / 4e-4))" "$tmp/cg.json")
+    plant=${plant:-0}
     printf '  %-34s %8d instructions per bus cycle (plant %d, the rest %d; %d bus cycles)\n' \
-        "$label" $((total / cycles)) $((${plant:-0} / cycles)) $(((total - ${plant:-0}) / cycles)) "$cycles"
+        "$label" $((total / cycles)) $((plant / cycles)) $(((total - plant) / cycles)) "$cycles"
 }
 
 speed "twin ERK (plant.params)"

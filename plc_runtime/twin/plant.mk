@@ -5,10 +5,10 @@ TWIN_PLANT_SRC := plc_runtime/twin/robot_plant.c plc_runtime/twin/robot_plant_pa
 TWIN_PLANT_OBJ := $(TWIN_PLANT_SRC:%.c=$(BUILD)/obj/%.o)
 TWIN_PLANT_LIB := $(BUILD)/lib/libtwin_plant.a
 # Link needs: libtwin_plant.a calls libparams.a, librobot.a, libgenerated.a (link them
-# after this one), SUNDIALS CVODE with the serial vector and the dense matrix and linear
-# solver (Debian libsundials-dev 6.4), libinih and libm.
-TWIN_PLANT_LDLIBS = -lsundials_arkode -lsundials_cvode -lsundials_nvecserial -lsundials_sunmatrixdense \
-                    -lsundials_sunlinsoldense -linih -lm
+# after this one), SUNDIALS ARKODE and CVODE with the serial vector and the dense matrix
+# and linear solver (Debian libsundials-dev 6.4), libinih and libm.
+TWIN_PLANT_LDLIBS = -lsundials_arkode -lsundials_cvode -lsundials_nvecserial \
+                    -lsundials_sunmatrixdense -lsundials_sunlinsoldense -linih -lm
 LIBS += $(TWIN_PLANT_LIB)
 
 $(TWIN_PLANT_LIB): $(TWIN_PLANT_OBJ)

@@ -19,7 +19,7 @@
  * drive sees the motor angle through a resolver (16384 counts per turn: 3.8e-4 rad motor
  * side, 1.7e-5 rad arm side with r = 22): at the default rtol 1e-9, atol 1e-10 rad is five
  * decades below a count. */
-#define PLANT_MAX_STEPS 50     /* CVODE steps per call (at most 6 measured, make bench): bounded work */
+#define PLANT_MAX_STEPS 50     /* CVODE steps per call (at most 6 measured): bounded work */
 #define PLANT_ERK_MAX_STEPS 400 /* ERK steps per call: PLANT_DT_MAX / PLANT_ERK_H = 200, x 2 */
 #define PLANT_MAX_EVENTS 16    /* mode changes per call; more is chatter -> PLANT_SOLVER */
 #define NROOTS (3 * PLANT_AXES)
@@ -189,7 +189,8 @@ static int solve_free(const double M[16], const int free_ax[PLANT_AXES], double 
 }
 
 /* The dynamics with the axes of `locked` held at rest: accelerations acc (0 for locked
- * axes) and, for the locked axes (0 for the others), the torque H [N m arm side] the lock must take up: the
+ * axes) and, for the locked axes (0 for the others), the torque H [N m arm side] the lock
+ * must take up: the
  * net torque on the axis without its friction and brake (positive pushes theta up).
  * Sliding axes carry their friction. Returns 0, or -1 when the model refuses the state. */
 static int evaluate(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],

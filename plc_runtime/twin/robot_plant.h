@@ -24,7 +24,7 @@ typedef enum PlantIntegrator {
 } PlantIntegrator;
 
 #define PLANT_ERK_H 50e-6            /* s: the ERK's longest step (one current-loop sample) */
-#define PLANT_CVODE_RTOL 1e-9        /* CVODE's default rtol (atol = rtol / 10 rad, rtol x 10 rad/s) */
+#define PLANT_CVODE_RTOL 1e-9        /* CVODE's default rtol (atol rtol/10 rad, rtol x 10 rad/s) */
 #define PLANT_REFERENCE_RTOL 1e-12   /* the tight reference of the convergence tests */
 
 typedef struct PlantParams {
@@ -73,9 +73,9 @@ void plant_params_default(PlantParams *pp);
 int plant_params_validate(const PlantParams *pp, ParseError *err);
 
 /* Reads the plant file over a copy of *pp: the robot parameter file's sections (params/)
- * plus [motors] TorqueConstant1..4, BrakeTorque1..4 and [solver] integrator, rtol. Fields the file omits keep their
- * value. All or nothing: on error returns -1 with *err (file, line, section, key) and
- * leaves *pp untouched. */
+ * plus [motors] TorqueConstant1..4, BrakeTorque1..4 and [solver] integrator, rtol.
+ * Fields the file omits keep their value. All or nothing: on error returns -1 with *err
+ * (file, line, section, key) and leaves *pp untouched. */
 int plant_params_load(const char *path, PlantParams *pp, ParseError *err);
 
 typedef struct RobotPlant RobotPlant;  /* opaque: CVODE memory, allocated at create */

@@ -1,6 +1,6 @@
 /* test_plant_params.c -- the plant's "true robot" file: the shipped plant.params is
- * MODEL.md's robot with the default motors, the examples load with the mismatch they
- * describe, and bad files are refused with file, line, section and key, all or nothing.
+ * MODEL.md's robot with the default motors and solver, the examples load with the mismatch
+ * or the solver they describe, and bad files are refused with file, line, section and key, all or nothing.
  * Run from the repository root (as tests/run_tests.sh does). */
 #include <stdio.h>
 #include <unistd.h>
@@ -36,6 +36,19 @@ static void test_examples(void **state)
     assert_int_equal(plant_params_load("plc_runtime/twin/examples/plant-payload.params", &pp, &err), 0);
     assert_true(pp.robot.MassLoad == 0.35); /* MODEL.md's 0.35 kg load */
     assert_true(pp.robot.GearInertia > 0.0);
+    /* the solver files: CVODE at the reference tolerance / at the former twin's */
+    plant_params_default(&pp);
+    assert_int_equal(pp.integrator, PLANT_ERK);
+    assert_int_equal(plant_params_load("plc_runtime/twin/examples/plant-reference.params", &pp,
+                                       &err), 0);
+    assert_int_equal(pp.integrator, PLANT_CVODE);
+    assert_true(pp.rtol == PLANT_REFERENCE_RTOL);
+    assert_true(pp.robot.MassLoad == 0.1); /* only [solver]: the robot is MODEL.md's */
+    plant_params_default(&pp);
+    assert_int_equal(plant_params_load("plc_runtime/twin/examples/plant-cvode.params", &pp, &err),
+                     0);
+    assert_int_equal(pp.integrator, PLANT_CVODE);
+    assert_true(pp.rtol == PLANT_CVODE_RTOL);
 }
 
 static const char *write_tmp(const char *text)
@@ -84,6 +97,15 @@ static void test_errors(void **state)
     expect_error("[motors]\nTorqueConstant1 = 2.4\n[geometry]\nl3 = -0.8\n", PARSE_ERR_VALUE, 4,
                  "geometry", "l3");
     expect_error("[motor]\nTorqueConstant1 = 2.4\n", PARSE_ERR_UNKNOWN, 1, "motor", "");
+    /* [solver]: a known integrator, rtol a number in [1e-13, 1e-6], each key once */
+    expect_error("[solver]\nintegrator = rk4\n", PARSE_ERR_VALUE, 2, "solver", "integrator");
+    expect_error("[solver]\nintegrator = cvode\n\nrtol = 1e-3\n", PARSE_ERR_VALUE, 4, "solver",
+                 "rtol");
+    expect_error("[solver]\nrtol = 1e-14\n", PARSE_ERR_VALUE, 2, "solver", "rtol");
+    expect_error("[solver]\nrtol = tight\n", PARSE_ERR_VALUE, 2, "solver", "rtol");
+    expect_error("[solver]\nintegrator = erk\nintegrator = cvode\n", PARSE_ERR_DUPLICATE, 3,
+                 "solver", "integrator");
+    expect_error("[solver]\nmethod = erk\n", PARSE_ERR_UNKNOWN, 2, "solver", "method");
 }
 
 static void test_validate(void **state)
@@ -100,6 +122,14 @@ static void test_validate(void **state)
     pp.brake_torque[0] = 1e9;
     assert_int_equal(plant_params_validate(&pp, &err), -1);
     assert_string_equal(err.key, "BrakeTorque1");
+    plant_params_default(&pp);
+    pp.integrator = (PlantIntegrator)7;
+    assert_int_equal(plant_params_validate(&pp, &err), -1);
+    assert_string_equal(err.key, "integrator");
+    plant_params_default(&pp);
+    pp.rtol = NAN;
+    assert_int_equal(plant_params_validate(&pp, &err), -1);
+    assert_string_equal(err.key, "rtol");
 }
 
 int main(void)

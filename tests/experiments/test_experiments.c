@@ -82,8 +82,11 @@ static void test_coulomb(void **state)
     }
 }
 
-/* 9.3: tau_sp = (down - up)/2 - tau_c: the Coulomb fit's error (up to 3 % of 0.17 = 0.005
- * N m) and the fast passes' own scatter (+-0.003 N m) carry into 0.155 and 0.265 N m: 6 %. */
+/* 9.3: tau_sp = (down - up)/2 - tau_c, from four up/down pairs at each speed. The Coulomb
+ * fit's error (up to 3 % of 0.17 = 0.005 N m) carries into both. The pairs' own scatter was
+ * measured (12 pairs on the three plants, two integrators): sd 0.0033 N m at 200 rad/s and
+ * 0.0099 N m at 400 rad/s, so the mean of four scatters by 0.0017 and 0.005 N m. Three of
+ * those plus the fit's error: 0.010 N m of 0.155 (6 %) and 0.020 N m of 0.265 (8 %). */
 static void test_speed_friction(void **state)
 {
     (void)state;
@@ -91,7 +94,7 @@ static void test_speed_friction(void **state)
     for (size_t i = 0; i < 3; i++) {
         run("speed-friction", plants[i], &r);
         expect(&r, "tau_sp1", 0.06, plants[i]);
-        expect(&r, "tau_sp2", 0.06, plants[i]);
+        expect(&r, "tau_sp2", 0.08, plants[i]);
     }
 }
 
@@ -173,9 +176,10 @@ static void test_step(void **state)
 
 /* identify: the least-squares friction law through twelve speeds (4..400 rad/s) at once: the
  * Coulomb level within 2 % (the line's intercept now rests on the fast passes too), the
- * speed-dependent torques within 5 % (as 9.3, the scatter of the passes); the inertia from the oscillation about theta = 0, where the
- * centrifugal torque and friction are orthogonal to the acceleration: 2 % (what is left is
- * the speed loop's torque ripple over 10 periods). */
+ * speed-dependent torques within 6 % and 8 % (as 9.3: the measured scatter of the fast
+ * pairs); the inertia from the oscillation about theta = 0, where the centrifugal torque and
+ * friction are orthogonal to the acceleration: 2 % (what is left is the speed loop's torque
+ * ripple over 10 periods). */
 static void test_identify(void **state)
 {
     (void)state;
@@ -184,8 +188,8 @@ static void test_identify(void **state)
         run("identify", plants[i], &r);
         expect(&r, "torque_constant_factor", 0.01, plants[i]);
         expect(&r, "FrictionCoulomb", 0.02, plants[i]);
-        expect(&r, "FrictionTorque1", 0.05, plants[i]);
-        expect(&r, "FrictionTorque2", 0.05, plants[i]);
+        expect(&r, "FrictionTorque1", 0.06, plants[i]);
+        expect(&r, "FrictionTorque2", 0.08, plants[i]);
         expect(&r, "inertia", 0.02, plants[i]);
     }
 }

@@ -146,14 +146,26 @@ int exper_friction_at(const ExperSetup *s, const DriveParamSet *dp, double omega
      * window) and a +-1 rad window centred at 9 motor rad (theta = 0.41 rad), where the arm
      * has room to reach 400 rad/s and settle; up and down through the same window cancel
      * gravity and the centrifugal torque (even in the speed), so the window need not be at
-     * 0. Settle: 10 ms after the ramp, 50 ms for the slow ones (the speed loop's integral). */
+     * 0. Settle: 20 ms after the ramp (10 ms left a payload plant's transient in the window),
+     * 50 ms for the slow ones (the speed loop's integral). */
     int slow = omega <= 50;
-    double acc = slow ? 1000.0 : 8000.0, w = slow ? 0.5 : 1.0, settle = slow ? 0.05 : 0.01;
+    double acc = slow ? 1000.0 : 8000.0, w = slow ? 0.5 : 1.0, settle = slow ? 0.05 : 0.02;
     double s_w = slow ? 0.0 : 9.0;
-    double up, down;
-    if (pass_torque(s, dp, -1.0, omega, acc, w, settle, s_w, &up, why, nwhy) != 0 ||
-        pass_torque(s, dp, +1.0, omega, acc, w, settle, s_w, &down, why, nwhy) != 0)
-        return -1;
+    /* A fast pair scatters by about 0.01 N m (sd, measured at 400 rad/s over 12 pairs on
+     * three plants): the window lasts 5 ms, a dozen samples, and the resolver's count phase
+     * and the ramp's decaying transient do not average out. Four pairs with their windows
+     * a fraction of a count apart in phase halve it. */
+    double up = 0, down = 0;
+    static const double shift[] = {-0.75, -0.25, 0.25, 0.75}; /* motor rad */
+    int npairs = slow ? 1 : (int)(sizeof shift / sizeof shift[0]);
+    for (int k = 0; k < npairs; k++) {
+        double c = slow ? s_w : s_w + shift[k], u, d;
+        if (pass_torque(s, dp, -1.0, omega, acc, w, settle, c, &u, why, nwhy) != 0 ||
+            pass_torque(s, dp, +1.0, omega, acc, w, settle, c, &d, why, nwhy) != 0)
+            return -1;
+        up += u / npairs;
+        down += d / npairs;
+    }
     out->omega = omega;
     out->tau_up = up;
     out->tau_down = down;

@@ -1,39 +1,47 @@
 /* robot_plant.c -- the simulated robot: M_theta ddtheta + b = r (k_t i - tau_f - tau_brake)
- * per axis, integrated by CVODE (Adams, fixed point), with each axis in one of four modes:
- * sliding, stuck (Coulomb friction and brake hold it: no creep), or resting against its
- * lower / upper end stop. Mode changes are found by CVODE's root finding and resolved
- * exactly at the root, so friction neither chatters nor creeps. */
+ * per axis, integrated by SUNDIALS (ARKODE's explicit Runge-Kutta, or CVODE Adams as the
+ * reference), with each axis in one of four modes: sliding, stuck (Coulomb friction and
+ * brake hold it: no creep), or resting against its lower / upper end stop. Mode changes are
+ * found by the integrator's root finding and resolved exactly at the root, so friction
+ * neither chatters nor creeps. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include "generated/delta_model.h"
 #include "plc_runtime/twin/robot_plant.h"
 #include "robot/dynamics.h"
 
-/* Tolerances (arm side). The drive sees the motor angle through a resolver (16384 counts
- * per turn: 3.8e-4 rad motor side, 1.7e-5 rad arm side with r = 22): atol 1e-10 rad is five
- * decades below a count; with rtol 1e-9 a free swing keeps its energy to ~1e-14 relative
- * (tests/twin/test_plant_motion.c) and a driven one stays within 1e-8 rad of RK4. */
-#define PLANT_RTOL 1e-9
-#define PLANT_ATOL_THETA 1e-10 /* rad */
-#define PLANT_ATOL_OMEGA 1e-8  /* rad/s */
-#define PLANT_MAX_STEPS 50     /* CVODE steps per call (at most 6 measured, make bench): bounded work */
+/* CVODE's tolerances (arm side) scale with rtol: atol rtol / 10 rad, rtol x 10 rad/s. The
+ * drive sees the motor angle through a resolver (16384 counts per turn: 3.8e-4 rad motor
+ * side, 1.7e-5 rad arm side with r = 22): at the default rtol 1e-9, atol 1e-10 rad is five
+ * decades below a count. */
+#define PLANT_MAX_STEPS 50     /* CVODE steps per call (at most 6 measured): bounded work */
+#define PLANT_ERK_MAX_STEPS 400 /* ERK steps per call: PLANT_DT_MAX / PLANT_ERK_H = 200, x 2 */
 #define PLANT_MAX_EVENTS 16    /* mode changes per call; more is chatter -> PLANT_SOLVER */
 #define NROOTS (3 * PLANT_AXES)
 
 /* Solver choice. The plant is not stiff: its fastest eigenvalues are the viscous friction
- * r^2 (FrictionTorque1 / FrictionSpeed1) / M_theta ~ 4 1/s and the gravity swing ~ 10 rad/s,
- * so with steps <= 50 us h |lambda| < 1e-3: Adams-Moulton with fixed-point iteration
- * converges in one or two sweeps and needs no Jacobian (a dense Newton solver measured 2x
- * the cost: 8 right-hand sides per Jacobian, recomputed after every re-start). A call whose
- * held currents or brakes differ from the last call's re-starts CVODE (CVodeReInit, order
- * 1, its own first step): continuing the history across such a jump measured 2.5e-6 rad
- * off an RK4 reference after 0.2 s, the re-start 6e-9 rad (tests/twin/test_plant_reference.c).
- * With unchanged inputs it continues: a free swing then keeps its energy to 1e-14 relative
- * instead of 1e-6 with a re-start per call. Mode changes re-start it too: there the
- * right-hand side itself changes. */
+ * r^2 (FrictionTorque1 / FrictionSpeed1) / M_theta ~ 4 1/s and the gravity swing ~ 10 rad/s.
+ * The twin calls it every 50 us current-loop sample with new currents: the right-hand side
+ * jumps at every call. That decides the integrator:
+ *  - ERK (the default): a one-step method keeps no history, so a jump costs nothing; one
+ *    step of Kutta's 3rd-order Runge-Kutta (3 right-hand sides) per call of 50 us, with
+ *    h |lambda| < 1e-3 and speeds ~10 rad/s arm side, has a local error ~ h^4 |d^4 theta|
+ *    / 24 ~ 1e-15 rad; measured against the CVODE reference at rtol 1e-12 in closed loop
+ *    over the 9.6 moves: tests/twin/test_twin_plant_convergence.c. Fixed steps, no error
+ *    estimate: the work per call is fixed (bounded, as cyclic code must be).
+ *  - CVODE (the reference, and the plant before): Adams-Moulton with fixed-point iteration
+ *    (no Jacobian; a dense Newton solver measured 2x the cost). A multistep history does
+ *    not survive a jump of the right-hand side: a call whose held currents or brakes differ
+ *    from the last call's re-starts CVODE (CVodeReInit, order 1, its own first step):
+ *    continuing across such a jump measured 2.5e-6 rad off an RK4 reference after 0.2 s,
+ *    the re-start 6e-9 rad (tests/twin/test_plant_reference.c). So in the twin every call
+ *    re-starts: ~6 right-hand sides and 2.6 steps per call (make bench-closed-loop).
+ * Mode changes re-start either: there the right-hand side itself changes. */
 
 typedef enum AxisMode { MODE_SLIP = 0, MODE_STICK, MODE_STOP_LO, MODE_STOP_HI } AxisMode;
 
@@ -54,9 +62,21 @@ struct RobotPlant {
     int need_reinit;
     int failed;                  /* the last call failed from rest; pose and inputs kept */
     PlantStats stats;
-    /* CVODE */
+    /* The last dynamics() evaluation and what it depends on: a call settles the modes, then
+     * the integrator checks its roots and takes its first stage, all at the same state with
+     * the same locks (with an axis at rest, three evaluations of one result). */
+    struct {
+        int valid, rc;
+        double y[2 * PLANT_AXES], tau_m[PLANT_AXES];
+        int locked[PLANT_AXES], brake[PLANT_AXES], dir[PLANT_AXES];
+        double acc[PLANT_AXES], H[PLANT_AXES];
+    } memo;
+    /* SUNDIALS: ark (ERKStep) or cvode, by pp.integrator */
     SUNContext ctx;
-    void *cvode;
+    void *cvode, *ark;
+    void *ark_free;              /* the same ERK without root functions: the fast path */
+    ARKodeButcherTable table;
+    double h;                    /* s: the ERK's fixed step in force */
     N_Vector nv_y, nv_abstol;
     SUNNonlinearSolver NLS;
 };
@@ -89,6 +109,41 @@ static double slide_friction(const RobotPlant *pl, int i, double omega_m)
         f += dyn_friction(P, omega_m) - (omega_m > 0.0 ? P->FrictionCoulomb : -P->FrictionCoulomb);
     }
     return f;
+}
+
+/* Solves M x = rhs in place, all four axes free: the Cholesky factorisation of
+ * solve_free with constant bounds (the compiler unrolls it; the common case while the
+ * robot moves). Returns -1 if M is not positive definite. */
+static int solve4(const double M[16], double x[PLANT_AXES])
+{
+    double L[16], z[PLANT_AXES];
+    int i, j, k;
+    for (i = 0; i < 4; i++)
+        for (j = 0; j <= i; j++) {
+            double s = M[4 * i + j];
+            for (k = 0; k < j; k++)
+                s -= L[4 * i + k] * L[4 * j + k];
+            if (i == j) {
+                if (!(s > 0.0))
+                    return -1;
+                L[4 * i + i] = sqrt(s);
+            } else {
+                L[4 * i + j] = s / L[4 * j + j];
+            }
+        }
+    for (i = 0; i < 4; i++) {
+        double s = x[i];
+        for (k = 0; k < i; k++)
+            s -= L[4 * i + k] * z[k];
+        z[i] = s / L[4 * i + i];
+    }
+    for (i = 3; i >= 0; i--) {
+        double s = z[i];
+        for (k = i + 1; k < 4; k++)
+            s -= L[4 * k + i] * x[k];
+        x[i] = s / L[4 * i + i];
+    }
+    return 0;
 }
 
 /* Solves A x = rhs in place for the free axes (mask[i] = 1), A symmetric positive definite
@@ -134,44 +189,74 @@ static int solve_free(const double M[16], const int free_ax[PLANT_AXES], double 
 }
 
 /* The dynamics with the axes of `locked` held at rest: accelerations acc (0 for locked
- * axes) and, for the locked axes, the torque H [N m arm side] the lock must take up: the
+ * axes) and, for the locked axes (0 for the others), the torque H [N m arm side] the lock
+ * must take up: the
  * net torque on the axis without its friction and brake (positive pushes theta up).
  * Sliding axes carry their friction. Returns 0, or -1 when the model refuses the state. */
-static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],
+static int evaluate(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],
                     double acc[PLANT_AXES], double H[PLANT_AXES])
 {
-    double M[16], b[4], th[4], dth[4], tau[4];
-    int free_ax[PLANT_AXES], i, j;
+    double M[16], b[4], p[3], th[4], dth[4], tau[4];
+    int free_ax[PLANT_AXES], i, j, nlocked = 0;
     pl->stats.rhs_evals++;
     for (i = 0; i < PLANT_AXES; i++) {
         th[i] = y[i];
         dth[i] = locked[i] ? 0.0 : y[4 + i];
         free_ax[i] = !locked[i];
+        nlocked += locked[i] != 0;
     }
-    if (dyn_theta_model(&pl->pp.robot, th, dth, M, b) != DYN_OK)
+    /* The generated kernel itself (dyn_theta_model's checks of the inputs and parameters are
+     * plant_create's, and the non-finite outputs are caught below): with the 4th-axis
+     * shaft range on its plate centre, as dyn_theta_model. */
+    if (delta_theta_model(&pl->pp.robot, th, dth, M, b, p) != DELTA_OK ||
+        !dyn_shaft_in_range(&pl->pp.robot, p))
         return -1;
     for (i = 0; i < PLANT_AXES; i++) {
         double fr = locked[i] ? 0.0 : slide_friction(pl, i, pl->r[i] * dth[i]);
         tau[i] = pl->r[i] * (pl->tau_m[i] - fr);
         acc[i] = tau[i] - b[i];
     }
-    if (solve_free(M, free_ax, acc) != 0)
+    if ((nlocked ? solve_free(M, free_ax, acc) : solve4(M, acc)) != 0)
         return -1;
-    if (H)
-        for (i = 0; i < PLANT_AXES; i++) {
-            double s = 0.0;
-            if (!locked[i]) {
-                H[i] = 0.0;
-                continue;
-            }
-            for (j = 0; j < PLANT_AXES; j++)
-                s += M[4 * i + j] * acc[j];
-            H[i] = tau[i] - b[i] - s;
+    for (i = 0; i < PLANT_AXES; i++) {
+        double s = 0.0;
+        if (!locked[i]) {
+            H[i] = 0.0;
+            continue;
         }
+        for (j = 0; j < PLANT_AXES; j++)
+            s += M[4 * i + j] * acc[j];
+        H[i] = tau[i] - b[i] - s;
+    }
     for (i = 0; i < PLANT_AXES; i++)
-        if (!isfinite(acc[i]) || (H && !isfinite(H[i])))
+        if (!isfinite(acc[i]) || !isfinite(H[i]))
             return -1;
     return 0;
+}
+
+/* evaluate() through the one-entry memo: the same state, locks and inputs give the same
+ * result bit for bit, so it is reused (H always computed: 16 products). */
+static int dynamics(RobotPlant *pl, const double y[8], const int locked[PLANT_AXES],
+                    double acc[PLANT_AXES], double H[PLANT_AXES])
+{
+    int hit = pl->memo.valid && memcmp(pl->memo.y, y, sizeof pl->memo.y) == 0 &&
+              memcmp(pl->memo.locked, locked, sizeof pl->memo.locked) == 0 &&
+              memcmp(pl->memo.tau_m, pl->tau_m, sizeof pl->memo.tau_m) == 0 &&
+              memcmp(pl->memo.brake, pl->brake, sizeof pl->memo.brake) == 0 &&
+              memcmp(pl->memo.dir, pl->dir, sizeof pl->memo.dir) == 0;
+    if (!hit) {
+        pl->memo.rc = evaluate(pl, y, locked, pl->memo.acc, pl->memo.H);
+        memcpy(pl->memo.y, y, sizeof pl->memo.y);
+        memcpy(pl->memo.locked, locked, sizeof pl->memo.locked);
+        memcpy(pl->memo.tau_m, pl->tau_m, sizeof pl->memo.tau_m);
+        memcpy(pl->memo.brake, pl->brake, sizeof pl->memo.brake);
+        memcpy(pl->memo.dir, pl->dir, sizeof pl->memo.dir);
+        pl->memo.valid = 1;
+    }
+    memcpy(acc, pl->memo.acc, sizeof pl->memo.acc);
+    if (H)
+        memcpy(H, pl->memo.H, sizeof pl->memo.H);
+    return pl->memo.rc;
 }
 
 static void locked_mask(const RobotPlant *pl, int locked[PLANT_AXES])
@@ -337,7 +422,101 @@ static int reinit(RobotPlant *pl)
 {
     memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
     pl->need_reinit = 0;
+    pl->stats.solver_resets++;
+    if (pl->ark)
+        return ERKStepReset(pl->ark, pl->t, pl->nv_y) == ARK_SUCCESS ? 0 : -1;
     return CVodeReInit(pl->cvode, pl->t, pl->nv_y) == CV_SUCCESS ? 0 : -1;
+}
+
+/* The ERK fast path, the same steps without root finding (ARKODE's root checks before and
+ * after every step cost as much as a right-hand side): only when every axis slides, where
+ * the root functions depend on the state alone (no dynamics), and none is at or below zero
+ * at the start. Afterwards their signs at the end are checked: a root function that fell
+ * through zero means an event inside the step, and the call is done again with root
+ * finding from the same state (the same arithmetic up to the root). 1: done, *nst its
+ * steps; 0: not taken or an event (y, t untouched). */
+static int advance_free(RobotPlant *pl, double tout, int nsteps, long *nst)
+{
+    double g0[NROOTS], g1[NROOTS], y0[2 * PLANT_AXES], *yv = N_VGetArrayPointer(pl->nv_y);
+    sunrealtype tr;
+    long n0 = 0, n1 = 0;
+    int i;
+    for (i = 0; i < PLANT_AXES; i++)
+        if (pl->mode[i] != MODE_SLIP)
+            return 0;
+    memcpy(y0, yv, sizeof y0);
+    if (roots(pl->t, pl->nv_y, g0, pl) != 0)
+        return 0;
+    for (i = 0; i < NROOTS; i++)
+        if (!(g0[i] > 0.0))
+            return 0;
+    if (ERKStepReset(pl->ark_free, pl->t, pl->nv_y) != ARK_SUCCESS ||
+        ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS)
+        return 0;
+    ERKStepGetNumSteps(pl->ark_free, &n0);
+    /* One step at a time (ARK_ONE_STEP returns the step's own solution; ARK_NORMAL would
+     * interpolate it to tout once more): the steps of h end at tout. */
+    for (i = 0; i < nsteps; i++)
+        if (ERKStepEvolve(pl->ark_free, tout, pl->nv_y, &tr, ARK_ONE_STEP) < 0)
+            break;
+    if (i < nsteps || roots(tout, pl->nv_y, g1, pl) != 0) {
+        memcpy(yv, y0, sizeof y0);
+        return 0;
+    }
+    for (i = 0; i < NROOTS; i++)
+        if (!(g1[i] > 0.0)) {
+            memcpy(yv, y0, sizeof y0); /* an event in the step: root finding locates it */
+            return 0;
+        }
+    ERKStepGetNumSteps(pl->ark_free, &n1);
+    *nst = n1 - n0;
+    return 1;
+}
+
+/* One integration towards tout (never past it: the inputs change there). *rc: 0 at tout,
+ * 1 at a root (*tret), -1 on failure; *nst the internal steps it took. */
+static void advance(RobotPlant *pl, double tout, double *tret, int *rc, long *nst)
+{
+    long n0 = 0, n1 = 0;
+    sunrealtype tr = pl->t;
+    int r;
+    *rc = -1;
+    *nst = 0;
+    if (pl->ark) {
+        /* Equal steps of at most PLANT_ERK_H that end at tout (one per 50 us call). */
+        double span = tout - pl->t, n = ceil(span / PLANT_ERK_H - 1e-9), h = span / n;
+        pl->h = h;
+        if (advance_free(pl, tout, (int)n, nst)) {
+            *tret = tout;
+            *rc = 0;
+            pl->need_reinit = 1; /* the rooted instance did not take this step */
+            return;
+        }
+        if (ERKStepSetFixedStep(pl->ark, h) != ARK_SUCCESS)
+            return;
+        if (ERKStepSetStopTime(pl->ark, tout) != ARK_SUCCESS)
+            return;
+        ERKStepGetNumSteps(pl->ark, &n0);
+        r = ERKStepEvolve(pl->ark, tout, pl->nv_y, &tr, ARK_NORMAL);
+        ERKStepGetNumSteps(pl->ark, &n1);
+        *rc = r < 0 ? -1 : r == ARK_ROOT_RETURN ? 1 : 0;
+    } else {
+        if (CVodeSetStopTime(pl->cvode, tout) != CV_SUCCESS)
+            return;
+        CVodeGetNumSteps(pl->cvode, &n0);
+        r = CVode(pl->cvode, tout, pl->nv_y, &tr, CV_NORMAL);
+        CVodeGetNumSteps(pl->cvode, &n1);
+        *rc = r < 0 ? -1 : r == CV_ROOT_RETURN ? 1 : 0;
+    }
+    *tret = tr;
+    *nst = n1 - n0;
+}
+
+static int root_info(RobotPlant *pl, int found[NROOTS])
+{
+    if (pl->ark)
+        return ERKStepGetRootInfo(pl->ark, found) == ARK_SUCCESS ? 0 : -1;
+    return CVodeGetRootInfo(pl->cvode, found) == CV_SUCCESS ? 0 : -1;
 }
 
 static int all_locked(const RobotPlant *pl)
@@ -365,9 +544,9 @@ static int integrate(RobotPlant *pl, double tout, int *hit)
 {
     int events = 0;
     while (pl->t < tout) {
-        sunrealtype tret;
+        double tret;
         int rc, found[NROOTS];
-        long nst0 = 0, nst1 = 0;
+        long nst;
         if (all_locked(pl)) {
             pl->t = tout; /* nothing moves and the inputs are held: exact */
             pl->need_reinit = 1;
@@ -375,23 +554,18 @@ static int integrate(RobotPlant *pl, double tout, int *hit)
         }
         if (pl->need_reinit && reinit(pl) != 0)
             return -1;
-        /* never past tout: the inputs change there */
-        if (CVodeSetStopTime(pl->cvode, tout) != CV_SUCCESS)
-            return -1;
-        CVodeGetNumSteps(pl->cvode, &nst0);
-        rc = CVode(pl->cvode, tout, pl->nv_y, &tret, CV_NORMAL);
-        CVodeGetNumSteps(pl->cvode, &nst1);
-        pl->stats.solver_steps += nst1 - nst0;
-        if (nst1 - nst0 > pl->stats.max_solver_steps)
-            pl->stats.max_solver_steps = nst1 - nst0;
+        advance(pl, tout, &tret, &rc, &nst);
+        pl->stats.solver_steps += nst;
+        if (nst > pl->stats.max_solver_steps)
+            pl->stats.max_solver_steps = nst;
         if (rc < 0)
             return -1;
         memcpy(pl->y, N_VGetArrayPointer(pl->nv_y), sizeof pl->y);
-        pl->t = rc == CV_ROOT_RETURN ? tret : tout;
-        if (rc == CV_ROOT_RETURN) {
+        pl->t = rc == 1 ? tret : tout;
+        if (rc == 1) {
             if (++events > PLANT_MAX_EVENTS)
                 return -1;
-            if (CVodeGetRootInfo(pl->cvode, found) != CV_SUCCESS)
+            if (root_info(pl, found) != 0)
                 return -1;
             if (handle_roots(pl, found, hit) != 0)
                 return -1;
@@ -517,6 +691,12 @@ void plant_destroy(RobotPlant *pl)
         return;
     if (pl->cvode)
         CVodeFree(&pl->cvode);
+    if (pl->ark)
+        ERKStepFree(&pl->ark);
+    if (pl->ark_free)
+        ERKStepFree(&pl->ark_free);
+    if (pl->table)
+        ARKodeButcherTable_Free(pl->table);
     if (pl->NLS)
         SUNNonlinSolFree(pl->NLS);
     if (pl->nv_y)
@@ -533,26 +713,77 @@ static void quiet(int code, const char *module, const char *function, char *msg,
     (void)code, (void)module, (void)function, (void)msg, (void)user;
 }
 
-static int setup_cvode(RobotPlant *pl)
+/* Kutta's third-order method (Hairer, Norsett, Wanner I, Table 1.1): c = (0, 1/2, 1),
+ * three stages, no embedding (fixed steps). */
+static ARKodeButcherTable kutta3(void)
 {
-    int dirs[NROOTS], i;
-    double *atol;
-    if (SUNContext_Create(NULL, &pl->ctx) != 0)
+    static const double c[3] = {0.0, 0.5, 1.0};
+    static const double A[9] = {0.0, 0.0, 0.0, 0.5, 0.0, 0.0, -1.0, 2.0, 0.0};
+    static const double b[3] = {1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0};
+    return ARKodeButcherTable_Create(3, 3, 0, (double *)c, (double *)A, (double *)b, NULL);
+}
+
+/* ARKODE allocates its interpolation module at the first step after create: one step of a
+ * microsecond here, so that no call of plant_step allocates (cyclic code); the state goes
+ * back to t = 0 by the reset every call makes first (need_reinit). */
+static int warm_up(void *ark)
+{
+    RobotPlant *pl;
+    sunrealtype tr;
+    N_Vector y;
+    if (ERKStepGetUserData(ark, (void **)&pl) != ARK_SUCCESS)
         return -1;
-    pl->nv_y = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
-    pl->nv_abstol = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
-    if (!pl->nv_y || !pl->nv_abstol)
+    y = N_VClone(pl->nv_y);
+    if (!y)
         return -1;
-    memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
-    atol = N_VGetArrayPointer(pl->nv_abstol);
+    N_VScale(1.0, pl->nv_y, y);
+    int rc = ERKStepSetFixedStep(ark, 1e-6) == ARK_SUCCESS &&
+             ERKStepSetStopTime(ark, 1e-6) == ARK_SUCCESS &&
+             ERKStepEvolve(ark, 1e-6, y, &tr, ARK_NORMAL) >= 0 &&
+             ERKStepReset(ark, 0.0, pl->nv_y) == ARK_SUCCESS &&
+             ERKStepSetFixedStep(ark, pl->h) == ARK_SUCCESS;
+    N_VDestroy(y);
+    return rc ? 0 : -1;
+}
+
+static int setup_erk(RobotPlant *pl, const int dirs[NROOTS])
+{
+    pl->ark = ERKStepCreate(rhs, 0.0, pl->nv_y, pl->ctx);
+    pl->ark_free = ERKStepCreate(rhs, 0.0, pl->nv_y, pl->ctx);
+    pl->table = kutta3();
+    pl->h = PLANT_ERK_H;
+    if (!pl->ark_free || !pl->table || ERKStepSetTable(pl->ark_free, pl->table) != ARK_SUCCESS ||
+        ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS ||
+        ERKStepSetUserData(pl->ark_free, pl) != ARK_SUCCESS ||
+        ERKStepSetMaxNumSteps(pl->ark_free, PLANT_ERK_MAX_STEPS) != ARK_SUCCESS ||
+        ERKStepSetErrHandlerFn(pl->ark_free, quiet, NULL) != ARK_SUCCESS)
+        return -1;
+    if (warm_up(pl->ark_free) != 0)
+        return -1;
+    if (!pl->ark || ERKStepSetTable(pl->ark, pl->table) != ARK_SUCCESS ||
+        ERKStepSetFixedStep(pl->ark, pl->h) != ARK_SUCCESS ||
+        ERKStepSetUserData(pl->ark, pl) != ARK_SUCCESS ||
+        ERKStepSetMaxNumSteps(pl->ark, PLANT_ERK_MAX_STEPS) != ARK_SUCCESS ||
+        ERKStepRootInit(pl->ark, NROOTS, roots) != ARK_SUCCESS ||
+        ERKStepSetRootDirection(pl->ark, (int *)dirs) != ARK_SUCCESS ||
+        ERKStepSetNoInactiveRootWarn(pl->ark) != ARK_SUCCESS)
+        return -1;
+    if (ERKStepSetErrHandlerFn(pl->ark, quiet, NULL) != ARK_SUCCESS)
+        return -1;
+    return warm_up(pl->ark);
+}
+
+static int setup_cvode(RobotPlant *pl, int dirs[NROOTS])
+{
+    double *atol = N_VGetArrayPointer(pl->nv_abstol);
+    int i;
     for (i = 0; i < PLANT_AXES; i++) {
-        atol[i] = PLANT_ATOL_THETA;
-        atol[4 + i] = PLANT_ATOL_OMEGA;
-        dirs[i] = dirs[4 + i] = dirs[8 + i] = -1; /* every event is a fall through zero */
+        atol[i] = pl->pp.rtol * 0.1;   /* rad */
+        atol[4 + i] = pl->pp.rtol * 10.0; /* rad/s */
     }
     pl->cvode = CVodeCreate(CV_ADAMS, pl->ctx);
     if (!pl->cvode || CVodeInit(pl->cvode, rhs, 0.0, pl->nv_y) != CV_SUCCESS ||
-        CVodeSVtolerances(pl->cvode, PLANT_RTOL, pl->nv_abstol) != CV_SUCCESS ||
+        CVodeSVtolerances(pl->cvode, pl->pp.rtol, pl->nv_abstol) != CV_SUCCESS ||
         CVodeSetUserData(pl->cvode, pl) != CV_SUCCESS)
         return -1;
     pl->NLS = SUNNonlinSol_FixedPoint(pl->nv_y, 0, pl->ctx);
@@ -565,6 +796,26 @@ static int setup_cvode(RobotPlant *pl)
         return -1;
     /* The plant reports failures by status; CVODE's own messages would go to stderr. */
     return CVodeSetErrHandlerFn(pl->cvode, quiet, NULL) == CV_SUCCESS ? 0 : -1;
+}
+
+static int setup_solver(RobotPlant *pl)
+{
+    int dirs[NROOTS], i;
+    if (SUNContext_Create(NULL, &pl->ctx) != 0)
+        return -1;
+    pl->nv_y = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
+    pl->nv_abstol = N_VNew_Serial(2 * PLANT_AXES, pl->ctx);
+    if (!pl->nv_y || !pl->nv_abstol)
+        return -1;
+    /* Fused vector operations (one loop for a linear combination instead of a chain of
+     * N_VScale / N_VLinearSum calls): the integrators clone nv_y, so every vector has them.
+     * With 8 components the calls, not the arithmetic, are the cost. */
+    if (N_VEnableFusedOps_Serial(pl->nv_y, SUNTRUE) != 0)
+        return -1;
+    memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
+    for (i = 0; i < NROOTS; i++)
+        dirs[i] = -1; /* every event is a fall through zero */
+    return pl->pp.integrator == PLANT_CVODE ? setup_cvode(pl, dirs) : setup_erk(pl, dirs);
 }
 
 RobotPlant *plant_create(const PlantParams *pp, const double theta0[PLANT_AXES],
@@ -609,12 +860,12 @@ RobotPlant *plant_create(const PlantParams *pp, const double theta0[PLANT_AXES],
         free(pl);
         return NULL;
     }
-    pl->stats.rhs_evals = 0;
-    if (setup_cvode(pl) != 0) {
-        parse_error_set(err, PARSE_ERR_LIMIT, NULL, 0, NULL, NULL, "plant: CVODE set-up failed");
+    if (setup_solver(pl) != 0) {
+        parse_error_set(err, PARSE_ERR_LIMIT, NULL, 0, NULL, NULL, "plant: SUNDIALS set-up failed");
         plant_destroy(pl);
         return NULL;
     }
+    memset(&pl->stats, 0, sizeof pl->stats); /* the checks and the warm-up are not steps */
     pl->need_reinit = 1;
     return pl;
 }

@@ -97,14 +97,14 @@ static double check_move(const char *args, double bound_m)
 static void test_thesis_80_dm(void **state)
 {
     (void)state;
-    check_move("thesis-80 --ff dm", 3.7e-5);          /* measured 2.42e-5 m */
+    check_move("thesis-80 --ff dm", 4.1e-5);          /* measured 2.69e-5 m */
 }
 
 static void test_thesis_100_exact_and_none(void **state)
 {
     (void)state;
-    double ex = check_move("thesis-100 --ff exact", 6.5e-6);   /* measured 4.25e-6 m */
-    double no = check_move("thesis-100 --ff none", 1.2e-4);    /* measured 7.52e-5 m */
+    double ex = check_move("thesis-100 --ff exact", 6.5e-6);   /* measured 4.29e-6 m */
+    double no = check_move("thesis-100 --ff none", 1.2e-4);    /* measured 7.53e-5 m */
     /* issue 9: with the exact model the max position error is at least 5x smaller */
     assert_true(5.0 * ex <= no);
     /* the feed-forward sent against the torque the plant needed: with the exact model of
@@ -119,14 +119,14 @@ static void test_thesis_100_exact_and_none(void **state)
 static void test_thesis_160_param(void **state)
 {
     (void)state;
-    check_move("thesis-160 --ff param", 8.2e-5);      /* measured 5.43e-5 m (none: 1.44e-4) */
+    check_move("thesis-160 --ff param", 8.2e-5);      /* measured 5.41e-5 m (none: 1.44e-4) */
 }
 
 static void test_thesis_circle(void **state)
 {
     (void)state;
-    check_move("thesis-circle --ff dm", 1.8e-4);      /* measured 1.14e-4 m */
-    check_move("thesis-circle --ff exact", 2.3e-5);   /* measured 1.52e-5 m */
+    check_move("thesis-circle --ff dm", 1.3e-4);      /* measured 8.31e-5 m */
+    check_move("thesis-circle --ff exact", 2.3e-5);   /* measured 1.49e-5 m */
 }
 
 /* A 0.25 kg payload (MassLoad 0.35 against the controller's 0.10) and a gear inertia the
@@ -134,12 +134,12 @@ static void test_thesis_circle(void **state)
 static void test_payload_unknown(void **state)
 {
     (void)state;
-    check_move("thesis-80 --ff dm " PAYLOAD, 4.6e-5);       /* measured 3.03e-5 m */
-    double ex = check_move("thesis-100 --ff exact " PAYLOAD, 2.5e-5); /* measured 1.66e-5 m */
-    double no = check_move("thesis-100 --ff none " PAYLOAD, 1.4e-4);  /* measured 8.78e-5 m */
-    assert_true(ex < no);   /* a model of the wrong mass still helps (5.3x measured) */
-    check_move("thesis-160 --ff param " PAYLOAD, 1.2e-4);   /* measured 7.53e-5 m */
-    check_move("thesis-circle --ff dm " PAYLOAD, 2.0e-4);   /* measured 1.32e-4 m */
+    check_move("thesis-80 --ff dm " PAYLOAD, 4.8e-5);       /* measured 3.15e-5 m */
+    double ex = check_move("thesis-100 --ff exact " PAYLOAD, 2.6e-5); /* measured 1.70e-5 m */
+    double no = check_move("thesis-100 --ff none " PAYLOAD, 1.4e-4);  /* measured 8.79e-5 m */
+    assert_true(ex < no);   /* a model of the wrong mass still helps (5.2x measured) */
+    check_move("thesis-160 --ff param " PAYLOAD, 1.2e-4);   /* measured 7.52e-5 m */
+    check_move("thesis-circle --ff dm " PAYLOAD, 1.6e-4);   /* measured 1.04e-4 m */
 }
 
 /* Emulated: the same bytes twice. */

@@ -438,6 +438,16 @@ PlantStatus plant_step(RobotPlant *pl, const double current[PLANT_AXES],
     if (pl->failed && !changed)
         return PLANT_SOLVER;
     pl->need_reinit |= changed;
+    /* A sliding axis slides the way it moves. Where its friction is zero (axis 4 has no
+     * Coulomb friction: with the brake open no root watches its speed) a reversal leaves dir
+     * stale, and a brake closing then pushed along the motion instead of against it. */
+    for (i = 0; i < PLANT_AXES; i++) {
+        int s = sign_of(pl->y[4 + i]);
+        if (pl->mode[i] == MODE_SLIP && s != 0 && s != pl->dir[i]) {
+            pl->dir[i] = s;
+            pl->need_reinit = 1;
+        }
+    }
     if (resolve_modes(pl) != 0 || integrate(pl, t_save + dt, &hit) != 0 ||
         !state_finite(pl->y)) {
         /* The robot stops dead at the last good pose (a crash stop: with its speed kept,

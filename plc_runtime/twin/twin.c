@@ -242,6 +242,11 @@ static void twin_driver_exit(void *user)
 
 static Twin *the_twin; /* one twin per process: the driver's instance */
 
+Twin *twin_driver_instance(void)
+{
+    return the_twin;
+}
+
 int twin_register(void)
 {
     PlcIoDriver d = {"twin", twin_driver_init, twin_driver_cycle, twin_driver_exit, &the_twin};

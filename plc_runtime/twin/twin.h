@@ -80,6 +80,10 @@ void twin_set_encoder_fault(Twin *tw, int axis, int on);
  * declares gAxis01..04.command (outputs, DriveCommand) and gAxis01..04.status (inputs,
  * DriveStatus) and needs class #1 at 400 us. */
 int twin_register(void);
+/* The driver's twin while a runtime with [io] driver = twin is initialised (between the
+ * driver's init and exit), else NULL: for a tool on the emulator's thread (the soak) that
+ * reads the plant's truth and injects the twin's faults between bus cycles. */
+Twin *twin_driver_instance(void);
 /* The STRUCT descriptors of the frame (common/drive_frame.h). */
 extern const PlcType twin_type_drive_command, twin_type_drive_status;
 

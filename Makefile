@@ -51,6 +51,7 @@ include tests/support/support.mk
 include cli/cli.mk
 include codegen/codegen.mk
 include tests/tests.mk
+include tests/soak/soak.mk
 include tests/bench/dynmodel.mk
 include mk/boundaries.mk
 include mk/portable.mk mk/layouts.mk

@@ -29,7 +29,8 @@ typedef struct SoakOptions {
     /* Limits of the invariants; 0: the documented one (soak_check.c). A test narrows one to
      * show the check fires. */
     double torque_limit_nm;
-    double ws_tolerance_m;
+    double ws_tolerance_m;       /* != 0: the TCP allowance (negative: that far inside) */
+    double fault_mean_s;         /* s of motion between faults (mean); 0: 20 s */
 } SoakOptions;
 
 /* The figures of a run. */

@@ -129,7 +129,9 @@ static void state_bounds(void)
     S.state_bound[STATE_CHECK_WORKSPACE] = (pts + MAIN_WS_BUDGET - 1) / MAIN_WS_BUDGET + 2;
     S.state_bound[STATE_MOVING] = secs(tf_max) + 2;
     S.state_bound[STATE_STOPPING] = secs(tf_max) + 2;
-    S.state_bound[STATE_REF_CHANGE] = 1;
+    /* one cycle; two when a speed change is taken in the cycle that leaves it (the command
+     * is taken after the step, tasks/README.md), one command at a time */
+    S.state_bound[STATE_REF_CHANGE] = 2;
     /* a line jog crosses the cylinder's diagonal (0.954 m) at the lowest speed, with a start
      * and a stop ramp of at most 15 v_max / (8 acc_min) each (the quintic's) */
     double diag = hypot(2 * S.base.WorkspaceRadius, S.base.WorkspaceYMax - S.base.WorkspaceYMin);
@@ -301,7 +303,8 @@ static void inject(int64_t t)
  * home the robot could only be restarted by hand (README.md). */
 static void schedule_fault(void)
 {
-    S.next_fault = S.instant + secs(-FAULT_MEAN_S * log(1.0 - soak_u01(&S.rng)));
+    double mean = S.o.fault_mean_s > 0 ? S.o.fault_mean_s : FAULT_MEAN_S;
+    S.next_fault = S.instant + secs(-mean * log(1.0 - soak_u01(&S.rng)));
     double u = soak_u01(&S.rng);
     S.next_kind = u < 0.45 && S.nfault_c1 > 0 ? SOAK_FAULT_OVERRUN
                   : u < 0.65 && S.fault_c3 >= 0 ? SOAK_FAULT_OVERRUN_C3 : SOAK_FAULT_ENCODER;
@@ -825,7 +828,7 @@ int soak_run(const SoakOptions *o, SoakStats *st)
     double Tmax = S.base.MotorTorqueMax;
     S.chk = (SoakCheck){st, S.rt, &S.tw->pp.robot,
                         o->torque_limit_nm > 0 ? o->torque_limit_nm : Tmax + SOAK_TORQUE_TOL_NM,
-                        o->ws_tolerance_m > 0 ? o->ws_tolerance_m : SOAK_WS_TOL_M, 0};
+                        o->ws_tolerance_m != 0 ? o->ws_tolerance_m : SOAK_WS_TOL_M, 0};
     schedule_fault();
     S.next_progress = 60.0;
     st->heap_counted = soak_heap_counting();

@@ -1,6 +1,7 @@
-/* test_soak.c -- the soak (tests/soak/soak.h) in `make test`: a few virtual minutes of the
- * whole application on the twin under the random operator with no invariant violated; the
- * same seed gives the same run; and a narrowed limit makes the checks fire (they can fail). */
+/* test_soak.c -- the soak (tests/soak/soak.h) in `make test`: 90 virtual seconds of the whole
+ * application on the twin under the random operator, faults every ~6 s of motion, with no
+ * invariant violated and every kind of command and fault exercised; the same seed gives the
+ * same run; a narrowed limit makes the checks fire; the heap counter counts. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -9,16 +10,18 @@
 #include <cmocka.h>
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "tests/soak/soak.h"
+#include "tests/soak/soak_heap.h"
 
-#define SHORT_S 180.0   /* s virtual: ~3 min, every kind of command and of fault several times */
+#define SHORT_S 90.0    /* s virtual: ~500 commands, ~10 faults */
 
 static void test_short_soak(void **state)
 {
     (void)state;
-    SoakOptions o = {.seed = 1, .virtual_s = SHORT_S};
+    SoakOptions o = {.seed = 1, .virtual_s = SHORT_S, .fault_mean_s = 6.0};
     SoakStats st;
     assert_int_equal(soak_run(&o, &st), 0);
     soak_print(stdout, &st);
@@ -32,21 +35,23 @@ static void test_short_soak(void **state)
         assert_true(st.sent[c] > 0);
     for (int k = 0; k < SOAK_FAULTS; k++)
         assert_true(st.faults[k] > 0);
+    /* the last one may still be open when the run ends */
     assert_true(st.recovered + 1 >= st.faults[0] + st.faults[1] + st.faults[2]);
     assert_true(st.params_applied > 0 && st.params_refused > 0);
     assert_true(st.invalid_refused == st.meant_invalid && st.meant_invalid > 0);
+    assert_true(st.violations_runtime >= st.faults[0]);   /* each overrun was a violation */
 }
 
 /* A seed replays its run exactly: the emulated timeline, the twin and the operator are
- * deterministic. */
+ * deterministic; another seed runs differently. */
 static void test_seed_replays(void **state)
 {
     (void)state;
-    SoakOptions o = {.seed = 12345, .virtual_s = 20.0};
+    SoakOptions o = {.seed = 12345, .virtual_s = 8.0};
     static SoakStats a, b;
     assert_int_equal(soak_run(&o, &a), 0);
     assert_int_equal(soak_run(&o, &b), 0);
-    assert_true(a.commands > 0);
+    assert_true(a.commands > 10);
     assert_int_equal(a.commands, b.commands);
     assert_memory_equal(a.sent, b.sent, sizeof a.sent);
     assert_memory_equal(a.accepted, b.accepted, sizeof a.accepted);
@@ -57,20 +62,36 @@ static void test_seed_replays(void **state)
     assert_true(memcmp(a.sent, b.sent, sizeof a.sent) != 0 || a.max_torque_nm != b.max_torque_nm);
 }
 
-/* The checks fire: a torque limit below what the moves need (MODEL.md: the 80 m/s^2 move
- * peaks at ~2.5 N m) and a workspace allowance below the tracking error are violations. */
+/* The checks fire: a torque limit of 1 N m (holding the arms at rest needs ~0.14 N m, the
+ * moves several N m: MODEL.md), and a TCP required 0.3 m inside the cylinder (home lies
+ * 5.45 cm below its top, y = -0.6545 against -0.60). */
 static void test_checks_fire(void **state)
 {
     (void)state;
-    SoakOptions o = {.seed = 7, .virtual_s = 20.0, .torque_limit_nm = 1.0};
+    SoakOptions o = {.seed = 7, .virtual_s = 8.0, .torque_limit_nm = 1.0};
     SoakStats st;
     assert_int_equal(soak_run(&o, &st), 0);
     assert_true(st.violations > 0);
     assert_non_null(strstr(st.first_violation, "torque"));
-    o = (SoakOptions){.seed = 7, .virtual_s = 20.0, .ws_tolerance_m = 1e-9};
+    o = (SoakOptions){.seed = 7, .virtual_s = 1.0, .ws_tolerance_m = -0.3};
     assert_int_equal(soak_run(&o, &st), 0);
-    printf("first violation: %s\n", st.first_violation);
-    assert_true(st.violations > 0 || st.max_ws_excess_m <= 1e-9);
+    assert_true(st.violations > 0);
+    assert_non_null(strstr(st.first_violation, "outside the workspace"));
+}
+
+/* The heap watch counts every allocation (when not under a sanitizer). */
+static void test_heap_counter(void **state)
+{
+    (void)state;
+    if (!soak_heap_counting())
+        skip();
+    long long n0 = soak_heap_allocs();
+    void *volatile p = malloc(32);
+    free(p);
+    p = calloc(2, 16);
+    p = realloc(p, 64);
+    free(p);
+    assert_int_equal(soak_heap_allocs() - n0, 3);
 }
 
 int main(void)
@@ -79,6 +100,7 @@ int main(void)
         cmocka_unit_test(test_short_soak),
         cmocka_unit_test(test_seed_replays),
         cmocka_unit_test(test_checks_fire),
+        cmocka_unit_test(test_heap_counter),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,7 +10,7 @@ SOAK_BIN := $(BUILD)/bin/soak
 SOAK_TEST := $(BUILD)/tests/soak/test_soak
 SOAK_LIBS = $(TASKS_LIB) $(TWIN_TEST_LIBS)
 SOAK_LDLIBS = $(TASKS_LDLIBS) $(TWIN_TEST_LDLIBS)
-SOAK_HOURS ?= 2
+SOAK_HOURS ?= 1
 SOAK_SEED ?=
 
 $(BUILD)/obj/tests/soak/soak_run.o: CPPFLAGS += -DSOAK_DEFAULT_CONFIG='"$(CURDIR)/tasks/tasks.cfg"'

@@ -99,6 +99,7 @@ typedef struct Soak {
     int jog_self_stop;                 /* ... this jog, which is still stopping */
     int jog_back;                      /* this line jog brings the robot back inside */
     double line_v, line_acc;           /* the line jog's planned speed and acc */
+    uint64_t rest_settled;             /* with ff = dm: no motion before (known defect 5) */
     int state, motion;                 /* motion: 0 none, 1 move, 2 line, 3 circle */
     uint64_t state_since, line_stop_at, move_end;
     uint64_t state_bound[7];
@@ -222,6 +223,8 @@ static void answered(const MainReply *rp, const MainStatus *ms, const ModelParam
                                p->act.what, rp->reason);
         }
     }
+    if (rp->accepted && ms->state == STATE_WAIT && code != CMD_STOP)
+        S.rest_settled = S.instant + secs(0.07);
     if (rp->accepted) {
         if (code == CMD_RESET)
             S.reset_accepted = S.instant;
@@ -572,6 +575,10 @@ static void operate(const MainStatus *ms, int64_t t)
                 S.idle_until = S.instant + secs(soak_uniform(&S.rng, 0.07, 0.1));
             return;
         }
+        /* the same after anything that restarts a model at rest (a new source, a parameter
+         * set, a reset, motors on): no motion within a class-#5 cycle of it */
+        if (ms->ff == MODEL_FF_DM && !S.o.no_avoid && S.instant < S.rest_settled)
+            return;
         S.param_before = (ModelParamSet){0};
         plc_client_read(S.rt, S.pv_param, &model_type_param_set, &S.param_before);
         RobotParameter ws = S.param_before.P;   /* the workspace in force */

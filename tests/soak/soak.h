@@ -42,6 +42,7 @@ typedef struct SoakStats {
     uint64_t moving_instants;    /* Main1 not in STATE_WAIT / STATE_ERROR */
     uint64_t sent[SOAK_CODES], accepted[SOAK_CODES], refused[SOAK_CODES];
     uint64_t commands, answered;
+    int in_flight;               /* 1: the last command was still unanswered when the run ended */
     uint64_t meant_invalid, invalid_refused; /* commands the operator knew must be refused */
     uint64_t ws_refusals;        /* out-of-workspace paths refused by STATE_CHECK_WORKSPACE */
     uint64_t params_applied, params_refused;

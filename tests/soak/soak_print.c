@@ -19,10 +19,10 @@ void soak_print(FILE *f, const SoakStats *s)
             " bus instants checked, robot in motion %.1f %% of them\n", s->virtual_s,
             s->virtual_s / 3600.0, s->wall_s, s->wall_s > 0 ? s->virtual_s / s->wall_s : 0.0,
             s->instants, s->instants ? 100.0 * (double)s->moving_instants / (double)s->instants : 0.0);
-    fprintf(f, "commands: %" PRIu64 " sent, %" PRIu64 " answered; meant to be refused %" PRIu64
+    fprintf(f, "commands: %" PRIu64 " sent, %" PRIu64 " answered%s; meant to be refused %" PRIu64
             ", refused %" PRIu64 "; motions %" PRIu64 ", stopped by STOP %" PRIu64 "\n",
-            s->commands, s->answered, s->meant_invalid, s->invalid_refused, s->motions,
-            s->stops_commanded);
+            s->commands, s->answered, s->in_flight ? " (1 in flight when the run ended)" : "",
+            s->meant_invalid, s->invalid_refused, s->motions, s->stops_commanded);
     for (int c = 1; c < SOAK_CODES; c++)
         fprintf(f, "  %-10s sent %8" PRIu64 "  accepted %8" PRIu64 "  refused %8" PRIu64 "\n",
                 NAMES[c], s->sent[c], s->accepted[c], s->refused[c]);

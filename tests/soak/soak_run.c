@@ -845,6 +845,7 @@ int soak_run(const SoakOptions *o, SoakStats *st)
     PlcRunLimits lim = {0, (int64_t)(o->virtual_s * 1e9), NULL};
     plc_emulate_run(S.rt, &lim, NULL);
     clock_gettime(CLOCK_MONOTONIC, &w1);
+    st->in_flight = S.pend.counter != 0;
     st->heap_allocs_after_warmup = S.heap_started ? soak_heap_allocs() - S.heap_ref : 0;
     st->heap_bytes_end = soak_heap_bytes();
     st->wall_s = (double)(w1.tv_sec - w0.tv_sec) + 1e-9 * (double)(w1.tv_nsec - w0.tv_nsec);

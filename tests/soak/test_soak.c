@@ -30,7 +30,7 @@ static void test_short_soak(void **state)
     /* the operator did what the soak claims: the robot moved most of the time, commands of
      * every kind were answered, faults of every kind were injected and recovered from */
     assert_true(st.moving_instants * 2 > st.instants);
-    assert_int_equal(st.answered, st.commands);
+    assert_int_equal(st.answered + (uint64_t)st.in_flight, st.commands);
     for (int c = CMD_MOVE; c <= CMD_MOTORS_OFF; c++)
         assert_true(st.sent[c] > 0);
     for (int k = 0; k < SOAK_FAULTS; k++)
@@ -38,7 +38,8 @@ static void test_short_soak(void **state)
     /* the last one may still be open when the run ends */
     assert_true(st.recovered + 1 >= st.faults[0] + st.faults[1] + st.faults[2]);
     assert_true(st.params_applied > 0 && st.params_refused > 0);
-    assert_true(st.invalid_refused == st.meant_invalid && st.meant_invalid > 0);
+    assert_true(st.meant_invalid > 0 &&
+                st.meant_invalid - st.invalid_refused <= (uint64_t)st.in_flight);
     assert_true(st.violations_runtime >= st.faults[0]);   /* each overrun was a violation */
 }
 

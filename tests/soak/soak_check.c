@@ -13,15 +13,17 @@
 
 void soak_violation(SoakStats *st, int64_t t_ns, const char *fmt, ...)
 {
-    if (st->violations++ == 0) {
-        char what[SOAK_TEXT_MAX - 64];
+    if (st->violations++ < SOAK_VIOLATIONS_SHOWN) {
+        char what[SOAK_TEXT_MAX - 64], line[SOAK_TEXT_MAX];
         va_list ap;
         va_start(ap, fmt);
         vsnprintf(what, sizeof what, fmt, ap);
         va_end(ap);
-        snprintf(st->first_violation, sizeof st->first_violation,
-                 "t = %.4f s (bus instant %lld): %s", (double)t_ns * 1e-9,
+        snprintf(line, sizeof line, "t = %.4f s (bus instant %lld): %s", (double)t_ns * 1e-9,
                  (long long)(t_ns / 400000), what);
+        if (st->violations == 1)
+            snprintf(st->first_violation, sizeof st->first_violation, "%s", line);
+        fprintf(stderr, "soak: violation (seed %llu): %s\n", (unsigned long long)st->seed, line);
     }
 }
 

@@ -25,7 +25,10 @@ typedef struct SoakCheck {
     uint64_t pv_checked;           /* variables scanned for non-finite values */
 } SoakCheck;
 
-/* A violation at runtime time t_ns: counted; the first one's text kept (soak.h). */
+#define SOAK_VIOLATIONS_SHOWN 50   /* printed on stderr as they happen; all are counted */
+
+/* A violation at runtime time t_ns: counted; the first one's text kept (soak.h), the first
+ * SOAK_VIOLATIONS_SHOWN printed on stderr. */
 void soak_violation(SoakStats *st, int64_t t_ns, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 

@@ -95,11 +95,11 @@ typedef struct Soak {
     int reacting;
     uint64_t reset_accepted, motors_on_accepted, stop_accepted;
     /* the state machine */
-    int stale_stop;                    /* Main1 stopped a jog itself since the last circle */
-    int jog_self_stop;                 /* ... this jog, which is still stopping */
+    int jog_self_stop;                 /* Main1 stops this jog itself (border, full turn) */
     int jog_back;                      /* this line jog brings the robot back inside */
     double line_v, line_acc;           /* the line jog's planned speed and acc */
     uint64_t rest_settled;             /* with ff = dm: no motion before (known defect 5) */
+    double dbg_from, dbg_to;           /* s: the plant and status every instant (stderr) */
     int state, motion;                 /* motion: 0 none, 1 move, 2 line, 3 circle */
     uint64_t state_since, line_stop_at, move_end;
     uint64_t state_bound[7];
@@ -246,10 +246,8 @@ static void answered(const MainReply *rp, const MainStatus *ms, const ModelParam
                 stop_s = fmin(stop_s, p->act.tf);
             S.line_stop_at = S.instant + (S.jog_back ? secs(0.2) : secs(stop_s));
         }
-        if (code == CMD_JOG_CIRCLE) {
+        if (code == CMD_JOG_CIRCLE)
             S.motion = 3;
-            S.stale_stop = 0;
-        }
     }
     p->counter = 0;
 }
@@ -326,11 +324,9 @@ static void check_states(const MainStatus *ms, const ErrorStatus *es, int64_t t)
         /* Main1's own stop of a jog (the line's workspace border, the circle's full turn):
          * JOGGING -> REF_CHANGE with no command of the operator's in flight */
         if (S.state == STATE_JOGGING && s == STATE_REF_CHANGE && !S.pend.counter)
-            S.stale_stop = S.jog_self_stop = 1;
+            S.jog_self_stop = 1;
         if (s == STATE_WAIT || s == STATE_ERROR)
             S.jog_self_stop = 0;
-        if (s == STATE_ERROR)
-            S.stale_stop = 0;
         if ((s == STATE_MOVING || s == STATE_JOGGING) && S.state != STATE_MOVING &&
             S.state != STATE_JOGGING && S.state != STATE_REF_CHANGE)
             S.st->motions++;
@@ -416,8 +412,7 @@ static void check_plant(const MainStatus *ms, const ErrorStatus *es, int64_t t)
     for (int i = 0; i < 4; i++)
         if (fabs(w_m[i]) > S.st->max_speed_rad_s)
             S.st->max_speed_rad_s = fabs(w_m[i]);
-    if (getenv("SOAK_DEBUG_FROM") && (double)t * 1e-9 >= atof(getenv("SOAK_DEBUG_FROM")) &&
-        (double)t * 1e-9 <= atof(getenv("SOAK_DEBUG_TO"))) {
+    if (S.dbg_to > 0 && (double)t * 1e-9 >= S.dbg_from && (double)t * 1e-9 <= S.dbg_to) {
         DriveStatus d[4];
         for (int i = 0; i < 4; i++)
             plc_client_read(S.rt, S.pv_dst[i], &twin_type_drive_status, &d[i]);
@@ -824,6 +819,11 @@ int soak_run(const SoakOptions *o, SoakStats *st)
     S.armed = -1;
     S.enc_axis = -1;
     S.state = STATE_WAIT;
+    /* SOAK_DEBUG_FROM / SOAK_DEBUG_TO (s): the status and the plant at every instant between */
+    if (getenv("SOAK_DEBUG_FROM") && getenv("SOAK_DEBUG_TO")) {
+        S.dbg_from = atof(getenv("SOAK_DEBUG_FROM"));
+        S.dbg_to = atof(getenv("SOAK_DEBUG_TO"));
+    }
     if (setup(o, &cfg, st) != 0) {
         if (S.rt) {
             plc_runtime_exit(S.rt);

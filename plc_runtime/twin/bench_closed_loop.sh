@@ -43,7 +43,7 @@ instructions() {  # $1 label, $2... extra demo options
     local label=$1
     shift
     valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$tmp/cg.out" \
-        "$plc" demo tour "$@" > "$tmp/cg.json" 2> "$tmp/cg.log"
+        "$plc" demo tour --speed "$@" > "$tmp/cg.json" 2> "$tmp/cg.log"
     local total plant cycles
     total=$(callgrind_annotate --inclusive=yes "$tmp/cg.out" 2>/dev/null |
             sed -n 's/^ *\([0-9,]*\) .*PROGRAM TOTALS.*/\1/p' | tr -d ,)

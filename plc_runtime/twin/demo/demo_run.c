@@ -11,9 +11,11 @@
 #include <string.h>
 #include <time.h>
 
-/* Under callgrind (--collect-atstart=no) only the motion windows are counted: the bench's
- * instructions per bus cycle during the moves (make bench-closed-loop). A client request is
- * a few instructions and a no-op outside valgrind. */
+/* With --speed under callgrind (--collect-atstart=no) only the motion windows are counted:
+ * the bench's instructions per bus cycle during the moves (make bench-closed-loop). Without
+ * --speed nothing is toggled, so other callgrind measurements of the demo (make bench-costs
+ * toggles collection per program) are left alone. A client request is a few instructions
+ * and a no-op outside valgrind. */
 #if defined(__has_include)
 #if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>
@@ -87,6 +89,7 @@ typedef struct Demo {
     long ncmd;
     const char *drive_path, *plant_path;
     double wall0, cpu0;      /* host wall and CPU time at the segment's begin [s] */
+    int toggle_windows;      /* --speed: callgrind collects the motion windows only */
 } Demo;
 
 static Demo D;
@@ -241,7 +244,8 @@ static void observe(const DriveCommand cmd[DRIVE_AXES])
         D.in_motion = 0;   /* the delayed set positions (12.2) have reached the drives */
         f->wall_s = host_s() - D.wall0;
         f->cpu_s = cpu_s() - D.cpu0;
-        DEMO_TOGGLE_COLLECT();
+        if (D.toggle_windows)
+            DEMO_TOGGLE_COLLECT();
     }
     if (!D.in_motion)
         return;            /* the rest after the motion: only the peaks above */
@@ -297,7 +301,8 @@ static void begin_segment(int seg)
     D.nff = 0;
     D.wall0 = host_s();
     D.cpu0 = cpu_s();
-    DEMO_TOGGLE_COLLECT();
+    if (D.toggle_windows)
+        DEMO_TOGGLE_COLLECT();
 }
 
 static void end_segment(int seg, const MainStatus *st)
@@ -504,6 +509,7 @@ int demo_run(const DemoOptions *o, DemoResult *r)
     D.res = r;
     D.measuring = -1;
     D.plant_path = o->plant;
+    D.toggle_windows = o->speed;
     build_script(o);
     if (!plc_io_find_driver(DEMO_DRIVER)) {
         PlcIoDriver d = {DEMO_DRIVER, demo_driver_init, demo_driver_cycle, demo_driver_exit, NULL};

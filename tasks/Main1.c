@@ -23,9 +23,6 @@
 #include "tasks/motion/mc_error.h"
 
 #define RESET_PULSE_CYCLES 3   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
-/* s: an FF_SOURCE waits this long for the drives to confirm their Fig. 6.4 parameters (four
- * writes of 2 bus cycles each; each write has its own MC_PARID_TIMEOUT_S of 50 ms). */
-#define FF_WRITE_TIMEOUT_S 0.25
 
 /* The exact model's last evaluation: at rest (STATE_WAIT, STATE_CHECK_WORKSPACE, ...) the
  * set values do not change, so the same torque is reused instead of ~3,800 instructions of
@@ -313,7 +310,7 @@ static void ff_pending(Main1 *m)
 {
     int r = drives_ff_state(m);
     m->pending_ff_t += m->T;
-    if (r == 0 && m->pending_ff_t > FF_WRITE_TIMEOUT_S) {
+    if (r == 0 && m->pending_ff_t > MAIN1_FF_WRITE_TIMEOUT_S) {
         if (!m->ff_reason[0])
             snprintf(m->ff_reason, sizeof m->ff_reason,
                      "ff source: the drives did not confirm the feed-forward parameters");

@@ -43,6 +43,11 @@ typedef enum MainCommandCode {
     CMD_MOTORS_OFF = 11
 } MainCommandCode;
 
+/* s: an FF_SOURCE that changes the drives' Fig. 6.4 parameters is answered once every drive
+ * has confirmed them, or refused after this (four writes of 2 bus cycles each; each write
+ * has its own MC_PARID_TIMEOUT_S of 50 ms). Any other command is answered in its cycle. */
+#define MAIN1_FF_WRITE_TIMEOUT_S 0.25
+
 /* The source in force this cycle (the outcome of the choice). */
 typedef enum MainModel {
     MODEL_NONE = 0, MODEL_DM1 = 1, MODEL_DM2 = 2, MODEL_EXACT = 3, MODEL_PARAM = 4

@@ -202,7 +202,7 @@ static void test_drive_refuses(void **state)
 }
 
 /* A drive that does not answer: retried every MC_PARID_TIMEOUT_S (50 ms), and the change is
- * refused after Main1's FF_WRITE_TIMEOUT_S (0.25 s) naming the axis;
+ * refused after MAIN1_FF_WRITE_TIMEOUT_S (0.25 s) naming the axis;
  * while the drive's values are unknown no move starts (its feed-forward is not the one
  * chosen); once it answers again the old values are confirmed and moves are accepted. */
 static void test_drive_silent(void **state)
@@ -213,7 +213,7 @@ static void test_drive_silent(void **state)
     H.drv[0].par_mute = 1;
     MainCommand c = {.counter = ++H.counter, .code = CMD_FF_SOURCE, .ff = MODEL_FF_PARAM};
     h_write_command(&c);
-    h_cycles(600);   /* 0.24 s: under FF_WRITE_TIMEOUT_S, not answered yet */
+    h_cycles(600);   /* 0.24 s: under MAIN1_FF_WRITE_TIMEOUT_S, not answered yet */
     assert_int_not_equal(h_reply().ack_counter, H.counter);
     for (int k = 0; k < 50 && h_reply().ack_counter != H.counter; k++)
         h_cycle();

@@ -1,5 +1,5 @@
 /* test_soak.c -- the soak (tests/soak/soak.h) in `make test`: 90 virtual seconds of the whole
- * application on the twin under the random operator, faults every ~6 s of motion, with no
+ * application on the twin under the random operator, faults every ~3 s of motion, with no
  * invariant violated and every kind of command and fault exercised; the same seed gives the
  * same run; a narrowed limit makes the checks fire; the heap counter counts. */
 #include <setjmp.h>
@@ -16,12 +16,12 @@
 #include "tests/soak/soak.h"
 #include "tests/soak/soak_heap.h"
 
-#define SHORT_S 90.0    /* s virtual: ~500 commands, ~10 faults */
+#define SHORT_S 90.0    /* s virtual: ~500 commands, ~20 faults */
 
 static void test_short_soak(void **state)
 {
     (void)state;
-    SoakOptions o = {.seed = 1, .virtual_s = SHORT_S, .fault_mean_s = 6.0};
+    SoakOptions o = {.seed = 1, .virtual_s = SHORT_S, .fault_mean_s = 3.0};
     SoakStats st;
     assert_int_equal(soak_run(&o, &st), 0);
     soak_print(stdout, &st);

@@ -155,6 +155,7 @@ static const char *start_line(MainCore *c, const MainCommand *cmd)
     c->jog_vf = cmd->speed;
     c->jog_acc = cmd->acc;
     c->profile = (PathProfile)cmd->profile;
+    c->stop_scheduled = 0;   /* an earlier jog's border stop: this one is checked afresh */
     c->state = STATE_REF_CHANGE;   /* 7.2: the path is made in STATE_REF_CHANGE */
     c->change_t = 0.0;
     c->change_vf = cmd->speed;
@@ -254,6 +255,10 @@ const char *main_core_command(MainCore *c, const MainCommand *cmd)
         } else if (c->state == STATE_MOVING) {
             return stop_move(c);
         } else if (c->state == STATE_JOGGING || c->state == STATE_REF_CHANGE) {
+            /* stopping already (a STOP, the border, the full turn): that ramp goes on, a
+             * new one from its speed now would start at zero deceleration and end later */
+            if (c->jog_vf == 0.0)
+                return NULL;
             return speed_change(c, 0.0, c->jog_acc);
         }
         return NULL;
@@ -262,6 +267,8 @@ const char *main_core_command(MainCore *c, const MainCommand *cmd)
             return "jog speed: not jogging";
         if (c->jog == 2 && c->stop_scheduled)
             return "jog speed: the circle is stopping after its full turn";
+        if (c->stop_scheduled)
+            return "jog speed: the jog is stopping at the workspace border";
         return speed_change(c, cmd->speed, cmd->acc);
     case CMD_MOVE:
     case CMD_HOME:
@@ -369,6 +376,8 @@ static int jog_sample(MainCore *c, double t)
     return 0;
 }
 
+static void line_border(MainCore *c);
+
 /* STATE_REF_CHANGE (7.2): the path of the new speed from the jog's state at change_t (a
  * time within this cycle), then this cycle's sample on it; a jog from rest starts here. */
 static void ref_change(MainCore *c)
@@ -389,8 +398,11 @@ static void ref_change(MainCore *c)
         t_next -= tc;
         c->change_t = 0.0;
     }
-    if (jog_sample(c, t_next) == 0)
-        c->state = STATE_JOGGING;
+    if (jog_sample(c, t_next) != 0)
+        return;
+    c->state = STATE_JOGGING;
+    if (c->jog == 1)
+        line_border(c);   /* a new speed: its stop from the next sample on is checked now */
 }
 
 static double stop_distance(double v, double acc, PathProfile profile)
@@ -431,18 +443,24 @@ static void circle_turn(MainCore *c)
     schedule_stop(c, ts > c->t ? ts : c->t + c->T, NULL);
 }
 
-/* A line jog stops before its stopping point would leave the workspace. */
+/* A line jog stops before its stopping point would leave the workspace. The earliest stop
+ * begins at the next sample, t + T (schedule_stop, taken in STATE_REF_CHANGE), from the
+ * speed the jog has then (a ramp in progress keeps changing it; path_line_jog_change keeps
+ * speed, not acceleration). Each cycle checks where a stop beginning one sample later, at
+ * t + 2T, would end; if outside, the stop begins at t + T, whose end the previous cycle
+ * found inside: the stop ends at or before the border. */
 static void line_border(MainCore *c)
 {
-    const PathLineJog *j = &c->seg.u.line;
-    double v = 0.0;
-    for (int i = 0; i < 3; i++)
-        v += c->smp.v[i] * j->u[i];
-    if (c->stop_scheduled || v == 0.0)
+    if (c->stop_scheduled || c->jog_vf == 0.0)
+        return;   /* stopping already */
+    PathLineJog stop = c->seg.u.line;
+    if (path_line_jog_change(&stop, c->t + 2.0 * c->T, 0.0, c->jog_acc) != PATH_OK) {
+        schedule_stop(c, c->t + c->T, "jog stopped: its stop cannot be planned");
         return;
-    double ahead = (stop_distance(v, c->jog_acc, c->profile) + fabs(v) * c->T) * (v > 0 ? 1 : -1);
-    double p[3] = {c->smp.p[0] + ahead * j->u[0], c->smp.p[1] + ahead * j->u[1],
-                   c->smp.p[2] + ahead * j->u[2]};
+    }
+    double d = path_velocity_change_distance(&stop.vc);   /* signed along u */
+    double p[3] = {stop.p0[0] + d * stop.u[0], stop.p0[1] + d * stop.u[1],
+                   stop.p0[2] + d * stop.u[2]};
     int arm;
     if (path_ws_point_fast(&c->ws_fast, p, 1, &arm, NULL) != KIN_OK)
         schedule_stop(c, c->t + c->T, "jog stopped at the workspace border");

@@ -38,7 +38,7 @@ typedef struct MainCore {
     double jog_vf, jog_acc;   /* target speed and acceleration of the jog in force */
     double change_t;          /* STATE_REF_CHANGE: time on the old path where it changes */
     double change_vf, change_acc;
-    int stop_scheduled;       /* the circle's stop after one turn is on its way */
+    int stop_scheduled;       /* Main1's own stop (circle: full turn; line: border) is on its way */
     double phi_base;          /* rad: angle travelled before the last circle change */
     double phi_done;          /* rad: angle travelled since the circle started */
     PathProfile profile;

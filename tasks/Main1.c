@@ -82,7 +82,7 @@ typedef struct Main1 {
     double theta_act[4];
     int fk_valid;                  /* status->p_act is FK(theta_act) of fk_generation */
     uint32_t fk_generation;
-    int initial_due;               /* back home: ask Initial next cycle (at rest, cheap) */
+    int initial_due;               /* a new rest pose: ask Initial next cycle (at rest, cheap) */
     DelayAlign align;
     uint64_t dm_seq_seen[2];
     DelayAlignOut out;             /* what goes to the axes this cycle */
@@ -335,6 +335,19 @@ static void request_initial(Main1 *m)
     memcpy(m->initial->theta, m->core.js.theta, sizeof m->initial->theta);
 }
 
+/* At rest (commanding, motors on) at a pose Initial has not been asked for: the end of a
+ * move or jog, a reset, the motors switched on. A dynamic model started there with no
+ * hand-over from the other one (8.2: the other has not run since the switch, e.g. a motion
+ * commanded within DynModel2's first class-#5 cycle at rest) starts from Initial's state,
+ * which must be of this pose, not of the last home or parameter change (or none at all:
+ * the first move after power-on). */
+static int rest_pose_new(const Main1 *m)
+{
+    return m->core.state == STATE_WAIT && m->motors.phase == MOTORS_ON && !m->initial_due &&
+           (m->initial->count == 0 ||   /* power-on at home: never asked */
+            memcmp(m->initial->theta, m->core.js.theta, sizeof m->initial->theta) != 0);
+}
+
 static const char *cmd_reset(Main1 *m)
 {
     if (m->core.state == STATE_ERROR) {
@@ -466,6 +479,12 @@ static void choose_model(Main1 *m)
         in.dm_ok = dm_ok(m, want);
         want = model_choice(&in);
     }
+    /* 8.2: a model started with no hand-over (none, the exact or the parameter model in
+     * force before it) starts from Initial, which must be of this rest pose: while Initial
+     * is due, the switch waits the one cycle Initial takes (it answers in that cycle) */
+    if (m->initial_due && (want == MODEL_DM1 || want == MODEL_DM2) && m->model != MODEL_DM1 &&
+        m->model != MODEL_DM2)
+        want = m->model;
     if (want != m->model)   /* the seq publish_setpoint gives this cycle's set values */
         m->model_since_seq = m->sp->seq + 1;
     m->model = want;
@@ -704,6 +723,8 @@ static void main1_cyclic(PlcContext *ctx, void *user)
     if (home && !m->was_at_home && m->motors.phase == MOTORS_ON)
         m->initial_due = 1;                /* 7.1: initialised when returning home */
     m->was_at_home = home;
+    if (rest_pose_new(m))
+        m->initial_due = 1;   /* 8.2: every rest pose, for a model started there */
     choose_model(m);
     publish_setpoint(ctx, m);
     feed_forward(ctx, m);

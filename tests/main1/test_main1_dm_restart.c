@@ -1,0 +1,118 @@
+/* test_main1_dm_restart.c -- thesis 8.2's model start with the real model programs (Initial,
+ * Jacobian1, NeWmoving in class #3, NewDynamic in class #5) under Main1 with ideal drives:
+ * with ff = dm, a motion commanded before DynModel2 has run at the rest pose (within one
+ * class-#5 cycle, 62.4 ms, of the last motion's end) starts DynModel1 with no hand-over, so
+ * from Initial's state, which must be that of the rest pose (tests/soak/README.md, finding 5:
+ * it was the last home's and DynModel1 failed "outside the model's valid range"), and the
+ * first move after power-on at home, where Initial had never been asked (NOT_INITIALISED). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "robot/dynmodel.h"
+#include "tests/main1/main1_harness.h"
+
+static const char *const dm_table =
+    "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+    "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Jacobian1, "
+    "Initial, ErrorHandling\n"
+    "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = NeWmoving\n"
+    "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = NewDynamic\n"
+    "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
+
+static ModelOutput dm_output(const char *name)
+{
+    ModelOutput o;
+    int h = plc_client_find(H.rt, name);
+    assert_true(h >= 0);
+    assert_int_equal(plc_client_read(H.rt, h, &model_type_output, &o), 0);
+    return o;
+}
+
+/* The model's own projection onto the set values from a state of this pose converges in
+ * its CONITER iterations (tests/models); from another pose's state it does not
+ * (NOT_CONVERGED), or leaves the shaft's range (OUT_OF_RANGE, what the soak saw). */
+static void assert_model_ok(const char *name)
+{
+    ModelOutput o = dm_output(name);
+    assert_int_not_equal(o.status, DYNMODEL_NOT_CONVERGED);
+    assert_int_not_equal(o.status, DYNMODEL_OUT_OF_RANGE);
+    assert_int_not_equal(o.status, DYNMODEL_DIVERGED);
+    assert_int_not_equal(o.status, DYNMODEL_NOT_INITIALISED);
+}
+
+/* Cycles until STATE_WAIT, each checked: no error, both models' steps fine. */
+static void until_wait_clean(int max)
+{
+    for (int k = 0; k < max; k++) {
+        h_cycle();
+        MainStatus s = h_status();
+        assert_false(s.error);
+        assert_model_ok(MODEL_PV_DM1);
+        assert_model_ok(MODEL_PV_DM2);
+        if (k > 10 && s.state == STATE_WAIT)
+            return;
+    }
+    fail_msg("not back at rest in %d cycles", max);
+}
+
+static void home(void)
+{
+    assert_true(h_send((MainCommand){.code = CMD_HOME, .acc = 50.0}, 10).accepted);
+    until_wait_clean(20000);
+    assert_true(h_status().at_home);
+}
+
+/* Home (Initial there), a move away, then the next commands each `gap` cycles after the
+ * last one ended: each reaches its target with ff = dm, no stop. */
+static void quick_second_command(int gap)
+{
+    h_start(dm_table);
+    h_motors_on(MODEL_FF_DM);
+    h_cycles(250);
+    assert_true(h_move(0.2, -0.85, 0.1, 50.0).accepted);
+    until_wait_clean(20000);
+    home();
+    h_cycles(250);
+    assert_true(h_move(0.2, -0.85, 0.1, 50.0).accepted);
+    until_wait_clean(20000);
+    h_cycles(gap);
+    assert_true(h_move(-0.15, -0.8, -0.2, 50.0).accepted);
+    until_wait_clean(20000);
+    h_cycles(gap);
+    home();
+    h_cycles(gap);
+    assert_true(h_move(0.1, -0.7, 0.2, 50.0).accepted);
+    until_wait_clean(20000);
+    MainStatus s = h_status();
+    assert_false(s.error);
+    /* the ideal drives follow within 1 ms: the set pose is reached to rounding, 1e-9 m */
+    assert_true(fabs(s.p_set[0] - 0.1) < 1e-9 && fabs(s.p_set[1] + 0.7) < 1e-9 &&
+                fabs(s.p_set[2] - 0.2) < 1e-9);
+    h_finish();
+}
+
+static void test_second_command_next_cycle(void **state)
+{
+    (void)state;
+    quick_second_command(1);
+}
+
+static void test_second_command_within_class5_cycle(void **state)
+{
+    (void)state;
+    quick_second_command(5);    /* 2 ms: seed 1 at t = 13.928 s */
+    quick_second_command(100);  /* 40 ms */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_second_command_next_cycle),
+        cmocka_unit_test(test_second_command_within_class5_cycle),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

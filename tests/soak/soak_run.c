@@ -42,6 +42,9 @@
 #define ANSWER_BOUND 1                 /* the class-#1 cycle released at the write answers it,
                                         * its reply is read at the next instant */
 #define ANSWER_BOUND_PARAM ((uint64_t)(APP_PARAM_CHECK_TIMEOUT_S * PER_S) + 1)
+/* FF_SOURCE with new Fig. 6.4 parameters is answered once the drives confirm them, refused
+ * after Main1's FF_WRITE_TIMEOUT_S (0.25 s) without */
+#define ANSWER_BOUND_FF ((uint64_t)(0.25 * PER_S) + 1)
 #define MOTORS_ON_BOUND (1 * PER_S)    /* MOTORS_ON accepted -> motors_on (8.3 order, 1 s) */
 #define RESET_BOUND 2                  /* RESET accepted -> STATE_ERROR left */
 #define STOP_BOUND (1 * PER_S)         /* STOP accepted -> STATE_WAIT: the longest ramp
@@ -689,7 +692,9 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
         if (rp.ack_counter == S.pend.counter) {
             answered(&rp, &ms, &param, t);
         } else if (!svc) {
-            uint64_t bound = S.pend.act.kind == ACT_PARAM ? ANSWER_BOUND_PARAM : ANSWER_BOUND;
+            uint64_t bound = S.pend.act.kind == ACT_PARAM ? ANSWER_BOUND_PARAM
+                             : S.pend.act.cmd.code == CMD_FF_SOURCE ? ANSWER_BOUND_FF
+                                                                    : ANSWER_BOUND;
             if (S.instant - S.pend.since > bound) {
                 soak_violation(st, t, "%s (counter %u) not answered in %llu instants",
                                S.pend.act.what, S.pend.counter, (unsigned long long)bound);

@@ -198,10 +198,20 @@ static const char *start_circle(MainCore *c, const MainCommand *cmd)
     return NULL;
 }
 
+static int line_stop_inside(MainCore *c, const PathLineJog *j, double ts, double acc);
+
 static const char *speed_change(MainCore *c, double vf, double acc)
 {
     if (!isfinite(vf) || !(acc > 0.0) || !isfinite(acc))
         return "jog speed: speed must be finite, acc finite and > 0";
+    if (c->jog == 1 && vf != 0.0 && c->state == STATE_JOGGING) {
+        /* the border check stops the jog one sample after the change at the earliest, with
+         * the new acceleration: a softer one may need more room than is left */
+        PathLineJog j = c->seg.u.line;
+        if (path_line_jog_change(&j, c->t + c->T, vf, acc) != PATH_OK ||
+            !line_stop_inside(c, &j, c->T, acc))
+            return "jog speed: its stop at this acc would leave the workspace";
+    }
     c->change_t = c->t + c->T;
     c->change_vf = vf;
     c->change_acc = acc;
@@ -448,21 +458,26 @@ static void circle_turn(MainCore *c)
  * speed the jog has then (a ramp in progress keeps changing it; path_line_jog_change keeps
  * speed, not acceleration). Each cycle checks where a stop beginning one sample later, at
  * t + 2T, would end; if outside, the stop begins at t + T, whose end the previous cycle
- * found inside: the stop ends at or before the border. */
-static void line_border(MainCore *c)
+ * found inside (or, after a speed change, speed_change did): the stop ends at or before the
+ * border. */
+/* Whether a stop of line jog j beginning at its time ts, at acc, ends inside. */
+static int line_stop_inside(MainCore *c, const PathLineJog *j, double ts, double acc)
 {
-    if (c->stop_scheduled || c->jog_vf == 0.0)
-        return;   /* stopping already */
-    PathLineJog stop = c->seg.u.line;
-    if (path_line_jog_change(&stop, c->t + 2.0 * c->T, 0.0, c->jog_acc) != PATH_OK) {
-        schedule_stop(c, c->t + c->T, "jog stopped: its stop cannot be planned");
-        return;
-    }
+    PathLineJog stop = *j;
+    if (path_line_jog_change(&stop, ts, 0.0, acc) != PATH_OK)
+        return 0;
     double d = path_velocity_change_distance(&stop.vc);   /* signed along u */
     double p[3] = {stop.p0[0] + d * stop.u[0], stop.p0[1] + d * stop.u[1],
                    stop.p0[2] + d * stop.u[2]};
     int arm;
-    if (path_ws_point_fast(&c->ws_fast, p, 1, &arm, NULL) != KIN_OK)
+    return path_ws_point_fast(&c->ws_fast, p, 1, &arm, NULL) == KIN_OK;
+}
+
+static void line_border(MainCore *c)
+{
+    if (c->stop_scheduled || c->jog_vf == 0.0)
+        return;   /* stopping already */
+    if (!line_stop_inside(c, &c->seg.u.line, c->t + 2.0 * c->T, c->jog_acc))
         schedule_stop(c, c->t + c->T, "jog stopped at the workspace border");
 }
 

@@ -135,6 +135,35 @@ static void test_jog_speed_refused_in_border_stop(void **state)
     assert_inside();
 }
 
+/* A JOG_SPEED with a softer acceleration needs a longer stop: refused where that stop would
+ * leave the workspace (seed 1 with --no-avoid at t = 44.33 s: 0.52 m/s at 15.6 m/s^2, then
+ * 0.2 m/s at 2.98 m/s^2, 1.7 mm below the floor), accepted with room, the stop inside. */
+static void test_soft_jog_speed_near_border(void **state)
+{
+    (void)state;
+    start_at(0.0, P.WorkspaceYMin + 0.06, 0.0);
+    assert_null(jog(0, -1, 0, 0.5, 20.0, 0));
+    for (int k = 0; k < 100; k++)   /* 40 ms: 0.5 m/s after the 37.5 ms ramp, 1.3 cm down */
+        main_core_step(&C);
+    assert_int_equal(C.state, STATE_JOGGING);
+    /* the cubic stop from 0.5 m/s at 1 m/s^2 needs 3 v^2 / (4 a) = 0.19 m: more than is left */
+    MainCommand soft = {.code = CMD_JOG_SPEED, .speed = 0.45, .acc = 1.0};
+    assert_string_equal(main_core_command(&C, &soft),
+                        "jog speed: its stop at this acc would leave the workspace");
+    MainCommand ok = {.code = CMD_JOG_SPEED, .speed = 0.2, .acc = 15.0};
+    assert_null(main_core_command(&C, &ok));
+    cycle_until_wait(20000);
+    assert_inside();
+    start_at(0.0, -0.75, 0.0);   /* with room: a soft change is taken */
+    assert_null(jog(0, -1, 0, 0.3, 20.0, 0));
+    for (int k = 0; k < 100; k++)
+        main_core_step(&C);
+    MainCommand room = {.code = CMD_JOG_SPEED, .speed = 0.2, .acc = 2.0};
+    assert_null(main_core_command(&C, &room));
+    cycle_until_wait(20000);
+    assert_inside();
+}
+
 /* A second STOP during the stop ramp: the robot stops where the first STOP would have
  * stopped it (the same ramp, to rounding). */
 static void stop_along_x(int second_stop_after, double end[3])
@@ -174,6 +203,7 @@ int main(void)
         cmocka_unit_test(test_jog_after_border_stop_checked),
         cmocka_unit_test(test_jog_speed_refused_in_border_stop),
         cmocka_unit_test(test_second_stop_keeps_the_ramp),
+        cmocka_unit_test(test_soft_jog_speed_near_border),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -379,6 +379,12 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
     case CMD_MOTORS_OFF:
         if (!main_core_at_rest(&m->core))
             return "motors off: robot moving: stop first";
+        /* 12.2: the axes get the set values D cycles late (157 with DynModel2): until the
+         * rest pose itself reaches them they still move, and the motors-off set value (the
+         * actual position) would be a step over the speed limit (soak seed 1, 64.35 s) */
+        if (m->motors.phase == MOTORS_ON && m->core.state == STATE_WAIT &&
+            memcmp(m->out.theta, m->core.js.theta, sizeof m->out.theta) != 0)
+            return "motors off: the axes are still reaching the rest pose (delay compensation)";
         motors_off(&m->motors);
         return NULL;
     case CMD_FF_SOURCE:

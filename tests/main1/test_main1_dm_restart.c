@@ -4,7 +4,8 @@
  * class-#5 cycle, 62.4 ms, of the last motion's end) starts DynModel1 with no hand-over, so
  * from Initial's state, which must be that of the rest pose (tests/soak/README.md, finding 5:
  * it was the last home's and DynModel1 failed "outside the model's valid range"), and the
- * first move after power-on at home, where Initial had never been asked (NOT_INITIALISED). */
+ * first move after power-on at home, where Initial had never been asked (NOT_INITIALISED);
+ * and MOTORS_OFF just after a motion, while the delayed set values still move the axes. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -108,11 +109,40 @@ static void test_second_command_within_class5_cycle(void **state)
     quick_second_command(100);  /* 40 ms */
 }
 
+/* MOTORS_OFF right after a motion with ff = dm: DynModel2 at rest has the delay D = 157
+ * cycles (12.2), so the axes still get the braking ramp's set values for up to 62.8 ms;
+ * switching off then (the set value jumps to the actual position) was a step over the
+ * speed limit, ErrorStop (soak seed 1, t = 64.35 s). Refused with a reason until the rest
+ * pose reaches the axes, then accepted, no error. */
+static void test_motors_off_after_motion(void **state)
+{
+    (void)state;
+    h_start(dm_table);
+    h_motors_on(MODEL_FF_DM);
+    h_cycles(250);
+    assert_true(h_move(0.2, -0.85, 0.1, 50.0).accepted);
+    until_wait_clean(20000);
+    MainReply r = h_code(CMD_MOTORS_OFF);
+    assert_false(r.accepted);
+    assert_string_equal(r.reason,
+                        "motors off: the axes are still reaching the rest pose (delay compensation)");
+    h_cycles(160);   /* D = 157 cycles, + 3 */
+    r = h_code(CMD_MOTORS_OFF);
+    assert_true(r.accepted);
+    for (int k = 0; k < 500; k++) {
+        h_cycle();
+        assert_false(h_status().error);
+    }
+    assert_false(h_status().motors_on);
+    h_finish();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_second_command_next_cycle),
         cmocka_unit_test(test_second_command_within_class5_cycle),
+        cmocka_unit_test(test_motors_off_after_motion),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

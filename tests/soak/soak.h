@@ -24,7 +24,7 @@ typedef struct SoakOptions {
     double virtual_s;            /* emulated seconds to run */
     const char *config;          /* the task table (default tasks/tasks.cfg of the source tree) */
     int verbose;                 /* 1: a progress line every virtual minute (stderr) */
-    int no_avoid;                /* 1: do not avoid the known defects (README.md) */
+    int no_avoid;                /* accepted, no effect: no known defect is avoided any more */
     int trace;                   /* 1: every command, answer, state change and fault (stderr) */
     /* Limits of the invariants; 0: the documented one (soak_check.c). A test narrows one to
      * show the check fires. */

@@ -63,7 +63,7 @@ int main(int argc, char **argv)
             o.verbose = 0;
         } else {
             fprintf(stderr, "usage: soak [--seed N] [--hours H | --minutes M | --seconds S] "
-                    "[--config FILE] [--quiet] [--trace] [--no-avoid]\n");
+                    "[--config FILE] [--quiet] [--trace] [--no-avoid (no effect)]\n");
             return 2;
         }
     }

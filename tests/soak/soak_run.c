@@ -98,10 +98,7 @@ typedef struct Soak {
     int reacting;
     uint64_t reset_accepted, motors_on_accepted, stop_accepted;
     /* the state machine */
-    int jog_self_stop;                 /* Main1 stops this jog itself (border, full turn) */
     int jog_back;                      /* this line jog brings the robot back inside */
-    double line_v, line_acc;           /* the line jog's planned speed and acc */
-    uint64_t rest_settled;             /* with ff = dm: no motion before (known defect 5) */
     double dbg_from, dbg_to;           /* s: the plant and status every instant (stderr) */
     int state, motion;                 /* motion: 0 none, 1 move, 2 line, 3 circle */
     uint64_t state_since, line_stop_at, move_end;
@@ -226,8 +223,6 @@ static void answered(const MainReply *rp, const MainStatus *ms, const ModelParam
                                p->act.what, rp->reason);
         }
     }
-    if (rp->accepted && ms->state == STATE_WAIT && code != CMD_STOP)
-        S.rest_settled = S.instant + secs(0.07);
     if (rp->accepted) {
         if (code == CMD_RESET)
             S.reset_accepted = S.instant;
@@ -242,11 +237,7 @@ static void answered(const MainReply *rp, const MainStatus *ms, const ModelParam
         if (code == CMD_JOG_LINE) {
             S.motion = 2;   /* the operator stops it within 0.1 .. 3 s, unless it stops itself */
             S.jog_back = strcmp(p->act.what, "jog back into the workspace") == 0;
-            S.line_v = p->act.cmd.speed;
-            S.line_acc = p->act.cmd.acc;
             double stop_s = soak_uniform(&S.rng, 0.1, 3.0);
-            if (!S.o.no_avoid)   /* planned (plan_line): no later than 5 mm before the border */
-                stop_s = fmin(stop_s, p->act.tf);
             S.line_stop_at = S.instant + (S.jog_back ? secs(0.2) : secs(stop_s));
         }
         if (code == CMD_JOG_CIRCLE)
@@ -324,12 +315,6 @@ static void check_states(const MainStatus *ms, const ErrorStatus *es, int64_t t)
         return;
     }
     if (s != S.state) {
-        /* Main1's own stop of a jog (the line's workspace border, the circle's full turn):
-         * JOGGING -> REF_CHANGE with no command of the operator's in flight */
-        if (S.state == STATE_JOGGING && s == STATE_REF_CHANGE && !S.pend.counter)
-            S.jog_self_stop = 1;
-        if (s == STATE_WAIT || s == STATE_ERROR)
-            S.jog_self_stop = 0;
         if ((s == STATE_MOVING || s == STATE_JOGGING) && S.state != STATE_MOVING &&
             S.state != STATE_JOGGING && S.state != STATE_REF_CHANGE)
             S.st->motions++;
@@ -480,49 +465,6 @@ static void service(int64_t t)
     }
 }
 
-/* Distance from p along the unit vector u to P's cylinder wall, floor or ceiling. */
-static double to_border(const double p[3], const double u[3], const RobotParameter *P)
-{
-    double best = INFINITY, a = u[0] * u[0] + u[2] * u[2];
-    if (a > 1e-12) {   /* |p_xz + s u_xz| = R, the positive root */
-        double b = p[0] * u[0] + p[2] * u[2];
-        double cc = p[0] * p[0] + p[2] * p[2] - P->WorkspaceRadius * P->WorkspaceRadius;
-        double disc = b * b - a * cc;
-        if (disc >= 0.0)
-            best = (-b + sqrt(disc)) / a;
-    }
-    if (u[1] > 1e-12)
-        best = fmin(best, (P->WorkspaceYMax - p[1]) / u[1]);
-    if (u[1] < -1e-12)
-        best = fmin(best, (P->WorkspaceYMin - p[1]) / u[1]);
-    return best;
-}
-
-/* Plans a line jog to stop 5 mm inside the workspace: the operator's STOP after the start
- * ramp and a constant-speed part, the speed lowered if the way is short (ramps of
- * 3 v / (2 acc) cubic, 15 v / (8 acc) quintic, covering v t / 2 each; the STOP reaches Main1
- * a cycle later and its ramp begins a cycle after that: 4 cycles at v more). 0, or -1 when
- * not even 2 cm/s fit. */
-static int plan_line(SoakAction *a, const double p[3], const RobotParameter *P)
-{
-    MainCommand *c = &a->cmd;
-    double n = sqrt(c->dir[0] * c->dir[0] + c->dir[1] * c->dir[1] + c->dir[2] * c->dir[2]);
-    double u[3] = {c->dir[0] / n, c->dir[1] / n, c->dir[2] / n};
-    double k = (c->profile ? 15.0 / 8.0 : 1.5) / c->acc;   /* ramp time per m/s */
-    double budget = to_border(p, u, P) - 0.005;
-    double v = c->speed;
-    if (!(budget > 0.0))
-        return -1;
-    if (v * v * k + 4.0 * T_BUS * v > budget)   /* both ramps, v t_r / 2 each, and 4 cycles */
-        v = sqrt(budget / (k + 4.0 * T_BUS / v));
-    if (v < 0.02)
-        return -1;
-    c->speed = v;
-    double tr = k * v, tc = (budget - v * tr - 4.0 * T_BUS * v) / v;
-    a->tf = tr + fmax(tc, 0.0);   /* when the operator stops it */
-    return 0;
-}
-
 /* Waits a reaction time, then sends a (RESET, MOTORS_ON). */
 static void react(SoakAction a, double lo_s, double hi_s)
 {
@@ -566,27 +508,19 @@ static void operate(const MainStatus *ms, int64_t t)
         if (S.motion) {   /* a motion ended: a dwell of 0 .. 20 ms */
             S.motion = 0;
             S.idle_until = S.instant + secs(soak_uniform(&S.rng, 0.0, 0.02));
-            /* Known defect (README.md): with ff = dm, a motion commanded before DynModel2 has
-             * run once at rest (62.4 ms) restarts DynModel1 from a stale Initial and fails
-             * OUT_OF_RANGE; the operator dwells a class-#5 cycle unless --no-avoid */
-            if (ms->ff == MODEL_FF_DM && !S.o.no_avoid)
-                S.idle_until = S.instant + secs(soak_uniform(&S.rng, 0.07, 0.1));
             return;
         }
-        /* the same after anything that restarts a model at rest (a new source, a parameter
-         * set, a reset, motors on): no motion within a class-#5 cycle of it */
-        if (ms->ff == MODEL_FF_DM && !S.o.no_avoid && S.instant < S.rest_settled)
-            return;
         S.param_before = (ModelParamSet){0};
         plc_client_read(S.rt, S.pv_param, &model_type_param_set, &S.param_before);
         RobotParameter ws = S.param_before.P;   /* the workspace in force */
         if (S.param_before.generation == 0)
             robot_param_default(&ws);
         SoakAction a = soak_gen_at_rest(&S.rng, ms->p_set, &ws, &S.base);
-        /* Known defect (README.md): a line jog stopped at the border ends up to ~0.5 mm
-         * outside, where every move is refused (its start point is outside): the operator
-         * jogs back in, 2 cm towards the cylinder's axis, stopped after 0.2 s. */
-        if (soak_ws_excess(&ws, ms->p_set) > -1e-4) {
+        /* Main1's border stop ends inside (tests/soak/README.md, finding 4, fixed); should a
+         * set pose still be outside, every move from it would be refused: the operator jogs
+         * back in, 2 cm towards the cylinder's axis, stopped after 0.2 s (counted: 0 is
+         * expected, the TCP invariant flags the excursion itself) */
+        if (soak_ws_excess(&ws, ms->p_set) > 1e-9) {
             double c[3] = {0.0, 0.5 * (ws.WorkspaceYMin + ws.WorkspaceYMax), 0.0};
             a = (SoakAction){.kind = ACT_COMMAND, .what = "jog back into the workspace",
                              .cmd = {.code = CMD_JOG_LINE, .dir = {c[0] - ms->p_set[0],
@@ -596,13 +530,6 @@ static void operate(const MainStatus *ms, int64_t t)
             S.st->jogs_back++;
             return;
         }
-        /* Known defects (tests/soak/README.md): Main1's own stop of a line jog at the
-         * workspace border overshoots it, can be cancelled or restarted, and is missing after
-         * an earlier one; unless --no-avoid the operator plans each line jog to stop 5 mm
-         * inside, so that stop never comes. */
-        if (a.kind == ACT_COMMAND && a.cmd.code == CMD_JOG_LINE && !S.o.no_avoid &&
-            plan_line(&a, ms->p_set, &ws) != 0)
-            return;
         if (a.kind == ACT_IDLE) {
             S.idle_until = S.instant + a.idle_cycles;
             return;
@@ -617,15 +544,8 @@ static void operate(const MainStatus *ms, int64_t t)
         schedule_fault();
         return;
     }
-    /* Known defects (README.md): during a line jog's own border stop a JOG_SPEED cancels
-     * it and a STOP restarts its ramp (overshooting the border); the operator waits unless
-     * --no-avoid */
-    if (S.motion == 2 && S.jog_self_stop && !S.o.no_avoid)
-        return;
     if (S.motion == 2 && S.line_stop_at && S.instant >= S.line_stop_at) {
         S.line_stop_at = 0;
-        if (S.stop_accepted && !S.o.no_avoid)
-            return;   /* stopped already (see above) */
         send(&(SoakAction){.kind = ACT_COMMAND, .what = "stop line jog", .cmd = {.code = CMD_STOP}});
         return;
     }
@@ -638,16 +558,6 @@ static void operate(const MainStatus *ms, int64_t t)
      * jogging, also during the stop ramp, resumes the jog), none on a jog back */
     if (a.kind == ACT_COMMAND && a.cmd.code == CMD_JOG_SPEED && (S.stop_accepted || S.jog_back))
         return;
-    /* Known defect (README.md): a second STOP during a jog's stop ramp restarts the ramp
-     * (from zero deceleration), so the jog stops later; avoided unless --no-avoid */
-    if (a.kind == ACT_COMMAND && a.cmd.code == CMD_STOP && S.stop_accepted && S.motion >= 2 &&
-        !S.o.no_avoid)
-        return;
-    /* a planned line jog: a new speed no faster and no softer than planned */
-    if (a.kind == ACT_COMMAND && a.cmd.code == CMD_JOG_SPEED && S.motion == 2 && !S.o.no_avoid) {
-        a.cmd.speed = fmin(a.cmd.speed, S.line_v);
-        a.cmd.acc = fmax(a.cmd.acc, S.line_acc);
-    }
     if (a.kind == ACT_COMMAND)
         send(&a);
 }

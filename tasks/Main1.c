@@ -88,6 +88,8 @@ typedef struct Main1 {
     DelayAlignOut out;             /* what goes to the axes this cycle */
     ExactMemo exact;               /* the exact model's last inputs and torque */
     uint64_t model_since_seq;      /* first setpoint seq of the model in force */
+    MainModel dm_fallback;         /* the dynamic model that diverged and is replaced by the
+                                    * exact model while the 7.1/7.2 table still wants it */
     uint64_t rest_since_seq;       /* first setpoint seq of the rest in force (0: moving) */
 } Main1;
 
@@ -451,20 +453,35 @@ static void follow_params(PlcContext *ctx, Main1 *m)
 
 /* --- feed-forward -------------------------------------------------------------------- */
 
-static int dm_ok(const Main1 *m, MainModel want)
+/* The run of `want` now in force diverged: its output is flagged and belongs to the epoch
+ * Main1 published for it. An idle model keeps its last output (the hand-over state), so a
+ * flag of an earlier run (an older epoch) is stale: that run ended, the next one restarts
+ * from a consistent state (8.2) and clears it. */
+static int dm_diverged(const Main1 *m, MainModel want)
 {
     const ModelOutput *o = want == MODEL_DM1 ? m->dm[0] : want == MODEL_DM2 ? m->dm[1] : NULL;
-    return o && !o->diverged;
+    return o && m->model == want && o->diverged && o->model_epoch == m->sp->model_epoch;
 }
 
+/* 7.1/7.2, then issue 9 item 4: a diverged model is replaced by the exact model (no stop,
+ * ErrorHandling lists it) for as long as the table wants that model; when the table's
+ * choice changes (the motion ends, the jog speed crosses switchspeed, a new motion) the
+ * model may be selected again and restarts with a new epoch. */
 static void choose_model(Main1 *m)
 {
     ModelChoiceIn in = {m->ff, m->core.state, main_core_at_home(&m->core),
                         main_core_jog_speed(&m->core), m->switchspeed, 1};
     MainModel want = model_choice(&in);
     if (want == MODEL_DM1 || want == MODEL_DM2) {
-        in.dm_ok = dm_ok(m, want);
+        const ModelOutput *o = m->dm[want == MODEL_DM1 ? 0 : 1];
+        if (m->dm_fallback != want)
+            m->dm_fallback = MODEL_NONE;
+        if (!o || dm_diverged(m, want))
+            m->dm_fallback = want;
+        in.dm_ok = m->dm_fallback != want;
         want = model_choice(&in);
+    } else {
+        m->dm_fallback = MODEL_NONE;
     }
     if (want != m->model)   /* the seq publish_setpoint gives this cycle's set values */
         m->model_since_seq = m->sp->seq + 1;

@@ -67,7 +67,11 @@ void model_program_cyclic(PlcContext *ctx, ModelProgram *m)
     m->out->cycle_ns = plc_cycle_time_ns(ctx);   /* where the table put us: Main1's delay */
     switch (ev) {
     case MODEL_EV_FAILED:
-        plc_fail(ctx, m->out->status == DYNMODEL_NOT_CONVERGED ? PLC_FAIL_WARNING : PLC_FAIL_ERROR,
+        /* NOT_CONVERGED still publishes torques; DIVERGED is issue 9 item 4's fallback to
+         * the exact model (Main1), listed by ErrorHandling, not a stop: both warnings */
+        plc_fail(ctx, m->out->status == DYNMODEL_NOT_CONVERGED ||
+                              m->out->status == DYNMODEL_DIVERGED ? PLC_FAIL_WARNING
+                                                                  : PLC_FAIL_ERROR,
                  m->out->status, "%s: %s at seq %llu (|Phi| %.3g m^2): torques zeroed",
                  m->out_name, dynmodel_status_str((DynModelStatus)m->out->status),
                  (unsigned long long)m->out->seq, m->out->residual);

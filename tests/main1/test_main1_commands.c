@@ -203,6 +203,14 @@ static void test_dm_torque_aligned_class1_layout(void **state)
     h_finish();
 }
 
+static uint32_t sp_epoch(void)
+{
+    ModelSetpoint sp;
+    assert_int_equal(plc_client_read(H.rt, plc_client_find(H.rt, MODEL_PV_SETPOINT),
+                                     &model_type_setpoint, &sp), 0);
+    return sp.model_epoch;
+}
+
 /* DynModel1 diverges during a move: the exact model takes over at once, the error list says
  * so, the move goes on (no stop). */
 static void test_divergence_fallback(void **state)
@@ -217,6 +225,7 @@ static void test_divergence_fallback(void **state)
     assert_int_equal(h_status().model, MODEL_DM1);
     H.dm_out[0].diverged = 1;
     H.dm_out[0].valid = 0;
+    H.dm_out[0].model_epoch = sp_epoch();   /* the run in force, as model_runner tags it */
     h_cycles(10);   /* class #3 publishes within 8 cycles */
     MainStatus s = h_status();
     assert_int_equal(s.model, MODEL_EXACT);
@@ -231,6 +240,49 @@ static void test_divergence_fallback(void **state)
     h_finish();
 }
 
+/* A divergence is no stop and no permanent loss of the model (issue 9 item 4, 8.2): while
+ * the 7.1/7.2 table still wants DynModel1 the exact model stands in (the model's flag stays
+ * set: an idle model keeps its last output); once the table's choice changes, the model is
+ * selected again under a new epoch, and the stale flag of the ended run does not keep it
+ * out. Soak seeds 101/102 (tests/soak/README.md, finding 7): before, the first divergence
+ * stopped the axes; and a diverged DynModel1 was never selected again. */
+static void test_divergence_model_selected_again(void **state)
+{
+    (void)state;
+    h_start(h_table);
+    h_motors_on(MODEL_FF_DM);
+    H.dm_out[0].valid = 1;
+    H.dm_out[1].valid = 1;
+    assert_true(h_move(-0.1, -0.75, 0.1, 80.0).accepted);
+    h_until_state(STATE_MOVING, 100);
+    h_cycles(20);
+    assert_int_equal(h_status().model, MODEL_DM1);
+    uint32_t e_dm1 = sp_epoch();
+    H.dm_out[0].diverged = 1;                /* the run of epoch e_dm1 diverged */
+    H.dm_out[0].valid = 0;
+    H.dm_out[0].model_epoch = e_dm1;
+    h_cycles(10);
+    assert_int_equal(h_status().model, MODEL_EXACT);
+    assert_int_equal(sp_model(), MODEL_SEL_NONE);
+    h_cycles(50);                            /* still moving: DynModel1 stays out */
+    assert_int_equal(h_status().state, STATE_MOVING);
+    assert_int_equal(h_status().model, MODEL_EXACT);
+    h_until_state(STATE_WAIT, 10000);
+    assert_false(h_status().error);
+    h_cycles(2);
+    assert_int_equal(h_status().model, MODEL_DM2);   /* the table's choice changed */
+    /* the next move: DynModel1 again, its old output (diverged, epoch e_dm1) is stale */
+    assert_true(h_move(-0.1, -0.8, 0.05, 80.0).accepted);
+    h_until_state(STATE_MOVING, 100);
+    h_cycles(5);
+    assert_int_equal(h_status().model, MODEL_DM1);
+    assert_int_equal(sp_model(), MODEL_SEL_DM1);
+    assert_true(sp_epoch() > e_dm1);
+    h_until_state(STATE_WAIT, 10000);
+    assert_false(h_status().error);
+    h_finish();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -240,6 +292,7 @@ int main(void)
         cmocka_unit_test(test_dm_torque_aligned),
         cmocka_unit_test(test_dm_torque_aligned_class1_layout),
         cmocka_unit_test(test_divergence_fallback),
+        cmocka_unit_test(test_divergence_model_selected_again),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

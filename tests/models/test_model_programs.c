@@ -270,7 +270,7 @@ static void test_switch_after_move_to_dm2(void **state)
 
 /* A set value that jumps (0.3 rad on axis 1) leaves DynModel1's state off the constraints:
  * DIVERGED is published with zero torques, valid = 0, the sticky flag, and raised once on
- * the failure channel with the status and a message. */
+ * the failure channel as a WARNING with the status and a message. */
 static void test_diverged_zeroes_torques(void **state)
 {
     (void)state;
@@ -289,7 +289,8 @@ static void test_diverged_zeroes_torques(void **state)
         if (strcmp(h_fail[i].program, "NeWmoving") == 0) {
             found++;
             assert_int_equal(h_fail[i].status, DYNMODEL_DIVERGED);
-            assert_int_equal(h_fail[i].severity, PLC_FAIL_ERROR);
+            /* a warning, not a stop: Main1 falls back to the exact model (issue 9 item 4) */
+            assert_int_equal(h_fail[i].severity, PLC_FAIL_WARNING);
             assert_non_null(strstr(h_fail[i].msg, "DIVERGED") ? h_fail[i].msg
                                 : strstr(h_fail[i].msg, "diverged"));
         }

@@ -47,6 +47,7 @@ static int runner_start(ModelRunner *r, const ModelSetpoint *sp, const ModelPara
     r->epoch = sp->model_epoch;
     r->param_generation = ps->generation;
     r->project_first = 1;
+    r->reprojections = 0;
     r->reported = DYNMODEL_OK;
     return 0;
 }
@@ -106,6 +107,10 @@ ModelEvent model_runner_cycle(ModelRunner *r, const ModelSetpoint *sp, const Mod
             r->project_first = 0;
     } else {
         s = dynmodel1_cycle(&ps->P, &r->cfg, &r->st, sp->theta, sp->dtheta, sp->ddtheta, &o);
+        if (s == DYNMODEL_OK && o.residual > MODEL_DM1_REPROJECT_M2) {
+            r->project_first = 1;   /* the drift: the next step projects (model_runner.h) */
+            r->reprojections++;
+        }
     }
     r->last_seq = sp->seq;
 

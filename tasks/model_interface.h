@@ -138,7 +138,9 @@ typedef struct ModelOutput {
 typedef enum ModelStart {
     MODEL_START_NONE = 0,
     MODEL_START_INITIAL = 1,  /* Initial.output */
-    MODEL_START_HANDOVER = 2  /* the other model's p, ṗ, λ (8.2) */
+    MODEL_START_HANDOVER = 2, /* the other model's p, ṗ, λ (8.2) */
+    MODEL_START_OWN = 3       /* Initial's computation (dynmodel_initial) made by the model
+                                 at its first seq: Initial.output was of another pose */
 } ModelStart;
 
 /* The descriptors (static, model_interface.c). */

@@ -84,7 +84,9 @@ void model_program_cyclic(PlcContext *ctx, ModelProgram *m)
     case MODEL_EV_STARTED:
         plc_log(ctx, PLC_LOG_INFO, "%s: started at seq %llu from %s", m->out_name,
                 (unsigned long long)m->setpoint->seq,
-                m->out->started_from == MODEL_START_HANDOVER ? "the other model" : "Initial");
+                m->out->started_from == MODEL_START_HANDOVER ? "the other model"
+                : m->out->started_from == MODEL_START_OWN    ? "its own Initial at this pose"
+                                                             : "Initial");
         break;
     default:
         break;

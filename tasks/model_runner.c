@@ -21,20 +21,45 @@ static int handover_usable(const ModelOutput *o, const ModelSetpoint *sp, const 
            (o->status == DYNMODEL_OK || o->status == DYNMODEL_NOT_CONVERGED);
 }
 
-/* Start a run: the other model's p, ṗ, λ, else Initial.output of this parameter set. The
- * state belongs to an earlier seq (the other model's last sample, or the rest pose of the
- * request), so the first step of either model projects it onto this seq's set values. */
+/* Initial.output of this parameter set at exactly this seq's set values (a rest pose:
+ * Initial computes with zero rates). */
+static int initial_matches(const ModelInitialOutput *init, const ModelSetpoint *sp,
+                           const ModelParamSet *ps)
+{
+    if (!init || init->status != DYNMODEL_OK || init->count == 0 ||
+        init->param_generation != ps->generation)
+        return 0;
+    for (int i = 0; i < MODEL_AXES; i++)   /* ==, not memcmp: a rate may be -0.0 */
+        if (init->theta[i] != sp->theta[i] || sp->dtheta[i] != 0.0 || sp->ddtheta[i] != 0.0)
+            return 0;
+    return 1;
+}
+
+/* Start a run: the other model's p, ṗ, λ (8.2), else Initial.output when it was computed at
+ * this seq's pose, else Initial's own computation at this seq's set values (dynmodel_initial,
+ * bounded: closed-form FK and DYNMODEL_INIT_ITER Newton steps). Main1 requests an Initial at
+ * home and after a parameter change, not at every selection: a model selected at rest after
+ * a feed-forward change, or after its own run ended, found Initial.output of an earlier pose
+ * (up to the workspace's size away) and its first projection could not bring that state
+ * back (soak seed 101, 173.536 s: NewDynamic DIVERGED at rest, |Φ| 0.06 m²). The hand-over
+ * state belongs to an earlier seq (the other model's last sample), so the first step of
+ * either model projects it onto this seq's set values. */
 static int runner_start(ModelRunner *r, const ModelSetpoint *sp, const ModelParamSet *ps,
                         const ModelInitialOutput *init, const ModelOutput *other)
 {
+    DynModelState own;
     const double *p, *dp, *lambda;
     if (handover_usable(other, sp, ps)) {
         p = other->p, dp = other->dp, lambda = other->lambda;
         r->started_from = MODEL_START_HANDOVER;
-    } else if (init && init->status == DYNMODEL_OK && init->count > 0 &&
-               init->param_generation == ps->generation) {
+    } else if (initial_matches(init, sp, ps)) {
         p = init->p, dp = init->dp, lambda = init->lambda;
         r->started_from = MODEL_START_INITIAL;
+    } else if (sp->rates_valid &&
+               dynmodel_initial(&ps->P, &own, sp->theta, sp->dtheta, sp->ddtheta, NULL) ==
+                   DYNMODEL_OK) {
+        p = own.p, dp = own.dp, lambda = own.lambda;
+        r->started_from = MODEL_START_OWN;
     } else {
         return -1;
     }

@@ -142,10 +142,70 @@ static void test_drift_projected_before_the_bound(void **state)
     assert_true(lng.err_max <= 1.05 * plain);
 }
 
+/* A model selected at rest with no hand-over while Initial.output is of another pose (at
+ * home: Main1 asks Initial at home and after a parameter change, not at a feed-forward
+ * change): soak seed 101 at 173.536 s, NewDynamic DIVERGED at rest (|Φ| 0.06 m²) from that
+ * state. The model starts from Initial's computation at its own set values instead, and
+ * holds the static torques there (the exact model at zero rates; 1e-9 N m as
+ * test_model_programs' DynModel2 at rest: the projection's own error). */
+static void test_start_at_rest_away_from_stale_initial(void **state)
+{
+    static ModelParamSet ps;
+    ModelSetpoint sp;
+    ModelInitialOutput init;
+    ModelOutput o;
+    ModelRunner r;
+    DynModelState st;
+    DynMove mv;
+    double ref[4], home[4], dz[4], ddz[4];
+    (void)state;
+    memset(&ps, 0, sizeof ps);
+    robot_param_default(&ps.P);
+    ps.generation = 1;
+    assert_int_equal(dynmodel_move_init(&mv, DYN_MOVE_PTP80, &ps.P, 0.0), 0);
+    /* Initial.output at home (the move's start) */
+    assert_int_equal(dynmodel_move_joint(&mv, 0.0, home, dz, ddz), 0);
+    memset(dz, 0, sizeof dz);
+    memset(ddz, 0, sizeof ddz);
+    assert_int_equal(dynmodel_initial(&ps.P, &st, home, dz, ddz, NULL), DYNMODEL_OK);
+    memset(&init, 0, sizeof init);
+    init.count = 1;
+    init.param_generation = 1;
+    init.status = DYNMODEL_OK;
+    memcpy(init.theta, home, sizeof init.theta);
+    memcpy(init.p, st.p, sizeof init.p);
+    memcpy(init.dp, st.dp, sizeof init.dp);
+    memcpy(init.lambda, st.lambda, sizeof init.lambda);
+    /* the robot at rest at the move's end, 0.3 m from home */
+    memset(&sp, 0, sizeof sp);
+    assert_int_equal(dynmodel_move_joint(&mv, mv.t_end, sp.theta, sp.dtheta, sp.ddtheta), 0);
+    memset(sp.dtheta, 0, sizeof sp.dtheta);
+    memset(sp.ddtheta, 0, sizeof sp.ddtheta);
+    sp.model = MODEL_SEL_DM2;
+    sp.model_epoch = 5;
+    sp.param_generation = 1;
+    sp.rates_valid = 1;
+    sp.at_rest = 1;
+    memset(&o, 0, sizeof o);
+    model_runner_init(&r, MODEL_SEL_DM2, 62.4e-3);
+    assert_int_equal(dyn_inverse_dynamics(&ps.P, sp.theta, sp.dtheta, sp.ddtheta, 1, ref),
+                     DYN_OK);
+    for (int k = 0; k < 5; k++) {
+        sp.seq = 1 + (uint64_t)k * 156;
+        model_runner_cycle(&r, &sp, &ps, &init, NULL, &o);
+        assert_true(o.status == DYNMODEL_OK || o.status == DYNMODEL_NOT_CONVERGED);
+        assert_int_equal(o.valid, 1);
+        assert_int_equal(o.started_from, MODEL_START_OWN);
+        for (int i = 0; i < 4; i++)
+            assert_true(fabs(o.tau[i] - ref[i]) < 1e-9);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_drift_projected_before_the_bound),
+        cmocka_unit_test(test_start_at_rest_away_from_stale_initial),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

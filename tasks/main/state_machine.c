@@ -137,6 +137,18 @@ static const char *start_move(MainCore *c, const double target[3], double acc)
     return NULL;
 }
 
+/* m outside the workspace cylinder (0 inside): radial plus vertical excess. */
+static double ws_excess(const RobotParameter *P, const double p[3])
+{
+    double r = sqrt(p[0] * p[0] + p[2] * p[2]);
+    double e = r > P->WorkspaceRadius ? r - P->WorkspaceRadius : 0.0;
+    if (p[1] > P->WorkspaceYMax)
+        e += p[1] - P->WorkspaceYMax;
+    if (p[1] < P->WorkspaceYMin)
+        e += P->WorkspaceYMin - p[1];
+    return e;
+}
+
 static const char *start_line(MainCore *c, const MainCommand *cmd)
 {
     PathSegment seg;
@@ -156,6 +168,7 @@ static const char *start_line(MainCore *c, const MainCommand *cmd)
     c->jog_acc = cmd->acc;
     c->profile = (PathProfile)cmd->profile;
     c->stop_scheduled = 0;   /* an earlier jog's border stop: this one is checked afresh */
+    c->jog_from_outside = ws_excess(c->P, c->smp.p) > 0.0;
     c->state = STATE_REF_CHANGE;   /* 7.2: the path is made in STATE_REF_CHANGE */
     c->change_t = 0.0;
     c->change_vf = cmd->speed;
@@ -198,7 +211,7 @@ static const char *start_circle(MainCore *c, const MainCommand *cmd)
     return NULL;
 }
 
-static int line_stop_inside(MainCore *c, const PathLineJog *j, double ts, double acc);
+static int line_stop_ok(MainCore *c, const PathLineJog *j, double ts, double acc);
 
 static const char *speed_change(MainCore *c, double vf, double acc)
 {
@@ -209,7 +222,7 @@ static const char *speed_change(MainCore *c, double vf, double acc)
          * the new acceleration: a softer one may need more room than is left */
         PathLineJog j = c->seg.u.line;
         if (path_line_jog_change(&j, c->t + c->T, vf, acc) != PATH_OK ||
-            !line_stop_inside(c, &j, c->T, acc))
+            !line_stop_ok(c, &j, c->T, acc))
             return "jog speed: its stop at this acc would leave the workspace";
     }
     c->change_t = c->t + c->T;
@@ -460,24 +473,40 @@ static void circle_turn(MainCore *c)
  * t + 2T, would end; if outside, the stop begins at t + T, whose end the previous cycle
  * found inside (or, after a speed change, speed_change did): the stop ends at or before the
  * border. */
-/* Whether a stop of line jog j beginning at its time ts, at acc, ends inside. */
-static int line_stop_inside(MainCore *c, const PathLineJog *j, double ts, double acc)
+/* Whether a stop of line jog j beginning at its time ts, at acc, ends inside; p: where. */
+static int line_stop_inside(MainCore *c, const PathLineJog *j, double ts, double acc,
+                            double p[3])
 {
     PathLineJog stop = *j;
-    if (path_line_jog_change(&stop, ts, 0.0, acc) != PATH_OK)
+    if (path_line_jog_change(&stop, ts, 0.0, acc) != PATH_OK) {
+        memcpy(p, j->p0, 3 * sizeof p[0]);
         return 0;
+    }
     double d = path_velocity_change_distance(&stop.vc);   /* signed along u */
-    double p[3] = {stop.p0[0] + d * stop.u[0], stop.p0[1] + d * stop.u[1],
-                   stop.p0[2] + d * stop.u[2]};
+    for (int k = 0; k < 3; k++)
+        p[k] = stop.p0[k] + d * stop.u[k];
     int arm;
     return path_ws_point_fast(&c->ws_fast, p, 1, &arm, NULL) == KIN_OK;
+}
+
+/* A line jog that began outside the workspace (after a safe stop's per-axis ramps, say) may
+ * run while its stopping point comes closer to the cylinder than its start was: the way back
+ * in. Once a stopping point is inside, the border rule holds as for any jog. */
+static int line_stop_ok(MainCore *c, const PathLineJog *j, double ts, double acc)
+{
+    double p[3];
+    if (line_stop_inside(c, j, ts, acc, p)) {
+        c->jog_from_outside = 0;
+        return 1;
+    }
+    return c->jog_from_outside && ws_excess(c->P, p) < ws_excess(c->P, j->p0);
 }
 
 static void line_border(MainCore *c)
 {
     if (c->stop_scheduled || c->jog_vf == 0.0)
         return;   /* stopping already */
-    if (!line_stop_inside(c, &c->seg.u.line, c->t + 2.0 * c->T, c->jog_acc))
+    if (!line_stop_ok(c, &c->seg.u.line, c->t + 2.0 * c->T, c->jog_acc))
         schedule_stop(c, c->t + c->T, "jog stopped at the workspace border");
 }
 

@@ -39,6 +39,7 @@ typedef struct MainCore {
     double change_t;          /* STATE_REF_CHANGE: time on the old path where it changes */
     double change_vf, change_acc;
     int stop_scheduled;       /* Main1's own stop (circle: full turn; line: border) is on its way */
+    int jog_from_outside;     /* a line jog that began outside the workspace, not yet back in */
     double phi_base;          /* rad: angle travelled before the last circle change */
     double phi_done;          /* rad: angle travelled since the circle started */
     PathProfile profile;

@@ -195,9 +195,31 @@ static void test_second_stop_keeps_the_ramp(void **state)
     }
 }
 
+/* A line jog that begins outside the workspace (after a safe stop's per-axis ramps, soak
+ * seed 1: 9 mm above the top): outward it stops at once, inward it runs back in and then
+ * stops at the far border like any jog (before, every jog stopped at once: no way back). */
+static void test_jog_back_in_from_outside(void **state)
+{
+    (void)state;
+    start_at(0.0, -0.65, 0.0);
+    static RobotParameter Q;
+    Q = P;
+    Q.WorkspaceYMax = -0.66;   /* the top 1 cm below the TCP */
+    assert_int_equal(main_core_set_params(&C, &Q), 0);
+    assert_null(jog(0, 1, 0, 0.1, 5.0, 0));
+    cycle_until_wait(20000);
+    assert_string_equal(C.message, "jog stopped at the workspace border");
+    assert_true(C.smp.p[1] < -0.65 + 1e-4);   /* one sample's travel at most */
+    assert_null(jog(0, -1, 0, 0.2, 5.0, 0));
+    cycle_until_wait(40000);
+    assert_true(C.smp.p[1] >= Q.WorkspaceYMin - ROUND_M);
+    assert_true(C.smp.p[1] < Q.WorkspaceYMin + 2 * 0.2 * T_S + 5e-4);   /* as any border stop */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_jog_back_in_from_outside),
         cmocka_unit_test(test_border_stop_ends_inside),
         cmocka_unit_test(test_border_stop_in_ramp_ends_inside),
         cmocka_unit_test(test_jog_after_border_stop_checked),

@@ -125,7 +125,7 @@ static void test_thesis_160_param(void **state)
 static void test_thesis_circle(void **state)
 {
     (void)state;
-    check_move("thesis-circle --ff dm", 1.3e-4);      /* measured 8.31e-5 m */
+    check_move("thesis-circle --ff dm", 1.3e-4);      /* measured 8.37e-5 m */
     check_move("thesis-circle --ff exact", 2.3e-5);   /* measured 1.49e-5 m */
 }
 

@@ -1,5 +1,5 @@
-/* soak_main.c -- `soak [--seed N] [--hours H | --minutes M | --seconds S] [--config FILE]
- * [--quiet]`: one soak run (soak.h), its figures on stdout; exit 0 with no invariant
+/* soak_main.c -- `soak [--seed N] [--hours H | --minutes M | --seconds S] [--fault-mean S]
+ * [--config FILE] [--quiet]`: one soak run (soak.h), its figures on stdout; exit 0 with no invariant
  * violated, 1 on a violation (the seed and the first violation printed: the same seed
  * replays it exactly), 2 on a bad option or a run that cannot start. */
 #include <errno.h>
@@ -52,6 +52,10 @@ int main(int argc, char **argv)
                 return 2;
             }
             i++;
+        } else if (strcmp(a, "--fault-mean") == 0) {
+            if (number(a, v, &o.fault_mean_s) != 0)   /* s of motion between faults */
+                return 2;
+            i++;
         } else if (strcmp(a, "--config") == 0 && v) {
             o.config = v;
             i++;
@@ -63,12 +67,18 @@ int main(int argc, char **argv)
             o.verbose = 0;
         } else {
             fprintf(stderr, "usage: soak [--seed N] [--hours H | --minutes M | --seconds S] "
-                    "[--config FILE] [--quiet] [--trace] [--no-avoid (no effect)]\n");
+                    "[--fault-mean S] [--config FILE] [--quiet] [--trace] "
+                    "[--no-avoid (no effect)]\n");
             return 2;
         }
     }
-    printf("soak: seed %" PRIu64 ", %.0f s virtual (replay: soak --seed %" PRIu64 " --seconds %.0f)\n",
-           o.seed, o.virtual_s, o.seed, o.virtual_s);
+    if (o.fault_mean_s > 0)
+        printf("soak: seed %" PRIu64 ", %.0f s virtual, a fault every %g s of motion (replay: "
+               "soak --seed %" PRIu64 " --seconds %.0f --fault-mean %g)\n",
+               o.seed, o.virtual_s, o.fault_mean_s, o.seed, o.virtual_s, o.fault_mean_s);
+    else
+        printf("soak: seed %" PRIu64 ", %.0f s virtual (replay: soak --seed %" PRIu64
+               " --seconds %.0f)\n", o.seed, o.virtual_s, o.seed, o.virtual_s);
     fflush(stdout);
     SoakStats st;
     if (soak_run(&o, &st) != 0) {

@@ -32,33 +32,11 @@ for r in $(seq 1 "$rounds"); do
         --profile "$tmp/plc$r.json" > /dev/null 2>&1 || true
 done
 
-python3 - "$tmp" "$rounds" <<'PY'
+python3 - "$tmp" "$rounds" "$here" <<'PY'
 import json, sys, os
 tmp, rounds = sys.argv[1], int(sys.argv[2])
-
-def median(hist, q=0.5):
-    n = sum(hist.values())
-    want, seen = int(q * (n - 1)) + 1, 0
-    for b in sorted(hist):
-        seen += hist[b]
-        if seen >= want:
-            return b
-    return None
-
-def cyclictest(path):
-    hist, mx, over = {}, None, 0
-    for line in open(path):
-        if line.startswith("# Max Latencies:"):
-            mx = int(line.split(":")[1].split()[0])
-        elif line.startswith("# Histogram Overflows:"):
-            over = int(line.split(":")[1].split()[0])
-        elif line[:1].isdigit():
-            b, c = line.split()[:2]
-            if int(c):
-                hist[int(b)] = int(c)
-    if over:
-        hist[1000] = hist.get(1000, 0) + over
-    return hist, mx
+sys.path.insert(0, sys.argv[3])
+from latency_hist import quantile, cyclictest
 
 def plc(path):
     d = json.load(open(path))
@@ -79,7 +57,7 @@ for r in range(1, rounds + 1):
             print("%-6d %-12s  (no result)" % (r, name)); continue
         hist, mx = fn(p)
         print("%-6d %-12s %9d %10d %8d %10d %8d" % (r, "plc class#1" if name == "plc" else name,
-              sum(hist.values()), median(hist), median(hist, 0.99), median(hist, 0.999), mx))
+              sum(hist.values()), quantile(hist, 0.5), quantile(hist, 0.99), quantile(hist, 0.999), mx))
         round_max[name].append(mx)
         h, m = tot[name]
         for b, c in hist.items():
@@ -87,8 +65,8 @@ for r in range(1, rounds + 1):
         tot[name] = (h, max(m, mx))
 (ch, cm), (ph, pm) = tot["cyclictest"], tot["plc"]
 if ch and ph:
-    cmed, pmed = median(ch), median(ph)
-    c3, p3 = median(ch, 0.999), median(ph, 0.999)
+    cmed, pmed = quantile(ch, 0.5), quantile(ph, 0.5)
+    c3, p3 = quantile(ch, 0.999), quantile(ph, 0.999)
     print("all    cyclictest   median %d us, p99.9 %d us, max %d us" % (cmed, c3, cm))
     print("all    plc class#1  median %d us, p99.9 %d us, max %d us" % (pmed, p3, pm))
     print("ratio plc/cyclictest: median %.2f, p99.9 %.2f, max %.2f (goal <= 1.5 at median and max)"

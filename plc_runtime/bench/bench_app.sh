@@ -33,33 +33,11 @@ echo "kernel: $(uname -r); $(grep -c ^processor /proc/cpuinfo) CPUs; load averag
 cyclictest -p 90 -i 400 -a 1 -t 1 -m -q -D "$secs" -h 1000 > "$tmp/ct.txt" 2>/dev/null
 "$app" "$secs" "$tmp/plc.json" 2> "$tmp/plc.err" || true
 
-python3 - "$tmp" <<'PY'
+python3 - "$tmp" "$(cd "$(dirname "$0")" && pwd)" <<'PY'
 import json, os, sys
 tmp = sys.argv[1]
-
-def quantile(hist, q):
-    n = sum(hist.values())
-    want, seen = int(q * (n - 1)) + 1, 0
-    for b in sorted(hist):
-        seen += hist[b]
-        if seen >= want:
-            return b
-    return None
-
-def cyclictest(path):
-    hist, mx, over = {}, None, 0
-    for line in open(path):
-        if line.startswith("# Max Latencies:"):
-            mx = int(line.split(":")[1].split()[0])
-        elif line.startswith("# Histogram Overflows:"):
-            over = int(line.split(":")[1].split()[0])
-        elif line[:1].isdigit():
-            b, c = line.split()[:2]
-            if int(c):
-                hist[int(b)] = int(c)
-    if over:
-        hist[1000] = hist.get(1000, 0) + over
-    return hist, mx
+sys.path.insert(0, sys.argv[2])
+from latency_hist import quantile, cyclictest
 
 path = os.path.join(tmp, "plc.json")
 if not os.path.exists(path):

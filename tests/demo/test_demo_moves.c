@@ -43,20 +43,7 @@ static int run(const char *args)
 /* The number after "key": (the first of an array), index i of an array. */
 static double num(const char *key, int i)
 {
-    char k[64];
-    snprintf(k, sizeof k, "\"%s\": ", key);
-    const char *p = strstr(out, k);
-    if (!p)
-        fail_msg("no %s in:\n%s", key, out);
-    p += strlen(k);
-    if (*p == '[')
-        p++;
-    for (int j = 0; j < i; j++) {
-        p = strchr(p, ',');
-        assert_non_null(p);
-        p++;
-    }
-    return strtod(p, NULL);
+    return cli_json_number(out, key, i);
 }
 
 static int flag(const char *key)

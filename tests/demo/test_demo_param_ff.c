@@ -34,20 +34,7 @@ static char out[1 << 15];
 /* The number after "key": (index i of an array). */
 static double num(const char *key, int i)
 {
-    char k[64];
-    snprintf(k, sizeof k, "\"%s\": ", key);
-    const char *p = strstr(out, k);
-    if (!p)
-        fail_msg("no %s in:\n%s", key, out);
-    p += strlen(k);
-    if (*p == '[')
-        p++;
-    for (int j = 0; j < i; j++) {
-        p = strchr(p, ',');
-        assert_non_null(p);
-        p++;
-    }
-    return strtod(p, NULL);
+    return cli_json_number(out, key, i);
 }
 
 typedef struct Figures {

@@ -42,4 +42,26 @@ static inline int cli_binary(const char *name, char *path, size_t n)
     return access(path, X_OK) == 0 ? 0 : -1;
 }
 
+/* The number after "key": in a JSON line of out (index i of an array; 0 for a scalar).
+ * Fails the test, showing the output, when the key is missing. */
+static inline double cli_json_number(const char *out, const char *key, int i)
+{
+    char k[64];
+    const char *p;
+    int j;
+    snprintf(k, sizeof k, "\"%s\": ", key);
+    p = strstr(out, k);
+    if (!p)
+        fail_msg("no %s in:\n%s", key, out);
+    p += strlen(k);
+    if (*p == '[')
+        p++;
+    for (j = 0; j < i; j++) {
+        p = strchr(p, ',');
+        assert_non_null(p);
+        p++;
+    }
+    return strtod(p, NULL);
+}
+
 #endif

@@ -1,6 +1,7 @@
 /* mc_axis.c -- the axis reference: binding, the PLCopen state diagram's transitions that
  * the drive causes (fault, lost enable, closed brake -> ErrorStop; enabled -> Standstill),
- * the set position (following the actual one while off, checked steps) and stop ramps. */
+ * the enable handshake, the set position (following the actual one while off, checked
+ * steps) and stop ramps. */
 #include "tasks/motion/mc_axis.h"
 
 #include <math.h>
@@ -43,6 +44,8 @@ int mc_axis_bind(MC_Axis *ax, DriveCommand *cmd, const DriveStatus *st,
     ax->state = MC_STATE_DISABLED;
     ax->s_cmd = ax->s_last = isfinite(st->s_act) ? st->s_act : 0.0;
     cmd->control = 0;
+    /* A drive still on from an earlier PLC run now gets ENABLE low: it is switching off. */
+    ax->off_pending = (st->status & DRIVE_ST_ENABLED) != 0;
     cmd->mode = DRIVE_MODE_POSITION;
     cmd->s_set = ax->s_cmd;
     cmd->torque_load = 0.0;
@@ -71,8 +74,19 @@ static void text_join(char *dst, const char *a, const char *b)
     dst[n] = '\0';
 }
 
+/* ENABLE low. A drive that had it may be on (or switching on: its status of that is not
+ * back yet); with its brake open it holds until the brake has closed (brake_delay), then
+ * switches off. Until a status at least a round trip younger reports it off, the statuses
+ * may still show it enabled with the brake open from before: a new ENABLE waits for that
+ * report, so neither the drive's switch-off nor an old status is taken for the new
+ * switch-on (soak finding 10: an ENABLE that arrived just after the switch-off ended, while
+ * the PLC saw "enabled, brake open" of the moment before, was an ErrorStop 1102). */
 static void drive_off(MC_Axis *ax)
 {
+    if (ax->cmd->control & DRIVE_CTRL_ENABLE) {
+        ax->off_pending = 1;
+        ax->off_cycles = 0;
+    }
     ax->power = 0;
     ax->powered = 0;
     ax->ramp_decel = 0.0;
@@ -110,6 +124,24 @@ int mc_axis_set_position(MC_Axis *ax, double s)
     ax->s_cmd = s;
     ax->cmd->s_set = s;
     return 0;
+}
+
+/* ENABLE, and BRAKE_RELEASE if the brake master's brake is open; nothing while off is pending. */
+static void command_enable(MC_Axis *ax)
+{
+    if (ax->off_pending)
+        return;
+    ax->cmd->control |= DRIVE_CTRL_ENABLE;
+    if (mc_axis_brake_permitted(ax))
+        ax->cmd->control |= DRIVE_CTRL_BRAKE_RELEASE;
+    else
+        ax->cmd->control &= ~DRIVE_CTRL_BRAKE_RELEASE;
+}
+
+void mc_axis_power_on(MC_Axis *ax)
+{
+    ax->power = 1;
+    command_enable(ax);
 }
 
 void mc_axis_power_off(MC_Axis *ax)
@@ -170,6 +202,9 @@ void mc_axis_update(MC_Axis *ax)
     ax->v_cmd = (ax->s_cmd - ax->s_last) / ax->par.cycle_s;
     ax->s_last = ax->s_cmd;
 
+    if (ax->off_pending && ++ax->off_cycles >= MC_ROUND_TRIP_CYCLES &&
+        !(st->status & DRIVE_ST_ENABLED))
+        ax->off_pending = 0;
     if (st->status & DRIVE_ST_FAULT) {
         mc_axis_error(ax, MC_ERR_DRIVE_FAULT, st->error_id);
         drive_off(ax);
@@ -183,12 +218,9 @@ void mc_axis_update(MC_Axis *ax)
     }
 
     if (ax->power) {
-        ax->cmd->control |= DRIVE_CTRL_ENABLE;
-        if (mc_axis_brake_permitted(ax))
-            ax->cmd->control |= DRIVE_CTRL_BRAKE_RELEASE;
-        else
-            ax->cmd->control &= ~DRIVE_CTRL_BRAKE_RELEASE;
-        if (!ax->powered && (st->status & DRIVE_ST_ENABLED) && (st->status & DRIVE_ST_BRAKE_OPEN)) {
+        command_enable(ax);
+        if (!ax->powered && !ax->off_pending && (st->status & DRIVE_ST_ENABLED) &&
+            (st->status & DRIVE_ST_BRAKE_OPEN)) {
             ax->powered = 1;
             if (ax->state == MC_STATE_DISABLED)
                 ax->state = MC_STATE_STANDSTILL;

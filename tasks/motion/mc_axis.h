@@ -26,6 +26,10 @@ typedef enum MC_AxisState {
 const char *mc_state_name(MC_AxisState s);
 
 #define MC_TEXT_MAX 80          /* error texts, NUL included */
+/* A command written in cycle k acts in the drive in bus cycle k+1 and is seen in the status
+ * of cycle k+2 (drive_frame.h's frame, one bus cycle each way): a status read sooner may
+ * predate it. */
+#define MC_ROUND_TRIP_CYCLES 2u
 
 /* One axis' parameters, motor side (theta_m = GearRatio * theta), SI units. */
 typedef struct MC_AxisParams {
@@ -54,6 +58,8 @@ typedef struct MC_Axis {
     char error_text[MC_TEXT_MAX];
     int power;                  /* MC_Power has the drive enabled (commanded) */
     int powered;                /* ... and the drive reports enabled with open brake */
+    int off_pending;            /* ENABLE went low: no new ENABLE until the drive reports off */
+    uint32_t off_cycles;        /* cycles since ENABLE went low (the status is that old) */
     int homed;                  /* MC_Home completed since the last power-up of the drive */
     double s_cmd;               /* rad: the set position handed to the drive */
     double s_last;              /* rad: s_cmd one cycle earlier */
@@ -80,6 +86,9 @@ void mc_axis_error(MC_Axis *ax, uint16_t id, int32_t drive_error);
 /* Hand s [rad] to the drive as the next set position: refused (ErrorStop, returns the
  * ErrorID) when not finite, outside [s_min, s_max] or a step over speed_max * cycle_s. */
 int mc_axis_set_position(MC_Axis *ax, double s);
+/* MC_Power's Enable rising: the drive commanded on (ENABLE, and BRAKE_RELEASE if permitted)
+ * in this cycle, or, while a switch-off is pending, once the drive has reported off. */
+void mc_axis_power_on(MC_Axis *ax);
 /* Switch the drive off (MC_Power's Enable falling): Disabled, ErrorStop stays ErrorStop. */
 void mc_axis_power_off(MC_Axis *ax);
 /* Start a stop ramp at decel [rad/s^2] from the current set speed. */

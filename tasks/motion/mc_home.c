@@ -6,8 +6,6 @@
 
 #include <math.h>
 
-#define HOME_ROUND_TRIP_CYCLES 2u   /* command to the drive and its status back: 1 + 1 bus cycles */
-
 static void home_finish(MC_Home_typ *fb)
 {
     if (fb->Axis && fb->Axis->bound)
@@ -74,7 +72,7 @@ void MC_Home(MC_Home_typ *fb)
         return;
     }
     fb->cycles++;
-    if (fb->cycles >= HOME_ROUND_TRIP_CYCLES && (ax->st->status & DRIVE_ST_HOMED) &&
+    if (fb->cycles >= MC_ROUND_TRIP_CYCLES && (ax->st->status & DRIVE_ST_HOMED) &&
         fabs(ax->st->s_act - fb->Position) <= ax->par.home_tolerance) {
         ax->state = MC_STATE_STANDSTILL;
         home_finish(fb);

@@ -38,10 +38,7 @@ void MC_Power(MC_Power_typ *fb)
             power_error(fb, MC_ERR_DRIVE_NOT_READY);
             return;
         }
-        ax->power = 1;
-        ax->cmd->control |= DRIVE_CTRL_ENABLE;
-        if (mc_axis_brake_permitted(ax))
-            ax->cmd->control |= DRIVE_CTRL_BRAKE_RELEASE;
+        mc_axis_power_on(ax);   /* after a switch-off still pending: once it has ended */
         fb->cycles = 0;
     }
     if (!ax->power) {   /* switched off under us: a drive fault, a lost enable or brake */

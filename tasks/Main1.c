@@ -611,6 +611,11 @@ static void feed_forward(PlcContext *ctx, Main1 *m)
     clamp(m, tau);
     if (delay >= 0)
         delay_align_set_delay(&m->align, delay);
+    /* not commanding (motors off or starting, STATE_ERROR): the set values follow the axes,
+     * and the restart must begin at the pose they stand at, not replay the last D cycles
+     * (a stop's ramp, a count a homing moved: soak finding 9, a jump to the torque limit) */
+    if (!on)
+        delay_align_restart(&m->align);
     delay_align_push_set(&m->align, m->sp->seq, js->theta);
     if (seq)
         delay_align_push_torque(&m->align, seq, tau);

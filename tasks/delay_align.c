@@ -22,6 +22,12 @@ void delay_align_init(DelayAlign *d, int delay)
     d->target = delay >= 0 && delay < DELAY_ALIGN_RING ? delay : 0;
 }
 
+void delay_align_restart(DelayAlign *d)
+{
+    d->first = d->newest = d->out_seq = 0;   /* the ring's contents are dead without them */
+    d->ntq = 0;
+}
+
 int delay_align_set_delay(DelayAlign *d, int delay)
 {
     if (delay < 0 || delay >= DELAY_ALIGN_RING)

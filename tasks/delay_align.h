@@ -64,6 +64,10 @@ typedef struct DelayAlignOut {
 int delay_align_delay(int64_t model_ns, int64_t class1_ns);
 
 void delay_align_init(DelayAlign *d, int delay);
+/* Forgets the set positions and torques (the wanted delay and the counters stay): the next
+ * push_set is the first entry again, held until the delay is built up. For a restart where
+ * the axes stand (motors off, a stop): the history is of a path they no longer follow. */
+void delay_align_restart(DelayAlign *d);
 /* The wanted delay; takes effect while at rest (see above). 0, or -1 out of [0, RING-1]. */
 int delay_align_set_delay(DelayAlign *d, int delay);
 /* The set position Main1 publishes with seq (one per cycle, seq = newest + 1; a gap fills

@@ -5,7 +5,8 @@
  * from Initial's state, which must be that of the rest pose (tests/soak/README.md, finding 5:
  * it was the last home's and DynModel1 failed "outside the model's valid range"), and the
  * first move after power-on at home, where Initial had never been asked (NOT_INITIALISED);
- * and MOTORS_OFF just after a motion, while the delayed set values still move the axes. */
+ * MOTORS_OFF just after a motion, while the delayed set values still move the axes; and the
+ * restart after a stop, which must send the rest pose, not the delay line's history. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -137,12 +138,65 @@ static void test_motors_off_after_motion(void **state)
     h_finish();
 }
 
+/* A drive fault at the end of a jog with ff = dm, the axes still on their way (D cycles behind
+ * the set pose): ErrorHandling stops them (MC_Stop ramps, the set values following the actual
+ * positions), RESET restarts them where they stand. The delay line (12.2,
+ * D = 157 cycles for DynModel2 at rest) had gone on recording the ramp while the motors were
+ * not commanded; once they were on again it sent that history, D cycles old: the set values
+ * jumped back onto the ramp and ran along it (soak finding 9, seed 3 at 63.42 s: 0.147 rad
+ * motor on axis 2, whose count a homing had moved meanwhile, and both arms at the 8 N m
+ * limit). After the restart every axis must hold the pose it restarted at: the robot is at
+ * rest and nothing was commanded. 1e-9 rad motor: rounding of the gear ratio's product. */
+static void test_restart_after_stop_holds_rest_pose(void **state)
+{
+    (void)state;
+    h_start(dm_table);
+    h_motors_on(MODEL_FF_DM);
+    h_cycles(250);
+    /* a jog below switchspeed (0.5 m/s) runs on DynModel2, D = 157 cycles (the soak: a jog,
+     * then a home move 26 cycles later, which kept most of that delay) */
+    assert_true(h_send((MainCommand){.code = CMD_JOG_LINE, .dir = {1, 0, 0}, .speed = 0.2,
+                                     .acc = 2.0}, 10).accepted);
+    h_cycles(500);
+    assert_true(h_code(CMD_STOP).accepted);
+    until_wait_clean(20000);   /* the set pose at rest, the axes still D cycles behind it */
+    fake_drive_fault(&H.drv[1], DRIVE_ERR_LAG, 0);   /* gone with the next FAULT_RESET */
+    h_until_state(STATE_ERROR, 10);
+    int still = 0;
+    for (int k = 0; k < 2500 && !still; k++) {   /* MC_Stop's ramps end */
+        h_cycle();
+        still = 1;
+        for (int i = 0; i < 3; i++)
+            still &= fabs(H.drv[i].meas.v_act) < 1e-6;
+    }
+    assert_true(still);
+    assert_true(h_code(CMD_RESET).accepted);
+    for (int k = 0; k < 2500 && !h_status().motors_on; k++)
+        h_cycle();
+    assert_true(h_status().motors_on);
+    double s0[3];
+    for (int i = 0; i < 3; i++)
+        s0[i] = h_axis(i).s_set;
+    for (int k = 0; k < 400; k++) {   /* > D = 157 cycles */
+        h_cycle();
+        assert_false(h_status().error);
+        for (int i = 0; i < 3; i++) {
+            double ds = h_axis(i).s_set - s0[i];
+            if (fabs(ds) > 1e-9)
+                fail_msg("cycle %d after the restart: axis %d set value moved %.6g rad motor", k,
+                         i + 1, ds);
+        }
+    }
+    h_finish();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_second_command_next_cycle),
         cmocka_unit_test(test_second_command_within_class5_cycle),
         cmocka_unit_test(test_motors_off_after_motion),
+        cmocka_unit_test(test_restart_after_stop_holds_rest_pose),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

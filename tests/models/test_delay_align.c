@@ -1,7 +1,8 @@
 /* test_delay_align.c -- the 12.2 aligner alone (tasks/delay_align.h): the delay rule, the set
  * position and torque of one seq sent together, torques held between samples, the delay
  * changed only across equal entries (rest) so a source switch never makes the set position
- * jump, late and out-of-order torques counted, bad input refused. */
+ * jump, late and out-of-order torques counted, bad input refused, a restart that forgets the
+ * history. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -138,6 +139,36 @@ static void test_late_and_bad_input(void **state)
     assert_int_equal(delay_align_set_delay(&a, DELAY_ALIGN_RING), -1);
 }
 
+/* A ramp with D = 157, then a restart at a pose of its own (a stop, a homing): the first set
+ * position sent is that pose and it is held while the delay builds up again, none of the
+ * ramp's history (the soak's finding 9); the wanted delay stays in force. */
+static void test_restart_forgets_history(void **state)
+{
+    static DelayAlign a;
+    DelayAlignOut o;
+    (void)state;
+    delay_align_init(&a, 157);
+    uint64_t k = 1;
+    for (; k <= 300; k++) {
+        double th[4] = {(double)k, 0, 0, 0};
+        double tau[4] = {1.0, 0, 0, 0};
+        assert_int_equal(delay_align_push_set(&a, k, th), 0);
+        assert_int_equal(delay_align_push_torque(&a, k, tau), 0);
+        assert_int_equal(delay_align_output(&a, &o), 0);
+    }
+    assert_true(o.theta[0] == 300.0 - 157.0);
+    delay_align_restart(&a);
+    assert_int_equal(a.target, 157);
+    for (; k <= 700; k++) {
+        double th[4] = {-5.0, 0, 0, 0};   /* the pose the axes stand at */
+        assert_int_equal(delay_align_push_set(&a, k, th), 0);
+        assert_int_equal(delay_align_output(&a, &o), 0);
+        assert_true(o.theta[0] == -5.0);
+        assert_true(o.tau[0] == 0.0 && o.tau_seq == 0);   /* no torque of the old path */
+    }
+    assert_int_equal(o.delay, 157);   /* built up again while at rest */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -146,6 +177,7 @@ int main(void)
         cmocka_unit_test(test_delay_changes_only_at_rest),
         cmocka_unit_test(test_no_delay_change_while_moving),
         cmocka_unit_test(test_late_and_bad_input),
+        cmocka_unit_test(test_restart_forgets_history),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

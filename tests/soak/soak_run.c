@@ -37,6 +37,11 @@
 #define OVERRUN_C1_NS 900000           /* ns: > class #1's budget (0.4 + 0.4 ms) on its own */
 #define OVERRUN_C3_NS 7000000          /* ns: > class #3's budget (3.2 + 3.2 ms) on its own */
 #define ENCODER_MAX_CYCLES 25          /* bus cycles a resolver fault lasts, at most */
+#define HOME_POSE_RAD 2e-5             /* rad arm: "in the home pose" for a resolver fault; the
+                                        * restart's homing makes this the arm's zero error:
+                                        * 4.6 resolver counts (65536 a motor turn, gear 22),
+                                        * ~7e-6 m at the TCP (0.34 m/rad at home), under 1 %
+                                        * of SOAK_WS_TOL_M */
 
 /* Bounds in bus instants (tests/soak/README.md derives each). */
 #define ANSWER_BOUND 1                 /* the class-#1 cycle released at the write answers it,
@@ -217,7 +222,12 @@ static void answered(const MainReply *rp, const MainStatus *ms, const ModelParam
             if (!same)
                 soak_violation(S.st, t, "%s refused (%s) but Main1.param changed", p->act.what,
                                rp->reason);
-            if (p->act.param_valid && p->state_at_send == STATE_WAIT)
+            /* a fault the soak injected stopped the robot (STATE_ERROR) while the set waited
+             * for ParamCheck: "parameter set: the robot left the rest" is then the answer the
+             * application owes (seed 3, fault mean 3 s: a resolver fault one instant before
+             * the set, 54.1988 s) */
+            if (p->act.param_valid && p->state_at_send == STATE_WAIT &&
+                !(S.fault_open && ms->error))
                 soak_violation(S.st, t, "%s is valid, sent at rest, and was refused: %s",
                                p->act.what, rp->reason);
         }
@@ -292,7 +302,7 @@ static void inject(int64_t t)
 }
 
 /* The next fault: when (exponential, mean FAULT_MEAN_S) and which. Overruns are injected
- * while the robot moves; a resolver fault at rest in the home pose, because it loses the
+ * while the robot moves; a resolver fault at rest in the home pose (robot_at_home), because it loses the
  * drive's homing (acopos_drive.c) and 8.3 starts an unhomed axis only at home: away from
  * home the robot could only be restarted by hand (README.md). */
 static void schedule_fault(void)
@@ -435,6 +445,25 @@ static void check_plant(const MainStatus *ms, const ErrorStatus *es, int64_t t)
 
 /* --- the operator ---------------------------------------------------------------------- */
 
+/* The robot itself at rest in the home pose, where a resolver fault is injected: the plant's
+ * arms within HOME_POSE_RAD of 0 and standing (|w| < 1 rad/s motor, check_plant's rule), not
+ * just Main1's set pose at home: the axes get the set values D cycles late (157 with
+ * DynModel2, plus their tracking), so Main1 is at home up to ~63 ms before the arms are
+ * (finding 9: the fault came with arm 1 0.086 rad away at 125 rad/s motor, the brake held
+ * arm 2 6.7 mrad off home and the restart homed it there). */
+static int robot_at_home(const MainStatus *ms)
+{
+    double th[4], dth[4], s_m[4], w_m[4];
+    if (!ms->at_home)
+        return 0;
+    plant_arm_state(S.tw->plant, th, dth);
+    plant_motor_state(S.tw->plant, s_m, w_m);
+    for (int i = 0; i < 3; i++)
+        if (fabs(th[i]) > HOME_POSE_RAD || fabs(w_m[i]) >= 1.0)
+            return 0;
+    return 1;
+}
+
 static int drives_off(void)
 {
     for (int i = 0; i < 3; i++) {
@@ -499,7 +528,7 @@ static void operate(const MainStatus *ms, int64_t t)
     S.reacting = 0;
     if (ms->state == STATE_WAIT) {
         if (S.instant >= S.next_fault && !S.fault_open && S.next_kind == SOAK_FAULT_ENCODER &&
-            ms->at_home) {
+            robot_at_home(ms)) {
             inject(t);
             schedule_fault();
             return;

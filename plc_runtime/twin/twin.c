@@ -159,8 +159,8 @@ static int twin_driver_init(PlcIoSetup *io, const char *const *options, void *us
     double theta0[4] = {0, 0, 0, 0};
     for (int i = 0; options[i]; i++)
         if (strncmp(options[i], "drive_params=", 13) != 0 && strncmp(options[i], "plant=", 6) != 0 &&
-            strncmp(options[i], "theta0=", 7) != 0) {
-            plc_io_fail(io, "unknown option '%.*s' (drive_params, plant, theta0)",
+            strncmp(options[i], "theta0=", 7) != 0 && strncmp(options[i], "safe_stop=", 10) != 0) {
+            plc_io_fail(io, "unknown option '%.*s' (drive_params, plant, theta0, safe_stop)",
                         (int)strcspn(options[i], "="), options[i]);
             return -1;
         }
@@ -171,7 +171,15 @@ static int twin_driver_init(PlcIoSetup *io, const char *const *options, void *us
         return -1;
     }
     const char *dpath = plc_io_option(options, "drive_params"), *ppath = plc_io_option(options, "plant");
-    const char *th = plc_io_option(options, "theta0");
+    const char *th = plc_io_option(options, "theta0"), *ss = plc_io_option(options, "safe_stop");
+    TwinSafeStop stop = TWIN_STOP_PATH;
+    if (ss && strcmp(ss, "path") != 0 && strcmp(ss, "drive") != 0) {
+        plc_io_fail(io, "safe_stop: '%s' is neither path (the bus master's common ramp) nor drive "
+                    "(each drive's own quick stop)", ss);
+        return -1;
+    }
+    if (ss && strcmp(ss, "drive") == 0)
+        stop = TWIN_STOP_DRIVE;
     if (th && parse_theta0(th, theta0) != 0) {
         plc_io_fail(io, "theta0: '%s' is not four numbers A, B, C, D (rad)", th);
         return -1;
@@ -199,6 +207,7 @@ static int twin_driver_init(PlcIoSetup *io, const char *const *options, void *us
         free(tw);
         return -1;
     }
+    tw->safe_stop = stop;
     *slot = tw;
     char name[64];
     for (int i = 0; i < DRIVE_AXES; i++) {
@@ -215,6 +224,58 @@ static int twin_driver_init(PlcIoSetup *io, const char *const *options, void *us
     return 0;
 }
 
+/* The ramp can run only on drives that follow set positions: each one enabled in position
+ * mode, in its frame and in its status, with no fault and no quick stop of its own. */
+static int drives_follow(const Twin *tw, const DriveCommand cmd[DRIVE_AXES])
+{
+    for (int i = 0; i < DRIVE_AXES; i++) {
+        uint32_t st = tw->st_seen[i].status;
+        if (!(cmd[i].control & DRIVE_CTRL_ENABLE) || (cmd[i].control & DRIVE_CTRL_QUICKSTOP) ||
+            cmd[i].mode != DRIVE_MODE_POSITION || !(st & DRIVE_ST_ENABLED) ||
+            (st & (DRIVE_ST_FAULT | DRIVE_ST_QUICKSTOP)))
+            return 0;
+    }
+    return 1;
+}
+
+/* Service mode: the PLC stopped cycling, its outputs are frozen. The bus master stops the
+ * axes in its own bus cycle (twin.h TwinSafeStop): the common ramp of sync_stop.h from the
+ * last fresh frame, then DRIVE_CTRL_QUICKSTOP (the drives' own stop's end: hold, brake, off);
+ * when it cannot plan (no measured set speed, no fresh frame in the last SYNC_STOP_STALE_MAX
+ * bus cycles, a drive not following set positions) or a drive fails during the ramp, every
+ * drive gets QUICKSTOP at once (each one's own ramp from the speed it has, acopos_drive.h). */
+static void safe_stop(Twin *tw, DriveCommand cmd[DRIVE_AXES])
+{
+    if (tw->stop_phase == 0) { /* the first service-mode bus cycle */
+        double a_q[DRIVE_AXES];
+        for (int i = 0; i < DRIVE_AXES; i++)
+            a_q[i] = tw->dp.axis[i].quickstop_decel; /* the drives' own ramp's deceleration */
+        int ok = tw->safe_stop == TWIN_STOP_PATH && drives_follow(tw, cmd) &&
+                 sync_stop_plan(&tw->sync, a_q) == 0;
+        tw->stop_phase = ok ? 1 : 2;
+        if (ok)
+            tw->stats.syncstop_stops++;
+        else
+            tw->stats.syncstop_fallbacks++;
+    } else if (tw->stop_phase == 1 && !drives_follow(tw, cmd)) {
+        tw->stop_phase = 2; /* a drive faulted or went off: the others stop on their own */
+        tw->stats.syncstop_fallbacks++;
+    }
+    int quickstop = tw->stop_phase == 2;
+    if (tw->stop_phase == 1) {
+        double s_set[DRIVE_AXES];
+        quickstop = sync_stop_next(&tw->sync, s_set);
+        for (int i = 0; i < DRIVE_AXES; i++) {
+            cmd[i].s_set = s_set[i];
+            cmd[i].torque_load = 0.0; /* the frozen one was for the path's acceleration */
+        }
+        tw->stats.syncstop_cycles += !quickstop;
+    }
+    for (int i = 0; i < DRIVE_AXES; i++)
+        cmd[i].control |= quickstop ? DRIVE_CTRL_QUICKSTOP : 0u;
+    tw->stats.quickstop_cycles += quickstop != 0;
+}
+
 static void twin_driver_cycle(PlcIoBus *bus, int64_t t_ns, void *user)
 {
     Twin *tw = *(Twin **)user;
@@ -226,18 +287,24 @@ static void twin_driver_cycle(PlcIoBus *bus, int64_t t_ns, void *user)
         tw->stats.time_slips += (uint64_t)((t_ns - tw->t_ns) / TWIN_BUS_CYCLE_NS);
         tw->t_ns = t_ns; /* the world stood still meanwhile */
     }
-    /* Service mode: the PLC stopped cycling, its outputs are frozen. The bus master tells the
-     * drives (as a POWERLINK MN's state change, or a drive's own loss-of-controller watch,
-     * would): each one runs its quick stop (acopos_drive.h) from the speed it has. */
-    uint32_t qs = plc_io_service_mode(bus) ? DRIVE_CTRL_QUICKSTOP : 0;
-    for (int i = 0; i < DRIVE_AXES; i++) {
+    for (int i = 0; i < DRIVE_AXES; i++)
         memcpy(&cmd[i], plc_io_output(bus, tw->h_cmd[i]), sizeof cmd[i]);
-        cmd[i].control |= qs;
+    if (plc_io_service_mode(bus)) {
+        safe_stop(tw, cmd);
+    } else {
+        double s_set[DRIVE_AXES];
+        if (tw->stop_phase != 0) { /* service mode was left: a new history */
+            tw->stop_phase = 0;
+            sync_stop_reset(&tw->sync);
+        }
+        for (int i = 0; i < DRIVE_AXES; i++)
+            s_set[i] = cmd[i].s_set;
+        sync_stop_observe(&tw->sync, s_set, TWIN_BUS_CYCLE_NS * 1e-9);
     }
-    tw->stats.quickstop_cycles += qs != 0;
     twin_bus_cycle(tw, cmd, st);
     for (int i = 0; i < DRIVE_AXES; i++)
         memcpy(plc_io_input(bus, tw->h_st[i]), &st[i], sizeof st[i]);
+    memcpy(tw->st_seen, st, sizeof tw->st_seen);
 }
 
 static void twin_driver_exit(void *user)

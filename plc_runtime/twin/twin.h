@@ -32,6 +32,7 @@
 #include "plc_runtime/twin/acopos_drive.h"
 #include "plc_runtime/twin/drive_params.h"
 #include "plc_runtime/twin/robot_plant.h"
+#include "plc_runtime/twin/sync_stop.h"
 
 #define TWIN_SAMPLES_PER_BUS 8                          /* current-loop samples per bus cycle */
 #define TWIN_BUS_CYCLE_NS (TWIN_SAMPLES_PER_BUS * ACOPOS_CURRENT_SAMPLE_NS) /* 400 us */
@@ -44,7 +45,16 @@ typedef struct TwinStats {
     uint64_t time_slips;       /* as a driver: bus cycles the world did not simulate (real
                                 * time, slots the runtime skipped; never when emulated) */
     uint64_t quickstop_cycles; /* as a driver: bus cycles sent with DRIVE_CTRL_QUICKSTOP (service mode) */
+    uint64_t syncstop_cycles;  /* as a driver: bus cycles sent with the path-keeping ramp (sync_stop.h) */
+    uint64_t syncstop_stops;   /* as a driver: service-mode stops done by the ramp ... */
+    uint64_t syncstop_fallbacks; /* ... and by the drives' own quick stop (no plan, or a drive failed) */
 } TwinStats;
+
+/* The safe stop in service mode ([io] safe_stop): */
+typedef enum TwinSafeStop {
+    TWIN_STOP_PATH = 0, /* the bus master's common ramp (sync_stop.h), the drives' quick stop as fallback */
+    TWIN_STOP_DRIVE = 1 /* each drive's own quick stop at once (the fallback alone) */
+} TwinSafeStop;
 
 typedef struct Twin {
     DriveParamSet dp;
@@ -60,6 +70,11 @@ typedef struct Twin {
     TwinStats stats;
     int h_cmd[DRIVE_AXES], h_st[DRIVE_AXES]; /* process-variable handles (as an I/O driver) */
     int encoder_fault[DRIVE_AXES];      /* twin_set_encoder_fault */
+    /* as a driver: the safe stop in service mode */
+    TwinSafeStop safe_stop;
+    SyncStop sync;                      /* the frames' history and the ramp */
+    int stop_phase;                     /* 0 none, 1 the ramp runs, 2 the drives' quick stop */
+    DriveStatus st_seen[DRIVE_AXES];    /* the statuses the bus delivered last */
 } Twin;
 
 /* The twin at rest at arm angles theta0 [rad] (MODEL.md theta), drives off: dp and pp as read

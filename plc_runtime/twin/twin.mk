@@ -2,7 +2,7 @@
 # plant; the I/O driver "twin") and the plc binary's driver hook (twin_app.c), linked into
 # $(BUILD)/bin/plc. Included after drive.mk and plant.mk (it links their libraries) and after
 # plc_runtime.mk (it adds itself to the plc binary's link).
-TWIN_SRC := plc_runtime/twin/twin.c plc_runtime/twin/twin_app.c
+TWIN_SRC := plc_runtime/twin/twin.c plc_runtime/twin/sync_stop.c plc_runtime/twin/twin_app.c
 TWIN_OBJ := $(TWIN_SRC:%.c=$(BUILD)/obj/%.o)
 TWIN_LIB := $(BUILD)/lib/libtwin.a
 LIBS += $(TWIN_LIB)

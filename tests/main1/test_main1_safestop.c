@@ -2,7 +2,9 @@
  * emulated X20CP1486 (plc_emulate_run, the real scheduler) with Main1, ErrorHandling and the
  * axis layer against the digital twin: during the 9.6 move at 100 m/s^2 a [fault] makes Main1
  * overrun by 900 us on one class-#1 cycle (reaction service). The classes stop, the bus runs
- * on, the drives run their quick stop (DRIVE_CTRL_QUICKSTOP): speed down to 0 within the ramp,
+ * on, the bus master stops the axes on one common ramp (plc_runtime/twin/sync_stop.h: every
+ * axis down to 0 at the same instant max |v| / quickstop_decel), then the drives' quick-stop
+ * end (DRIVE_CTRL_QUICKSTOP: hold, brake, off):
  * no torque over MotorTorqueMax, no fault, no end stop, brakes closed; clients still read; the
  * violation is counted; plc_client_service_reset restarts the classes, ErrorHandling lists the
  * safe stop, Main1's RESET re-powers the axes from where they stand and a new move reaches its
@@ -24,7 +26,7 @@
     "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling\n" \
     "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n"
 #define MOTOR_TORQUE_MAX 8.0  /* N m, MODEL.md MotorTorqueMax (= the drives' torque_max) */
-#define QS_DECEL 4000.0       /* rad/s^2: acopos.params quickstop_decel */
+static double QS_DECEL;        /* rad/s^2: acopos.params quickstop_decel (read in run) */
 
 static const double TARGET[3] = {-0.1, -0.75, 0.3};  /* MODEL.md / thesis 9.6.1's target */
 
@@ -225,6 +227,9 @@ static void run(uint64_t fault_cycle, double seconds)
                  "[fault]\nprogram = Main1\nextra = 900 us\ncycles = %llu\n",
                  (unsigned long long)fault_cycle);
     memset(&S, 0, sizeof S);
+    DriveParamSet dp;
+    assert_int_equal(drive_params_load("plc_runtime/twin/acopos.params", &dp, NULL), 0);
+    QS_DECEL = dp.axis[0].quickstop_decel;
     h_register_io = twin_register;
     h_start(table);
     char name[PLC_PV_NAME_MAX];
@@ -253,12 +258,12 @@ static void test_safe_stop_during_move(void **state)
     run(k, 3.0);
     printf("safe stop: Main1 overruns on class-#1 cycle %llu at %.0f rad/s motor (peak torque "
            "while moving %.2f N m); quick stop: |v| from %.1f %.1f %.1f rad/s, still after "
-           "%.1f %.1f %.1f ms (ramp v0/%g: %.1f %.1f %.1f ms), peak torque %.2f N m, max rise "
+           "%.1f %.1f %.1f ms (common ramp max v0/%g: %.1f ms), peak torque %.2f N m, max rise "
            "%.2f rad/s, hold %.2f rad/s creep %.4f rad, faults %d, all off %d; violations %llu; safe stop listed %d; new move "
            "reached %d, final error %.2e m\n",
            (unsigned long long)k, v_peak, S.peak_torque_move, S.v0[0], S.v0[1], S.v0[2],
            S.t_still[0] * 1e3, S.t_still[1] * 1e3, S.t_still[2] * 1e3, QS_DECEL,
-           S.v0[0] / QS_DECEL * 1e3, S.v0[1] / QS_DECEL * 1e3, S.v0[2] / QS_DECEL * 1e3,
+           fmax(S.v0[0], fmax(S.v0[1], S.v0[2])) / QS_DECEL * 1e3,
            S.peak_torque_stop, S.max_rise, S.max_hold, S.max_creep, S.faults, S.all_off, (unsigned long long)S.violations,
            S.safe_stop_listed, S.reached, S.final_error);
     assert_true(S.t_service > 0);            /* service mode came */
@@ -267,17 +272,22 @@ static void test_safe_stop_during_move(void **state)
     assert_int_equal(S.faults, 0);           /* no lag error, no end stop, no plant failure */
     assert_true(S.all_off);                  /* held, brakes closed, drives off, QUICKSTOP */
     assert_true(S.peak_torque_stop <= MOTOR_TORQUE_MAX + 1e-9);
+    /* one common ramp: T_s = max v0 / quickstop_decel for every axis (sync_stop.h); an axis is
+     * below 1 rad/s from T_s (1 - 1 / v0_i) on (its speed falls linearly to 0 at T_s), give or
+     * take the bus (2 cycles), the frozen frames (2 cycles) and the loops' lag (1/pos_kv = 14 ms) */
+    double t_s = fmax(S.v0[0], fmax(S.v0[1], S.v0[2])) / QS_DECEL;
     for (int i = 0; i < 3; i++) {
-        /* within the ramp: v0 / quickstop_decel, plus the bus (2 cycles), the frozen frames
-         * (2 cycles) and the loops' lag (1/pos_kv = 14 ms) */
         assert_true(S.t_still[i] >= 0);
-        assert_true(S.t_still[i] <= S.v0[i] / QS_DECEL + 4 * 0.4e-3 + 0.014 + 1e-9);
+        assert_true(S.t_still[i] <= t_s + 4 * 0.4e-3 + 0.014 + 1e-9);
+        if (S.v0[i] > 10.0)
+            assert_true(S.t_still[i] >= t_s * (1.0 - 1.0 / S.v0[i]) - 4 * 0.4e-3);
     }
-    /* monotonic: until it is down, |v_act| never rises by more than the measured speed's ripple:
-     * the frozen frames brake at the torque limit for two bus cycles, then the ramp starts from
-     * the measured speed, which lags the true one (0.3 ms at up to torque_max / J = 15,000
-     * rad/s^2: 4.6 rad/s; test_acopos_quickstop); 2 rad/s bounds what is left of it */
-    assert_true(S.max_rise < 2.0);
+    /* monotonic but for the frozen frames: the drives held the last set position for two bus
+     * cycles (one stale frame, one in flight) and braked at up to torque_max / J = 15,000 rad/s^2,
+     * then the ramp, which continues from the last fresh frame, asks for the lost speed back:
+     * at most 15,000 x 0.8 ms = 12 rad/s (the old per-axis stop started from the measured speed
+     * and stayed within 2 rad/s; the common ramp trades that for the path) */
+    assert_true(S.max_rise < 8.0 / 5.21e-4 * 0.8e-3);
     /* then it holds: the position loop rings out the ramp's end (its lag, ~5e-3 rad at
      * 4000 rad/s^2 in test_acopos_quickstop) against the coupling of the arms still braking,
      * and the brake takes over: the axis moves on by at most 0.05 rad motor (2e-3 rad, 0.1 deg

@@ -8,7 +8,7 @@ SOAK_SRC := tests/soak/soak_run.c tests/soak/soak_check.c tests/soak/soak_gen.c 
 SOAK_OBJ := $(SOAK_SRC:%.c=$(BUILD)/obj/%.o)
 SOAK_BIN := $(BUILD)/bin/soak
 SOAK_TEST := $(BUILD)/tests/soak/test_soak
-SOAK_LIBS = $(TASKS_LIB) $(TWIN_TEST_LIBS)
+SOAK_LIBS = $(TEST_SUPPORT_LIB) $(TASKS_LIB) $(TWIN_TEST_LIBS)
 SOAK_LDLIBS = $(TASKS_LDLIBS) $(TWIN_TEST_LDLIBS)
 SOAK_HOURS ?= 1
 SOAK_SEED ?=

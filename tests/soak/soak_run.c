@@ -24,6 +24,7 @@
 #include "tests/soak/soak_check.h"
 #include "tests/soak/soak_gen.h"
 #include "tests/soak/soak_heap.h"
+#include "tests/support/fk_bound.h"
 
 #ifndef SOAK_DEFAULT_CONFIG
 #define SOAK_DEFAULT_CONFIG "tasks/tasks.cfg"
@@ -105,6 +106,7 @@ typedef struct Soak {
     uint32_t stops_seen;
     int stop_reaction;                 /* a stop of the drives runs (quick stop / MC_Stop) */
     double stop_allow_m;               /* the TCP allowance while it runs */
+    int ramp_seen;                     /* the bus master's common ramp runs (service mode) */
     long long heap_ref;
     int heap_started;
     double next_progress;
@@ -378,16 +380,41 @@ static void check_states(const MainStatus *ms, const ErrorStatus *es, int64_t t)
     }
 }
 
-/* The plant's stop: a quick stop (service mode) or ErrorHandling's MC_Stop ramps every axis
- * on its own, so the TCP leaves the path. The allowance: each arm's stopping angle at the
- * slowest ramp, v^2 / (2 a), times the TCP's largest lever (l4 + l3), summed over the arms. */
+/* The drives' own stop: each drive's quick stop (service mode when the bus master cannot plan its
+ * ramp), ErrorHandling's MC_Stop or a resolver fault ramps every axis on its own, so the TCP
+ * leaves the path. The allowance: each arm's stopping angle at its ramp, v^2 / (2 a), times
+ * the TCP's largest lever (l4 + l3), summed over the arms. */
 static double stop_allowance(const double dtheta[4])
 {
-    double a_arm = 4000.0 / S.base.GearRatio;  /* rad/s^2: acopos.params quickstop_decel */
     double sum = 0.0;
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < 3; i++) {
+        double a_arm = S.tw->dp.axis[i].quickstop_decel / S.base.GearRatio; /* rad/s^2 */
         sum += dtheta[i] * dtheta[i] / (2.0 * a_arm);
+    }
     return SOAK_WS_TOL_M + sum * (S.base.l4 + S.base.l3);
+}
+
+/* The bus master's common ramp (plc_runtime/twin/sync_stop.h), derived from its plan: the arm
+ * angles run on the straight joint segment c(u) = FK(theta + u dtheta), u in [0, 1], from where
+ * they are to at most the whole ramp's dtheta = v_arm T_s / 2 (the plan's set speeds). The
+ * cylinder is convex, so the chord c(0) c(1) is outside it by at most its endpoints' excess, and
+ * the curve is within max |c''| / 8 of its chord (x 1.2: between fk_segment_bow's 41 points);
+ * plus the tracking error. Tighter than stop_allowance: its only first-order part is where the
+ * ramp ends along the path's tangent (finding 8). */
+static double ramp_allowance(const double theta[4])
+{
+    const RobotParameter *P = S.chk.plant;
+    double seg[3], end[3], p0[3], p1[3];
+    for (int i = 0; i < 3; i++) {
+        seg[i] = S.tw->sync.v0[i] / S.base.GearRatio * S.tw->sync.t_s / 2.0;
+        end[i] = theta[i] + seg[i];
+    }
+    double curv = fk_segment_bow(P, theta, seg, NULL, 40); /* max |c''| / 2 */
+    if (curv < 0.0 || kin_forward(P, theta, p0, NULL) != KIN_OK ||
+        kin_forward(P, end, p1, NULL) != KIN_OK)
+        return stop_allowance((double[4]){0}); /* no FK on the segment: no bound from it */
+    double chord = fmax(0.0, fmax(soak_ws_excess(P, p0), soak_ws_excess(P, p1)));
+    return SOAK_WS_TOL_M + chord + 1.2 * curv / 4.0;
 }
 
 static void check_plant(const MainStatus *ms, const ErrorStatus *es, int64_t t)
@@ -413,8 +440,14 @@ static void check_plant(const MainStatus *ms, const ErrorStatus *es, int64_t t)
                 d[2].error_id, d[3].error_id);
     }
     int stopping = plc_client_service_mode(S.rt) || es->stop || ms->error || S.enc_axis >= 0;
-    if (stopping && !S.stop_reaction)
+    if (stopping && !S.stop_reaction) {
         S.stop_allow_m = stop_allowance(dth);
+        S.ramp_seen = 0;
+    }
+    if (stopping && !S.ramp_seen && plc_client_service_mode(S.rt) && S.tw->stop_phase == 1) {
+        S.ramp_seen = 1; /* the master planned its ramp (the bus cycle after service mode came) */
+        S.stop_allow_m = ramp_allowance(th);
+    }
     S.stop_reaction = stopping;
     if (!stopping && S.stop_allow_m > 0.0) {   /* until the robot stands: |w| < 1 rad/s */
         int still = 1;

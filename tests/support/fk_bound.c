@@ -77,11 +77,13 @@ double fk_segment_bow(const RobotParameter *P, const double th0[3], const double
             return -1.0;
         for (int i = 0; i < 3; i++) {
             c2[i] = (pp[i] - 2.0 * p[i] + pm[i]) / (FK_H * FK_H) * len * len;
-            along += c2[i] * dir[i];
+            along += dir ? c2[i] * dir[i] : 0.0;
         }
         double nrm = 0.0;
-        for (int i = 0; i < 3; i++)
-            nrm += (c2[i] - along * dir[i]) * (c2[i] - along * dir[i]);
+        for (int i = 0; i < 3; i++) {
+            double q = c2[i] - (dir ? along * dir[i] : 0.0);
+            nrm += q * q;
+        }
         if (sqrt(nrm) > best)
             best = sqrt(nrm);
     }

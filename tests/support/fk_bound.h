@@ -21,7 +21,8 @@ double fk_hessian_bound(const RobotParameter *P, int n, double margin_m);
  * direction dir tangent to it at u = 0: by Taylor's remainder, the distance of c(u) from that
  * line is at most max_u |P c''(u)| / 2 with P the projection normal to dir and c'' =
  * D^2 FK[dth, dth]; returns that bound [m], c'' taken by central differences at n + 1 points of
- * the segment. -1 when FK fails on it. */
+ * the segment. dir NULL: no projection, max_u |c''(u)| / 2 (a quarter of it bounds the
+ * distance of c from its chord c(0) c(1)). -1 when FK fails on it. */
 double fk_segment_bow(const RobotParameter *P, const double th0[3], const double dth[3],
                       const double dir[3], int n);
 

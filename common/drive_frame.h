@@ -13,7 +13,9 @@
 #define DRIVE_CTRL_SET_HOME      0x08u /* rising edge: the position counter is set so s_act = home_position */
 #define DRIVE_CTRL_QUICKSTOP     0x10u /* quick stop (level): the drive ramps its own set speed to 0 with
                                         * quickstop_decel from the actual speed, holds, closes the brake and
-                                        * switches off; set by the bus master when the PLC stops cycling */
+                                        * switches off; set by the bus master when the PLC stops cycling
+                                        * (the twin: after its own common ramp, plc_runtime/twin/sync_stop.h,
+                                        * or at once when it cannot plan one) */
 typedef enum DriveMode { DRIVE_MODE_POSITION = 0,  /* cascade of Fig. 6.1: s_set + torque_load feed-forward */
                          DRIVE_MODE_TORQUE = 1 } DriveMode; /* loops off, current from torque_load only (9.1) */
 /* The parameter channel (the acyclic ParID service that MC_BR_WriteParID uses, carried in the

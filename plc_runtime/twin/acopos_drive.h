@@ -42,7 +42,10 @@
  * bus cycle it happened in: the last 8 samples), a clamped set speed DRIVE_ST_WARNING: a brief
  * saturation is a warning, as a drive reports it; only what follows from it (a lag error over
  * lag_limit) is a fault. |v_act| > ACOPOS_OVERSPEED_FACTOR speed_max is the OVERSPEED fault.
- * Quick stop (DRIVE_CTRL_QUICKSTOP, level; what an ACOPOS does when its cyclic controller is lost):
+ * Quick stop (DRIVE_CTRL_QUICKSTOP, level; what an ACOPOS does when its cyclic controller is lost;
+ * the twin's bus master sets it at once only when it cannot run its own path-keeping ramp,
+ * sync_stop.h, else after that ramp has brought the axis to rest, so the quick stop is then
+ * only the stop's end: hold, brake, off):
  *   while enabled, the drive stops following s_set and torque_load (both stale) and generates its own
  *   set values: the ramp starts at the actual position and speed (s_act, v_act), its speed goes to 0
  *   with quickstop_decel, then the position is held, the brake closed and (brake_delay later) the

@@ -91,7 +91,9 @@ void twin_set_encoder_fault(Twin *tw, int axis, int on);
 
 /* The I/O driver "twin" (plc_iodriver.h). Options of [io]: drive_params = FILE (default the
  * source tree's plc_runtime/twin/acopos.params), plant = FILE (default MODEL.md's robot,
- * plant_params_default), theta0 = A, B, C, D (rad, arm side; default home 0, 0, 0, 0). It
+ * plant_params_default), theta0 = A, B, C, D (rad, arm side; default home 0, 0, 0, 0),
+ * safe_stop = path | drive (service mode: the master's common ramp, sync_stop.h, with each
+ * drive's own quick stop as the fallback; or that quick stop always; default path). It
  * declares gAxis01..04.command (outputs, DriveCommand) and gAxis01..04.status (inputs,
  * DriveStatus) and needs class #1 at 400 us. */
 int twin_register(void);

@@ -261,15 +261,18 @@ static void safe_stop(Twin *tw, DriveCommand cmd[DRIVE_AXES])
         tw->stop_phase = 2; /* a drive faulted or went off: the others stop on their own */
         tw->stats.syncstop_fallbacks++;
     }
-    int quickstop = tw->stop_phase == 2;
-    if (tw->stop_phase == 1) {
+    int quickstop = tw->stop_phase >= 2;
+    if (tw->stop_phase == 1 || tw->stop_phase == 3) {
         double s_set[DRIVE_AXES];
-        quickstop = sync_stop_next(&tw->sync, s_set);
+        int ended = sync_stop_next(&tw->sync, s_set);
         for (int i = 0; i < DRIVE_AXES; i++) {
             cmd[i].s_set = s_set[i];
             cmd[i].torque_load = 0.0; /* the frozen one was for the path's acceleration */
         }
-        tw->stats.syncstop_cycles += !quickstop;
+        tw->stats.syncstop_cycles += !ended;
+        if (ended)
+            tw->stop_phase = 3; /* the ramp's end sent: the drives' quick-stop end from now on */
+        quickstop = ended;
     }
     for (int i = 0; i < DRIVE_AXES; i++)
         cmd[i].control |= quickstop ? DRIVE_CTRL_QUICKSTOP : 0u;

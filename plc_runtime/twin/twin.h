@@ -73,7 +73,8 @@ typedef struct Twin {
     /* as a driver: the safe stop in service mode */
     TwinSafeStop safe_stop;
     SyncStop sync;                      /* the frames' history and the ramp */
-    int stop_phase;                     /* 0 none, 1 the ramp runs, 2 the drives' quick stop */
+    int stop_phase;                     /* 0 none, 1 the ramp runs, 2 the drives' own quick stop
+                                         * (fallback), 3 the ramp ended: its end with QUICKSTOP */
     DriveStatus st_seen[DRIVE_AXES];    /* the statuses the bus delivered last */
 } Twin;
 

@@ -63,6 +63,7 @@ typedef struct Main1 {
     double switchspeed;
     ParamFf pff;                   /* the parameter feed-forward of the set in force (9.5) */
     int pff_ok;                    /* pff computed (the model answers at home) */
+    uint32_t pff_generation;       /* the parameter generation pff belongs to */
     int pending_ff;                /* an FF_SOURCE waits for the drives' confirmation */
     uint32_t pending_ff_counter;
     double pending_ff_t;
@@ -80,6 +81,7 @@ typedef struct Main1 {
     int fk_valid;                  /* status->p_act is FK(theta_act) of fk_generation */
     uint32_t fk_generation;
     int initial_due;               /* a new rest pose: ask Initial next cycle (at rest, cheap) */
+    uint32_t initial_generation;   /* the parameter generation Initial was last asked under */
     DelayAlign align;
     uint64_t dm_seq_seen[2];
     DelayAlignOut out;             /* what goes to the axes this cycle */
@@ -179,6 +181,7 @@ static int main1_init(PlcContext *ctx, void *user)
     }
     m->generation = m->param->generation;
     m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;
+    m->pff_generation = m->generation;
     delay_align_init(&m->align, 0);
     return 0;
 }
@@ -330,20 +333,25 @@ static void ff_pending(Main1 *m)
 
 static void request_initial(Main1 *m)
 {
+    m->initial_generation = m->generation;
     m->initial->count++;
     memcpy(m->initial->theta, m->core.js.theta, sizeof m->initial->theta);
 }
 
-/* At rest (commanding, motors on) at a pose Initial has not been asked for: the end of a
- * move or jog, a reset, the motors switched on. A dynamic model started there with no
- * hand-over from the other one (8.2: the other has not run since the switch, e.g. a motion
- * commanded within DynModel2's first class-#5 cycle at rest) starts from Initial's state,
- * which must be of this pose, not of the last home or parameter change (or none at all:
- * the first move after power-on). */
+/* At rest (commanding, motors on) at a pose or under a parameter set Initial has not been
+ * asked for: the end of a move or jog, a reset, the motors switched on, a parameter set
+ * applied. A dynamic model started there with no hand-over from the other one (8.2: the
+ * other has not run since the switch, e.g. a motion commanded within DynModel2's first
+ * class-#5 cycle at rest) starts from Initial's state, which must be of this pose, not of
+ * the last home or parameter change (or none at all: the first move after power-on). Only
+ * with ff = dm: nothing else reads Initial.output (~10,500 instructions spent for nothing);
+ * an FF_SOURCE dm makes the pose new to it if it was not asked there. */
 static int rest_pose_new(const Main1 *m)
 {
-    return m->core.state == STATE_WAIT && m->motors.phase == MOTORS_ON && !m->initial_due &&
+    return m->ff == MODEL_FF_DM && m->core.state == STATE_WAIT && m->motors.phase == MOTORS_ON &&
+           !m->initial_due &&
            (m->initial->count == 0 ||   /* power-on at home: never asked */
+            m->initial_generation != m->generation ||
             memcmp(m->initial->theta, m->core.js.theta, sizeof m->initial->theta) != 0);
 }
 
@@ -430,6 +438,11 @@ static void param_pending(Main1 *m)
     if (r == APP_PARAM_WAITING)
         return;
     m->pending_param = 0;
+    if (r == APP_PARAM_APPLIED) {   /* its Fig. 6.4 values, computed by ParamCheck with it */
+        m->pff = m->verdict->ff;
+        m->pff_ok = m->verdict->ff_ok;
+        m->pff_generation = m->param->generation;
+    }
     answer(m, m->pending_counter, r == APP_PARAM_APPLIED ? NULL : reason);
 }
 
@@ -453,7 +466,10 @@ static void handshake(Main1 *m)
 }
 
 /* A new parameter set (applied, or restored by RETAIN): the path and the models use it
- * from this cycle; Initial recomputes its consistent state at the rest pose. */
+ * from this cycle. Its Fig. 6.4 values came with ParamCheck's verdict (computed here only
+ * for a set that did not come that way); Initial is asked the next cycle (rest_pose_new: a
+ * new generation, ff = dm), so its answer does not land in this cycle with the exact model's
+ * and the FK's recomputation for the new set. */
 static void follow_params(PlcContext *ctx, Main1 *m)
 {
     if (m->param->generation == m->generation)
@@ -463,8 +479,10 @@ static void follow_params(PlcContext *ctx, Main1 *m)
         return;
     }
     m->generation = m->param->generation;
-    m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;   /* written by Axis_0i */
-    request_initial(m);
+    if (m->pff_generation != m->generation) {
+        m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;   /* written by Axis_0i */
+        m->pff_generation = m->generation;
+    }
 }
 
 /* --- feed-forward -------------------------------------------------------------------- */
@@ -740,7 +758,7 @@ static void main1_cyclic(PlcContext *ctx, void *user)
         plc_fail(ctx, PLC_FAIL_WARNING, 1, "%s", m->core.message);
     m->refused_old = m->core.refused;
     int home = main_core_at_home(&m->core);
-    if (home && !m->was_at_home && m->motors.phase == MOTORS_ON)
+    if (home && !m->was_at_home && m->motors.phase == MOTORS_ON && m->ff == MODEL_FF_DM)
         m->initial_due = 1;                /* 7.1: initialised when returning home */
     m->was_at_home = home;
     if (rest_pose_new(m))

@@ -17,12 +17,24 @@ static const PlcMember request_members[] = {
 };
 const PlcType app_param_request_type = PLC_STRUCT_TYPE(AppParamRequest, request_members, 3);
 
+static const PlcType axes = PLC_ARRAY_TYPE(&plc_type_lreal, 4);
+static const PlcMember ff_members[] = {
+    PLC_MEMBER(ParamFf, torque_load, &axes, "N m"),
+    PLC_MEMBER(ParamFf, kv_torque, &axes, "N m s/rad"),
+    PLC_MEMBER(ParamFf, inertia, &axes, "kg m^2"),
+    PLC_MEMBER(ParamFf, torque_pos, &axes, "N m"),
+    PLC_MEMBER(ParamFf, torque_neg, &axes, "N m"),
+};
+static const PlcType ff_type = PLC_STRUCT_TYPE(ParamFf, ff_members, 5);
+
 static const PlcMember verdict_members[] = {
     PLC_MEMBER(AppParamVerdict, counter, &plc_type_udint, ""),
     PLC_MEMBER(AppParamVerdict, ok, &plc_type_bool, ""),
     PLC_MEMBER(AppParamVerdict, reason, &text, ""),
+    PLC_MEMBER(AppParamVerdict, ff_ok, &plc_type_bool, ""),
+    PLC_MEMBER(AppParamVerdict, ff, &ff_type, ""),
 };
-const PlcType app_param_verdict_type = PLC_STRUCT_TYPE(AppParamVerdict, verdict_members, 3);
+const PlcType app_param_verdict_type = PLC_STRUCT_TYPE(AppParamVerdict, verdict_members, 5);
 
 AppParamResult app_params_apply(const AppParamRequest *rq, const AppParamVerdict *v,
                                 uint32_t counter, ModelParamSet *param, char *reason)
@@ -91,7 +103,8 @@ static int check_init(PlcContext *ctx, void *user)
     return 0;
 }
 
-/* Not real-time work: one validation (~7 ms) when a new request arrived, in class #8. */
+/* Not real-time work: one validation (~7 ms) when a new request arrived, in class #8, and
+ * for an accepted set its Fig. 6.4 values (~11,000 instructions that were Main1's once). */
 static void check_cyclic(PlcContext *ctx, void *user)
 {
     ParamCheck *c = user;
@@ -105,6 +118,9 @@ static void check_cyclic(PlcContext *ctx, void *user)
     c->verdict->ok = validator(&rq->P, why, sizeof why) == 0;
     memcpy(c->verdict->reason, c->verdict->ok ? "" : why, c->verdict->ok ? 1 : sizeof why);
     c->verdict->reason[sizeof c->verdict->reason - 1] = '\0';
+    c->verdict->ff_ok = c->verdict->ok && param_ff_compute(&rq->P, &c->verdict->ff) == 0;
+    if (!c->verdict->ok)
+        memset(&c->verdict->ff, 0, sizeof c->verdict->ff);
     c->verdict->counter = rq->counter;
 }
 

@@ -11,6 +11,7 @@
 
 #include "plc_runtime/plc_api.h"
 #include "robot/robot_param.h"
+#include "tasks/main/param_ff.h"
 #include "tasks/model_interface.h"
 
 #define APP_PARAM_REQUEST_PV "Main1.param_request"   /* external: declared by the client */
@@ -28,6 +29,9 @@ typedef struct AppParamVerdict {
     uint32_t counter;          /* the request counter this verdict is for */
     uint8_t ok;                /* BOOL: robot_param_validate accepted it */
     char reason[APP_PARAM_TEXT_MAX]; /* STRING[79]: "section.key: reason" */
+    uint8_t ff_ok;             /* BOOL: ff holds the set's Fig. 6.4 values (param_ff_compute) */
+    ParamFf ff;                /* computed with the check, in class #8: Main1 takes them with
+                                * the set instead of computing them in its class-#1 cycle */
 } AppParamVerdict;
 
 extern const PlcType app_param_request_type, app_param_verdict_type;
@@ -47,7 +51,7 @@ typedef enum AppParamResult {
 } AppParamResult;
 
 /* Copies the checked set whole into *param (generation + 1) when the verdict for the
- * request's current counter is OK; refuses when it is not, or when the request is gone or
+ * request's current counter is OK (its Fig. 6.4 values are then v->ff, v->ff_ok); refuses when it is not, or when the request is gone or
  * changed. Constant work (one struct copy). reason: APP_PARAM_TEXT_MAX bytes. */
 AppParamResult app_params_apply(const AppParamRequest *rq, const AppParamVerdict *v,
                                 uint32_t counter, ModelParamSet *param, char *reason);

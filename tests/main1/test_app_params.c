@@ -1,7 +1,8 @@
 /* test_app_params.c -- the application's parameter set in the process image (app_params.h):
  * a new set written by a client transaction into Main1.param_request, checked by
  * robot_param_validate in ParamCheck (class #8, never in class #1), applied whole by Main1
- * at rest on PARAM_SET with Initial asked again; a refused set changes nothing and its reason
+ * at rest on PARAM_SET (Initial asked again when a dynamic model may use it, the cycle after
+ * the set came into force, not in it); a refused set changes nothing and its reason
  * is answered; Main1.param is RETAIN and comes back on a warm restart. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -46,8 +47,8 @@ static MainReply param_set(const RobotParameter *P)
     return h_send((MainCommand){.code = CMD_PARAM_SET}, PARAM_ANSWER_CYCLES);
 }
 
-/* A 0.25 kg payload (MODEL.md's mismatch case): validated, applied whole, generation + 1,
- * Initial asked again. */
+/* A 0.25 kg payload (MODEL.md's mismatch case): validated, applied whole, generation + 1.
+ * With the exact model as feed-forward nothing reads Initial.output: it is not asked. */
 static void test_valid_set_applied(void **state)
 {
     (void)state;
@@ -65,7 +66,35 @@ static void test_valid_set_applied(void **state)
     ModelParamSet now = param_in_force();
     assert_int_equal(now.generation, 2);
     assert_memory_equal(&now.P, &P, sizeof P);
-    assert_true(initial_count() == ini + 1);
+    h_cycles(5);
+    assert_true(initial_count() == ini);
+    h_finish();
+}
+
+/* With ff = dm (a dynamic model may start at this pose from Initial, 8.2) the new set gets a
+ * new Initial at the rest pose: asked in the second cycle after the answer. The answer's
+ * cycle copies the set, the next one brings it into force (path, exact model, FK for the new
+ * set: tasks/README.md, Measured costs), and Initial's ~10,500 instructions come one cycle
+ * later, not on top of those. */
+static void test_initial_after_set_with_dm(void **state)
+{
+    (void)state;
+    h_start(h_table);
+    h_motors_on(MODEL_FF_DM);
+    h_cycles(5);
+    assert_int_equal(initial_count(), 1);   /* the home pose, asked once after FF_SOURCE dm */
+    RobotParameter P = param_in_force().P;
+    P.MassLoad = 0.25;
+    MainReply r = param_set(&P);
+    if (!r.accepted)
+        fail_msg("refused: %s", r.reason);
+    assert_int_equal(param_in_force().generation, 2);
+    h_cycle();                               /* the set comes into force */
+    assert_int_equal(initial_count(), 1);
+    h_cycle();                               /* Initial asked for it */
+    assert_int_equal(initial_count(), 2);
+    h_cycles(20);
+    assert_int_equal(initial_count(), 2);    /* once */
     h_finish();
 }
 
@@ -159,6 +188,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_valid_set_applied),
+        cmocka_unit_test(test_initial_after_set_with_dm),
         cmocka_unit_test(test_invalid_set_refused),
         cmocka_unit_test(test_only_at_rest_and_unchanged),
         cmocka_unit_test(test_retained),

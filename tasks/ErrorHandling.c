@@ -192,6 +192,12 @@ static int eh_init(PlcContext *ctx, void *user)
     if (plc_pv_edit(ctx, hl, &error_list_type, &w) != 0)
         return -1;
     p->list = w;
+    /* One text built here, in init: the first calls of libm's floor / fma and libc's strnlen
+     * resolve their lazy bindings (~700 instructions), which would else land in the cycle
+     * of the first error. */
+    Pending warm = {.kind = EV_LAG, .lag = 1.0};
+    char text[ERROR_TEXT_MAX];
+    format(&warm, text, sizeof text);
     return plc_register_safe_stop(ctx, safe_stop_hook, p) == 0 ? 0 : -1;
 }
 

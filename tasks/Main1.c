@@ -94,6 +94,8 @@ typedef struct Main1 {
 
 static Main1 m1;
 
+static void follow_pff(Main1 *m);
+
 static int declare(PlcContext *ctx, const char *name, const PlcType *t, unsigned flags,
                    const void *init, void **ptr)
 {
@@ -294,6 +296,7 @@ static const char *cmd_ff(Main1 *m, const MainCommand *c, int *later)
         return "ff source: change it at rest only";
     if (c->ff == MODEL_FF_DM && (!m->dm[0] || !m->dm[1]))
         return "ff source: the dynamic models (NeWmoving, NewDynamic) do not run";
+    follow_pff(m);
     if (c->ff == MODEL_FF_PARAM && !m->pff_ok)
         return "ff source: param: the model has no static torque at home for this parameter set";
     m->ff_before = m->ff;
@@ -479,10 +482,17 @@ static void follow_params(PlcContext *ctx, Main1 *m)
         return;
     }
     m->generation = m->param->generation;
-    if (m->pff_generation != m->generation) {
-        m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;   /* written by Axis_0i */
-        m->pff_generation = m->generation;
-    }
+}
+
+/* The Fig. 6.4 values of a set that did not come with ParamCheck's verdict (restored by
+ * RETAIN: Main1's first cycle, which also does the late look-ups): computed a cycle after the
+ * set came into force, ff being exact then (Main1's start), or at once for an FF_SOURCE. */
+static void follow_pff(Main1 *m)
+{
+    if (m->pff_generation == m->generation)
+        return;
+    m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;   /* written by Axis_0i */
+    m->pff_generation = m->generation;
 }
 
 /* --- feed-forward -------------------------------------------------------------------- */
@@ -732,6 +742,7 @@ static void main1_cyclic(PlcContext *ctx, void *user)
     Main1 *m = user;
     if (m->first)
         late_lookups(ctx, m);
+    follow_pff(m);   /* before follow_params: a cycle after the set it belongs to */
     follow_params(ctx, m);
     read_actual(m);
     if (m->eh && m->eh->stop && m->core.state != STATE_ERROR)

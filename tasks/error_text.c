@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 void text_init(TextBuf *t, char *s, size_t n)
 {
@@ -27,10 +28,13 @@ static void put(TextBuf *t, char c)
 
 void text_str(TextBuf *t, const char *src, size_t max)
 {
-    for (size_t k = 0; k < max && src[k] && t->len + 1 < t->n; k++)
-        t->s[t->len++] = src[k];
-    if (t->n)
-        t->s[t->len] = '\0';
+    if (!t->n)
+        return;
+    size_t room = t->n - 1 - t->len;   /* libc's strnlen / memcpy: a few words a step */
+    size_t k = strnlen(src, max < room ? max : room);
+    memcpy(t->s + t->len, src, k);
+    t->len += k;
+    t->s[t->len] = '\0';
 }
 
 static void put_u64(TextBuf *t, uint64_t v)

@@ -489,8 +489,8 @@ static void follow_params(PlcContext *ctx, Main1 *m)
  * set came into force, ff being exact then (Main1's start), or at once for an FF_SOURCE. */
 static void follow_pff(Main1 *m)
 {
-    if (m->pff_generation == m->generation)
-        return;
+    if (m->pff_generation == m->param->generation || m->generation != m->param->generation)
+        return;   /* the values came with the set, or the set is not followed yet */
     m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;   /* written by Axis_0i */
     m->pff_generation = m->generation;
 }

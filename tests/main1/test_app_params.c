@@ -13,6 +13,7 @@
 
 #include <cmocka.h>
 
+#include "robot/dynmodel.h"
 #include "tests/main1/main1_harness.h"
 
 /* ParamCheck runs every 1250 class-#1 cycles (500 ms): the answer comes within two. */
@@ -76,13 +77,35 @@ static void test_valid_set_applied(void **state)
  * cycle copies the set, the next one brings it into force (path, exact model, FK for the new
  * set: tasks/README.md, Measured costs), and Initial's ~10,500 instructions come one cycle
  * later, not on top of those. */
+static ModelInitialOutput initial_output(void)
+{
+    ModelInitialOutput o;
+    int h = plc_client_find(H.rt, MODEL_PV_INITIAL_OUTPUT);
+    assert_true(h >= 0);
+    assert_int_equal(plc_client_read(H.rt, h, &model_type_initial_output, &o), 0);
+    return o;
+}
+
 static void test_initial_after_set_with_dm(void **state)
 {
     (void)state;
-    h_start(h_table);
-    h_motors_on(MODEL_FF_DM);
+    static const char *const table =   /* h_table with the application's Initial */
+        "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+        "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Initial, "
+        "ErrorHandling\n"
+        "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = FakeDM1\n"
+        "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = FakeDM2\n"
+        "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
+    h_start(table);
+    h_motors_on(MODEL_FF_EXACT);
+    h_cycles(5);
+    assert_int_equal(initial_count(), 0);   /* the exact model: nothing reads Initial.output */
+    assert_true(h_send((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_DM,
+                                     .switchspeed = 0.5}, 10).accepted);
     h_cycles(5);
     assert_int_equal(initial_count(), 1);   /* the home pose, asked once after FF_SOURCE dm */
+    assert_int_equal(initial_output().count, 1);
+    assert_int_equal(initial_output().param_generation, 1);
     RobotParameter P = param_in_force().P;
     P.MassLoad = 0.25;
     MainReply r = param_set(&P);
@@ -91,8 +114,12 @@ static void test_initial_after_set_with_dm(void **state)
     assert_int_equal(param_in_force().generation, 2);
     h_cycle();                               /* the set comes into force */
     assert_int_equal(initial_count(), 1);
-    h_cycle();                               /* Initial asked for it */
+    h_cycle();                               /* Initial asked for it, and answered */
     assert_int_equal(initial_count(), 2);
+    ModelInitialOutput o = initial_output();
+    assert_int_equal(o.count, 2);
+    assert_int_equal(o.param_generation, 2);
+    assert_int_equal(o.status, DYNMODEL_OK);
     h_cycles(20);
     assert_int_equal(initial_count(), 2);    /* once */
     h_finish();

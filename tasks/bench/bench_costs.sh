@@ -134,7 +134,8 @@ awk -v out="$OUT" -v cyc="$TMP/cycles" -v app="$TMP/appcycles" -v tests="$(echo 
         print "# measured with " vg ", " cc > out
         print "# inputs: " tests > out
         print "" > out
-        print "# one class-#1 cycle (its programs from one Main1 call to the next), max:" > out
+        print "# one class-#1 cycle (its programs from one Main1 call to the next), max; the cycles of" > out
+        print "# events: errors recorded in test_error_handling, parameter sets in test_app_params:" > out
         while ((getline l < cyc) > 0) print "#   " l > out
         print "" > out
         print "# one class-#1 cycle of the application (plc demo: power-on, homing, the move, rest):" > out

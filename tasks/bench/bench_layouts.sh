@@ -33,6 +33,13 @@ echo "both models in class #1 (tasks-class1.cfg), sum of the worst cases: $c (ta
 echo "measured, per test program (the test_main1_twin median: a closed-loop move with the exact model):"
 w=$(sed -n 's/^#   main1\/test_main1_twin: \([0-9]*\) .*/\1/p' "$TABLE")
 [ -n "$w" ] && echo "measured worst cycle of the closed-loop move with the exact model (test_main1_twin): $w (target <= 15000): $(verdict "$w" 15000)"
+# the once-per-event cycles, thesis layout: an error recorded (test_error_handling: drive
+# fault, lag error, safe stop, failures, during moves), a parameter set applied with Initial
+# asked for it, a warm restart (test_app_params)
+for t in test_error_handling test_app_params; do
+    w=$(sed -n "s/^#   main1\/$t: \([0-9]*\) .*/\1/p" "$TABLE")
+    [ -n "$w" ] && echo "measured worst cycle with events ($t): $w (target <= 15000): $(verdict "$w" 15000)"
+done
 echo "measured, the application (plc demo under callgrind, make bench-costs):"
 sed -n '/^# one class-#1 cycle of the application/,/^$/p' "$TABLE" | sed -n 's/^#   //p' |
     while IFS= read -r l; do

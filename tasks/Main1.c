@@ -64,6 +64,9 @@ typedef struct Main1 {
     ParamFf pff;                   /* the parameter feed-forward of the set in force (9.5) */
     int pff_ok;                    /* pff computed (the model answers at home) */
     uint32_t pff_generation;       /* the parameter generation pff belongs to */
+    ParamFf pff_next;              /* an applied set's values (ParamCheck's), in force with it */
+    int pff_next_ok;
+    uint32_t pff_next_generation;
     int pending_ff;                /* an FF_SOURCE waits for the drives' confirmation */
     uint32_t pending_ff_counter;
     double pending_ff_t;
@@ -442,9 +445,9 @@ static void param_pending(Main1 *m)
         return;
     m->pending_param = 0;
     if (r == APP_PARAM_APPLIED) {   /* its Fig. 6.4 values, computed by ParamCheck with it */
-        m->pff = m->verdict->ff;
-        m->pff_ok = m->verdict->ff_ok;
-        m->pff_generation = m->param->generation;
+        m->pff_next = m->verdict->ff;
+        m->pff_next_ok = m->verdict->ff_ok;
+        m->pff_next_generation = m->param->generation;
     }
     answer(m, m->pending_counter, r == APP_PARAM_APPLIED ? NULL : reason);
 }
@@ -482,6 +485,11 @@ static void follow_params(PlcContext *ctx, Main1 *m)
         return;
     }
     m->generation = m->param->generation;
+    if (m->pff_next_generation == m->generation) {   /* in force with the set, not before */
+        m->pff = m->pff_next;
+        m->pff_ok = m->pff_next_ok;
+        m->pff_generation = m->generation;
+    }
 }
 
 /* The Fig. 6.4 values of a set that did not come with ParamCheck's verdict (restored by
@@ -489,7 +497,7 @@ static void follow_params(PlcContext *ctx, Main1 *m)
  * set came into force, ff being exact then (Main1's start), or at once for an FF_SOURCE. */
 static void follow_pff(Main1 *m)
 {
-    if (m->pff_generation == m->param->generation || m->generation != m->param->generation)
+    if (m->pff_generation == m->generation || m->generation != m->param->generation)
         return;   /* the values came with the set, or the set is not followed yet */
     m->pff_ok = param_ff_compute(&m->param->P, &m->pff) == 0;   /* written by Axis_0i */
     m->pff_generation = m->generation;

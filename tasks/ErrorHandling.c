@@ -4,7 +4,7 @@
  * plc_fail and the runtime's safe stop; an error that needs the axes stopped latches
  * ErrorHandling.status.stop until Main1 answers a reset. An event is queued with its numbers
  * when it is detected and listed (its text built) a cycle later, PUBLISH_PER_CYCLE a cycle, so
- * the cycle of an error carries no text formatting. Bounded work, no allocation. */
+ * the cycle of an error builds at most the latched stop's text. Bounded work, no allocation. */
 #include "tasks/ErrorHandling.h"
 
 #include <math.h>
@@ -22,8 +22,8 @@
 /* What one cycle can detect at most: 4 axes x (ErrorStop, lag) + 2 models + 4 failures + the
  * safe stop = 15; the queue holds them all, so nothing is lost when they come together. */
 #define PENDING_MAX 16
-/* Entries formatted into the list per cycle: an entry costs ~400 instructions (the list
- * shifted, its text built), detecting one ~60 (tasks/README.md, Measured costs). */
+/* Entries listed per cycle (the list shifted, the entry's text built): one, so that a burst of
+ * events spreads over cycles instead of adding up in one (tasks/README.md, Measured costs). */
 #define PUBLISH_PER_CYCLE 1
 
 typedef enum { EV_AXIS_STOP, EV_LAG, EV_TEXT } EventKind;

@@ -1,7 +1,8 @@
 /* test_app_params.c -- the application's parameter set in the process image (app_params.h):
  * a new set written by a client transaction into Main1.param_request, checked by
  * robot_param_validate in ParamCheck (class #8, never in class #1), applied whole by Main1
- * at rest on PARAM_SET with Initial asked again; a refused set changes nothing and its reason
+ * at rest on PARAM_SET (Initial asked again when a dynamic model may use it, the cycle after
+ * the set came into force, not in it); a refused set changes nothing and its reason
  * is answered; Main1.param is RETAIN and comes back on a warm restart. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -12,6 +13,7 @@
 
 #include <cmocka.h>
 
+#include "robot/dynmodel.h"
 #include "tests/main1/main1_harness.h"
 
 /* ParamCheck runs every 1250 class-#1 cycles (500 ms): the answer comes within two. */
@@ -46,8 +48,8 @@ static MainReply param_set(const RobotParameter *P)
     return h_send((MainCommand){.code = CMD_PARAM_SET}, PARAM_ANSWER_CYCLES);
 }
 
-/* A 0.25 kg payload (MODEL.md's mismatch case): validated, applied whole, generation + 1,
- * Initial asked again. */
+/* A 0.25 kg payload (MODEL.md's mismatch case): validated, applied whole, generation + 1.
+ * With the exact model as feed-forward nothing reads Initial.output: it is not asked. */
 static void test_valid_set_applied(void **state)
 {
     (void)state;
@@ -65,7 +67,61 @@ static void test_valid_set_applied(void **state)
     ModelParamSet now = param_in_force();
     assert_int_equal(now.generation, 2);
     assert_memory_equal(&now.P, &P, sizeof P);
-    assert_true(initial_count() == ini + 1);
+    h_cycles(5);
+    assert_true(initial_count() == ini);
+    h_finish();
+}
+
+/* With ff = dm (a dynamic model may start at this pose from Initial, 8.2) the new set gets a
+ * new Initial at the rest pose: asked in the second cycle after the answer. The answer's
+ * cycle copies the set, the next one brings it into force (path, exact model, FK for the new
+ * set: tasks/README.md, Measured costs), and Initial's ~10,500 instructions come one cycle
+ * later, not on top of those. */
+static ModelInitialOutput initial_output(void)
+{
+    ModelInitialOutput o;
+    int h = plc_client_find(H.rt, MODEL_PV_INITIAL_OUTPUT);
+    assert_true(h >= 0);
+    assert_int_equal(plc_client_read(H.rt, h, &model_type_initial_output, &o), 0);
+    return o;
+}
+
+static void test_initial_after_set_with_dm(void **state)
+{
+    (void)state;
+    static const char *const table =   /* h_table with the application's Initial */
+        "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+        "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Initial, "
+        "ErrorHandling\n"
+        "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = FakeDM1\n"
+        "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = FakeDM2\n"
+        "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
+    h_start(table);
+    h_motors_on(MODEL_FF_EXACT);
+    h_cycles(5);
+    assert_int_equal(initial_count(), 0);   /* the exact model: nothing reads Initial.output */
+    assert_true(h_send((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_DM,
+                                     .switchspeed = 0.5}, 10).accepted);
+    h_cycles(5);
+    assert_int_equal(initial_count(), 1);   /* the home pose, asked once after FF_SOURCE dm */
+    assert_int_equal(initial_output().count, 1);
+    assert_int_equal(initial_output().param_generation, 1);
+    RobotParameter P = param_in_force().P;
+    P.MassLoad = 0.25;
+    MainReply r = param_set(&P);
+    if (!r.accepted)
+        fail_msg("refused: %s", r.reason);
+    assert_int_equal(param_in_force().generation, 2);
+    h_cycle();                               /* the set comes into force */
+    assert_int_equal(initial_count(), 1);
+    h_cycle();                               /* Initial asked for it, and answered */
+    assert_int_equal(initial_count(), 2);
+    ModelInitialOutput o = initial_output();
+    assert_int_equal(o.count, 2);
+    assert_int_equal(o.param_generation, 2);
+    assert_int_equal(o.status, DYNMODEL_OK);
+    h_cycles(20);
+    assert_int_equal(initial_count(), 2);    /* once */
     h_finish();
 }
 
@@ -159,6 +215,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_valid_set_applied),
+        cmocka_unit_test(test_initial_after_set_with_dm),
         cmocka_unit_test(test_invalid_set_refused),
         cmocka_unit_test(test_only_at_rest_and_unchanged),
         cmocka_unit_test(test_retained),

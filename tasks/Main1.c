@@ -23,6 +23,12 @@
 #include "tasks/motion/mc_error.h"
 
 #define RESET_PULSE_CYCLES 3   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
+/* rad/s, motor side: an axis this slow stands for the home test: its stop at config.stop_decel
+ * (3141.6 rad/s^2) ends within 1 / (2 x 3141.6) = 1.6e-4 rad of where it is, 0.07 % of the
+ * 0.22 rad home tolerance; and above the twin resolver's speed quantum (one count of 65536 a
+ * turn per 0.4 ms bus cycle: 0.24 rad/s), so a standing axis' dither does not count as
+ * motion. The soak's "standing" (tests/soak/README.md) is the same 1 rad/s. */
+#define MAIN1_STAND_SPEED 1.0
 
 /* The exact model's last evaluation: at rest (STATE_WAIT, STATE_CHECK_WORKSPACE, ...) the
  * set values do not change, so the same torque is reused instead of ~3,800 instructions of
@@ -682,6 +688,35 @@ static void publish_setpoint(PlcContext *ctx, Main1 *m)
     s->rates_valid = 1;
 }
 
+/* Main1.status.at_home: the robot itself stands in the home position of 8.3, from the axes'
+ * actual positions: at rest, the rest pose has reached the axes (12.2: they get the set
+ * values D cycles late, 157 with DynModel2) and every axis with a drive stands
+ * (|v_act| <= MAIN1_STAND_SPEED) within config.home_tolerance of config.home_position, the
+ * rule by which an unhomed axis may start (axis_start.c; "homed" does not make an axis
+ * anywhere be at home). Not main_core_at_home, the set pose at home: that arrives before the
+ * arms (soak seed 4: a resolver fault injected on it left arm 2 outside the tolerance, every
+ * MOTORS_ON after it refused), and misses a homing a STOP cut short within the tolerance. */
+static int robot_at_home(const Main1 *m)
+{
+    int axes = 0;
+    if (!main_core_at_rest(&m->core))
+        return 0;
+    if (m->motors.phase == MOTORS_ON && m->core.state == STATE_WAIT &&
+        memcmp(m->out.theta, m->core.js.theta, sizeof m->out.theta) != 0)
+        return 0;
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        const AxisState *a = m->ax[i];
+        const AxisConfigData *c = m->cfg[i];
+        if (!a->bound)
+            continue;   /* no drive: no actual position (and nothing to start) */
+        if (!(fabs(a->s_act - c->home_position) <= c->home_tolerance) ||
+            !(fabs(a->v_act) <= MAIN1_STAND_SPEED))
+            return 0;
+        axes++;
+    }
+    return axes > 0;
+}
+
 static void publish_status(Main1 *m)
 {
     MainStatus *st = m->status;
@@ -690,7 +725,7 @@ static void publish_status(Main1 *m)
     st->ff = m->ff;
     st->model = m->model;
     st->motors_on = m->motors.phase == MOTORS_ON;
-    st->at_home = (uint8_t)main_core_at_home(c);
+    st->at_home = (uint8_t)robot_at_home(m);
     st->refused = (uint8_t)c->refused;
     st->error = c->state == STATE_ERROR;
     st->t_path = c->t;

@@ -78,7 +78,9 @@ typedef struct MainStatus {
     int32_t ff;           /* ModelFfSource chosen */
     int32_t model;        /* MainModel in force */
     uint8_t motors_on;    /* BOOL: every axis powered, homed, cyclic */
-    uint8_t at_home;      /* BOOL */
+    uint8_t at_home;      /* BOOL: the axes stand (|v_act| <= 1 rad/s motor) within
+                           * config.home_tolerance of home, at rest, the rest pose sent
+                           * (8.3's home position from the actual positions) */
     uint8_t refused;      /* BOOL: a workspace refusal waits for a reset */
     uint8_t error;        /* BOOL: STATE_ERROR */
     uint32_t reset_count; /* UDINT: resets answered (ErrorHandling clears its latch on a new one) */

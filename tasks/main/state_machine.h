@@ -64,6 +64,9 @@ void main_core_step(MainCore *c);
 void main_core_error(MainCore *c, const char *why);
 void main_core_reset_error(MainCore *c, const double theta_act[4]);
 int main_core_at_rest(const MainCore *c);
+/* The set pose is the home pose, at rest: the 7.1 table's "at home" and Initial's home
+ * request, which belong to the set values. Not the robot's: Main1.status.at_home (Main1.c)
+ * is from the axes' actual positions, which follow the set values D cycles late. */
 int main_core_at_home(const MainCore *c);
 /* The jog's speed for the model choice: the larger of |target speed| and |speed now|
  * (m/s, a circle rad/s; 0 when not jogging). */

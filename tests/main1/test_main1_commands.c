@@ -129,8 +129,14 @@ static void test_model_choice_in_states(void **state)
     assert_int_equal(h_status().model, MODEL_DM2);
     assert_true(h_send((MainCommand){.code = CMD_HOME, .acc = 50.0}, 10).accepted);
     h_until_state(STATE_WAIT, 10000);
+    assert_int_equal(h_status().model, MODEL_NONE);   /* none at home: the set pose is home */
+    /* Main1.status.at_home is the axes' own: they get the set values D cycles late (157 with
+     * DynModel2 before the move, shrinking only at rest), then the drives' lag (50 cycles =
+     * 20 tau) */
+    for (int k = 0; k < 157 + 50 && !h_status().at_home; k++)
+        h_cycle();
     assert_true(h_status().at_home);
-    assert_int_equal(h_status().model, MODEL_NONE);   /* none at home */
+    assert_int_equal(h_status().model, MODEL_NONE);
     h_finish();
 }
 

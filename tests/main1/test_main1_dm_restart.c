@@ -65,7 +65,9 @@ static void home(void)
 {
     assert_true(h_send((MainCommand){.code = CMD_HOME, .acc = 50.0}, 10).accepted);
     until_wait_clean(20000);
-    assert_true(h_status().at_home);
+    MainStatus s = h_status();   /* the set pose is home (IK of FK(0): 1e-9 rad); at_home, the */
+    for (int i = 0; i < 4; i++)  /* axes' own, comes up to D cycles later (test_main1_home.c) */
+        assert_true(fabs(s.theta[i]) < 1e-9);
 }
 
 /* Home (Initial there), a move away, then the next commands each `gap` cycles after the

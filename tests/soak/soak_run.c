@@ -478,12 +478,12 @@ static void check_plant(const MainStatus *ms, const ErrorStatus *es, int64_t t)
 
 /* --- the operator ---------------------------------------------------------------------- */
 
-/* The robot itself at rest in the home pose, where a resolver fault is injected: the plant's
- * arms within HOME_POSE_RAD of 0 and standing (|w| < 1 rad/s motor, check_plant's rule), not
- * just Main1's set pose at home: the axes get the set values D cycles late (157 with
- * DynModel2, plus their tracking), so Main1 is at home up to ~63 ms before the arms are
- * (finding 9: the fault came with arm 1 0.086 rad away at 125 rad/s motor, the brake held
- * arm 2 6.7 mrad off home and the restart homed it there). */
+/* The robot itself at rest in the home pose, where a resolver fault is injected: Main1's
+ * at_home (the axes standing within the home tolerance, 0.01 rad arm: finding 11; before, the
+ * set pose, up to ~63 ms ahead of the arms, finding 9) and the plant's arms within
+ * HOME_POSE_RAD of 0 and standing (|w| < 1 rad/s motor, check_plant's rule): the restart homes
+ * an unhomed axis where its brake caught it, so the tolerance alone would leave up to 3.2 mm
+ * at the TCP (finding 9: the brake held arm 2 6.7 mrad off home, the restart homed it there). */
 static int robot_at_home(const MainStatus *ms)
 {
     double th[4], dth[4], s_m[4], w_m[4];

@@ -10,10 +10,17 @@
 #define DRIVE_CTRL_ENABLE        0x01u /* controller on: power stage and loops active */
 #define DRIVE_CTRL_BRAKE_RELEASE 0x02u /* open the holding brake (only honoured while enabled) */
 #define DRIVE_CTRL_FAULT_RESET   0x04u /* rising edge clears a latched fault whose cause is gone */
-#define DRIVE_CTRL_SET_HOME      0x08u /* rising edge: the position counter is set so s_act = home_position */
+#define DRIVE_CTRL_SET_HOME      0x08u /* rising edge: homing in home_mode (DriveHomeMode) */
 #define DRIVE_CTRL_QUICKSTOP     0x10u /* quick stop (level): the drive ramps its own set speed to 0 with
                                         * quickstop_decel from the actual speed, holds, closes the brake and
                                         * switches off; set by the bus master when the PLC stops cycling */
+/* DriveCommand.home_mode, taken on the SET_HOME edge (acopos_drive.h says how):
+ * DIRECT: the position counter is set so s_act = home_position (B&R's direct homing);
+ * RESTORE: after a lost reference (a resolver fault), the count is restored from the last valid
+ * count and the resolver's single-turn angle (B&R's ncRESTORE_POS); home_position is not used.
+ * Refused (DRIVE_ST_HOME_REFUSED, the axis stays unhomed) when the drive has no valid count of
+ * this power-on or the motor may have turned half a revolution while the reference was lost. */
+typedef enum DriveHomeMode { DRIVE_HOME_DIRECT = 0, DRIVE_HOME_RESTORE = 1 } DriveHomeMode;
 typedef enum DriveMode { DRIVE_MODE_POSITION = 0,  /* cascade of Fig. 6.1: s_set + torque_load feed-forward */
                          DRIVE_MODE_TORQUE = 1 } DriveMode; /* loops off, current from torque_load only (9.1) */
 /* The parameter channel (the acyclic ParID service that MC_BR_WriteParID uses, carried in the
@@ -42,6 +49,7 @@ typedef struct DriveCommand {
     double s_set;           /* rad, motor side: the cyclic set position (MC_BR_MoveCyclicPosition) */
     double torque_load;     /* N m, motor side: feed-forward of Fig. 6.4 (MC_BR_CyclicWrite) */
     double home_position;   /* rad, motor side, taken on the DRIVE_CTRL_SET_HOME edge */
+    int32_t home_mode;      /* DriveHomeMode, taken on the same edge */
     uint32_t par_seq;       /* parameter channel: a new value is a new write request, 0 none */
     int32_t par_id;         /* DriveParId */
     double par_value;       /* the value to write */
@@ -56,6 +64,8 @@ typedef struct DriveCommand {
 #define DRIVE_ST_TORQUE_LIMIT 0x40u /* torque command clipped this cycle */
 #define DRIVE_ST_QUICKSTOP    0x80u /* a quick stop is running or has switched the drive off (until
                                      * QUICKSTOP is low and ENABLE was seen low: a new switch-on) */
+#define DRIVE_ST_HOME_REFUSED 0x100u /* the last SET_HOME edge (RESTORE) was refused: the reference
+                                      * stays lost, until the next SET_HOME edge */
 typedef enum DriveError { DRIVE_ERR_NONE = 0, DRIVE_ERR_LAG = 1 /* lag error over its limit */,
     DRIVE_ERR_END_STOP = 2, DRIVE_ERR_ENCODER = 3 /* resolver fault */, DRIVE_ERR_OVERSPEED = 4,
     DRIVE_ERR_PLANT = 5 /* plant solver failure: the twin's own fault */ } DriveError;

@@ -44,6 +44,23 @@ void acopos_init(AcoposDrive *d, const AcoposParams *p)
     d->fault = DRIVE_ERR_NONE;
 }
 
+/* x wrapped to [-pi, pi): the shorter way round between two single-turn angles. */
+static double wrap_turn(double x)
+{
+    return x - TWO_PI * floor((x + 0.5 * TWO_PI) / TWO_PI);
+}
+
+/* An encoder fault: the count is no longer trusted. If it was homed, the last valid count
+ * (ref_s, ref_counted) is what a restore starts from, and the motion is watched from now. */
+static void lose_reference(AcoposDrive *d)
+{
+    if (d->homed && !d->ref_lost) {
+        d->ref_lost = 1;
+        d->lost_moved = 0;
+    }
+    d->homed = 0;
+}
+
 static void latch_fault(AcoposDrive *d, int e)
 {
     if (!d->fault)
@@ -57,7 +74,7 @@ static void latch_fault(AcoposDrive *d, int e)
         d->qs_done = 1;
     }
     if (e == DRIVE_ERR_ENCODER)
-        d->homed = 0;
+        lose_reference(d);
 }
 
 void acopos_fault(AcoposDrive *d, DriveError e)
@@ -76,6 +93,71 @@ static double resolver(const AcoposDrive *d, double theta)
     return floor(theta / d->quantum) * d->quantum + d->offset;
 }
 
+/* The quantised angle the resolver reads (floor, as an incremental count); its value mod 2 pi
+ * is all the resolver itself knows, the turns are the drive's count. */
+static double resolver_angle(const AcoposDrive *d, double theta)
+{
+    return d->quantum <= 0 ? theta : floor(theta / d->quantum) * d->quantum;
+}
+
+/* The watch of a lost reference, once per valid reading (counted: its angle): each reading's
+ * step from the one before, taken the shorter way round; an outage's motion estimated from the
+ * speeds read before and after it (the step of the reading after its first one). */
+static void watch_motion(AcoposDrive *d, double counted)
+{
+    double step = wrap_turn(counted - d->counted_prev);
+    if (d->outage > 0) { /* the first reading after an outage: the next one gives its speed */
+        d->outage_samples = d->outage + 1;
+        d->outage = 0;
+        d->outage_closing = 1;
+    } else if (d->outage_closing) {
+        double v1 = step / TS_CURRENT, t_out = d->outage_samples * TS_CURRENT;
+        if (d->ref_lost)
+            d->lost_moved += 0.5 * (d->outage_v0 + v1) * t_out + step;
+        d->outage_closing = 0;
+    } else if (d->ref_lost) {
+        d->lost_moved += step;
+    }
+    d->step_prev = step;
+    d->counted_prev = counted;
+}
+
+/* A sample without a valid reading: the outage grows (one that begins right after the first
+ * reading of the last one continues it: that reading's speed is not known). */
+static void watch_outage(AcoposDrive *d)
+{
+    if (!d->measured)
+        return;
+    if (d->outage == 0) {
+        if (d->outage_closing) {
+            d->outage = d->outage_samples;
+            d->outage_closing = 0;
+        } else {
+            d->outage_v0 = d->step_prev / TS_CURRENT;
+        }
+    }
+    d->outage++;
+}
+
+/* One valid reading: s_act. Homed, the count; the reference lost, the position within half a
+ * turn of the last valid count (a single-turn angle tells no more). */
+static double read_resolver(AcoposDrive *d, double theta)
+{
+    double counted = resolver_angle(d, theta), s;
+    if (d->measured)
+        watch_motion(d, counted);
+    else
+        d->counted_prev = counted;
+    if (d->ref_lost)
+        return d->ref_s + wrap_turn(counted - d->ref_counted);
+    s = resolver(d, theta);
+    if (d->homed) {
+        d->ref_s = s;
+        d->ref_counted = counted;
+    }
+    return s;
+}
+
 static void set_home(AcoposDrive *d, double theta, double home)
 {
     double counted = resolver(d, theta) - d->offset;
@@ -84,6 +166,28 @@ static void set_home(AcoposDrive *d, double theta, double home)
     d->s_speed_prev += shift; /* the speed difference does not see the jump */
     d->s_act = counted + d->offset;
     d->homed = 1;
+    d->ref_valid = 1;
+    d->ref_lost = 0;
+    d->home_refused = 0;
+    d->ref_s = d->s_act;
+    d->ref_counted = resolver_angle(d, theta);
+}
+
+/* Restore position (DRIVE_HOME_RESTORE): the position shown since the reference was lost
+ * becomes the count again, if there is a valid count of this power-on and the motor turned
+ * less than ACOPOS_RESTORE_MOVED_MAX meanwhile; else refused, and the valid count dropped.
+ * s_act does not change: the loops see no step. */
+static void restore_position(AcoposDrive *d)
+{
+    if (!d->ref_valid || d->outage_closing || !(fabs(d->lost_moved) < ACOPOS_RESTORE_MOVED_MAX)) {
+        d->home_refused = 1;
+        d->ref_valid = 0;
+        return;
+    }
+    d->offset = d->s_act - d->counted_prev; /* the count goes on from here */
+    d->ref_lost = 0;
+    d->homed = 1;
+    d->home_refused = 0;
 }
 
 static void switch_on(AcoposDrive *d, const DriveCommand *cmd)
@@ -187,7 +291,9 @@ static void state_machine(AcoposDrive *d, const DriveCommand *cmd, double theta)
     if ((rise & DRIVE_CTRL_FAULT_RESET) && d->fault && d->cause_samples == 0 && !d->input_bad &&
         fabs(d->v_act) <= d->p.speed_max)
         d->fault = DRIVE_ERR_NONE;
-    if ((rise & DRIVE_CTRL_SET_HOME) && !d->input_bad) {
+    if ((rise & DRIVE_CTRL_SET_HOME) && !d->input_bad && cmd->home_mode == DRIVE_HOME_RESTORE) {
+        restore_position(d);
+    } else if ((rise & DRIVE_CTRL_SET_HOME) && !d->input_bad) {
         double before = d->s_act;
         set_home(d, theta, cmd->home_position);
         if (d->enabled) { /* the loops' memories move with the counter */
@@ -327,10 +433,12 @@ double acopos_sample(AcoposDrive *d, const DriveCommand *cmd, double theta_m_tru
     if (d->cause_samples > 0)
         d->cause_samples--;
     d->input_bad = !isfinite(theta_m_true) || !isfinite(omega_m_true);
-    if (d->input_bad)
+    if (d->input_bad) {
         latch_fault(d, DRIVE_ERR_ENCODER);
-    else
-        d->s_act = resolver(d, theta_m_true);
+        watch_outage(d);
+    } else {
+        d->s_act = read_resolver(d, theta_m_true);
+    }
     if (!d->measured && !d->input_bad) {
         /* The first reading: the speed difference starts from it, not from 0, so a drive
          * powered up at any pose does not see the jump 0 -> s_act as a speed. */
@@ -390,6 +498,8 @@ void acopos_status(const AcoposDrive *d, DriveStatus *st)
         s |= DRIVE_ST_HOMED;
     if (d->qs_active || d->qs_done)
         s |= DRIVE_ST_QUICKSTOP;
+    if (d->home_refused)
+        s |= DRIVE_ST_HOME_REFUSED;
     st->status = s;
     st->error_id = d->fault;
     st->s_act = d->s_act;

@@ -36,8 +36,22 @@
  *     in the last 8 samples (one bus cycle), finite resolver input, |v_act| <= speed_max;
  *   - SET_HOME's rising edge offsets the position counter so that s_act = home_position (HOMED);
  *     allowed while enabled: the loops' position memories move with it (no speed spike), and
- *     the PLC sends the set position of the new frame in the same command. An encoder fault
- *     clears HOMED (the reference is lost).
+ *     the PLC sends the set position of the new frame in the same command (home_mode DIRECT).
+ *     An encoder fault clears HOMED (the reference is lost).
+ * The resolver and a lost reference (restore position, B&R's ncRESTORE_POS): a resolver is
+ *   absolute within one motor revolution only; the drive counts the turns. While homed it keeps
+ *   the last valid count and single-turn angle (ref_s, ref_counted: remanent, kept until
+ *   acopos_init, the drive's power-on). An encoder fault loses the reference: from then on the
+ *   drive shows s_act = ref_s + wrap(angle - ref_angle) (wrap to [-pi, pi)), the position within
+ *   half a turn of the last valid one, all a single-turn angle can tell, and it watches how far
+ *   the motor turns (lost_moved): each 50 us reading's step (unambiguous: half a turn in 50 us
+ *   is 62,800 rad/s), and over an outage of the resolver, when no reading comes, the mean of
+ *   the speeds read just before and just after it times its length. SET_HOME's edge with
+ *   home_mode RESTORE makes that position the reference again (HOMED, s_act unchanged) if the
+ *   drive has a valid count of this power-on and |lost_moved| < ACOPOS_RESTORE_MOVED_MAX;
+ *   otherwise it is refused: DRIVE_ST_HOME_REFUSED until the next SET_HOME edge, not homed, and
+ *   the valid count is dropped (only a direct homing, with the robot brought home, gives a
+ *   reference again). A direct homing clears the lost state.
  * Limits: a clipped current reference sets DRIVE_ST_TORQUE_LIMIT and DRIVE_ST_WARNING (for the
  * bus cycle it happened in: the last 8 samples), a clamped set speed DRIVE_ST_WARNING: a brief
  * saturation is a warning, as a drive reports it; only what follows from it (a lag error over
@@ -94,6 +108,12 @@ typedef struct AcoposParams {         /* one axis: the ACOPOS parameter table (t
  * sample: it halves the quantisation noise of the 200 us difference (one count over 200 us is
  * 0.48 rad/s at 65536 counts) at a phase cost the tuning of 9.5 includes (README, Tuning). */
 #define ACOPOS_SPEED_FILTER_TAU 200e-6
+/* rad: the largest motion while the reference was lost that a restore accepts. A restore is
+ * right when the motor turned less than half a revolution (pi); a quarter turn is left for the
+ * estimate over an outage, which misses at most a t_out^2 / 4 for an acceleration a unseen
+ * (2.5e4 rad/s^2 over the soak's 10 ms outages, more than the motors' 8 N m on their own
+ * inertia gives, with the controller off and the brake closing). */
+#define ACOPOS_RESTORE_MOVED_MAX (0.5 * 3.141592653589793)
 /* The overspeed fault: the measured speed above this multiple of speed_max. The set speed is
  * clamped at speed_max, so 20 % leaves room for the speed loop's overshoot on a move at the limit. */
 #define ACOPOS_OVERSPEED_FACTOR 1.2
@@ -119,6 +139,19 @@ typedef struct AcoposDrive {          /* plain struct, no heap; fields are the d
     int input_bad;                    /* the last resolver input was not finite */
     int homed;
     int measured;                     /* a resolver reading has been taken since init */
+    /* the lost reference and its restore (DRIVE_HOME_RESTORE) */
+    int ref_valid;                    /* a valid count of this power-on is kept (homed once) */
+    int ref_lost;                     /* an encoder fault cleared HOMED: s_act from ref_* */
+    int home_refused;                 /* the last SET_HOME edge (RESTORE) was refused */
+    double ref_s;                     /* rad: s_act at the last valid reading while homed */
+    double ref_counted;               /* rad: the quantised angle counted then (single turn: mod 2 pi) */
+    double counted_prev;              /* rad: the quantised angle of the last valid reading */
+    double step_prev;                 /* rad: the step of that reading from the one before */
+    uint32_t outage;                  /* samples without a valid reading since the last one */
+    int outage_closing;               /* the reading after an outage: the next one closes it */
+    double outage_v0;                 /* rad/s: the speed read before the outage */
+    uint32_t outage_samples;          /* its length [samples], from the last reading before */
+    double lost_moved;                /* rad: the motion seen since the reference was lost */
     /* resolver */
     double offset;                    /* rad: s_act = counts * quantum + offset */
     double s_act;                     /* rad */

@@ -25,11 +25,12 @@ static const PlcMember COMMAND_MEMBERS[] = {
     PLC_MEMBER(DriveCommand, s_set, &plc_type_lreal, "rad"),
     PLC_MEMBER(DriveCommand, torque_load, &plc_type_lreal, "N m"),
     PLC_MEMBER(DriveCommand, home_position, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveCommand, home_mode, &plc_type_dint, ""),
     PLC_MEMBER(DriveCommand, par_seq, &plc_type_udint, ""),
     PLC_MEMBER(DriveCommand, par_id, &plc_type_dint, ""),
     PLC_MEMBER(DriveCommand, par_value, &plc_type_lreal, ""),
 };
-const PlcType twin_type_drive_command = PLC_STRUCT_TYPE(DriveCommand, COMMAND_MEMBERS, 8);
+const PlcType twin_type_drive_command = PLC_STRUCT_TYPE(DriveCommand, COMMAND_MEMBERS, 9);
 
 static const PlcMember STATUS_MEMBERS[] = {
     PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),

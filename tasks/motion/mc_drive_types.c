@@ -12,11 +12,12 @@ static const PlcMember command_members[] = {
     PLC_MEMBER(DriveCommand, s_set, &plc_type_lreal, "rad"),
     PLC_MEMBER(DriveCommand, torque_load, &plc_type_lreal, "N m"),
     PLC_MEMBER(DriveCommand, home_position, &plc_type_lreal, "rad"),
+    PLC_MEMBER(DriveCommand, home_mode, &plc_type_dint, ""),
     PLC_MEMBER(DriveCommand, par_seq, &plc_type_udint, ""),
     PLC_MEMBER(DriveCommand, par_id, &plc_type_dint, ""),
     PLC_MEMBER(DriveCommand, par_value, &plc_type_lreal, ""),
 };
-const PlcType mc_drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, 8);
+const PlcType mc_drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, 9);
 
 static const PlcMember status_members[] = {
     PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),

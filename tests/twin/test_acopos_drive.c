@@ -277,7 +277,7 @@ static void test_torque_mode_and_current_lag(void **state)
 {
     AcoposDrive d;
     AxisPlant pl = PL;
-    DriveCommand c = {ON, DRIVE_MODE_TORQUE, 5.0, 1.5, 0, 0, 0, 0};
+    DriveCommand c = {.control = ON, .mode = DRIVE_MODE_TORQUE, .s_set = 5.0, .torque_load = 1.5};
     DriveStatus st;
     double iref = 1.5 / P.torque_constant, i = 0, w0, t_run;
     int n;

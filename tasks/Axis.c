@@ -82,7 +82,7 @@ static int axis_init(PlcContext *ctx, void *user)
     }
     MC_Axis *ax = &p->axis;
     p->power = (MC_Power_typ){.Axis = ax};
-    p->home = (MC_Home_typ){.Axis = ax, .HomingMode = mcHOME_DIRECT};
+    p->home = (MC_Home_typ){.Axis = ax, .HomingMode = mcHOME_DEFAULT}; /* restore after a lost reference */
     p->stop = (MC_Stop_typ){.Axis = ax};
     p->reset = (MC_Reset_typ){.Axis = ax};
     p->move = (MC_BR_MoveCyclicPosition_typ){.Axis = ax};
@@ -196,6 +196,10 @@ static void publish(AxisProgram *p)
     s->bound = (uint8_t)ax->bound;
     s->power_on = p->power.Status;
     s->homed = ax->bound && (ax->st->status & DRIVE_ST_HOMED);
+    if (p->home.Busy)
+        s->restored = 0;
+    else if (p->home.Done)
+        s->restored = p->home.Restored;
     s->cyclic_active = p->move.Active;
     s->busy = p->power.Busy || p->home.Busy || p->stop.Busy || p->reset.Busy;
     s->done = p->home.Done || p->stop.Done || p->reset.Done;

@@ -37,6 +37,7 @@ static const PlcMember state_members[] = {
     PLC_MEMBER(AxisState, bound, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, power_on, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, homed, &plc_type_bool, ""),
+    PLC_MEMBER(AxisState, restored, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, cyclic_active, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, busy, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, done, &plc_type_bool, ""),
@@ -58,7 +59,7 @@ static const PlcMember state_members[] = {
     PLC_MEMBER(AxisState, ff_torque_pos, &plc_type_lreal, "N m"),
     PLC_MEMBER(AxisState, ff_torque_neg, &plc_type_lreal, "N m"),
 };
-const PlcType axis_state_type = PLC_STRUCT_TYPE(AxisState, state_members, 24);
+const PlcType axis_state_type = PLC_STRUCT_TYPE(AxisState, state_members, 25);
 
 static const PlcMember config_members[] = {
     PLC_MEMBER(AxisConfigData, gear_ratio, &plc_type_lreal, ""),

@@ -15,7 +15,8 @@
 /* What the commanding program asks of one axis, every cycle (levels unless said). */
 typedef struct AxisRequest {
     uint8_t power;          /* BOOL: MC_Power.Enable; a rising edge is a start (thesis 8.3 rules) */
-    uint8_t home;           /* BOOL, edge: MC_Home.Execute (direct: s_act := config.home_position) */
+    uint8_t home;           /* BOOL, edge: MC_Home.Execute (mcHOME_DEFAULT: direct, s_act :=
+                             * config.home_position; after a lost reference the position restored) */
     uint8_t stop;           /* BOOL: MC_Stop.Execute (Stopping while high) */
     uint8_t reset;          /* BOOL, edge: MC_Reset.Execute (leaves ErrorStop, clears a refusal) */
     uint8_t cyclic;         /* BOOL: MC_BR_MoveCyclicPosition + MC_BR_CyclicWrite .Enable */
@@ -38,6 +39,8 @@ typedef struct AxisState {
     uint8_t bound;          /* BOOL: the axis has its bus variables (an I/O driver declared them) */
     uint8_t power_on;       /* BOOL: MC_Power.Status (enabled, brake open) */
     uint8_t homed;          /* BOOL: the drive reports homed */
+    uint8_t restored;       /* BOOL: the last homing restored the position after a lost reference
+                             * (MC_Home's restore mode), not set it (direct): kept until the next */
     uint8_t cyclic_active;  /* BOOL: MC_BR_MoveCyclicPosition.Active */
     uint8_t busy;           /* BOOL: a command (power, home, stop, reset) is in progress */
     uint8_t done;           /* BOOL: the last home / stop / reset command is done */

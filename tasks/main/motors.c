@@ -1,6 +1,8 @@
 /* motors.c -- the motor start and stop sequence of Main1 (motors.h). */
 #include "tasks/main/motors.h"
 
+#include "tasks/motion/mc_error.h"
+
 #include <stdio.h>
 #include <string.h>
 
@@ -10,6 +12,7 @@ void motors_on(Motors *m)
         return;
     m->phase = MOTORS_FIRST;
     m->t_step = 0.0;
+    m->homing = 0;
     m->message[0] = '\0';
 }
 
@@ -24,6 +27,7 @@ void motors_restart(Motors *m)
     m->phase = MOTORS_RESTART;
     m->t_step = 0.0;
     m->settle = 0;
+    m->homing = 0;
     m->message[0] = '\0';
 }
 
@@ -32,19 +36,41 @@ static int axis_ready(const AxisState *s)
     return s->power_on && s->homed;
 }
 
-/* Power and home one axis: 1 when done. */
-static int start_axis(AxisRequest *rq, const AxisState *s)
+/* Power and home axis i: 1 when done. */
+static int start_axis(Motors *m, int i, AxisRequest *rq, const AxisState *s)
 {
     rq->power = 1;
     rq->home = s->power_on && !s->homed;   /* high until homed: one rising edge */
+    if (rq->home)
+        m->homing |= 1u << i;
     return axis_ready(s);
 }
 
 static void fail(Motors *m, int i, const AxisState *s)
 {
-    snprintf(m->message, sizeof m->message, "motor %d did not start: %.50s", (i + 1) % 10,
-             s->error_text[0] ? s->error_text : "timeout");
+    if (s->error_id == MC_ERR_RESTORE_REFUSED)   /* the robot must be brought home (8.3) */
+        snprintf(m->message, sizeof m->message, "axis %d lost its reference, not restorable: "
+                 "bring the robot home by hand", (i + 1) % 10);
+    else
+        snprintf(m->message, sizeof m->message, "motor %d did not start: %.50s", (i + 1) % 10,
+                 s->error_text[0] ? s->error_text : "timeout");
     m->phase = MOTORS_FAILED;
+}
+
+/* The start is complete: say which axes had their position restored after a lost reference
+ * (the others homed in it were set directly, at home). */
+static void report_restored(Motors *m, const AxisState *const st[AXIS_COUNT])
+{
+    size_t n = 0;
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        if (!((m->homing >> i) & 1u) || !st[i]->restored)
+            continue;
+        if (n == 0)
+            n = (size_t)snprintf(m->message, sizeof m->message, "position restored after a lost "
+                                 "reference: axis");
+        if (n < sizeof m->message)
+            n += (size_t)snprintf(m->message + n, sizeof m->message - n, " %d", i + 1);
+    }
 }
 
 int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *const st[AXIS_COUNT],
@@ -78,7 +104,7 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
     case MOTORS_FIRST:
         if (!st[0]->bound)
             done = 1;
-        else if (!(done = start_axis(req[0], st[0])) && (st[0]->error || m->t_step > MOTORS_STEP_TIMEOUT_S))
+        else if (!(done = start_axis(m, 0, req[0], st[0])) && (st[0]->error || m->t_step > MOTORS_STEP_TIMEOUT_S))
             fail(m, 0, st[0]);
         if (done) {
             m->phase = MOTORS_OTHERS;
@@ -89,7 +115,7 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
         for (int i = 1; i < AXIS_COUNT; i++) {
             if (!st[i]->bound)
                 continue;
-            if (!start_axis(req[i], st[i])) {
+            if (!start_axis(m, i, req[i], st[i])) {
                 done = 0;
                 if (st[i]->error || m->t_step > MOTORS_STEP_TIMEOUT_S) {
                     fail(m, i, st[i]);
@@ -101,6 +127,7 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
             m->phase = MOTORS_CYCLIC;
             m->t_step = 0.0;
             cyclic_now = 1;
+            report_restored(m, st);
         }
         break;
     case MOTORS_CYCLIC:

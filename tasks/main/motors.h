@@ -24,6 +24,7 @@ typedef struct Motors {
     MotorsPhase phase;
     double t_step;          /* s in the current step */
     int settle;             /* cycles the home edge is held */
+    unsigned homing;        /* bit i: axis i was homed in this start (its restored flag is new) */
     char message[MAIN1_TEXT_MAX];
 } Motors;
 

@@ -202,6 +202,8 @@ void mc_axis_update(MC_Axis *ax)
     ax->v_cmd = (ax->s_cmd - ax->s_last) / ax->par.cycle_s;
     ax->s_last = ax->s_cmd;
 
+    if (st->status & DRIVE_ST_HOMED)
+        ax->referenced = 1;
     if (ax->off_pending && ++ax->off_cycles >= MC_ROUND_TRIP_CYCLES &&
         !(st->status & DRIVE_ST_ENABLED))
         ax->off_pending = 0;

@@ -61,6 +61,8 @@ typedef struct MC_Axis {
     int off_pending;            /* ENABLE went low: no new ENABLE until the drive reports off */
     uint32_t off_cycles;        /* cycles since ENABLE went low (the status is that old) */
     int homed;                  /* MC_Home completed since the last power-up of the drive */
+    int referenced;             /* the drive reported homed since bind and no restore was refused
+                                 * since: unhomed now, it lost its reference (restore position) */
     double s_cmd;               /* rad: the set position handed to the drive */
     double s_last;              /* rad: s_cmd one cycle earlier */
     double v_cmd;               /* rad/s: the set speed of the last cycle */

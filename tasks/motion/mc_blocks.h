@@ -24,16 +24,26 @@ typedef struct MC_Power_typ {
 } MC_Power_typ;
 void MC_Power(MC_Power_typ *fb);
 
-#define mcHOME_DIRECT 0     /* the position counter is set: s_act = Position (B&R's direct mode) */
-/* Homing: Standstill -> Homing -> Standstill, the drive's counter set to Position. */
+#define mcHOME_DIRECT 0      /* the position counter is set: s_act = Position (B&R's direct mode) */
+#define mcHOME_RESTORE_POS 1 /* B&R's ncRESTORE_POS: after a lost reference (a resolver fault) the
+                              * drive restores its count from the last valid one and the resolver's
+                              * single-turn angle (common/drive_frame.h); Position is not used */
+#define mcHOME_DEFAULT 2     /* RESTORE_POS when the axis had its reference (the drive reported
+                              * homed since mc_axis_bind) and lost it, DIRECT otherwise */
+/* Homing: Standstill -> Homing -> Standstill, the drive's counter set to Position (direct) or
+ * restored. A restore the drive refuses (the motor may have turned half a revolution while
+ * the reference was lost) is Error MC_ERR_RESTORE_REFUSED: the axis stays unhomed, and the next
+ * mcHOME_DEFAULT is direct (the robot brought home, thesis 8.3). */
 typedef struct MC_Home_typ {
     MC_Axis *Axis;
     uint8_t Execute;
-    double Position;        /* rad, motor side */
-    int32_t HomingMode;     /* mcHOME_DIRECT only */
+    double Position;        /* rad, motor side (direct mode) */
+    int32_t HomingMode;     /* mcHOME_DIRECT, mcHOME_RESTORE_POS, mcHOME_DEFAULT */
     uint8_t Done, Busy, Active, CommandAborted, Error;
+    uint8_t Restored;       /* with Done: the position was restored, not set */
     uint16_t ErrorID;
     uint8_t execute_old;
+    int32_t mode;           /* the mode in use: mcHOME_DIRECT or mcHOME_RESTORE_POS */
     uint32_t motion, cycles;
 } MC_Home_typ;
 void MC_Home(MC_Home_typ *fb);

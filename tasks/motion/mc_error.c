@@ -24,6 +24,8 @@ const char *mc_error_text(uint16_t id)
     case MC_ERR_RESET_FAILED: return "drive fault persists after reset";
     case MC_ERR_PARID_REFUSED: return "drive refused the parameter write";
     case MC_ERR_PARID_TIMEOUT: return "drive did not answer the parameter write in time";
+    case MC_ERR_RESTORE_REFUSED: return "lost reference not restorable: home by hand";
+    case MC_ERR_NO_REFERENCE: return "no reference to restore: home directly";
     case MC_ERR_DRIVE_FAULT: return "drive fault";
     case MC_ERR_DRIVE_DISABLED: return "drive switched off without command";
     case MC_ERR_SET_STEP: return "set position step over the speed limit";

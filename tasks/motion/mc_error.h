@@ -25,6 +25,9 @@ typedef enum MC_ErrorID {
     MC_ERR_RESET_FAILED = 1014,  /* the drive's fault persists after FAULT_RESET (cause not gone) */
     MC_ERR_PARID_REFUSED = 1015, /* the drive refused a parameter write (unknown ParID, range) */
     MC_ERR_PARID_TIMEOUT = 1016, /* the drive did not answer a parameter write in time */
+    MC_ERR_RESTORE_REFUSED = 1017, /* MC_Home: the drive refused to restore its position (the motor
+                                    * may have turned half a revolution while the reference was lost) */
+    MC_ERR_NO_REFERENCE = 1018,  /* MC_Home restore: the axis had no reference to restore */
     /* axis errors: the axis goes to ErrorStop */
     MC_ERR_DRIVE_FAULT = 1101,   /* the drive latched a fault; drive_error says which */
     MC_ERR_DRIVE_DISABLED = 1102, /* the drive switched its controller off without being told */

@@ -1,6 +1,7 @@
 /* fake_drive.h -- a tiny stand-in for one ACOPOS drive on the bus, for the axis-layer tests:
  * one bus cycle of delay each way (as the drive frame specifies), the position loop as an
- * ideal first-order lag, brake, enable, FAULT_RESET and SET_HOME edges, injectable faults,
+ * ideal first-order lag, brake, enable, FAULT_RESET and SET_HOME edges (direct, and restore
+ * after an encoder fault lost the reference: accepted, or refused when told), injectable faults,
  * the parameter channel (the Fig. 6.4 parameters kept, a refusing or silent drive injectable). */
 #ifndef FAKE_DRIVE_H
 #define FAKE_DRIVE_H
@@ -21,6 +22,9 @@ typedef struct FakeDrive {
     int32_t fault;          /* latched DriveError, 0: none */
     int cause;              /* the fault's cause persists (FAULT_RESET does not clear it) */
     int homed;
+    int had_home;           /* homed once: a count to restore */
+    int restore_refuse;     /* test: a restore is refused (the motor turned too far unseen) */
+    int home_refused;       /* the last SET_HOME edge (RESTORE) was refused */
     int off;                /* the drive switches its controller off by itself (e.g. STO) */
     uint32_t ctrl_old;
     double par[DRIVE_PAR_COUNT]; /* the parameters by DriveParId (1..4: Fig. 6.4) */
@@ -44,6 +48,8 @@ static inline void fake_drive_fault(FakeDrive *d, int32_t e, int cause)
 {
     d->fault = e;
     d->cause = cause;
+    if (e == DRIVE_ERR_ENCODER)
+        d->homed = 0;   /* the reference is lost */
 }
 
 /* One bus cycle of T [s] at the start of a class-#1 cycle: the drive works with the command
@@ -74,9 +80,14 @@ static inline void fake_drive_step(FakeDrive *d, const DriveCommand *handed, Dri
         d->meas.par_value = known ? d->par[c->par_id] : 0.0;
         d->meas.par_ack = d->par_seq;
     }
-    if (rise & DRIVE_CTRL_SET_HOME) {
+    if ((rise & DRIVE_CTRL_SET_HOME) && c->home_mode == DRIVE_HOME_RESTORE) {
+        d->home_refused = d->restore_refuse || !d->had_home;
+        d->homed = !d->home_refused;   /* the count is kept: offset unchanged */
+        d->had_home = d->homed;
+    } else if (rise & DRIVE_CTRL_SET_HOME) {
         d->offset = c->home_position - d->pos;
-        d->homed = 1;
+        d->homed = d->had_home = 1;
+        d->home_refused = 0;
     }
     double v = 0.0, lag = 0.0;
     if (enabled && brake_open) {
@@ -87,7 +98,8 @@ static inline void fake_drive_step(FakeDrive *d, const DriveCommand *handed, Dri
     }
     DriveStatus *m = &d->meas;
     m->status = (d->fault ? DRIVE_ST_FAULT : DRIVE_ST_READY) | (enabled ? DRIVE_ST_ENABLED : 0) |
-                (brake_open ? DRIVE_ST_BRAKE_OPEN : 0) | (d->homed ? DRIVE_ST_HOMED : 0);
+                (brake_open ? DRIVE_ST_BRAKE_OPEN : 0) | (d->homed ? DRIVE_ST_HOMED : 0) |
+                (d->home_refused ? DRIVE_ST_HOME_REFUSED : 0);
     m->error_id = d->fault;
     m->s_act = d->pos + d->offset;
     m->v_act = v;

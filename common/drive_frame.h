@@ -66,6 +66,8 @@ typedef struct DriveCommand {
                                      * QUICKSTOP is low and ENABLE was seen low: a new switch-on) */
 #define DRIVE_ST_HOME_REFUSED 0x100u /* the last SET_HOME edge (RESTORE) was refused: the reference
                                       * stays lost, until the next SET_HOME edge */
+#define DRIVE_ST_REF_KEPT     0x200u /* the drive keeps a valid count of this power-on (homed once,
+                                      * no restore refused since): HOMED, or a restore may follow */
 typedef enum DriveError { DRIVE_ERR_NONE = 0, DRIVE_ERR_LAG = 1 /* lag error over its limit */,
     DRIVE_ERR_END_STOP = 2, DRIVE_ERR_ENCODER = 3 /* resolver fault */, DRIVE_ERR_OVERSPEED = 4,
     DRIVE_ERR_PLANT = 5 /* plant solver failure: the twin's own fault */ } DriveError;

@@ -6,12 +6,14 @@
 
 #include <math.h>
 
-/* The home rule exists because homing is direct (MC_Home sets the counter: the robot must
- * be in the home pose then). Once the drive reports homed, its position is known and a
- * restart after an error is allowed where the arm stands (it starts from s_act). */
+/* The home rule exists because the first homing is direct (MC_Home sets the counter: the
+ * robot must be in the home pose then). Once the drive reports homed, its position is known
+ * and a restart after an error is allowed where the arm stands (it starts from s_act); so
+ * after a lost reference while the drive keeps its count (REF_KEPT): the homing restores it
+ * where the arm stands, or is refused and the start fails with that. */
 static int at_home(const DriveStatus *st, const MC_AxisParams *par)
 {
-    return st && ((st->status & DRIVE_ST_HOMED) ||
+    return st && ((st->status & (DRIVE_ST_HOMED | DRIVE_ST_REF_KEPT)) ||
                   fabs(st->s_act - par->home_position) <= par->home_tolerance);
 }
 

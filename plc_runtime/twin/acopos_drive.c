@@ -500,6 +500,8 @@ void acopos_status(const AcoposDrive *d, DriveStatus *st)
         s |= DRIVE_ST_QUICKSTOP;
     if (d->home_refused)
         s |= DRIVE_ST_HOME_REFUSED;
+    if (d->ref_valid)
+        s |= DRIVE_ST_REF_KEPT;
     st->status = s;
     st->error_id = d->fault;
     st->s_act = d->s_act;

@@ -99,7 +99,8 @@ static inline void fake_drive_step(FakeDrive *d, const DriveCommand *handed, Dri
     DriveStatus *m = &d->meas;
     m->status = (d->fault ? DRIVE_ST_FAULT : DRIVE_ST_READY) | (enabled ? DRIVE_ST_ENABLED : 0) |
                 (brake_open ? DRIVE_ST_BRAKE_OPEN : 0) | (d->homed ? DRIVE_ST_HOMED : 0) |
-                (d->home_refused ? DRIVE_ST_HOME_REFUSED : 0);
+                (d->home_refused ? DRIVE_ST_HOME_REFUSED : 0) |
+                (d->had_home ? DRIVE_ST_REF_KEPT : 0);
     m->error_id = d->fault;
     m->s_act = d->pos + d->offset;
     m->v_act = v;

@@ -110,9 +110,11 @@ typedef struct AcoposParams {         /* one axis: the ACOPOS parameter table (t
 #define ACOPOS_SPEED_FILTER_TAU 200e-6
 /* rad: the largest motion while the reference was lost that a restore accepts. A restore is
  * right when the motor turned less than half a revolution (pi); a quarter turn is left for the
- * estimate over an outage, which misses at most a t_out^2 / 4 for an acceleration a unseen
- * (2.5e4 rad/s^2 over the soak's 10 ms outages, more than the motors' 8 N m on their own
- * inertia gives, with the controller off and the brake closing). */
+ * estimate over an outage, which misses at most A t_out^2 / 4 for an acceleration |a| <= A
+ * unseen: a quarter turn allows A = 2 pi / t_out^2 = 6.3e4 rad/s^2 over the soak's longest
+ * outage (10 ms), 4x what the motor's whole 8 N m gives axis 1's 5.2e-4 kg m^2 at home; with
+ * the controller off (a fault) only gravity (260 rad/s^2) and the closing brake (the twin's
+ * 3 N m: 5.8e3 rad/s^2) act. */
 #define ACOPOS_RESTORE_MOVED_MAX (0.5 * 3.141592653589793)
 /* The overspeed fault: the measured speed above this multiple of speed_max. The set speed is
  * clamped at speed_max, so 20 % leaves room for the speed loop's overshoot on a move at the limit. */

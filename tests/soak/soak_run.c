@@ -37,11 +37,11 @@
 #define OVERRUN_C1_NS 900000           /* ns: > class #1's budget (0.4 + 0.4 ms) on its own */
 #define OVERRUN_C3_NS 7000000          /* ns: > class #3's budget (3.2 + 3.2 ms) on its own */
 #define ENCODER_MAX_CYCLES 25          /* bus cycles a resolver fault lasts, at most */
-#define HOME_POSE_RAD 2e-5             /* rad arm: "in the home pose" for a resolver fault; the
-                                        * restart's homing makes this the arm's zero error:
-                                        * 4.6 resolver counts (65536 a motor turn, gear 22),
-                                        * ~7e-6 m at the TCP (0.34 m/rad at home), under 1 %
-                                        * of SOAK_WS_TOL_M */
+#define HOME_POSE_RAD 2e-5             /* rad arm: "in the home pose" for a resolver fault
+                                        * (4.6 resolver counts, 65536 a motor turn, gear 22,
+                                        * ~7e-6 m at the TCP); the restart restores the count
+                                        * wherever the arm stands, this keeps the faults where
+                                        * the stop ramps have ended (finding 9, README.md) */
 
 /* Bounds in bus instants (tests/soak/README.md derives each). */
 #define ANSWER_BOUND 1                 /* the class-#1 cycle released at the write answers it,
@@ -302,9 +302,11 @@ static void inject(int64_t t)
 }
 
 /* The next fault: when (exponential, mean FAULT_MEAN_S) and which. Overruns are injected
- * while the robot moves; a resolver fault at rest in the home pose (robot_at_home), because it loses the
- * drive's homing (acopos_drive.c) and 8.3 starts an unhomed axis only at home: away from
- * home the robot could only be restarted by hand (README.md). */
+ * while the robot moves; a resolver fault at rest in the home pose (robot_at_home): it loses
+ * the drive's reference, which the restart restores (restore position, acopos_drive.h) only
+ * if the motor turned less than a quarter turn unseen; during a move it turns more, and only
+ * an operator's hand could bring the robot home (README.md, finding 9: relaxed to Main1's
+ * at_home the runs showed two further findings, so the rule stays). */
 static void schedule_fault(void)
 {
     double mean = S.o.fault_mean_s > 0 ? S.o.fault_mean_s : FAULT_MEAN_S;
@@ -450,7 +452,8 @@ static void check_plant(const MainStatus *ms, const ErrorStatus *es, int64_t t)
  * just Main1's set pose at home: the axes get the set values D cycles late (157 with
  * DynModel2, plus their tracking), so Main1 is at home up to ~63 ms before the arms are
  * (finding 9: the fault came with arm 1 0.086 rad away at 125 rad/s motor, the brake held
- * arm 2 6.7 mrad off home and the restart homed it there). */
+ * arm 2 6.7 mrad off home and the restart homed it there; now it restores the count there,
+ * but a RESET during the other axes' stop ramps is a finding of its own, README.md). */
 static int robot_at_home(const MainStatus *ms)
 {
     double th[4], dth[4], s_m[4], w_m[4];

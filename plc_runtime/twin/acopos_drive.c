@@ -161,7 +161,8 @@ static double read_resolver(AcoposDrive *d, double theta)
 static void set_home(AcoposDrive *d, double theta, double home)
 {
     double counted = resolver(d, theta) - d->offset;
-    double shift = home - (counted + d->offset);
+    /* the jump from what was shown: with the reference lost that may be a turn off the count */
+    double shift = home - (d->ref_lost ? d->s_act : counted + d->offset);
     d->offset = home - counted;
     d->s_speed_prev += shift; /* the speed difference does not see the jump */
     d->s_act = counted + d->offset;
@@ -179,6 +180,10 @@ static void set_home(AcoposDrive *d, double theta, double home)
  * s_act does not change: the loops see no step. */
 static void restore_position(AcoposDrive *d)
 {
+    if (d->homed) { /* nothing lost: the count stands */
+        d->home_refused = 0;
+        return;
+    }
     if (!d->ref_valid || d->outage_closing || !(fabs(d->lost_moved) < ACOPOS_RESTORE_MOVED_MAX)) {
         d->home_refused = 1;
         d->ref_valid = 0;

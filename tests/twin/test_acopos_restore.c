@@ -203,6 +203,12 @@ static void test_restore_refused_after_half_a_turn(void **state)
     st = status(&d);
     assert_int_equal(st.status & (DRIVE_ST_HOMED | DRIVE_ST_HOME_REFUSED), DRIVE_ST_HOMED);
     assert_true(fabs(st.s_act - 1.0) < Q);
+    /* the counter's jump is no speed: 5 rad/s is a few counts of noise, not a turn in 200 us */
+    for (int k = 0; k < 80; k++) {
+        sample(&d, &pl, &c);
+        assert_true(fabs(status(&d).v_act) < 5.0);
+        assert_int_equal(status(&d).status & DRIVE_ST_FAULT, 0);
+    }
 }
 
 /* The motion seen with the resolver back counts too: an encoder fault reported by the twin
@@ -237,6 +243,26 @@ static void test_restore_refused_after_seen_motion(void **state)
     assert_false(status(&d).status & DRIVE_ST_HOMED);
 }
 
+/* A restore on a homed axis changes nothing and is not refused. */
+static void test_restore_while_homed_is_a_no_op(void **state)
+{
+    AcoposDrive d;
+    AxisPlant pl;
+    DriveCommand c;
+    double th0;
+    (void)state;
+    start_homed(&d, &pl, &c, &th0);
+    jog(&d, &pl, &c, 100.0, 400);
+    jog(&d, &pl, &c, 0.0, 800);
+    double s = status(&d).s_act;
+    c.control = ON | DRIVE_CTRL_SET_HOME;
+    c.home_mode = DRIVE_HOME_RESTORE;
+    sample(&d, &pl, &c);
+    assert_true(status(&d).s_act == s || fabs(status(&d).s_act - s) <= Q); /* one count of settling */
+    assert_int_equal(status(&d).status & (DRIVE_ST_HOMED | DRIVE_ST_HOME_REFUSED), DRIVE_ST_HOMED);
+    assert_true(fabs(count_error(&d, th0)) < Q);
+}
+
 /* Never homed since power-on: no count to restore. */
 static void test_restore_needs_a_count(void **state)
 {
@@ -257,6 +283,7 @@ int main(void)
         cmocka_unit_test(test_restore_after_outage_while_moving),
         cmocka_unit_test(test_restore_refused_after_half_a_turn),
         cmocka_unit_test(test_restore_refused_after_seen_motion),
+        cmocka_unit_test(test_restore_while_homed_is_a_no_op),
         cmocka_unit_test(test_restore_needs_a_count),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

@@ -207,7 +207,8 @@ static void test_home_cut_short_within_tolerance(void **state)
 }
 
 /* A STOP early in the HOME move leaves the robot far from home: never at_home, and an axis
- * without its reference is refused there ("motors start only in the home position"). */
+ * without its reference and without a count to restore (restore-position homing, 8.3's start
+ * rule) is refused there ("motors start only in the home position"). */
 static void test_home_cut_short_far_away(void **state)
 {
     (void)state;
@@ -220,7 +221,8 @@ static void test_home_cut_short_far_away(void **state)
     assert_true(h_code(CMD_MOTORS_OFF).accepted);
     for (int k = 0; k < 2500 && h_status().motors_on; k++)
         checked_cycle();
-    H.drv[1].homed = 0;                          /* axis 2 lost its reference */
+    H.drv[1].homed = 0;                          /* axis 2 lost its reference, and its drive */
+    H.drv[1].had_home = 0;                       /* keeps no count to restore (a power cycle) */
     assert_true(h_code(CMD_MOTORS_ON).accepted);
     for (int k = 0; k < 2500; k++)               /* 1 s: the 8.3 sequence's bound */
         assert_false(checked_cycle().motors_on);

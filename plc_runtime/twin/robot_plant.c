@@ -723,6 +723,19 @@ static void quiet(int code, const char *module, const char *function, char *msg,
     (void)code, (void)module, (void)function, (void)msg, (void)user;
 }
 
+/* Error weights of the ERK instances: 1 for every component. With fixed steps ARKODE reads
+ * them only for its "too much accuracy requested" test (a norm per step that decides
+ * nothing without step adaptivity); its default for fixed steps, the smallest normal
+ * double (SUN_SMALL_REAL), makes every product y_i w_i in that norm subnormal, and each
+ * subnormal costs the CPU a microcode assist (measured: 7.6 % of the closed loop's time,
+ * perf). The solution does not depend on them: the same bits. */
+static int unit_weights(N_Vector y, N_Vector ewt, void *user)
+{
+    (void)y, (void)user;
+    N_VConst(1.0, ewt);
+    return 0;
+}
+
 /* Kutta's third-order method (Hairer, Norsett, Wanner I, Table 1.1): c = (0, 1/2, 1),
  * three stages, no embedding (fixed steps). */
 static ARKodeButcherTable kutta3(void)
@@ -766,7 +779,8 @@ static int setup_erk(RobotPlant *pl, const int dirs[NROOTS])
         ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS ||
         ERKStepSetUserData(pl->ark_free, pl) != ARK_SUCCESS ||
         ERKStepSetMaxNumSteps(pl->ark_free, PLANT_ERK_MAX_STEPS) != ARK_SUCCESS ||
-        ERKStepSetErrHandlerFn(pl->ark_free, quiet, NULL) != ARK_SUCCESS)
+        ERKStepSetErrHandlerFn(pl->ark_free, quiet, NULL) != ARK_SUCCESS ||
+        ERKStepWFtolerances(pl->ark_free, unit_weights) != ARK_SUCCESS)
         return -1;
     if (warm_up(pl->ark_free) != 0)
         return -1;
@@ -778,7 +792,8 @@ static int setup_erk(RobotPlant *pl, const int dirs[NROOTS])
         ERKStepSetRootDirection(pl->ark, (int *)dirs) != ARK_SUCCESS ||
         ERKStepSetNoInactiveRootWarn(pl->ark) != ARK_SUCCESS)
         return -1;
-    if (ERKStepSetErrHandlerFn(pl->ark, quiet, NULL) != ARK_SUCCESS)
+    if (ERKStepSetErrHandlerFn(pl->ark, quiet, NULL) != ARK_SUCCESS ||
+        ERKStepWFtolerances(pl->ark, unit_weights) != ARK_SUCCESS)
         return -1;
     return warm_up(pl->ark);
 }

@@ -36,739 +36,550 @@ DeltaStatus delta_theta_model(const RobotParameter *P, const double theta[4], co
     const double cs2 = cos(theta[2]);
     const double cs3 = cos(theta[3]);
     const double fkc0_0 = 0;
-    const double fkc0_1 = -cs0*P->l4r - P->l4*sn0;
-    const double fkc0_2 = P->RAD + cs0*P->l4 - P->l4r*sn0 - P->lmitt;
-    const double t0 = cs1*P->l4;
-    const double fkc1_0 = 0.8660254037844386*(P->RAD - P->l4r*sn1 - P->lmitt + t0);
-    const double fkc1_1 = -cs1*P->l4r - P->l4*sn1;
-    const double fkc1_2 = -1.0/2.0*P->RAD + (1.0/2.0)*P->l4r*sn1 + (1.0/2.0)*P->lmitt
-        - 1.0/2.0*t0;
-    const double t1 = cs2*P->l4;
-    const double fkc2_0 = -0.8660254037844386*(P->RAD - P->l4r*sn2 - P->lmitt + t1);
-    const double fkc2_1 = -cs2*P->l4r - P->l4*sn2;
-    const double fkc2_2 = -1.0/2.0*P->RAD + (1.0/2.0)*P->l4r*sn2 + (1.0/2.0)*P->lmitt
-        - 1.0/2.0*t1;
-    const double fk_d = (sqrt(((-fkc0_0 + fkc1_0)*(-fkc0_0 + fkc1_0)) + ((-fkc0_1
-        + fkc1_1)*(-fkc0_1 + fkc1_1)) + ((-fkc0_2 + fkc1_2)*(-fkc0_2 + fkc1_2))));
-    const double t2 = (1.0/fk_d);
-    const double t3 = t2*(-fkc0_0 + fkc1_0);
-    const double t4 = t2*(-fkc0_1 + fkc1_1);
-    const double t5 = t2*(-fkc0_2 + fkc1_2);
-    const double fk_ex0 = t3;
-    const double fk_ex1 = t4;
-    const double fk_ex2 = t5;
-    const double fk_i = t3*(-fkc0_0 + fkc2_0) + t4*(-fkc0_1 + fkc2_1) + t5*(-fkc0_2
-        + fkc2_2);
-    const double fk_n = (sqrt(((-fk_ex0*fk_i - fkc0_0 + fkc2_0)*(-fk_ex0*fk_i - fkc0_0
-        + fkc2_0)) + ((-fk_ex1*fk_i - fkc0_1 + fkc2_1)*(-fk_ex1*fk_i - fkc0_1 + fkc2_1))
-        + ((-fk_ex2*fk_i - fkc0_2 + fkc2_2)*(-fk_ex2*fk_i - fkc0_2 + fkc2_2))));
-    const double t6 = (1.0/fk_n);
-    const double fk_ey0 = t6*(-fk_ex0*fk_i - fkc0_0 + fkc2_0);
-    const double fk_ey1 = t6*(-fk_ex1*fk_i - fkc0_1 + fkc2_1);
-    const double fk_ey2 = t6*(-fk_ex2*fk_i - fkc0_2 + fkc2_2);
-    const double fk_j = fk_ey0*(-fkc0_0 + fkc2_0) + fk_ey1*(-fkc0_1 + fkc2_1)
-        + fk_ey2*(-fkc0_2 + fkc2_2);
+    const double t0 = cs0*P->l4r + P->l4*sn0;
+    const double fkc0_1 = -t0;
+    const double t1 = cs0*P->l4;
+    const double t2 = P->l4r*sn0;
+    const double t3 = t1 - t2;
+    const double t4 = P->RAD - P->lmitt;
+    const double fkc0_2 = t3 + t4;
+    const double t9 = 1.7320508075688772;
+    const double t10 = (1.0/2.0)*t9;
+    const double t5 = cs1*P->l4;
+    const double t6 = P->l4r*sn1;
+    const double t7 = t5 - t6;
+    const double t8 = t4 + t7;
+    const double fkc1_0 = t10*t8;
+    const double t11 = cs1*P->l4r + P->l4*sn1;
+    const double fkc1_1 = -t11;
+    const double fkc1_2 = -1.0/2.0*t8;
+    const double t12 = cs2*P->l4;
+    const double t13 = P->l4r*sn2;
+    const double t14 = t12 - t13;
+    const double t15 = t14 + t4;
+    const double fkc2_0 = -t10*t15;
+    const double t16 = cs2*P->l4r + P->l4*sn2;
+    const double fkc2_1 = -t16;
+    const double fkc2_2 = -1.0/2.0*t15;
+    const double t17 = fkc0_0 - fkc1_0;
+    const double t18 = fkc0_1 - fkc1_1;
+    const double t19 = fkc0_2 - fkc1_2;
+    const double fk_d = (sqrt((t17*t17) + (t18*t18) + (t19*t19)));
+    const double t20 = (1.0/fk_d);
+    const double fk_ex0 = -t17*t20;
+    const double fk_ex1 = -t18*t20;
+    const double fk_ex2 = -t19*t20;
+    const double t21 = fkc0_0 - fkc2_0;
+    const double t22 = fkc0_1 - fkc2_1;
+    const double t23 = fkc0_2 - fkc2_2;
+    const double fk_i = t20*(t17*t21 + t18*t22 + t19*t23);
+    const double t24 = fk_ex0*fk_i + t21;
+    const double t25 = fk_ex1*fk_i + t22;
+    const double t26 = fk_ex2*fk_i + t23;
+    const double fk_n = (sqrt((t24*t24) + (t25*t25) + (t26*t26)));
+    const double t27 = (1.0/fk_n);
+    const double fk_ey0 = -t24*t27;
+    const double fk_ey1 = -t25*t27;
+    const double fk_ey2 = -t26*t27;
+    const double fk_j = -fk_ey0*t21 - fk_ey1*t22 - fk_ey2*t23;
     const double fk_ez0 = fk_ex1*fk_ey2 - fk_ex2*fk_ey1;
     const double fk_ez1 = -fk_ex0*fk_ey2 + fk_ex2*fk_ey0;
     const double fk_ez2 = fk_ex0*fk_ey1 - fk_ex1*fk_ey0;
     const double fk_x = (1.0/2.0)*fk_d;
     const double fk_y = (1.0/2.0)*(-fk_d*fk_i + (fk_i*fk_i) + (fk_j*fk_j))/fk_j;
-    const double fk_h2 = -(fk_x*fk_x) - (fk_y*fk_y) + (P->l3*P->l3);
+    const double t28 = (P->l3*P->l3);
+    const double fk_h2 = -(fk_x*fk_x) - (fk_y*fk_y) + t28;
     const double fk_h = -copysign((sqrt(fmax(0, fk_h2))), fk_ez1);
     const double px0 = fk_ex0*fk_x + fk_ey0*fk_y + fk_ez0*fk_h + fkc0_0;
     const double px1 = fk_ex1*fk_x + fk_ey1*fk_y + fk_ez1*fk_h + fkc0_1;
     const double px2 = fk_ex2*fk_x + fk_ey2*fk_y + fk_ez2*fk_h + fkc0_2;
-    const double t7 = cs0*P->l4r;
-    const double t8 = P->l4*sn0;
-    const double t9 = cs0*P->l4;
-    const double t10 = 2*t9;
-    const double t11 = P->l4r*sn0;
-    const double t12 = 2*t11;
-    const double t13 = 2*t7 + 2*t8;
-    const double t14 = -P->RAD + P->lmitt;
-    const double t15 = cs1*P->l4r;
-    const double t16 = P->l4*sn1;
-    const double t17 = cs1*P->l4;
-    const double t18 = P->l4r*sn1;
-    const double t19 = 2*t15 + 2*t16;
-    const double t20 = 1.7320508075688772;
-    const double t21 = (1.0/2.0)*px0;
-    const double t22 = t20*t21;
-    const double t23 = (1.0/2.0)*px2;
-    const double t24 = P->RAD - P->lmitt + t23;
-    const double t25 = -t17 + t18 + t22 - t24;
-    const double t26 = cs2*P->l4r;
-    const double t27 = P->l4*sn2;
-    const double t28 = cs2*P->l4;
-    const double t29 = P->l4r*sn2;
-    const double t30 = 2*t26 + 2*t27;
-    const double t31 = t22 + t24 + t28 - t29;
-    const double t32 = -t31;
-    const double t33 = 2*px1;
-    const double t34 = t20*t23;
-    const double t35 = t21 + t34;
-    const double ft0 = t13*(px2 + t11 + t14 - t9) + (t10 - t12)*(px1 + t7 + t8);
-    const double ft1 = t19*t25 + (2*t17 - 2*t18)*(px1 + t15 + t16);
-    const double ft2 = t30*t32 + (2*t28 - 2*t29)*(px1 + t26 + t27);
+    const double t29 = px1 + t0;
+    const double t30 = t29*t3;
+    const double t31 = -P->RAD + P->lmitt + px2 - t1 + t2;
+    const double t32 = t0*t31;
+    const double ft0 = 2*t30 + 2*t32;
+    const double t33 = px1 + t11;
+    const double t34 = 2*t33;
+    const double t35 = px0*t9;
+    const double t36 = 2*P->RAD - 2*P->lmitt + px2;
+    const double t37 = -t35 + t36 + 2*t5 - 2*t6;
+    const double t38 = t11*t37;
+    const double ft1 = t34*t7 - t38;
+    const double t39 = px1 + t16;
+    const double t40 = 2*t39;
+    const double t41 = 2*t12 - 2*t13 + t35 + t36;
+    const double t42 = t16*t41;
+    const double ft2 = t14*t40 - t42;
     const double fp0 = 2*px0;
-    const double fp1 = t13 + t33;
-    const double fp2 = -2*P->RAD + 2*P->lmitt + 2*px2 - t10 + t12;
-    const double fp3 = t20*t25 + t35;
-    const double fp4 = t19 + t33;
-    const double fp5 = -t14 + t17 - t18 + t20*t35 - t22 + t23;
-    const double fp6 = -t20*t32 + t21 - t34;
-    const double fp7 = t30 + t33;
-    const double fp8 = t20*(-t21 + t34) + t31;
-    const double det = fp0*fp4*fp8 - fp0*fp5*fp7 - fp1*fp3*fp8 + fp1*fp5*fp6
-        + fp2*fp3*fp7 - fp2*fp4*fp6;
-    const double t36 = (1.0/det);
-    const double fi0 = t36*(fp4*fp8 - fp5*fp7);
-    const double fi1 = t36*(-fp1*fp8 + fp2*fp7);
-    const double fi2 = t36*(fp1*fp5 - fp2*fp4);
-    const double fi3 = t36*(-fp3*fp8 + fp5*fp6);
-    const double fi4 = t36*(fp0*fp8 - fp2*fp6);
-    const double fi5 = t36*(-fp0*fp5 + fp2*fp3);
-    const double fi6 = t36*(fp3*fp7 - fp4*fp6);
-    const double fi7 = t36*(-fp0*fp7 + fp1*fp6);
-    const double fi8 = t36*(fp0*fp4 - fp1*fp3);
-    const double t37 = dtheta[0]*ft0;
-    const double t38 = dtheta[1]*ft1;
-    const double t39 = dtheta[2]*ft2;
-    const double pd0 = -fi0*t37 - fi1*t38 - fi2*t39;
-    const double pd1 = -fi3*t37 - fi4*t38 - fi5*t39;
-    const double pd2 = -fi6*t37 - fi7*t38 - fi8*t39;
-    const double t40 = 2*pd1;
-    const double t41 = cs0*P->l4;
-    const double t42 = P->l4r*sn0;
-    const double t43 = 2*t41 - 2*t42;
-    const double t44 = 2*pd2;
-    const double t45 = cs0*P->l4r;
-    const double t46 = P->l4*sn0;
-    const double t47 = 2*t45 + 2*t46;
-    const double t48 = t45 + t46;
-    const double t49 = cs1*P->l4;
-    const double t50 = P->l4r*sn1;
-    const double t51 = 2*t49 - 2*t50;
-    const double t52 = cs1*P->l4r;
-    const double t53 = P->l4*sn1;
-    const double t54 = t52 + t53;
-    const double t55 = -t54;
-    const double t56 = 2*t52 + 2*t53;
-    const double t57 = 1.7320508075688772;
-    const double t58 = (1.0/2.0)*t57;
-    const double t59 = pd0*t57;
-    const double t60 = t49 - t50;
-    const double t61 = px0*t58;
-    const double t62 = P->RAD - P->lmitt + (1.0/2.0)*px2;
-    const double t63 = cs2*P->l4;
-    const double t64 = P->l4r*sn2;
-    const double t65 = 2*t63 - 2*t64;
-    const double t66 = cs2*P->l4r;
-    const double t67 = P->l4*sn2;
-    const double t68 = t66 + t67;
-    const double t69 = -t68;
-    const double t70 = 2*t66 + 2*t67;
-    const double t71 = t63 - t64;
-    const double gam0 = dtheta[0]*(dtheta[0]*(t43*(t41 - t42) + t43*(-P->RAD + P->lmitt
-        + px2 - t41 + t42) + t47*t48 - t47*(px1 + t48)) + pd1*t43 + pd2*t47)
-        + 2*(pd0*pd0) + pd1*(dtheta[0]*t43 + t40) + pd2*(dtheta[0]*t47 + t44);
-    const double gam1 = dtheta[1]*(dtheta[1]*(t51*t60 + t51*(-t60 + t61 - t62) + t54*t56
-        - t56*(px1 + t54)) + pd1*t51 + pd2*t55 + t54*t59) + pd0*(dtheta[1]*t56*t58
-        + 2*pd0) + pd1*(dtheta[1]*t51 + t40) + pd2*(dtheta[1]*t55 + t44);
-    const double gam2 = dtheta[2]*(dtheta[2]*(t65*t71 + t65*(-t61 - t62 - t71) + t68*t70
-        - t70*(px1 + t68)) + pd1*t65 + pd2*t69 - t59*t68) + pd0*(-dtheta[2]*t58*t70
-        + 2*pd0) + pd1*(dtheta[2]*t65 + t40) + pd2*(dtheta[2]*t69 + t44);
+    const double fp1 = 2*t29;
+    const double fp2 = 2*t31;
+    const double t43 = px2*t9;
+    const double t44 = px0 + t43;
+    const double fp3 = -1.0/2.0*t37*t9 + (1.0/2.0)*t44;
+    const double fp4 = 2*t33;
+    const double t45 = (1.0/2.0)*px2;
+    const double t46 = (1.0/2.0)*t35;
+    const double fp5 = t10*t44 + t45 - t46 + t8;
+    const double t47 = t41*t9;
+    const double t48 = px0 - t43;
+    const double fp6 = (1.0/2.0)*t47 + (1.0/2.0)*t48;
+    const double fp7 = 2*t39;
+    const double fp8 = -t10*t48 + t15 + t45 + t46;
+    const double t49 = fp4*fp8;
+    const double t50 = fp1*fp5;
+    const double t51 = fp2*fp7;
+    const double t52 = fp5*fp7;
+    const double t53 = fp1*fp8;
+    const double t54 = fp2*fp4;
+    const double det = fp0*t49 - fp0*t52 + fp3*t51 - fp3*t53 + fp6*t50 - fp6*t54;
+    const double t55 = (1.0/det);
+    const double fi0 = t55*(t49 - t52);
+    const double fi1 = -t55*(-t51 + t53);
+    const double fi2 = t55*(t50 - t54);
+    const double fi3 = -t55*(fp3*fp8 - fp5*fp6);
+    const double fi4 = t55*(fp0*fp8 - fp2*fp6);
+    const double fi5 = -t55*(fp0*fp5 - fp2*fp3);
+    const double fi6 = t55*(fp3*fp7 - fp4*fp6);
+    const double fi7 = -t55*(fp0*fp7 - fp1*fp6);
+    const double fi8 = t55*(fp0*fp4 - fp1*fp3);
+    const double t56 = fi0*ft0;
+    const double t57 = fi1*ft1;
+    const double t58 = fi2*ft2;
+    const double pd0 = -dtheta[0]*t56 - dtheta[1]*t57 - dtheta[2]*t58;
+    const double t59 = fi3*ft0;
+    const double t60 = fi4*ft1;
+    const double t61 = fi5*ft2;
+    const double pd1 = -dtheta[0]*t59 - dtheta[1]*t60 - dtheta[2]*t61;
+    const double t62 = fi6*ft0;
+    const double t63 = fi7*ft1;
+    const double t64 = fi8*ft2;
+    const double pd2 = -dtheta[0]*t62 - dtheta[1]*t63 - dtheta[2]*t64;
+    const double t65 = dtheta[0]*t0 + pd2;
+    const double t66 = dtheta[0]*t3 + pd1;
+    const double t67 = (t0*t0) + (t3*t3);
+    const double t68 = -t0*t29 + t3*t31;
+    const double gam0 = 2*dtheta[0]*(dtheta[0]*(t67 + t68) + pd1*t3 + pd2*t0)
+        + 2*(pd0*pd0) + 2*pd1*t66 + 2*pd2*t65;
+    const double t69 = dtheta[1]*t7;
+    const double t70 = pd1 + t69;
+    const double t71 = 2*pd1;
+    const double t72 = -2*pd2;
+    const double t73 = dtheta[1]*t11;
+    const double t74 = 2*pd0;
+    const double t75 = pd0*t9;
+    const double t76 = (t11*t11);
+    const double t77 = (t7*t7);
+    const double t78 = t11*t34;
+    const double t79 = -t78;
+    const double t80 = t37*t7;
+    const double gam1 = dtheta[1]*(dtheta[1]*(2*t76 + 2*t77 + t79 - t80) - pd2*t11
+        + t11*t75 + t7*t71) + pd0*(t73*t9 + t74) - pd2*(t72 + t73) + t70*t71;
+    const double t81 = dtheta[2]*t14 + pd1;
+    const double t82 = dtheta[2]*t16;
+    const double t83 = (t16*t16);
+    const double t84 = (t14*t14);
+    const double t85 = t16*t40;
+    const double t86 = -t85;
+    const double t87 = t14*t41;
+    const double gam2 = dtheta[2]*(dtheta[2]*(2*t83 + 2*t84 + t86 - t87) - pd2*t16
+        + t14*t71 - t16*t75) - pd0*(-t74 + t82*t9) - pd2*(t72 + t82) + t71*t81;
     const double pdd0 = -fi0*gam0 - fi1*gam1 - fi2*gam2;
     const double pdd1 = -fi3*gam0 - fi4*gam1 - fi5*gam2;
     const double pdd2 = -fi6*gam0 - fi7*gam1 - fi8*gam2;
-    const double t72 = (1.0/(P->l3*P->l3));
-    const double t73 = 0.8660254037844386*px0;
-    const double t74 = P->RAD - P->lmitt + (1.0/2.0)*px2;
-    const double cbeta1 = (sqrt(t72*((cs0*P->l4r + P->l4*sn0 + px1)*(cs0*P->l4r
-        + P->l4*sn0 + px1)) + t72*((-P->RAD - cs0*P->l4 + P->l4r*sn0 + P->lmitt
-        + px2)*(-P->RAD - cs0*P->l4 + P->l4r*sn0 + P->lmitt + px2))));
-    const double cbeta2 = (sqrt(t72*((cs1*P->l4r + P->l4*sn1 + px1)*(cs1*P->l4r
-        + P->l4*sn1 + px1)) + t72*((-cs1*P->l4 + P->l4r*sn1 + t73 - t74)*(-cs1*P->l4
-        + P->l4r*sn1 + t73 - t74))));
-    const double cbeta3 = (sqrt(t72*((cs2*P->l4r + P->l4*sn2 + px1)*(cs2*P->l4r
-        + P->l4*sn2 + px1)) + t72*((-cs2*P->l4 + P->l4r*sn2 - t73 - t74)*(-cs2*P->l4
-        + P->l4r*sn2 - t73 - t74))));
-    const double shaft_L = (sqrt((px0*px0) + (px2*px2) + ((P->Middle2 - P->Middleheight
-        + px1)*(P->Middle2 - P->Middleheight + px1))));
-    const double t75 = (1.0/shaft_L);
-    const double shaft_n0 = px0*t75;
-    const double shaft_n1 = t75*(P->Middle2 - P->Middleheight + px1);
-    const double shaft_n2 = px2*t75;
+    const double t88 = (1.0/(fabs(P->l3)));
+    const double t89 = (t29*t29);
+    const double t90 = (t31*t31);
+    const double cbeta1 = t88*(sqrt(t89 + t90));
+    const double t91 = (t33*t33);
+    const double t92 = (1.0/4.0)*(t37*t37);
+    const double cbeta2 = t88*(sqrt(t91 + t92));
+    const double t93 = (t39*t39);
+    const double t94 = (1.0/4.0)*(t41*t41);
+    const double cbeta3 = t88*(sqrt(t93 + t94));
+    const double t95 = P->Middle2 - P->Middleheight + px1;
+    const double shaft_L = (sqrt((px0*px0) + (px2*px2) + (t95*t95)));
+    const double t96 = (1.0/shaft_L);
+    const double shaft_n0 = px0*t96;
+    const double shaft_n1 = t95*t96;
+    const double shaft_n2 = px2*t96;
     const double shaft_Ld = pd0*shaft_n0 + pd1*shaft_n1 + pd2*shaft_n2;
-    const double t76 = (1.0/shaft_L);
-    const double shaft_nd0 = t76*(pd0 - shaft_Ld*shaft_n0);
-    const double shaft_nd1 = t76*(pd1 - shaft_Ld*shaft_n1);
-    const double shaft_nd2 = t76*(pd2 - shaft_Ld*shaft_n2);
-    const double shaft_cg2 = (sqrt((shaft_n1*shaft_n1) + ((cs3*shaft_n2
-        + shaft_n0*sn3)*(cs3*shaft_n2 + shaft_n0*sn3))));
-    const double t77 = (1.0/P->l3);
-    const double t78 = P->lspring*t77;
-    const double t79 = 1 - t78;
-    const double t80 = (t79*t79);
-    const double t81 = cs0*P->l4;
-    const double t82 = -P->l4r*sn0 + t81;
-    const double t83 = -t82;
-    const double t84 = (t83*t83);
-    const double t85 = cs0*P->l4r;
-    const double t86 = P->l4*sn0;
-    const double t87 = t85 + t86;
-    const double t88 = -t87;
-    const double t89 = (t88*t88);
-    const double t90 = (1.0/(P->l3*P->l3));
-    const double t91 = (P->lspring*P->lspring)*t90;
-    const double t92 = (P->l4center*P->l4center);
-    const double t93 = 2*P->Masslowerarm;
-    const double t94 = px1 + t87;
-    const double t95 = -P->RAD + P->l4r*sn0 + P->lmitt + px2 - t81;
-    const double t96 = t90*t95;
-    const double t97 = -t82*t96 + t87*t90*t94;
-    const double t98 = (1.0/(cbeta1*cbeta1));
-    const double t99 = P->InertiaUnderX*t98;
-    const double t100 = (P->GearRatio*P->GearRatio)*(P->GearInertia + P->MotorInertia)
+    const double shaft_nd0 = t96*(pd0 - shaft_Ld*shaft_n0);
+    const double shaft_nd1 = t96*(pd1 - shaft_Ld*shaft_n1);
+    const double shaft_nd2 = t96*(pd2 - shaft_Ld*shaft_n2);
+    const double t98 = cs3*shaft_n2;
+    const double t99 = shaft_n0*sn3;
+    const double t100 = t98 + t99;
+    const double t97 = (shaft_n1*shaft_n1);
+    const double shaft_cg2 = (sqrt((t100*t100) + t97));
+    const double t101 = (1.0/2.0)*P->Masslowerarm;
+    const double t102 = P->lspring/P->l3;
+    const double t103 = 1 - t102;
+    const double t104 = P->MassSpring*(t103*t103);
+    const double t105 = P->MassUpperarm*(P->l4center*P->l4center);
+    const double t106 = (1.0/(cbeta1*cbeta1));
+    const double t107 = (1.0/(P->l3*P->l3*P->l3*P->l3));
+    const double t108 = t106*t107;
+    const double t109 = P->InertiaUnderX*t108;
+    const double t110 = (1.0/t28);
+    const double t111 = P->MassSpring*(P->lspring*P->lspring)*t110;
+    const double t112 = (P->GearRatio*P->GearRatio)*(P->GearInertia + P->MotorInertia)
         + P->Inertial4;
-    const double t101 = 2*P->MassSpring;
-    const double t102 = t78*t79;
-    const double t103 = t101*t102;
-    const double t104 = t97*t99;
-    const double t105 = cs1*P->l4;
-    const double t106 = -P->l4r*sn1 + t105;
-    const double t107 = -t106;
-    const double t108 = (t107*t107);
-    const double t109 = cs1*P->l4r;
-    const double t110 = P->l4*sn1;
-    const double t111 = t109 + t110;
-    const double t112 = -t111;
-    const double t113 = (t112*t112);
-    const double t114 = -1.0/2.0*t109 - 1.0/2.0*t110;
-    const double t115 = px1 + t111;
-    const double t116 = 1.7320508075688772;
-    const double t117 = (1.0/2.0)*t116;
-    const double t118 = px0*t117;
-    const double t119 = P->RAD - P->lmitt + (1.0/2.0)*px2;
-    const double t120 = -t106 + t118 - t119;
-    const double t121 = t120*t90;
-    const double t122 = -t106*t121 + t111*t115*t90;
-    const double t123 = (1.0/(cbeta2*cbeta2));
-    const double t124 = P->InertiaUnderX*t123;
-    const double t125 = P->Masslowerarm*t117;
-    const double t126 = P->MassSpring*t112;
-    const double t127 = t102*t116;
-    const double t128 = t122*t124;
-    const double t129 = t115*t128*t90;
-    const double t130 = (1.0/2.0)*P->lspring*t77 - 1.0/2.0;
-    const double t131 = (1.0/2.0)*t78*t79;
-    const double t132 = cs2*P->l4;
-    const double t133 = -P->l4r*sn2 + t132;
-    const double t134 = -t133;
-    const double t135 = (t134*t134);
-    const double t136 = cs2*P->l4r;
-    const double t137 = P->l4*sn2;
-    const double t138 = t136 + t137;
-    const double t139 = -t138;
-    const double t140 = (t139*t139);
-    const double t141 = -1.0/2.0*t136 - 1.0/2.0*t137;
-    const double t142 = px1 + t138;
-    const double t143 = -t118 - t119 - t133;
-    const double t144 = t143*t90;
-    const double t145 = -t133*t144 + t138*t142*t90;
-    const double t146 = (1.0/(cbeta3*cbeta3));
-    const double t147 = P->InertiaUnderX*t146;
-    const double t148 = P->MassSpring*t139;
-    const double t149 = t145*t147;
-    const double t150 = t142*t149*t90;
-    const double t151 = P->InertiaMiddle11Y + P->InertiaMiddle12Y;
-    const double t152 = (1.0/(shaft_cg2*shaft_cg2));
-    const double t153 = cs3*shaft_n0;
-    const double t154 = shaft_n2*sn3;
-    const double t155 = t153 - t154;
-    const double t156 = -t155;
-    const double t157 = shaft_n1*t152*t155*t156 - shaft_n1;
-    const double t158 = (1.0/shaft_L);
-    const double t159 = t152*t156;
-    const double t160 = shaft_n1*t158*t159;
-    const double t161 = (shaft_n0*shaft_n0);
-    const double t162 = 1 - t161;
-    const double t163 = cs3*shaft_n2;
-    const double t164 = shaft_n0*sn3;
-    const double t165 = -t163 - t164;
-    const double t166 = t160*t165;
-    const double t167 = -shaft_n0*t166 + shaft_n1*sn3*t152*t156*t158*t162
-        - shaft_n2*t153*t160;
-    const double t168 = t151*t157;
-    const double t169 = (shaft_n1*shaft_n1);
-    const double t170 = t158*t159*t169;
-    const double t171 = 1 - t169;
-    const double t172 = t152*t156*t158*t165*t171 - t163*t170 - t164*t170;
-    const double t173 = (shaft_n2*shaft_n2);
-    const double t174 = 1 - t173;
-    const double t175 = cs3*shaft_n1*t152*t156*t158*t174 - shaft_n0*t154*t160
-        - shaft_n2*t166;
-    const double t176 = (P->Middle11center*P->Middle11center);
-    const double t177 = (1.0/(shaft_L*shaft_L));
-    const double t178 = t176*t177;
-    const double t179 = t161*t178;
-    const double t180 = t169*t179;
-    const double t181 = t173*t179;
-    const double t182 = -P->Middle12 + P->Middle12center;
-    const double t183 = (t182*t182);
-    const double t184 = t177*t183;
-    const double t185 = t161*t184;
-    const double t186 = t169*t185;
-    const double t187 = t173*t185;
-    const double t188 = t158*t182;
-    const double t189 = t162*t188 + 1;
-    const double t190 = P->InertiaMiddle11Z + P->InertiaMiddle12Z;
-    const double t191 = (1.0/shaft_cg2);
-    const double t192 = t158*t191;
-    const double t193 = shaft_n0*t192;
-    const double t194 = t154*t193;
-    const double t195 = cs3*t162*t192 + t194;
-    const double t196 = P->InertiaMiddle11X + P->InertiaMiddle12X;
-    const double t197 = shaft_n1*t153*t192;
-    const double t198 = shaft_n1*t165;
-    const double t199 = shaft_n1*sn3*t158*t162*t191 - shaft_n2*t197 - t193*t198;
-    const double t200 = P->InertiaUnderZ*t90;
-    const double t201 = (1.0/4.0)*t200;
-    const double t202 = t123*t201;
-    const double t203 = t146*t201;
-    const double t204 = (1.0/(P->l3*P->l3*P->l3*P->l3));
-    const double t205 = t124*t204;
-    const double t206 = (t115*t115)*t205;
-    const double t207 = t147*t204;
-    const double t208 = (t142*t142)*t207;
-    const double t209 = P->MassSpring*t80;
-    const double t210 = P->MassLoad + P->MassMiddle2 + 3*P->MassSpring*t91
-        + P->MassTravel + (3.0/2.0)*P->Masslowerarm;
-    const double t211 = t101*((t130*t130) + (3.0/4.0)*t80) + t209 + t210;
-    const double t212 = t115*t120*t205;
-    const double t213 = t142*t143*t207;
-    const double t214 = shaft_n0*shaft_n1;
-    const double t215 = t178*t214;
-    const double t216 = shaft_n1*shaft_n2*sn3*t158*t191 - t197;
-    const double t217 = t190*t195;
-    const double t218 = t188*t214;
-    const double t219 = t171*t188 + 1;
-    const double t220 = t169*t192;
-    const double t221 = t158*t165*t171*t191 - t163*t220 - t164*t220;
-    const double t222 = t196*t199;
-    const double t223 = t151*t167;
-    const double t224 = (1.0/4.0)*t206;
-    const double t225 = (1.0/4.0)*t208;
-    const double t226 = shaft_n0*shaft_n2;
-    const double t227 = t178*t226;
-    const double t228 = shaft_n2*t192;
-    const double t229 = -sn3*t174*t192 - t153*t228;
-    const double t230 = t188*t226;
-    const double t231 = t174*t188 + 1;
-    const double t232 = cs3*shaft_n1*t158*t174*t191 - shaft_n1*t194 - t198*t228;
-    const double t233 = t169*t173;
-    const double t234 = t178*t233;
-    const double t235 = t184*t233;
-    const double t236 = t204*t99;
-    const double t237 = shaft_n1*shaft_n2;
-    const double t238 = t178*t237;
-    const double t239 = t188*t237;
-    const double t240 = (3.0/4.0)*t200;
-    const double m00 = P->MassSpring*(t80*t84 + t80*t89) + P->MassSpring*(t84*t91
-        + t89*t91) + P->MassUpperarm*((cs0*cs0)*t92 + (sn0*sn0)*t92) + t100
-        + t93*(((-1.0/2.0*t85 - 1.0/2.0*t86)*(-1.0/2.0*t85 - 1.0/2.0*t86))
-        + (((1.0/2.0)*P->l4r*sn0 - 1.0/2.0*t81)*((1.0/2.0)*P->l4r*sn0 - 1.0/2.0*t81)))
-        + (t97*t97)*t99;
+    const double m00 = t101*t67 + t104*t67 + t105*((cs0*cs0) + (sn0*sn0))
+        + t109*(t68*t68) + t111*t67 + t112;
     const double m01 = 0;
     const double m02 = 0;
     const double m03 = 0;
     const double m04 = 0;
-    const double m05 = t103*t83 - t104*t96 + t93*((1.0/4.0)*P->l4r*sn0 - 1.0/4.0*t81);
-    const double m06 = t103*t88 + t104*t90*t94 + t93*(-1.0/4.0*t85 - 1.0/4.0*t86);
-    const double m11 = P->MassSpring*(t108*t80 + t113*t80) + P->MassSpring*(t108*t91
-        + t113*t91) + P->MassUpperarm*((cs1*cs1)*t92 + (sn1*sn1)*t92) + t100
-        + (t122*t122)*t124 + t93*((t114*t114) + (((1.0/2.0)*P->l4r*sn1
-        - 1.0/2.0*t105)*((1.0/2.0)*P->l4r*sn1 - 1.0/2.0*t105)));
+    const double t113 = P->MassSpring*t103;
+    const double t114 = t102*t113;
+    const double t115 = 2*t114;
+    const double m05 = P->InertiaUnderX*t106*t107*t31*t68 - t101*t3 - t115*t3;
+    const double m06 = -t0*t101 - t0*t115 - t109*t29*t68;
+    const double t116 = t76 + t77;
+    const double t117 = (1.0/(cbeta2*cbeta2));
+    const double t118 = P->InertiaUnderX*t107;
+    const double t119 = (1.0/4.0)*t118;
+    const double t120 = t117*t119;
+    const double m11 = t101*t116 + t104*t116 + t105*((cs1*cs1) + (sn1*sn1)) + t111*t116
+        + t112 + t120*((t78 + t80)*(t78 + t80));
     const double m12 = 0;
     const double m13 = 0;
-    const double m14 = t114*t125 + t117*t129 + t126*t127;
-    const double m15 = t103*t107 - t121*t128 + t93*((1.0/4.0)*P->l4r*sn1 - 1.0/4.0*t105);
-    const double m16 = P->MassSpring*P->lspring*t112*t130*t77
-        + 2*P->Masslowerarm*((1.0/8.0)*t109 + (1.0/8.0)*t110) - t126*t131 - 1.0/2.0*t129;
-    const double m22 = P->MassSpring*(t135*t80 + t140*t80) + P->MassSpring*(t135*t91
-        + t140*t91) + P->MassUpperarm*((cs2*cs2)*t92 + (sn2*sn2)*t92) + t100
-        + (t145*t145)*t147 + t93*((t141*t141) + (((1.0/2.0)*P->l4r*sn2
-        - 1.0/2.0*t132)*((1.0/2.0)*P->l4r*sn2 - 1.0/2.0*t132)));
+    const double t121 = (1.0/4.0)*P->Masslowerarm;
+    const double t122 = -t37;
+    const double t123 = t122*t7 + t79;
+    const double t124 = t120*t123;
+    const double t125 = t11*t114 + t11*t121 + t124*t33;
+    const double m14 = -t125*t9;
+    const double m15 = -t101*t7 - t115*t7 - t124*t37;
+    const double m16 = t125;
+    const double t126 = t83 + t84;
+    const double t127 = t85 + t87;
+    const double t128 = (1.0/(cbeta3*cbeta3));
+    const double t129 = t119*t128;
+    const double m22 = t101*t126 + t104*t126 + t105*((cs2*cs2) + (sn2*sn2)) + t111*t126
+        + t112 + (t127*t127)*t129;
     const double m23 = 0;
-    const double m24 = -t117*t150 - t125*t141 - t127*t148;
-    const double m25 = t103*t134 - t144*t149 + t93*((1.0/4.0)*P->l4r*sn2 - 1.0/4.0*t132);
-    const double m26 = P->MassSpring*P->lspring*t130*t139*t77
-        + 2*P->Masslowerarm*((1.0/8.0)*t136 + (1.0/8.0)*t137) - t131*t148 - 1.0/2.0*t150;
+    const double t130 = t129*t39;
+    const double t131 = t114*t16 + t121*t16;
+    const double m24 = t9*(-t127*t130 + t131);
+    const double t132 = -t41;
+    const double t133 = t132*t14 + t86;
+    const double m25 = -t101*t14 - t115*t14 - t129*t133*t41;
+    const double m26 = t130*t133 + t131;
+    const double t134 = (1.0/(shaft_cg2*shaft_cg2));
+    const double t135 = cs3*shaft_n0 - shaft_n2*sn3;
+    const double t136 = (t135*t135);
+    const double t137 = t134*t136;
+    const double t138 = t137 + 1;
+    const double t139 = P->InertiaMiddle11Y + P->InertiaMiddle12Y;
+    const double t140 = t139*t97;
     const double m33 = (P->GearRatioAxis4*P->GearRatioAxis4)*(P->GearInertiaAxis4
-        + P->MotorInertiaAxis4) + P->Iloady + t151*(t157*t157);
-    const double m34 = t167*t168;
-    const double m35 = t168*t172;
-    const double m36 = t168*t175;
-    const double m44 = P->MassMiddle11*((t162*t162)*t178 + t180 + t181)
-        + P->MassMiddle12*(t186 + t187 + (t189*t189)) + t151*(t167*t167)
-        + t190*(t195*t195) + t196*(t199*t199) + t200*t98 + t202 + t203 + (3.0/4.0)*t206
-        + (3.0/4.0)*t208 + t211;
-    const double m45 = P->MassMiddle11*(shaft_n0*shaft_n1*t173*t176*t177 - t162*t215
-        - t171*t215) + P->MassMiddle12*(shaft_n0*shaft_n1*t173*t177*t183 - t189*t218
-        - t218*t219) - t117*t212 + t117*t213 + t172*t223 + t216*t217 + t221*t222;
-    const double m46 = P->MassMiddle11*(shaft_n0*shaft_n2*t169*t176*t177 - t162*t227
-        - t174*t227) + P->MassMiddle12*(shaft_n0*shaft_n2*t169*t177*t183 - t189*t230
-        - t230*t231) + t116*t202 - t116*t203 - t116*t224 + t116*t225 + t175*t223
-        + t217*t229 + t222*t232;
-    const double m55 = P->MassMiddle11*((t171*t171)*t178 + t180 + t234)
-        + P->MassMiddle12*(t186 + (t219*t219) + t235) + (t120*t120)*t205
-        + (t143*t143)*t207 + t151*(t172*t172) + t190*(t216*t216) + t196*(t221*t221)
-        + 3*t209 + t210 + t236*(t95*t95);
-    const double m56 = P->MassMiddle11*(shaft_n1*shaft_n2*t161*t176*t177 - t171*t238
-        - t174*t238) + P->MassMiddle12*(shaft_n1*shaft_n2*t161*t177*t183 - t219*t239
-        - t231*t239) + t151*t172*t175 + t190*t216*t229 + t196*t221*t232 + (1.0/2.0)*t212
-        + (1.0/2.0)*t213 - t236*t94*t95;
-    const double m66 = P->MassMiddle11*((t174*t174)*t178 + t181 + t234)
-        + P->MassMiddle12*(t187 + (t231*t231) + t235) + t123*t240 + t146*t240
-        + t151*(t175*t175) + t190*(t229*t229) + t196*(t232*t232) + t211 + t224 + t225
-        + t236*(t94*t94);
-    const double t241 = (981.0/100.0)*P->MassUpperarm*P->l4center;
-    const double t242 = cs0*P->l4r + P->l4*sn0;
-    const double t243 = -t242;
-    const double t244 = (1.0/2.0)*P->Masslowerarm;
-    const double t245 = (1.0/P->l3);
-    const double t246 = P->lspring*t245;
-    const double t247 = 1 - t246;
-    const double t248 = P->MassSpring*t247;
-    const double t249 = t244 + 2*t246*t248;
-    const double t250 = cs0*P->l4;
-    const double t251 = -P->l4r*sn0 + t250;
-    const double t252 = -t251;
-    const double t253 = (1.0/(P->l3*P->l3));
-    const double t254 = P->MassSpring*(P->lspring*P->lspring)*t253
-        + P->MassSpring*(t247*t247) + t244;
-    const double t255 = (dtheta[0]*dtheta[0]);
-    const double t256 = t254*t255;
-    const double t257 = P->MassSpring*t246;
-    const double t258 = (981.0/100.0)*P->Masslowerarm + pdd1*t249 + (981.0/100.0)*t248
-        + (981.0/100.0)*t257;
-    const double t259 = px1 + t242;
-    const double t260 = -P->RAD + P->l4r*sn0 + P->lmitt + px2 - t250;
-    const double t261 = t253*t260;
-    const double t262 = t242*t253*t259 - t251*t261;
-    const double t263 = pd2*t245;
-    const double t264 = dtheta[0]*t245;
-    const double t265 = t242*t264 + t263;
-    const double t266 = pd1*t245;
-    const double t267 = t251*t264 + t266;
-    const double t268 = t245*t267;
-    const double t269 = t245*t259*t265 - t260*t268;
-    const double t270 = pd0*t269;
-    const double t271 = t253*t270;
-    const double t272 = P->InertiaUnderX - P->InertiaUnderZ;
-    const double t273 = px0*t272/(cbeta1*cbeta1*cbeta1*cbeta1);
-    const double t274 = (1.0/cbeta1);
-    const double t275 = (1.0/(cbeta1*cbeta1*cbeta1));
-    const double t276 = px0*t275;
-    const double t277 = t253*t259;
-    const double t278 = t245*t265;
-    const double t279 = t259*t268 + t260*t278;
-    const double t280 = t274*(P->InertiaUnderX*(dtheta[0]*t274*(-dtheta[0]*t243*t261
-        + dtheta[0]*t251*t277 - t242*t268 + t251*t278) - pdd1*t261*t274 + pdd2*t274*t277
-        - t263*t267*t274 + t265*t266*t274 - t269*t275*t279) - P->InertiaUnderZ*t271*t276);
-    const double t281 = cs1*P->l4r + P->l4*sn1;
-    const double t282 = -t281;
-    const double t283 = (1.0/2.0)*pdd2;
-    const double t284 = 1.7320508075688772;
-    const double t285 = (1.0/2.0)*pdd0;
-    const double t286 = t284*t285;
-    const double t287 = -t283 + t286;
-    const double t288 = cs1*P->l4 - P->l4r*sn1;
-    const double t289 = -t288;
-    const double t290 = (dtheta[1]*dtheta[1]);
-    const double t291 = t254*t290;
-    const double t292 = px1 + t281;
-    const double t293 = (1.0/2.0)*px0;
-    const double t294 = t284*t293;
-    const double t295 = (1.0/2.0)*px2;
-    const double t296 = P->RAD - P->lmitt + t295;
-    const double t297 = -t288 + t294 - t296;
-    const double t298 = t253*t297;
-    const double t299 = t253*t281*t292 - t288*t298;
-    const double t300 = t245*t272;
-    const double t301 = t284*t295;
-    const double t302 = -t293 - t301;
-    const double t303 = (1.0/2.0)*t263;
-    const double t304 = (1.0/2.0)*t245;
-    const double t305 = pd0*t304;
-    const double t306 = t284*t305;
-    const double t307 = dtheta[1]*t245;
-    const double t308 = t281*t307 - t303 + t306;
-    const double t309 = t266 + t288*t307;
-    const double t310 = t245*t309;
-    const double t311 = t245*t292*t308 - t297*t310;
-    const double t312 = t284*t303;
-    const double t313 = t305 + t312;
-    const double t314 = t311*t313;
-    const double t315 = t302*t314/(cbeta2*cbeta2*cbeta2*cbeta2);
-    const double t316 = (1.0/cbeta2);
-    const double t317 = (1.0/(cbeta2*cbeta2*cbeta2));
-    const double t318 = t302*t317;
-    const double t319 = P->InertiaUnderZ*t245;
-    const double t320 = t253*t292;
-    const double t321 = t316*t320;
-    const double t322 = (1.0/2.0)*t284;
-    const double t323 = t245*t308;
-    const double t324 = t317*(t292*t310 + t297*t323);
-    const double t325 = t316*(P->InertiaUnderX*(dtheta[1]*t316*(-dtheta[1]*t282*t298
-        + dtheta[1]*t288*t320 - t281*t310 + t288*t323) - pd0*t310*t316*t322
-        - pdd1*t298*t316 + t266*t308*t316 - t283*t321 + t286*t321 + t303*t309*t316
-        - t311*t324) + t314*t318*t319);
-    const double t326 = cs2*P->l4r + P->l4*sn2;
-    const double t327 = -t326;
-    const double t328 = -t283 - t286;
-    const double t329 = cs2*P->l4 - P->l4r*sn2;
-    const double t330 = -t329;
-    const double t331 = (dtheta[2]*dtheta[2]);
-    const double t332 = t254*t331;
-    const double t333 = px1 + t326;
-    const double t334 = -t294 - t296 - t329;
-    const double t335 = t253*t334;
-    const double t336 = t253*t326*t333 - t329*t335;
-    const double t337 = -t293 + t301;
-    const double t338 = dtheta[2]*t245*t326 - t303 - t306;
-    const double t339 = dtheta[2]*t245*t329 + t266;
-    const double t340 = t245*t339;
-    const double t341 = t245*t333*t338 - t334*t340;
-    const double t342 = t305 - t312;
-    const double t343 = t341*t342;
-    const double t344 = t337*t343/(cbeta3*cbeta3*cbeta3*cbeta3);
-    const double t345 = (1.0/cbeta3);
-    const double t346 = (1.0/(cbeta3*cbeta3*cbeta3));
-    const double t347 = t337*t346;
-    const double t348 = t253*t333;
-    const double t349 = t345*t348;
-    const double t350 = t339*t345;
-    const double t351 = t245*t338;
-    const double t352 = t346*(t333*t340 + t334*t351);
-    const double t353 = t345*(P->InertiaUnderX*(dtheta[2]*t345*(-dtheta[2]*t327*t335
-        + dtheta[2]*t329*t348 - t326*t340 + t329*t351) - pdd1*t335*t345 + t266*t338*t345
-        - t283*t349 - t286*t349 + t303*t350 + t306*t350 - t341*t352) + t319*t343*t347);
-    const double t354 = (1.0/(shaft_cg2*shaft_cg2));
-    const double t355 = cs3*shaft_n0;
-    const double t356 = shaft_n2*sn3;
-    const double t357 = t355 - t356;
-    const double t358 = -t357;
-    const double t359 = P->InertiaMiddle11X + P->InertiaMiddle12X;
-    const double t360 = -P->InertiaMiddle11Z - P->InertiaMiddle12Z;
-    const double t361 = (1.0/shaft_cg2);
-    const double t362 = cs3*shaft_n2;
-    const double t363 = shaft_n0*sn3;
-    const double t364 = t362 + t363;
-    const double t365 = -t364;
-    const double t366 = dtheta[3]*t365;
-    const double t367 = t361*t366;
-    const double t368 = cs3*shaft_nd0 - shaft_nd2*sn3 + t366;
-    const double t369 = t361*t368 - t367;
-    const double t370 = dtheta[3]*t357;
-    const double t371 = t361*t370;
-    const double t372 = cs3*shaft_nd2 + shaft_nd0*sn3;
-    const double t373 = t370 + t372;
-    const double t374 = shaft_n1*t373 - shaft_nd1*t364;
-    const double t375 = -shaft_n1*t371 + t361*t374;
-    const double t376 = P->InertiaMiddle11Y + P->InertiaMiddle12Y;
-    const double t377 = 2*shaft_Ld;
-    const double t378 = pd0*shaft_nd0 + pd1*shaft_nd1 + pd2*shaft_nd2 + pdd0*shaft_n0
-        + pdd1*shaft_n1 + pdd2*shaft_n2;
-    const double t379 = pdd2 - shaft_n2*t378 - shaft_nd2*t377;
-    const double t380 = (1.0/shaft_L);
-    const double t381 = t354*t358;
-    const double t382 = shaft_n1*t381;
-    const double t383 = t380*t382;
-    const double t384 = pdd0 - shaft_n0*t378 - shaft_nd0*t377;
-    const double t385 = pdd1 - shaft_n1*t378 - shaft_nd1*t377;
-    const double t386 = t365*t380;
-    const double t387 = dtheta[3]*shaft_n1;
-    const double t388 = cs3*t387;
-    const double t389 = -shaft_nd1*sn3 + t388;
-    const double t390 = t354*t374;
-    const double t391 = sn3*t387;
-    const double t392 = -cs3*shaft_nd1 - t391;
-    const double t393 = shaft_n1*shaft_nd1 + t364*t373;
-    const double t394 = shaft_n1*t368 - shaft_nd1*t357;
-    const double t395 = t369*t375*(t359 + t360) + t376*(cs3*t379*t383
-        + dtheta[3]*(t364*t390 + t381*t394) + shaft_nd0*(-cs3*t390 + t354*t358*t389)
-        + shaft_nd1*(-dtheta[3] + t354*t358*t373) + shaft_nd2*(sn3*t390 + t381*t392)
-        + sn3*t383*t384 + t381*t385*t386
-        - 2*t358*t374*t393/(shaft_cg2*shaft_cg2*shaft_cg2*shaft_cg2));
-    const double t396 = shaft_n0*shaft_n1;
-    const double t397 = (981.0/100.0)*P->MassMiddle11*P->Middle11center*t380;
-    const double t398 = (981.0/100.0)*P->MassMiddle12;
-    const double t399 = t380*(-P->Middle12 + P->Middle12center);
-    const double t400 = t396*t399;
-    const double t401 = t283*t284;
-    const double t402 = -t285 - t401;
-    const double t403 = (1.0/2.0)*t254;
-    const double t404 = -t285 + t401;
-    const double t405 = t249*t290;
-    const double t406 = t289*t405;
-    const double t407 = t254*t287;
-    const double t408 = t249*t331;
-    const double t409 = t330*t408;
-    const double t410 = t254*t328;
-    const double t411 = (P->Middle11center*P->Middle11center);
-    const double t412 = (1.0/(shaft_L*shaft_L));
-    const double t413 = t411*t412;
-    const double t414 = t385*t413;
-    const double t415 = t379*t413;
-    const double t416 = shaft_n0*shaft_n2;
-    const double t417 = 1 - (shaft_n0*shaft_n0);
-    const double t418 = t272/(P->l3*P->l3*P->l3);
-    const double t419 = t315*t418;
-    const double t420 = t292*t419;
-    const double t421 = t344*t418;
-    const double t422 = t333*t421;
-    const double t423 = pdd1 + t385*t399;
-    const double t424 = pdd2 + t379*t399;
-    const double t425 = t399*t424;
-    const double t426 = pdd0 + t384*t399;
-    const double t427 = P->InertiaUnderX*t245;
-    const double t428 = t245*t274;
-    const double t429 = t245*t401;
-    const double t430 = t304*t316*(P->InertiaUnderZ*(t245*t285*t316 - t313*t324
-        + t316*t429) - (t311*t311)*t318*t427);
-    const double t431 = t304*t345*(P->InertiaUnderZ*((1.0/2.0)*pdd0*t245*t345 - t342*t352
-        - t345*t429) - (t341*t341)*t347*t427);
-    const double t432 = t361*t380;
-    const double t433 = t356*t432;
-    const double t434 = cs3*t432;
-    const double t435 = t354*t358*t374 - t387;
-    const double t436 = sn3*t432;
-    const double t437 = t361*t393;
-    const double t438 = t375*t435*(P->InertiaMiddle11Y + P->InertiaMiddle12Y - t359)
-        + (P->InertiaMiddle11Z + P->InertiaMiddle12Z)*(dtheta[3]*(-dtheta[3]*t358*t361
-        + t361*(dtheta[3]*t358 - t372)) - t379*t436 + t384*t434 + t437*(t354*t366
-        - t354*t368));
-    const double t439 = shaft_n1*shaft_n2;
-    const double t440 = t355*t432;
-    const double t441 = t365*t432;
-    const double t442 = t359*(dtheta[3]*(-shaft_n1*t367 + t361*t394) + shaft_n1*t379*t434
-        + shaft_n1*t384*t436 + shaft_nd0*(-t361*t388 + t361*t389) + shaft_nd1*(t361*t373
-        - t371) + shaft_nd2*(t361*t391 + t361*t392) + t385*t441
-        + t437*(shaft_n1*t354*t370 - t390)) + t369*t435*(-t360 - t376);
-    const double t443 = t320*t325;
-    const double t444 = t348*t353;
-    const double t445 = t382*t386;
-    const double t446 = (shaft_n1*shaft_n1);
-    const double t447 = 1 - t446;
-    const double t448 = t399*t447 + 1;
-    const double t449 = t249*t255;
-    const double t450 = t270*t273/(P->l3*P->l3*P->l3*P->l3);
-    const double t451 = t384*t413;
-    const double t452 = t432*t446;
-    const double t453 = t380*t381*t446;
-    const double t454 = t399*t439;
-    const double t455 = t254*t322;
-    const double t456 = 1 - (shaft_n2*shaft_n2);
-    const double res0 = -cs0*t241 + t243*(pdd2*t249 + t252*t256) + t252*(t242*t256
-        + t258) - t262*t271*t273 + t262*t280;
-    const double res1 = -cs1*t241 + t282*(t249*t287 + t289*t291) + t289*(t258
-        + t281*t291) + t299*t300*t315 + t299*t325;
-    const double res2 = -cs2*t241 + t300*t336*t344 + t327*(t249*t328 + t330*t332)
-        + t330*(t258 + t326*t332) + t336*t353;
-    const double res3 = t395*(shaft_n1*t354*t357*t358 - shaft_n1);
-    const double res4 = P->MassLoad*pdd0 + P->MassMiddle11*(t384*t411*t412*t417
-        - t396*t414 - t415*t416) + P->MassMiddle12*(-t400*t423 - t416*t425
-        + t426*(t399*t417 + 1)) + P->MassMiddle2*pdd0 + P->MassTravel*pdd0 + pdd0*t254
-        + t322*t420 - t322*t422 + t322*t443 - t322*t444 + t322*(t406 + t407) - t322*(t409
-        + t410) + t395*(-shaft_n0*t445 + shaft_n1*sn3*t354*t358*t380*t417
-        - shaft_n2*t355*t383) - t396*t397 - t398*t400 - t402*t403 - t403*t404
-        - t428*(P->InertiaUnderZ*(pd0*t245*t275*t279 - pdd0*t428)
-        - (t269*t269)*t276*t427) + t430 + t431 + t438*(shaft_n0*t433 + t417*t434)
-        + t442*(shaft_n1*sn3*t361*t380*t417 - t396*t441 - t439*t440);
-    const double res5 = P->MassLoad*pdd1 + (981.0/100.0)*P->MassLoad
-        + P->MassMiddle11*(t385*t411*t412*t447 - t396*t451 - t415*t439)
-        + P->MassMiddle12*(-t400*t426 + t423*t448 - t425*t439) + P->MassMiddle2*pdd1
-        + (981.0/100.0)*P->MassMiddle2 + P->MassTravel*pdd1 + (981.0/100.0)*P->MassTravel
-        + (2943.0/100.0)*P->Masslowerarm + 3*pdd1*t254 + t242*t449 + (2943.0/100.0)*t248
-        + (2943.0/100.0)*t257 + t260*t450 - t261*t280 + t281*t405 - t297*t419 - t298*t325
-        + t326*t408 - t334*t421 - t335*t353 + t395*(t354*t358*t365*t380*t447 - t362*t453
-        - t363*t453) + t397*t447 + t398*t448 + t438*(shaft_n1*shaft_n2*sn3*t361*t380
-        - shaft_n1*t440) + t442*(t361*t365*t380*t447 - t362*t452 - t363*t452);
-    const double res6 = P->MassLoad*pdd2 + P->MassMiddle11*(t379*t411*t412*t456
-        - t414*t439 - t416*t451) + P->MassMiddle12*(-t399*t416*t426 - t423*t454
-        + t424*(t399*t456 + 1)) + P->MassMiddle2*pdd2 + P->MassTravel*pdd2 + pdd2*t254
-        + t252*t449 - t259*t450 + t277*t280 + t284*t430 - t284*t431
-        + t395*(cs3*shaft_n1*t354*t358*t380*t456 - shaft_n0*t356*t383 - shaft_n2*t445)
-        - t397*t439 - t398*t454 - t402*t455 + t404*t455 - 1.0/2.0*t406 - 1.0/2.0*t407
-        - 1.0/2.0*t409 - 1.0/2.0*t410 - 1.0/2.0*t420 - 1.0/2.0*t422
-        + t438*(-shaft_n2*t440 - t436*t456) + t442*(cs3*shaft_n1*t361*t380*t456
-        - t396*t433 - t439*t441) - 1.0/2.0*t443 - 1.0/2.0*t444;
-    const double jp0 = -fi0*ft0;
-    const double jp1 = -fi1*ft1;
-    const double jp2 = -fi2*ft2;
-    const double jp3 = -fi3*ft0;
-    const double jp4 = -fi4*ft1;
-    const double jp5 = -fi5*ft2;
-    const double jp6 = -fi6*ft0;
-    const double jp7 = -fi7*ft1;
-    const double jp8 = -fi8*ft2;
-    const double t457 = 2*jp0;
-    const double t458 = 2*jp3;
-    const double t459 = jp3*m45;
-    const double t460 = jp6*m46;
-    const double t461 = jp6*m56;
-    const double t462 = jp0*m44;
-    const double t463 = jp0*m45;
-    const double t464 = jp0*m46;
-    const double t465 = jp3*m55;
-    const double t466 = jp3*m56;
-    const double t467 = jp6*m66;
-    const double t468 = jp0*m14 + jp1*m04 + jp1*t459 + jp1*t460 + jp1*t462 + jp3*m15
-        + jp4*m05 + jp4*t461 + jp4*t463 + jp4*t465 + jp6*m16 + jp7*m06 + jp7*t464
-        + jp7*t466 + jp7*t467 + m01;
-    const double t469 = jp0*m24 + jp2*m04 + jp2*t459 + jp2*t460 + jp2*t462 + jp3*m25
-        + jp5*m05 + jp5*t461 + jp5*t463 + jp5*t465 + jp6*m26 + jp8*m06 + jp8*t464
-        + jp8*t466 + jp8*t467 + m02;
-    const double t470 = jp0*m34 + jp3*m35 + jp6*m36 + m03;
-    const double t471 = 2*jp1;
-    const double t472 = 2*jp4;
-    const double t473 = jp4*m45;
-    const double t474 = jp7*m46;
-    const double t475 = jp7*m56;
-    const double t476 = jp5*m45;
-    const double t477 = jp8*m46;
-    const double t478 = jp8*m56;
-    const double t479 = jp1*jp2*m44 + jp1*m24 + jp1*t476 + jp1*t477 + jp2*m14 + jp2*t473
-        + jp2*t474 + jp4*jp5*m55 + jp4*m25 + jp4*t478 + jp5*m15 + jp5*t475 + jp7*jp8*m66
-        + jp7*m26 + jp8*m16 + m12;
-    const double t480 = jp1*m34 + jp4*m35 + jp7*m36 + m13;
-    const double t481 = 2*jp2;
-    const double t482 = 2*jp5;
-    const double t483 = jp2*m34 + jp5*m35 + jp8*m36 + m23;
-    M_theta[0] = (jp0*jp0)*m44 + (jp3*jp3)*m55 + (jp6*jp6)*m66 + 2*jp6*m06 + m00
-        + m04*t457 + m05*t458 + t457*t459 + t457*t460 + t458*t461;
-    M_theta[1] = t468;
-    M_theta[2] = t469;
-    M_theta[3] = t470;
-    M_theta[4] = t468;
-    M_theta[5] = (jp1*jp1)*m44 + (jp4*jp4)*m55 + (jp7*jp7)*m66 + 2*jp7*m16 + m11
-        + m14*t471 + m15*t472 + t471*t473 + t471*t474 + t472*t475;
-    M_theta[6] = t479;
-    M_theta[7] = t480;
-    M_theta[8] = t469;
-    M_theta[9] = t479;
-    M_theta[10] = (jp2*jp2)*m44 + (jp5*jp5)*m55 + (jp8*jp8)*m66 + 2*jp8*m26 + m22
-        + m24*t481 + m25*t482 + t476*t481 + t477*t481 + t478*t482;
-    M_theta[11] = t483;
-    M_theta[12] = t470;
-    M_theta[13] = t480;
-    M_theta[14] = t483;
-    M_theta[15] = m33;
-    b[0] = jp0*res4 + jp3*res5 + jp6*res6 + res0;
-    b[1] = jp1*res4 + jp4*res5 + jp7*res6 + res1;
-    b[2] = jp2*res4 + jp5*res5 + jp8*res6 + res2;
-    b[3] = res3;
+        + P->MotorInertiaAxis4) + P->Iloady + (t138*t138)*t140;
+    const double t141 = shaft_n0*t98;
+    const double t142 = (shaft_n0*shaft_n0);
+    const double t143 = t142 - 1;
+    const double t144 = -shaft_n0*t100 + sn3*t143 + t141;
+    const double t145 = t134*t135;
+    const double t146 = t145*t96;
+    const double t147 = t138*t140*t146;
+    const double m34 = -t144*t147;
+    const double t148 = t97 - 1;
+    const double t149 = -t100*t148 + t97*t98 + t97*t99;
+    const double t150 = shaft_n1*t146;
+    const double m35 = -t138*t139*t149*t150;
+    const double t151 = shaft_n2*t99;
+    const double t152 = (shaft_n2*shaft_n2);
+    const double t153 = t152 - 1;
+    const double t154 = cs3*t153 - shaft_n2*t100 + t151;
+    const double m36 = -t147*t154;
+    const double t155 = t142*t97;
+    const double t156 = (1.0/(shaft_L*shaft_L));
+    const double t157 = P->Middle12 - P->Middle12center;
+    const double t158 = t156*(t157*t157);
+    const double t159 = t155*t158;
+    const double t160 = t142*t152;
+    const double t161 = t158*t160;
+    const double t162 = t157*t96;
+    const double t163 = t143*t162;
+    const double t164 = t163 + 1;
+    const double t165 = P->InertiaUnderZ*t110;
+    const double t166 = t106*t165;
+    const double t167 = (1.0/4.0)*t165;
+    const double t168 = t117*t167;
+    const double t169 = t128*t167;
+    const double t170 = (P->Middle11center*P->Middle11center);
+    const double t171 = P->MassMiddle11*t156*t170;
+    const double t172 = cs3*t143 - t151;
+    const double t173 = P->InertiaMiddle11Z + P->InertiaMiddle12Z;
+    const double t174 = t134*t156;
+    const double t175 = t173*t174;
+    const double t176 = (3.0/4.0)*t118;
+    const double t177 = (t144*t144);
+    const double t178 = P->InertiaMiddle11X + P->InertiaMiddle12X;
+    const double t179 = t174*t178;
+    const double t180 = t179*t97;
+    const double t181 = (1.0/(shaft_cg2*shaft_cg2*shaft_cg2*shaft_cg2));
+    const double t182 = t136*t156*t181;
+    const double t183 = t140*t182;
+    const double t184 = P->MassLoad + P->MassMiddle2 + P->MassTravel
+        + (3.0/2.0)*P->Masslowerarm + 3*t104 + 3*t111;
+    const double m44 = P->MassMiddle12*(t159 + t161 + (t164*t164)) + t117*t176*t91
+        + t128*t176*t93 + t166 + t168 + t169 + t171*((t143*t143) + t155 + t160)
+        + (t172*t172)*t175 + t177*t180 + t177*t183 + t184;
+    const double t185 = t142 + t152 + t97 - 2;
+    const double t186 = t156*t173;
+    const double t187 = -t157*t96;
+    const double t188 = -t148*t187 + 2;
+    const double t189 = -t144;
+    const double t190 = shaft_n1*t149;
+    const double t191 = t179*t190;
+    const double t192 = t139*t182;
+    const double t193 = t190*t192;
+    const double m45 = (1.0/4.0)*P->InertiaUnderX*t107*t117*t33*t37*t9
+        + P->MassMiddle11*shaft_n0*shaft_n1*t156*t170*t185
+        + P->MassMiddle12*shaft_n0*shaft_n1*t157*t96*(-t143*t187 - t152*t187 + t188)
+        + shaft_n1*t145*t172*t186 - t130*t47 - t189*t191 - t189*t193;
+    const double t194 = shaft_n0*shaft_n2;
+    const double t195 = t120*t91;
+    const double t196 = t129*t93;
+    const double t197 = -sn3*t153 + t141;
+    const double t198 = t153*t162;
+    const double t199 = P->MassMiddle12*t162;
+    const double t200 = t144*t154;
+    const double m46 = t168*t9 - t169*t9 + t171*t185*t194 + t172*t175*t197 + t180*t200
+        + t183*t200 + t194*t199*(t162*t97 + t163 + t198 + 2) - t195*t9 + t196*t9;
+    const double t201 = t152*t97;
+    const double t202 = t158*t201;
+    const double t203 = t148*t162 + 1;
+    const double t204 = (t149*t149);
+    const double m55 = P->MassMiddle12*(t159 + t202 + (t203*t203)) + t109*t90
+        + t117*t118*t92 + t118*t128*t94 + t137*t186*t97 + t171*((t148*t148) + t155
+        + t201) + t179*t204 + t184 + t192*t204;
+    const double t205 = -t154;
+    const double m56 = P->MassMiddle11*shaft_n1*shaft_n2*t156*t170*t185
+        + P->MassMiddle12*shaft_n1*shaft_n2*t157*t96*(-t142*t187 - t153*t187 + t188)
+        + shaft_n1*t134*t135*t156*t173*t197 - t109*t29*t31 - t120*t33*t37 - t130*t41
+        - t191*t205 - t193*t205;
+    const double t206 = t198 + 1;
+    const double t207 = (3.0/4.0)*t165;
+    const double t208 = (t154*t154);
+    const double m66 = P->MassMiddle12*(t161 + t202 + (t206*t206)) + t109*t89 + t117*t207
+        + t128*t207 + t171*((t153*t153) + t160 + t201) + t175*(t197*t197) + t180*t208
+        + t183*t208 + t184 + t195 + t196;
+    const double t209 = P->MassUpperarm*P->l4center;
+    const double t210 = (dtheta[0]*dtheta[0]);
+    const double t211 = P->Masslowerarm + 2*t104 + 2*t111;
+    const double t212 = 50*t211;
+    const double t213 = t0*t210;
+    const double t214 = P->MassSpring*t102;
+    const double t215 = 981*P->Masslowerarm + 981*t113 + 981*t214;
+    const double t216 = (1.0/(cbeta1*cbeta1*cbeta1*cbeta1));
+    const double t217 = -t29*t65 + t31*t66;
+    const double t218 = pd0*px0*t217;
+    const double t219 = (P->InertiaUnderX
+        - P->InertiaUnderZ)/(P->l3*P->l3*P->l3*P->l3*P->l3*P->l3);
+    const double t220 = t216*t218*t219;
+    const double t221 = t29*t66 + t31*t65;
+    const double t222 = t108*(P->InertiaUnderX*(dtheta[0]*(dtheta[0]*t30 + dtheta[0]*t32
+        - t0*t66 + t3*t65) + pd1*t65 - pd2*t66 + t106*t110*t217*t221) + t166*t218);
+    const double h0 = -981.0/100.0*cs0*t209 + (1.0/2.0)*t0*t210*t211*t3 - t220*t68
+        - t222*t68 - 1.0/100.0*t3*(t212*t213 + t215);
+    const double t223 = 3924*t209;
+    const double t224 = (dtheta[1]*dtheta[1]);
+    const double t225 = t11*t224;
+    const double t226 = -pd2 + 2*t73 + t75;
+    const double t227 = t226*t33;
+    const double t228 = t122*t70 - t227;
+    const double t229 = 25*t219;
+    const double t230 = (1.0/(cbeta2*cbeta2*cbeta2*cbeta2));
+    const double t231 = pd2*t9;
+    const double t232 = pd0 + t231;
+    const double t233 = t232*t44;
+    const double t234 = t230*t233;
+    const double t235 = t117*t228;
+    const double t236 = t165*t233;
+    const double t237 = 4*t70;
+    const double t238 = -t226*t37 + t237*t33;
+    const double t239 = t110*t238;
+    const double t240 = 4*pd1;
+    const double t241 = 4*dtheta[1]*(-dtheta[1]*t38 - 2*t11*t70 + t226*t7 + t34*t69)
+        + pd2*t237 + t226*t240 - t237*t75;
+    const double t242 = 25*t107;
+    const double h1 = -1.0/400.0*cs1*t223 + (1.0/2.0)*t11*t211*t224*t7
+        - 1.0/400.0*t117*t123*t242*(P->InertiaUnderX*(t235*t239 + t241) + t235*t236)
+        - 1.0/400.0*t123*t228*t229*t234 - 1.0/100.0*t7*(t212*t225 + t215);
+    const double t243 = (dtheta[2]*dtheta[2]);
+    const double t244 = t16*t243;
+    const double t245 = pd2 + t75 - 2*t82;
+    const double t246 = t132*t81 + t245*t39;
+    const double t247 = (1.0/(cbeta3*cbeta3*cbeta3*cbeta3));
+    const double t248 = pd0 - t231;
+    const double t249 = t248*t48;
+    const double t250 = t247*t249;
+    const double t251 = t128*t246;
+    const double t252 = t165*t249;
+    const double t253 = -2*dtheta[2]*t14*t39 + dtheta[2]*t42 + t14*t245 + 2*t16*t81;
+    const double t254 = 4*dtheta[2];
+    const double t255 = 4*t81;
+    const double t256 = t245*t41 + t255*t39;
+    const double t257 = t110*t256;
+    const double t258 = pd2*t255 - t240*t245 + t255*t75;
+    const double h2 = -1.0/400.0*cs2*t223
+        - 1.0/400.0*t128*t133*t242*(P->InertiaUnderX*(t251*t257 - t253*t254 + t258)
+        + t251*t252) - 1.0/400.0*t133*t229*t246*t250 + (1.0/2.0)*t14*t16*t211*t243
+        - 1.0/100.0*t14*(t212*t244 + t215);
+    const double t259 = cs3*shaft_nd0;
+    const double t260 = shaft_nd2*sn3;
+    const double t261 = t259 - t260;
+    const double t262 = -P->InertiaMiddle11Z - P->InertiaMiddle12Z;
+    const double t264 = dtheta[3]*t135;
+    const double t265 = cs3*shaft_nd2;
+    const double t266 = shaft_nd0*sn3;
+    const double t267 = t265 + t266;
+    const double t268 = t264 + t267;
+    const double t263 = shaft_nd1*t100;
+    const double t269 = shaft_n1*t268;
+    const double t270 = shaft_n1*t264 + t263 - t269;
+    const double t271 = 2*shaft_Ld;
+    const double t272 = pd0*shaft_nd0 + pd1*shaft_nd1 + pd2*shaft_nd2;
+    const double t273 = shaft_n2*t272 + shaft_nd2*t271;
+    const double t274 = cs3*t96;
+    const double t275 = shaft_n1*t273*t274;
+    const double t276 = shaft_n0*t272 + shaft_nd0*t271;
+    const double t277 = sn3*t96;
+    const double t278 = shaft_n1*t276*t277;
+    const double t279 = shaft_n1*t272 + shaft_nd1*t271;
+    const double t280 = t100*t279*t96;
+    const double t281 = dtheta[3]*shaft_n1;
+    const double t282 = -t263 + t269;
+    const double t283 = shaft_n1*shaft_nd1 + t100*t268;
+    const double t284 = shaft_nd1*t135;
+    const double t285 = dtheta[3]*t100;
+    const double t286 = -t259 + t260 + t285;
+    const double t287 = -t134*t261*t270*(t178 + t262) + t139*(dtheta[3]*t134*(t100*t282
+        + t135*(shaft_n1*t286 + t284)) - shaft_nd0*t134*(cs3*t282 + t135*(cs3*t281
+        - shaft_nd1*sn3)) - shaft_nd1*(dtheta[3] + t145*t268) + shaft_nd2*t134*(sn3*t282
+        + t135*(cs3*shaft_nd1 + sn3*t281)) + 2*t135*t181*t282*t283 + t145*t275
+        + t145*t278 - t145*t280);
+    const double t288 = shaft_n1*t287;
+    const double h3 = -t138*t288;
+    const double t289 = shaft_n0*shaft_n1;
+    const double t290 = (981.0/100.0)*P->MassMiddle11*P->Middle11center*t96;
+    const double t291 = (981.0/100.0)*P->MassMiddle12;
+    const double t292 = t162*t291;
+    const double t293 = P->Masslowerarm + 4*t114;
+    const double t294 = (1.0/4.0)*t293;
+    const double t295 = t224*t294*t7;
+    const double t296 = t14*t243*t294;
+    const double t297 = t279*t289;
+    const double t298 = shaft_n2*t273;
+    const double t299 = shaft_n0*t298;
+    const double t300 = t227 + t37*t70;
+    const double t301 = (1.0/16.0)*t219;
+    const double t302 = t234*t300*t301;
+    const double t303 = t302*t33;
+    const double t304 = t245*t39 - t41*t81;
+    const double t305 = t250*t301*t304;
+    const double t306 = t305*t39;
+    const double t307 = P->InertiaUnderX*t110;
+    const double t308 = (1.0/16.0)*t107;
+    const double t309 = t230*t308*(-P->InertiaUnderZ*t232*t238 + (t300*t300)*t307*t44);
+    const double t310 = t247*t308*(-P->InertiaUnderZ*t248*t256 + (t246*t246)*t307*t48);
+    const double t311 = t134*t135*t282 + t281;
+    const double t312 = t134*t283;
+    const double t313 = t173*(dtheta[3]*t267 + t261*t312 - t273*t277 + t274*t276)
+        + t270*t311*(-P->InertiaMiddle11Y - P->InertiaMiddle12Y + t178);
+    const double t314 = t134*t96;
+    const double t315 = t313*t314;
+    const double t316 = t314*(t178*(-dtheta[3]*(shaft_n1*t285 - shaft_n1*t286 - t284)
+        + shaft_nd1*t265 + shaft_nd1*t266 - shaft_nd1*t267 - t270*t312 + t275 + t278
+        - t280) - t261*t311*(t139 + t262));
+    const double t317 = shaft_n1*t316;
+    const double t318 = t128*t304;
+    const double t319 = t128*t308*(P->InertiaUnderX*(-t253*t254 + t257*t318 + t258)
+        + t252*t318);
+    const double t320 = t319*t39;
+    const double t321 = t117*t300;
+    const double t322 = t117*t308*(P->InertiaUnderX*(-t239*t321 + t241) - t236*t321);
+    const double t323 = t322*t33;
+    const double t324 = t146*t288;
+    const double h4 = t107*t216*(-P->InertiaUnderZ*pd0*t221 + px0*(t217*t217)*t307)
+        + t144*t317 + t144*t324 + t171*(t143*t276 + t297 + t299) + t172*t315
+        + t199*(t162*t297 + t162*t299 + t164*t276) - t289*t290 + t289*t292 - t295*t9
+        + t296*t9 - t303*t9 - t306*t9 + t309 + t310 - t320*t9 + t323*t9;
+    const double t325 = (1.0/2.0)*t293;
+    const double t326 = t276*t289;
+    const double t327 = shaft_n1*t298;
+    const double h5 = (981.0/100.0)*P->MassLoad + (981.0/100.0)*P->MassMiddle2
+        + (981.0/100.0)*P->MassTravel + (2943.0/100.0)*P->Masslowerarm
+        + (2943.0/100.0)*t113 + t146*t149*t287 - t148*t290 + t149*t316 + t150*t313
+        + t171*(t148*t279 + t326 + t327) + t199*(t162*t326 + t162*t327 + t203*t279)
+        + t203*t291 + t213*t325 + (2943.0/100.0)*t214 - t220*t31 - t222*t31 + t225*t325
+        + t244*t325 - t302*t37 + t305*t41 + t319*t41 + t322*t37;
+    const double t328 = shaft_n1*shaft_n2;
+    const double t329 = t194*t276;
+    const double t330 = t279*t328;
+    const double h6 = t154*t317 + t154*t324 + t171*(t153*t273 + t329 + t330) + t197*t315
+        + t199*(t162*t329 + t162*t330 + t206*t273) - t210*t3*t325 + t220*t29 + t222*t29
+        - t290*t328 + t292*t328 + t295 + t296 + t303 - t306 + t309*t9 - t310*t9 - t320
+        - t323;
+    const double jp0 = -t56;
+    const double jp1 = -t57;
+    const double jp2 = -t58;
+    const double jp3 = -t59;
+    const double jp4 = -t60;
+    const double jp5 = -t61;
+    const double jp6 = -t62;
+    const double jp7 = -t63;
+    const double jp8 = -t64;
+    const double tm0 = jp0*m04 + jp3*m05 + jp6*m06 + m00;
+    const double tm1 = jp0*m14 + jp3*m15 + jp6*m16 + m01;
+    const double tm2 = jp0*m24 + jp3*m25 + jp6*m26 + m02;
+    const double tm3 = jp0*m34 + jp3*m35 + jp6*m36 + m03;
+    const double tm4 = jp0*m44 + jp3*m45 + jp6*m46 + m04;
+    const double tm5 = jp0*m45 + jp3*m55 + jp6*m56 + m05;
+    const double tm6 = jp0*m46 + jp3*m56 + jp6*m66 + m06;
+    const double tm7 = jp1*m04 + jp4*m05 + jp7*m06 + m01;
+    const double tm8 = jp1*m14 + jp4*m15 + jp7*m16 + m11;
+    const double tm9 = jp1*m24 + jp4*m25 + jp7*m26 + m12;
+    const double tm10 = jp1*m34 + jp4*m35 + jp7*m36 + m13;
+    const double tm11 = jp1*m44 + jp4*m45 + jp7*m46 + m14;
+    const double tm12 = jp1*m45 + jp4*m55 + jp7*m56 + m15;
+    const double tm13 = jp1*m46 + jp4*m56 + jp7*m66 + m16;
+    const double tm14 = jp2*m04 + jp5*m05 + jp8*m06 + m02;
+    const double tm15 = jp2*m14 + jp5*m15 + jp8*m16 + m12;
+    const double tm16 = jp2*m24 + jp5*m25 + jp8*m26 + m22;
+    const double tm17 = jp2*m34 + jp5*m35 + jp8*m36 + m23;
+    const double tm18 = jp2*m44 + jp5*m45 + jp8*m46 + m24;
+    const double tm19 = jp2*m45 + jp5*m55 + jp8*m56 + m25;
+    const double tm20 = jp2*m46 + jp5*m56 + jp8*m66 + m26;
+    const double tm21 = m03;
+    const double tm22 = m13;
+    const double tm23 = m23;
+    const double tm24 = m33;
+    const double tm25 = m34;
+    const double tm26 = m35;
+    const double tm27 = m36;
+    M_theta[0] = jp0*tm4 + jp3*tm5 + jp6*tm6 + tm0;
+    M_theta[1] = jp1*tm4 + jp4*tm5 + jp7*tm6 + tm1;
+    M_theta[2] = jp2*tm4 + jp5*tm5 + jp8*tm6 + tm2;
+    M_theta[3] = tm3;
+    M_theta[4] = jp0*tm11 + jp3*tm12 + jp6*tm13 + tm7;
+    M_theta[5] = jp1*tm11 + jp4*tm12 + jp7*tm13 + tm8;
+    M_theta[6] = jp2*tm11 + jp5*tm12 + jp8*tm13 + tm9;
+    M_theta[7] = tm10;
+    M_theta[8] = jp0*tm18 + jp3*tm19 + jp6*tm20 + tm14;
+    M_theta[9] = jp1*tm18 + jp4*tm19 + jp7*tm20 + tm15;
+    M_theta[10] = jp2*tm18 + jp5*tm19 + jp8*tm20 + tm16;
+    M_theta[11] = tm17;
+    M_theta[12] = jp0*tm25 + jp3*tm26 + jp6*tm27 + tm21;
+    M_theta[13] = jp1*tm25 + jp4*tm26 + jp7*tm27 + tm22;
+    M_theta[14] = jp2*tm25 + jp5*tm26 + jp8*tm27 + tm23;
+    M_theta[15] = tm24;
+    b[0] = h0 + h4*jp0 + h5*jp3 + h6*jp6 + pdd0*tm4 + pdd1*tm5 + pdd2*tm6;
+    b[1] = h1 + h4*jp1 + h5*jp4 + h6*jp7 + pdd0*tm11 + pdd1*tm12 + pdd2*tm13;
+    b[2] = h2 + h4*jp2 + h5*jp5 + h6*jp8 + pdd0*tm18 + pdd1*tm19 + pdd2*tm20;
+    b[3] = h3 + pdd0*tm25 + pdd1*tm26 + pdd2*tm27;
     p[0] = px0;
     p[1] = px1;
     p[2] = px2;

@@ -98,6 +98,11 @@ class Function:
     # outputs and measures, C expression of the DeltaStatus returned when it holds). The
     # function returns DELTA_OK when none holds (status.py: the one status convention).
     checks: list = field(default_factory=list)
+    # One common-subexpression pass over every stage and output at once (after pulling out
+    # common factors, with cse's "basic" optimisations), instead of one per stage: fewer
+    # operations for a kernel called in an inner loop (the plant's delta_theta_model),
+    # slower to generate. The others keep the per-stage pass (and their bytes).
+    joint_cse: bool = False
 
 
 def _out_decl(o):
@@ -151,9 +156,38 @@ def _split_stages(stages):
     return out
 
 
+def _joint_assignments(fn):
+    """_assignments with one cse over all stages and outputs: each temporary is emitted
+    just before the first step (or output) that reads it. A temporary is a subexpression
+    of a step, so it reads only inputs and earlier steps: the order is valid."""
+    steps = [a for stage in fn.stages for a in stage]
+    exprs = [sp.factor_terms(sp.sympify(e)) for _, e in steps]
+    exprs += [sp.sympify(e) for o in fn.outputs for e in o.exprs]
+    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), order="canonical",
+                            optimizations="basic")
+    defs, done, seq = dict(temps), set(), []
+
+    def need(e):
+        for s in sorted(e.free_symbols, key=lambda s: s.name):
+            if s in defs and s not in done:
+                need(defs[s])
+                done.add(s)
+                seq.append((s, defs[s]))
+
+    for (sym, _), e in zip(steps, reduced):
+        need(e)
+        seq.append((sym, e))
+    outs = reduced[len(steps):]
+    for e in outs:
+        need(e)
+    return seq, outs
+
+
 def _assignments(fn):
     """(symbol, expr) in evaluation order: per stage its cse temporaries then its steps,
     last the outputs' temporaries; plus the reduced output expressions."""
+    if fn.joint_cse:
+        return _joint_assignments(fn)
     tnames = sp.numbered_symbols("t")
     seq = []
     for stage in _split_stages(fn.stages):

@@ -165,11 +165,14 @@ def exact_function():
 
 
 def theta_model_function():
-    """M_theta = T^T M T, b = T^T (M qdd0 + h) with T = dq/dtheta = [I4; dp/dtheta] and qdd0
-    the acceleration of q at ddtheta = 0: the reduced model the plant integrates."""
+    """M_theta = T^T M T, b = T^T (M qdd0 + h) with T = dq/dtheta = [I4; dp/dtheta], qdd0
+    the acceleration of q at ddtheta = 0 (only the plate's, pdd, is not zero) and h the
+    bias (residual at qdd = 0): the reduced model the plant integrates. TM = T^T M is one
+    stage, so M_theta = TM T and b = TM[:, plate] pdd + T^T h reuse it, and the residual
+    is not expanded a second time for its mass-matrix part (res is linear in qdd)."""
     lift = _Lift(at_rest_accel=True)
     M = dynamics.mass_matrix(keep_dependents=True)
-    res = dynamics.residual(True, keep_dependents=True)
+    h = dynamics.residual(False, keep_dependents=True)
     lift.add_dependents()
     ms = {}
     steps = []
@@ -178,8 +181,8 @@ def theta_model_function():
             ms[i, j] = ms[j, i] = sp.Symbol("m%d%d" % (i, j), real=True)
             steps.append((ms[i, j], lift.sub(M[i, j])))
     lift.stages.append(steps)
-    r = _syms("res", 7)
-    lift.stages.append([(r[k], lift.sub(e)) for k, e in enumerate(res)])
+    hs = _syms("h", 7)
+    lift.stages.append([(hs[k], lift.sub(e)) for k, e in enumerate(h)])
     # dp/dtheta_j = -dPhi/dp^-1 e_j dPhi_j/dth_j (axis 4 moves no plate)
     jac = _syms("jp", 9)
     lift.stages.append([(jac[3 * i + j], -lift.fi[3 * i + j] * lift.ft[j])
@@ -191,12 +194,18 @@ def theta_model_function():
         for j in range(3):
             T[4 + i, j] = jac[3 * i + j]
     Msym = sp.Matrix(7, 7, lambda i, j: ms[i, j])
-    Mth = T.T * Msym * T
-    b = T.T * sp.Matrix(r)
-    return Function(
+    tm = _syms("tm", 28)
+    TMe = T.T * Msym
+    lift.stages.append([(tm[7 * i + k], TMe[i, k]) for i in range(4) for k in range(7)])
+    TM = sp.Matrix(4, 7, tm)
+    Mth = TM * T
+    b = TM[:, 4:7] * sp.Matrix(PDD) + T.T * sp.Matrix(hs)
+    fn = Function(
         "delta_theta_model", "reduced model in theta: M_theta(theta), b(theta, dtheta)",
         _theta_args(False),
-        [Output("M_theta", [sp.expand(e) for e in Mth], "row-major 4x4, arm side [kg m^2]"),
+        [Output("M_theta", list(Mth), "row-major 4x4, arm side [kg m^2]"),
          Output("b", list(b), "bias [N m]: M_theta ddtheta + b = tau_arm"),
          Output("p", list(PX), "plate centre [m] (forward kinematics, lower root)")]
         + lift.measures(), CHECK_NOTE, lift.stages, CHECKS)
+    fn.joint_cse = True  # called 24 times a bus cycle by the plant
+    return fn

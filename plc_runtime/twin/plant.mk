@@ -1,7 +1,8 @@
 # plant.mk -- libtwin_plant.a, the twin's simulated robot (robot_plant.[ch]: the reduced
 # model integrated by SUNDIALS CVODE, its "true robot" file plant.params), its tests
 # (tests/twin/test_plant_*.c) and its benchmark (`make bench`, target bench-plant).
-TWIN_PLANT_SRC := plc_runtime/twin/robot_plant.c plc_runtime/twin/robot_plant_params.c
+TWIN_PLANT_SRC := plc_runtime/twin/robot_plant.c plc_runtime/twin/robot_plant_params.c \
+                  plc_runtime/twin/plant_vector.c
 TWIN_PLANT_OBJ := $(TWIN_PLANT_SRC:%.c=$(BUILD)/obj/%.o)
 TWIN_PLANT_LIB := $(BUILD)/lib/libtwin_plant.a
 # Link needs: libtwin_plant.a calls libparams.a, librobot.a, libgenerated.a (link them

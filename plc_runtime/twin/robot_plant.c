@@ -12,6 +12,7 @@
 #include <nvector/nvector_serial.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include "generated/delta_model.h"
+#include "plc_runtime/twin/plant_vector.h"
 #include "plc_runtime/twin/robot_plant.h"
 #include "robot/dynamics.h"
 
@@ -269,8 +270,8 @@ static void locked_mask(const RobotPlant *pl, int locked[PLANT_AXES])
 static int rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *user)
 {
     RobotPlant *pl = user;
-    const double *y = N_VGetArrayPointer(yv);
-    double *yd = N_VGetArrayPointer(ydotv), acc[PLANT_AXES];
+    const double *y = NV_DATA_S(yv); /* serial vectors: no call through the ops table */
+    double *yd = NV_DATA_S(ydotv), acc[PLANT_AXES];
     int locked[PLANT_AXES], i;
     (void)t;
     locked_mask(pl, locked);
@@ -305,7 +306,7 @@ static double lock_excess(const RobotPlant *pl, int i, double H)
 static int roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
 {
     RobotPlant *pl = user;
-    const double *y = N_VGetArrayPointer(yv);
+    const double *y = NV_DATA_S(yv);
     double acc[PLANT_AXES], H[PLANT_AXES];
     int locked[PLANT_AXES], any = 0, i;
     (void)t;
@@ -835,7 +836,7 @@ static int setup_solver(RobotPlant *pl)
     /* Fused vector operations (one loop for a linear combination instead of a chain of
      * N_VScale / N_VLinearSum calls): the integrators clone nv_y, so every vector has them.
      * With 8 components the calls, not the arithmetic, are the cost. */
-    if (N_VEnableFusedOps_Serial(pl->nv_y, SUNTRUE) != 0)
+    if (N_VEnableFusedOps_Serial(pl->nv_y, SUNTRUE) != 0 || plant_vector_ops(pl->nv_y) != 0)
         return -1;
     memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
     for (i = 0; i < NROOTS; i++)

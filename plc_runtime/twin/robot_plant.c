@@ -113,15 +113,19 @@ static double slide_friction(const RobotPlant *pl, int i, double omega_m)
 }
 
 /* Solves M x = rhs in place, all four axes free: the Cholesky factorisation of
- * solve_free with constant bounds (the compiler unrolls it; the common case while the
- * robot moves). Returns -1 if M is not positive definite. */
+ * solve_free with constant bounds, the common case while the robot moves (24 times a bus
+ * cycle). GCC does not unroll it at -O2 by itself: the pragmas do (a third of
+ * evaluate()'s instructions; the same operations in the same order, so the same bits). */
 static int solve4(const double M[16], double x[PLANT_AXES])
 {
     double L[16], z[PLANT_AXES];
     int i, j, k;
+    #pragma GCC unroll 4
     for (i = 0; i < 4; i++)
+        #pragma GCC unroll 4
         for (j = 0; j <= i; j++) {
             double s = M[4 * i + j];
+            #pragma GCC unroll 4
             for (k = 0; k < j; k++)
                 s -= L[4 * i + k] * L[4 * j + k];
             if (i == j) {
@@ -132,14 +136,18 @@ static int solve4(const double M[16], double x[PLANT_AXES])
                 L[4 * i + j] = s / L[4 * j + j];
             }
         }
+    #pragma GCC unroll 4
     for (i = 0; i < 4; i++) {
         double s = x[i];
+        #pragma GCC unroll 4
         for (k = 0; k < i; k++)
             s -= L[4 * i + k] * z[k];
         z[i] = s / L[4 * i + i];
     }
+    #pragma GCC unroll 4
     for (i = 3; i >= 0; i--) {
         double s = z[i];
+        #pragma GCC unroll 4
         for (k = i + 1; k < 4; k++)
             s -= L[4 * k + i] * x[k];
         x[i] = s / L[4 * i + i];

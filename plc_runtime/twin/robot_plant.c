@@ -437,18 +437,17 @@ static int reinit(RobotPlant *pl)
     return CVodeReInit(pl->cvode, pl->t, pl->nv_y) == CV_SUCCESS ? 0 : -1;
 }
 
-/* The ERK fast path, the same steps without root finding (ARKODE's root checks before and
+/* The ERK fast path, the same step without root finding (ARKODE's root checks before and
  * after every step cost as much as a right-hand side): only when every axis slides, where
  * the root functions depend on the state alone (no dynamics), and none is at or below zero
  * at the start. Afterwards their signs at the end are checked: a root function that fell
- * through zero means an event inside the step, and the call is done again with root
- * finding from the same state (the same arithmetic up to the root). 1: done, *nst its
- * steps; 0: not taken or an event (y, t untouched). */
-static int advance_free(RobotPlant *pl, double tout, int nsteps, long *nst)
+ * through zero means an event inside the step, and the step is done again with root
+ * finding from the same state (the same arithmetic up to the root). 1: done (one step to
+ * tout, of pl->h); 0: not taken or an event (y, t untouched). */
+static int advance_free(RobotPlant *pl, double tout)
 {
     double g0[NROOTS], g1[NROOTS], y0[2 * PLANT_AXES], *yv = N_VGetArrayPointer(pl->nv_y);
     sunrealtype tr;
-    long n0 = 0, n1 = 0;
     int i;
     for (i = 0; i < PLANT_AXES; i++)
         if (pl->mode[i] != MODE_SLIP)
@@ -459,16 +458,12 @@ static int advance_free(RobotPlant *pl, double tout, int nsteps, long *nst)
     for (i = 0; i < NROOTS; i++)
         if (!(g0[i] > 0.0))
             return 0;
+    /* ARK_ONE_STEP returns the step's own solution (ARK_NORMAL would interpolate it to
+     * tout once more); the step of h ends at tout. */
     if (ERKStepReset(pl->ark_free, pl->t, pl->nv_y) != ARK_SUCCESS ||
-        ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS)
-        return 0;
-    ERKStepGetNumSteps(pl->ark_free, &n0);
-    /* One step at a time (ARK_ONE_STEP returns the step's own solution; ARK_NORMAL would
-     * interpolate it to tout once more): the steps of h end at tout. */
-    for (i = 0; i < nsteps; i++)
-        if (ERKStepEvolve(pl->ark_free, tout, pl->nv_y, &tr, ARK_ONE_STEP) < 0)
-            break;
-    if (i < nsteps || roots(tout, pl->nv_y, g1, pl) != 0) {
+        ERKStepSetFixedStep(pl->ark_free, pl->h) != ARK_SUCCESS ||
+        ERKStepEvolve(pl->ark_free, tout, pl->nv_y, &tr, ARK_ONE_STEP) < 0 ||
+        roots(tout, pl->nv_y, g1, pl) != 0) {
         memcpy(yv, y0, sizeof y0);
         return 0;
     }
@@ -477,8 +472,6 @@ static int advance_free(RobotPlant *pl, double tout, int nsteps, long *nst)
             memcpy(yv, y0, sizeof y0); /* an event in the step: root finding locates it */
             return 0;
         }
-    ERKStepGetNumSteps(pl->ark_free, &n1);
-    *nst = n1 - n0;
     return 1;
 }
 
@@ -492,16 +485,19 @@ static void advance(RobotPlant *pl, double tout, double *tret, int *rc, long *ns
     *rc = -1;
     *nst = 0;
     if (pl->ark) {
-        /* Equal steps of at most PLANT_ERK_H that end at tout (one per 50 us call). */
-        double span = tout - pl->t, n = ceil(span / PLANT_ERK_H - 1e-9), h = span / n;
+        /* One step of h to tout (step_end), from the state of the call (modes and events
+         * may have changed pl->y since the last step) */
+        double h = tout - pl->t;
         pl->h = h;
-        if (advance_free(pl, tout, (int)n, nst)) {
+        memcpy(N_VGetArrayPointer(pl->nv_y), pl->y, sizeof pl->y);
+        if (advance_free(pl, tout)) {
             *tret = tout;
             *rc = 0;
-            pl->need_reinit = 1; /* the rooted instance did not take this step */
+            *nst = 1;
             return;
         }
-        if (ERKStepSetFixedStep(pl->ark, h) != ARK_SUCCESS)
+        /* Every step from a reset (see step_end): the rooted instance too. */
+        if (reinit(pl) != 0 || ERKStepSetFixedStep(pl->ark, h) != ARK_SUCCESS)
             return;
         if (ERKStepSetStopTime(pl->ark, tout) != ARK_SUCCESS)
             return;
@@ -548,12 +544,29 @@ static int inputs_ok(const double current[PLANT_AXES], const int brake[PLANT_AXE
     return 1;
 }
 
-/* Integrates from pl->t to tout through the events; 0, or -1 on failure. */
+/* The end of the next ERK step towards tout: the first of the equal steps of at most
+ * PLANT_ERK_H that end at tout. The ERK takes one step per advance, each from a reset:
+ * ARKODE 6.4 starts a step that follows one of its own with the last stage's right-hand
+ * side as the first (the first-same-as-last shortcut, wrong for Kutta's method, whose last
+ * stage is not at the step's end: order 2, and the held inputs of the last call). Measured
+ * before: 200 us calls 1.2e-9 rad off the same 50 us steps taken one call each after
+ * 0.1 s (test_plant_motion). CVODE goes to tout in one advance. */
+static double step_end(const RobotPlant *pl, double tout)
+{
+    double n;
+    if (!pl->ark)
+        return tout;
+    n = ceil((tout - pl->t) / PLANT_ERK_H - 1e-9);
+    return n > 1.0 ? pl->t + (tout - pl->t) / n : tout;
+}
+
+/* Integrates from pl->t to tout through the events; 0, or -1 on failure. Bounded: at most
+ * PLANT_DT_MAX / PLANT_ERK_H steps plus PLANT_MAX_EVENTS events. */
 static int integrate(RobotPlant *pl, double tout, int *hit)
 {
     int events = 0;
     while (pl->t < tout) {
-        double tret;
+        double tret, tstep;
         int rc, found[NROOTS];
         long nst;
         if (all_locked(pl)) {
@@ -561,16 +574,18 @@ static int integrate(RobotPlant *pl, double tout, int *hit)
             pl->need_reinit = 1;
             return 0;
         }
-        if (pl->need_reinit && reinit(pl) != 0)
+        /* the ERK resets in advance(), only the instance that takes the step */
+        if (!pl->ark && pl->need_reinit && reinit(pl) != 0)
             return -1;
-        advance(pl, tout, &tret, &rc, &nst);
+        tstep = step_end(pl, tout);
+        advance(pl, tstep, &tret, &rc, &nst);
         pl->stats.solver_steps += nst;
         if (nst > pl->stats.max_solver_steps)
             pl->stats.max_solver_steps = nst;
         if (rc < 0)
             return -1;
         memcpy(pl->y, N_VGetArrayPointer(pl->nv_y), sizeof pl->y);
-        pl->t = rc == 1 ? tret : tout;
+        pl->t = rc == 1 ? tret : tstep;
         if (rc == 1) {
             if (++events > PLANT_MAX_EVENTS)
                 return -1;
@@ -757,7 +772,7 @@ static ARKodeButcherTable kutta3(void)
 
 /* ARKODE allocates its interpolation module at the first step after create: one step of a
  * microsecond here, so that no call of plant_step allocates (cyclic code); the state goes
- * back to t = 0 by the reset every call makes first (need_reinit). */
+ * back to t = 0 by the reset every step makes first (step_end). */
 static int warm_up(void *ark)
 {
     RobotPlant *pl;

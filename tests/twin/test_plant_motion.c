@@ -1,7 +1,8 @@
 /* test_plant_motion.c -- the plant's motion against physics: a free swing without friction
  * conserves E = T + V (generated/delta_energy, independent of the integrator); the exact
  * static torques hold the robot at home; a 3x torque constant gives 3x the torque; an end
- * stop is reported with its axis and leaves the state finite. */
+ * stop is reported with its axis and leaves the state finite; a 200 us call takes the same
+ * steps as four calls of 50 us. */
 #include "tests/dynamics/tolerance.h"
 #include "generated/delta_model.h"
 #include "plc_runtime/twin/robot_plant.h"
@@ -247,6 +248,52 @@ static void test_bad_input(void **state)
     plant_destroy(pl);
 }
 
+/* One call of 200 us takes the same four Kutta steps as four calls of 50 us with the same
+ * held currents: the same state up to the rounding of the step (h = span / 4 against
+ * 50e-6, one ulp), which the motion's Lipschitz constant (~10 1/s) grows by e^1 at most
+ * over 0.1 s: ~1e-15 rad, asserted <= 1e-12 rad. ARKODE 6.4 started every step after the
+ * first of a call with the previous step's last stage as its first (first-same-as-last,
+ * wrong for Kutta's method): 1.2e-9 rad apart here. Sliding (the fast path without roots,
+ * no friction) and with axis 4's brake closed (the path with root finding). */
+static void test_long_call_same_steps(void **state)
+{
+    double th0[4] = {0.3, 0.1, -0.2, 0.5}, cur[4] = {0.5, -0.3, 0.2, 0.01};
+    int round;
+    (void)state;
+    for (round = 0; round < 2; round++) {
+        PlantParams pp;
+        RobotPlant *one, *four;
+        int brakes[4] = {0, 0, 0, round == 1}, k, j, i;
+        double worst = 0.0, dth[4];
+        if (round == 0)
+            frictionless(&pp);
+        else
+            plant_params_default(&pp);
+        one = plant_create(&pp, th0, NULL);
+        four = plant_create(&pp, th0, NULL);
+        assert_non_null(one);
+        assert_non_null(four);
+        for (k = 0; k < 500; k++) {
+            double a[4], b[4];
+            assert_int_equal(plant_step(one, cur, brakes, 4 * DT, NULL), PLANT_OK);
+            for (j = 0; j < 4; j++)
+                assert_int_equal(plant_step(four, cur, brakes, DT, NULL), PLANT_OK);
+            plant_arm_state(one, a, NULL);
+            plant_arm_state(four, b, NULL);
+            for (i = 0; i < 4; i++)
+                worst = fmax(worst, fabs(a[i] - b[i]));
+        }
+        plant_arm_state(four, NULL, dth);
+        print_message("round %d: max difference %.3g rad, dtheta %.3g %.3g %.3g %.3g rad/s\n", round,
+                      worst, dth[0], dth[1], dth[2], dth[3]);
+        assert_true(fmax(fabs(dth[0]), fabs(dth[2])) > 0.1); /* it moved */
+        assert_true(dth[3] == 0.0 || round == 0);
+        assert_true(worst <= 1e-12);
+        plant_destroy(one);
+        plant_destroy(four);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -256,6 +303,7 @@ int main(void)
         cmocka_unit_test(test_end_stop),
         cmocka_unit_test(test_model_range_is_a_solver_status),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_long_call_same_steps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

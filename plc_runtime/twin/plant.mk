@@ -1,5 +1,6 @@
 # plant.mk -- libtwin_plant.a, the twin's simulated robot (robot_plant.[ch]: the reduced
-# model integrated by SUNDIALS CVODE, its "true robot" file plant.params), its tests
+# model integrated by SUNDIALS ARKODE or CVODE, plant_vector.[ch] the vector kernels they
+# call each step, its "true robot" file plant.params), its tests
 # (tests/twin/test_plant_*.c) and its benchmark (`make bench`, target bench-plant).
 TWIN_PLANT_SRC := plc_runtime/twin/robot_plant.c plc_runtime/twin/robot_plant_params.c \
                   plc_runtime/twin/plant_vector.c

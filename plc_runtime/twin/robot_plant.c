@@ -548,9 +548,10 @@ static int inputs_ok(const double current[PLANT_AXES], const int brake[PLANT_AXE
  * PLANT_ERK_H that end at tout. The ERK takes one step per advance, each from a reset:
  * ARKODE 6.4 starts a step that follows one of its own with the last stage's right-hand
  * side as the first (the first-same-as-last shortcut, wrong for Kutta's method, whose last
- * stage is not at the step's end: order 2, and the held inputs of the last call). Measured
- * before: 200 us calls 1.2e-9 rad off the same 50 us steps taken one call each after
- * 0.1 s (test_plant_motion). CVODE goes to tout in one advance. */
+ * stage is not at the step's end: order 2). Measured before: 200 us calls 1.2e-9 rad off
+ * the same 50 us steps taken one call each after 0.1 s (test_plant_motion); the rooted
+ * instance also continued so across calls whose inputs had not changed. CVODE goes to
+ * tout in one advance. */
 static double step_end(const RobotPlant *pl, double tout)
 {
     double n;

@@ -79,12 +79,17 @@ void kin_from_arm(int i, const double v_arm[3], double v[3])
     v[2] = -x * s + z * c;
 }
 
-void kin_elbow(const RobotParameter *P, double theta, double E[3])
+/* The elbow from cos and sin of the arm angle (kin_elbow, kin_forward_cs). */
+static void elbow_cs(const RobotParameter *P, double c, double s, double E[3])
 {
-    double s = sin(theta), c = cos(theta);
     E[0] = 0.0;
     E[1] = -P->l4 * s - P->l4r * c;
     E[2] = P->RAD + P->l4 * c - P->l4r * s;
+}
+
+void kin_elbow(const RobotParameter *P, double theta, double E[3])
+{
+    elbow_cs(P, cos(theta), sin(theta), E);
 }
 
 /* dE/dtheta and d2E/dtheta2 in arm coordinates. */
@@ -107,10 +112,10 @@ static double dot3(const double a[3], const double b[3])
 
 /* Virtual elbow of arm i in the base frame: the elbow moved radially inward by R_B, so
  * that the three forearms meet in the plate centre (thesis 3.1.1). */
-static void virtual_elbow(const RobotParameter *P, int i, double theta, double C[3])
+static void virtual_elbow(const RobotParameter *P, int i, double c, double s, double C[3])
 {
     double E[3];
-    kin_elbow(P, theta, E);
+    elbow_cs(P, c, s, E);
     E[2] -= P->lmitt;
     kin_from_arm(i, E, C);
 }
@@ -120,15 +125,29 @@ static void virtual_elbow(const RobotParameter *P, int i, double theta, double C
 KinStatus kin_forward(const RobotParameter *P, const double theta[3], double p[3],
                       KinInfo *info)
 {
+    double c[3], s[3];
+    set_arm(info, 0);
+    if (!robot_all_finite(theta, 3))
+        return KIN_BAD_INPUT;
+    for (int k = 0; k < 3; k++) {
+        s[k] = sin(theta[k]);
+        c[k] = cos(theta[k]);
+    }
+    return kin_forward_cs(P, c, s, p, info);
+}
+
+KinStatus kin_forward_cs(const RobotParameter *P, const double c[3], const double s[3],
+                         double p[3], KinInfo *info)
+{
     double C[3][3], ex[3], ey[3], ez[3], t[3];
     double d, i_, j_, x, y, h2, n;
     int k;
 
     set_arm(info, 0);
-    if (!robot_all_finite(theta, 3))
+    if (!robot_all_finite(c, 3) || !robot_all_finite(s, 3))
         return KIN_BAD_INPUT;
     for (k = 0; k < 3; k++)
-        virtual_elbow(P, k, theta[k], C[k]);
+        virtual_elbow(P, k, c[k], s[k], C[k]);
 
     /* Orthonormal frame: ex along C0->C1, ey in the centres' plane, ez its normal. */
     for (k = 0; k < 3; k++)

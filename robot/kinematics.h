@@ -40,6 +40,11 @@ void kin_elbow(const RobotParameter *P, double theta, double E[3]);
 KinStatus kin_forward(const RobotParameter *P, const double theta[3], double p[3],
                       KinInfo *info);
 
+/* kin_forward from cos and sin of the arm angles (c[i]^2 + s[i]^2 = 1; the same result for
+ * c = cos theta, s = sin theta): for a caller that has them without the angles. */
+KinStatus kin_forward_cs(const RobotParameter *P, const double c[3], const double s[3],
+                         double p[3], KinInfo *info);
+
 /* Arm angles from plate centre p (radially-outward elbow root), no limit check.
  * Errors: BAD_INPUT, UNREACHABLE (info->arm names the arm; also a point so far away that
  * the closure's squares overflow). */

@@ -62,6 +62,7 @@ int main_core_init(MainCore *c, const RobotParameter *P, double T)
     memset(c, 0, sizeof *c);
     c->T = T;
     c->state = STATE_WAIT;
+    c->stop_decel = MAIN_STOP_DECEL;
     if (!(T > 0.0) || main_core_set_params(c, P) != 0)
         return -1;
     const double zero[4] = {0.0, 0.0, 0.0, 0.0};
@@ -128,7 +129,7 @@ static const char *start_move(MainCore *c, const double target[3], double acc)
     seg.kind = PATH_KIND_PTP;
     if (path_ptp_init(&seg.u.ptp, c->smp.p, target, acc) != PATH_OK)
         return "move: path refused (target too close for this acc)";
-    if (path_ws_begin(&c->ws, c->P, &seg, c->T) != PATH_WS_PENDING)
+    if (path_ws_begin_stop(&c->ws, c->P, &seg, c->T, c->stop_decel) != PATH_WS_PENDING)
         return "move: the path cannot be sampled at the cycle time";
     c->seg = seg;
     c->move_acc = acc;
@@ -140,13 +141,33 @@ static const char *start_move(MainCore *c, const double target[3], double acc)
 /* m outside the workspace cylinder (0 inside): radial plus vertical excess. */
 static double ws_excess(const RobotParameter *P, const double p[3])
 {
-    double r = sqrt(p[0] * p[0] + p[2] * p[2]);
-    double e = r > P->WorkspaceRadius ? r - P->WorkspaceRadius : 0.0;
-    if (p[1] > P->WorkspaceYMax)
-        e += p[1] - P->WorkspaceYMax;
-    if (p[1] < P->WorkspaceYMin)
-        e += P->WorkspaceYMin - p[1];
-    return e;
+    return path_ws_excess(P, p);
+}
+
+/* Where the safe stop from path sample s ends (robot/path_workspace.h: the bus master's common
+ * ramp at the drives' quickstop_decel), the speed from the sample's velocity through the
+ * inverse Jacobian. KIN_OK, OUTSIDE_WORKSPACE with *excess [m], or the kinematics' status. */
+static KinStatus safe_stop_end_cs(MainCore *c, const double cs[3], const double sn[3],
+                                  const double p[3], const double v[3], double p_end[3],
+                                  double *excess)
+{
+    double w[3];
+    KinStatus st = path_ws_arm_rates(c->P, cs, sn, p, v, w);
+    *excess = 0.0;
+    if (st == KIN_OK)
+        st = path_ws_stop_end(c->P, cs, sn, w, c->stop_decel, c->T, p_end);
+    if (st == KIN_OK && (st = kin_workspace_check(c->P, p_end)) == KIN_OUTSIDE_WORKSPACE)
+        *excess = ws_excess(c->P, p_end);
+    return st;
+}
+
+static KinStatus safe_stop_end(MainCore *c, const double p[3], const double v[3],
+                               double p_end[3], double *excess)
+{
+    double cs[3], sn[3];
+    KinStatus st = path_ws_arm_cs(&c->ws_fast, p, cs, sn, NULL);
+    *excess = 0.0;
+    return st == KIN_OK ? safe_stop_end_cs(c, cs, sn, p, v, p_end, excess) : st;
 }
 
 static const char *start_line(MainCore *c, const MainCommand *cmd)
@@ -201,6 +222,7 @@ static const char *start_circle(MainCore *c, const MainCommand *cmd)
     c->jog_acc = cmd->acc;
     c->profile = (PathProfile)cmd->profile;
     c->ws_circle_next = 0;
+    c->circle_w_checked = fabs(cmd->speed);
     c->phi_base = 0.0;
     c->phi_done = 0.0;
     c->stop_scheduled = 0;
@@ -217,13 +239,17 @@ static const char *speed_change(MainCore *c, double vf, double acc)
 {
     if (!isfinite(vf) || !(acc > 0.0) || !isfinite(acc))
         return "jog speed: speed must be finite, acc finite and > 0";
+    /* the circle's safe stops were checked at its speed (check_circle): not a faster one */
+    if (c->jog == 2 && fabs(vf) > c->circle_w_checked)
+        return "jog speed: faster than the circle's checked safe stops: stop, start anew";
     if (c->jog == 1 && vf != 0.0 && c->state == STATE_JOGGING) {
         /* the border check stops the jog one sample after the change at the earliest, with
          * the new acceleration: a softer one may need more room than is left */
         PathLineJog j = c->seg.u.line;
         if (path_line_jog_change(&j, c->t + c->T, vf, acc) != PATH_OK ||
             !line_stop_ok(c, &j, c->T, acc))
-            return "jog speed: its stop at this acc would leave the workspace";
+            return c->stop_safe_out ? "jog speed: the safe stop at this speed would leave the workspace"
+                                    : "jog speed: its stop at this acc would leave the workspace";
     }
     c->change_t = c->t + c->T;
     c->change_vf = vf;
@@ -315,14 +341,26 @@ const char *main_core_command(MainCore *c, const MainCommand *cmd)
 
 static void refuse_path(MainCore *c, const PathWsFailure *f)
 {
-    snprintf(c->message, sizeof c->message,
-             "path outside the workspace at (%.3f, %.3f, %.3f) m: %s%s: reset", f->p[0],
-             f->p[1], f->p[2], kin_status_str(f->reason), f->arm ? " (arm)" : "");
+    if (f->where == PATH_WS_STOP && f->reason == KIN_OUTSIDE_WORKSPACE)
+        snprintf(c->message, sizeof c->message,
+                 "safe stop from (%.3f,%.3f,%.3f) t=%.3f s ends %.1f mm outside: reset",
+                 f->p[0], f->p[1], f->p[2], f->t, f->excess * 1e3);
+    else if (f->where == PATH_WS_STOP)
+        snprintf(c->message, sizeof c->message,
+                 "safe stop from (%.3f,%.3f,%.3f) t=%.3f s: its end %s: reset", f->p[0],
+                 f->p[1], f->p[2], f->t, kin_status_str(f->reason));
+    else
+        snprintf(c->message, sizeof c->message,
+                 "path outside the workspace at (%.3f, %.3f, %.3f) m: %s%s: reset", f->p[0],
+                 f->p[1], f->p[2], kin_status_str(f->reason), f->arm ? " (arm)" : "");
     c->refused = 1;
     c->state = STATE_WAIT;
     c->jog = 0;
 }
 
+/* The circle's check: its MAIN_CIRCLE_POINTS points (the cylinder, the arm limits) and the
+ * safe stop from each at the circle's speed (its ramps are slower: a shorter stop on the same
+ * joint-space ray; the failure's t: the time at that speed from the start angle). */
 static void check_circle(MainCore *c)
 {
     const PathCircleJog *j = &c->seg.u.circle;
@@ -330,10 +368,19 @@ static void check_circle(MainCore *c)
     for (int units = 0; units < MAIN_WS_BUDGET && c->ws_circle_next < MAIN_CIRCLE_POINTS;) {
         double phi = j->phi0 + MAIN_TWO_PI * c->ws_circle_next / MAIN_CIRCLE_POINTS;
         PathWsFailure f = {PATH_WS_SAMPLE, KIN_OK, 0, 0.0,
-                           {j->c[0] + j->r * sin(phi), j->c[1], j->c[2] + j->r * cos(phi)}};
+                           {j->c[0] + j->r * sin(phi), j->c[1], j->c[2] + j->r * cos(phi)},
+                           {0.0, 0.0, 0.0}, 0.0};
+        double cs[3], sn[3], w = j->vc.vf;
         int ik;
-        f.reason = path_ws_point_fast(&c->ws_fast, f.p, 1, &f.arm, &ik);
+        f.reason = path_ws_point_fast_cs(&c->ws_fast, f.p, 1, &f.arm, &ik, cs, sn);
         units += ik ? PATH_WS_IK_UNITS : 1;
+        if (f.reason == KIN_OK && c->stop_decel > 0.0) {
+            double v[3] = {w * j->r * cos(phi), 0.0, -w * j->r * sin(phi)};
+            units += PATH_WS_STOP_UNITS;
+            f.reason = safe_stop_end_cs(c, cs, sn, f.p, v, f.p_stop, &f.excess);
+            f.where = PATH_WS_STOP;
+            f.t = w != 0.0 ? (phi - j->phi0) / fabs(w) : 0.0;
+        }
         if (f.reason != KIN_OK) {
             refuse_path(c, &f);
             return;
@@ -473,15 +520,60 @@ static void circle_turn(MainCore *c)
  * t + 2T, would end; if outside, the stop begins at t + T, whose end the previous cycle
  * found inside (or, after a speed change, speed_change did): the stop ends at or before the
  * border. */
-/* Whether a stop of line jog j beginning at its time ts, at acc, ends inside; p: where. */
+/* The safe stop from the jog's stop ramp (jog stop, from its time 0): at speed v the ramp's
+ * displacement is about D (v / v0)^2 (T_s is proportional to v; D the displacement from the
+ * ramp's start at v0), so along the line its end runs at s(tau) + |D| q(tau)^2, q = v / v0, whose
+ * rate is v0 q (T_r + 2 |D| / v0 q'(tau)): it grows while the ramp still brakes softly (q' of the
+ * cubic -6 tau (1 - tau), of the quintic -30 tau^2 (1 - tau)^2), is largest where
+ * tau (1 - tau) = m (cubic m = T_r v0 / (12 |D|), quintic m = sqrt(T_r v0 / (60 |D|))) when m < 1/4,
+ * then falls and rises to the ramp's own end. So besides the ramp's start and its end the one
+ * point to check is that maximum (plus half a cycle of travel for T_s's rounding up); the
+ * remainder is FK's second-order change of D along the ramp. p: the point checked. */
+static int ramp_safe_stops_inside(MainCore *c, const PathLineJog *stop, const double D[3],
+                                  double p[3])
+{
+    double dn = sqrt(D[0] * D[0] + D[1] * D[1] + D[2] * D[2]), v0 = fabs(stop->vc.vs);
+    double tr = stop->vc.tf;
+    if (!(dn > 0.0) || !(v0 > 0.0) || !(tr > 0.0))
+        return 1;
+    double m = stop->vc.profile == PATH_PROFILE_QUINTIC ? sqrt(tr * v0 / (60.0 * dn))
+                                                        : tr * v0 / (12.0 * dn);
+    if (!(m < 0.25))
+        return 1;   /* the end runs back from the start at once: the start decides */
+    PathSample s;
+    if (path_line_jog_eval(stop, 0.5 * (1.0 - sqrt(1.0 - 4.0 * m)) * tr, &s) != PATH_OK)
+        return 0;
+    double v = fabs(s.v[0] * stop->u[0] + s.v[1] * stop->u[1] + s.v[2] * stop->u[2]), q = v / v0;
+    for (int k = 0; k < 3; k++)
+        p[k] = s.p[k] + D[k] * q * q + (s.v[k] >= 0 ? 0.5 : -0.5) * fabs(s.v[k]) * c->T;
+    return kin_workspace_check(c->P, p) == KIN_OK;
+}
+
+/* Whether a stop of line jog j beginning at its time ts, at acc, ends inside, and the safe
+ * stops from j's sample at ts and along that stop's ramp too (robot/path_workspace.h,
+ * ramp_safe_stops_inside); p: where the first outside one ends. */
 static int line_stop_inside(MainCore *c, const PathLineJog *j, double ts, double acc,
                             double p[3])
 {
     PathLineJog stop = *j;
+    c->stop_safe_out = 0;
     if (path_line_jog_change(&stop, ts, 0.0, acc) != PATH_OK) {
         memcpy(p, j->p0, 3 * sizeof p[0]);
         return 0;
     }
+    c->stop_safe_out = 1;   /* until the safe stops passed */
+    if (c->stop_decel > 0.0) {
+        PathSample s;
+        double ex, D[3];
+        if (path_line_jog_eval(&stop, 0.0, &s) != PATH_OK ||
+            safe_stop_end(c, s.p, s.v, p, &ex) != KIN_OK)
+            return 0;
+        for (int k = 0; k < 3; k++)
+            D[k] = p[k] - s.p[k];
+        if (!ramp_safe_stops_inside(c, &stop, D, p))
+            return 0;
+    }
+    c->stop_safe_out = 0;
     double d = path_velocity_change_distance(&stop.vc);   /* signed along u */
     for (int k = 0; k < 3; k++)
         p[k] = stop.p0[k] + d * stop.u[k];

@@ -19,6 +19,11 @@
  * 9,600 of the 15,000 of issue 9: 11 units a cycle, worst (11 - 1 + 7) x 560 = 9,500. That is
  * 11 points a cycle, 4.4 ms of check per 100 ms of path sampled at 0.4 ms. */
 #define MAIN_WS_BUDGET 11
+/* rad/s^2, motor side: the deceleration of the bus master's safe stop, the drives'
+ * quickstop_decel (plc_runtime/twin/acopos.params; an application parameter that must match
+ * the drive table: test_main1_stopmargin compares them). Every path point's safe stop must end
+ * inside the workspace (robot/path_workspace.h). */
+#define MAIN_STOP_DECEL 4000.0
 #define MAIN_CIRCLE_POINTS 360   /* points of a circle's workspace check (1 degree apart) */
 #define MAIN_TWO_PI 6.283185307179586
 
@@ -34,12 +39,15 @@ typedef struct MainCore {
     PathWsCheck ws;           /* STATE_CHECK_WORKSPACE of a move */
     PathWsFast ws_fast;       /* the point test of P (circle check, a line jog's border) */
     int ws_circle_next;       /* circle check: next point, MAIN_CIRCLE_POINTS when done */
+    double stop_decel;        /* rad/s^2 motor: the safe stop's (MAIN_STOP_DECEL at init) */
+    double circle_w_checked;  /* rad/s: the circle speed whose safe stops were checked */
     int jog;                  /* 1 line, 2 circle (the jog pending or in force) */
     double jog_vf, jog_acc;   /* target speed and acceleration of the jog in force */
     double change_t;          /* STATE_REF_CHANGE: time on the old path where it changes */
     double change_vf, change_acc;
     int stop_scheduled;       /* Main1's own stop (circle: full turn; line: border) is on its way */
     int jog_from_outside;     /* a line jog that began outside the workspace, not yet back in */
+    int stop_safe_out;        /* the last line-jog stop check failed on the safe stop */
     double phi_base;          /* rad: angle travelled before the last circle change */
     double phi_done;          /* rad: angle travelled since the circle started */
     PathProfile profile;

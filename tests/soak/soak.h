@@ -45,6 +45,8 @@ typedef struct SoakStats {
     int in_flight;               /* 1: the last command was still unanswered when the run ended */
     uint64_t meant_invalid, invalid_refused; /* commands the operator knew must be refused */
     uint64_t ws_refusals;        /* out-of-workspace paths refused by STATE_CHECK_WORKSPACE */
+    uint64_t ws_meant;           /* paths sent that the operator predicts the check refuses (a
+                                    point outside, or a safe stop leaving: soak_stop.h) */
     uint64_t params_applied, params_refused;
     uint64_t motions;            /* moves and jogs that ran (left STATE_WAIT for MOVING / JOGGING) */
     uint64_t stops_commanded;

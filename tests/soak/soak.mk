@@ -4,6 +4,7 @@
 # SOAK_SEED or the clock), and tests/soak/test_soak.c in `make test` (a few virtual minutes).
 # Included after twin.mk (it links the twin's libraries).
 SOAK_SRC := tests/soak/soak_run.c tests/soak/soak_check.c tests/soak/soak_gen.c tests/soak/soak_print.c \
+            tests/soak/soak_stop.c \
             tests/soak/soak_heap.c
 SOAK_OBJ := $(SOAK_SRC:%.c=$(BUILD)/obj/%.o)
 SOAK_BIN := $(BUILD)/bin/soak

@@ -5,6 +5,9 @@
 
 #include <math.h>
 
+#include "robot/kinematics.h"
+#include "tests/soak/soak_stop.h"
+
 #define TWO_PI 6.283185307179586
 
 uint64_t soak_rng_next(SoakRng *r)
@@ -233,8 +236,44 @@ static SoakAction param_set(SoakRng *r, const RobotParameter *base, int valid)
     return a;
 }
 
+/* A valid-looking move or circle whose safe stop leaves the workspace: Main1 must refuse it. */
+static SoakAction predict_stop(SoakAction a, const double p[3], const RobotParameter *P,
+                               const SoakStopRule *stop)
+{
+    double t_s, ex, home[3], z[3] = {0.0, 0.0, 0.0};
+    int leaves = 0;
+    if (!stop || !(stop->a_q > 0.0) || a.ws_invalid || a.kind != ACT_COMMAND)
+        return a;
+    if (a.cmd.code == CMD_MOVE)
+        leaves = soak_stop_move_leaves(P, p, a.cmd.target, a.cmd.acc, stop->a_q, stop->dt, &t_s, &ex);
+    else if (a.cmd.code == CMD_HOME && kin_forward(P, z, home, NULL) == KIN_OK)
+        leaves = soak_stop_move_leaves(P, p, home, a.cmd.acc, stop->a_q, stop->dt, &t_s, &ex);
+    else if (a.cmd.code == CMD_JOG_CIRCLE) {
+        double dx = p[0] - a.cmd.centre[0], dz = p[2] - a.cmd.centre[2];
+        double c[3] = {a.cmd.centre[0], p[1], a.cmd.centre[2]};
+        leaves = soak_stop_circle_leaves(P, c, hypot(dx, dz), atan2(dx, dz), a.cmd.speed,
+                                         stop->a_q, stop->dt, &ex);
+    }
+    if (leaves) {
+        a.ws_invalid = 1;
+        a.what = a.cmd.code == CMD_JOG_CIRCLE ? "circle whose safe stop leaves"
+                 : a.cmd.code == CMD_HOME     ? "home whose safe stop leaves"
+                                              : "move whose safe stop leaves";
+    }
+    return a;
+}
+
+static SoakAction gen_at_rest(SoakRng *r, const double p[3], const RobotParameter *P,
+                              const RobotParameter *base);
+
 SoakAction soak_gen_at_rest(SoakRng *r, const double p[3], const RobotParameter *P,
-                            const RobotParameter *base)
+                            const RobotParameter *base, const SoakStopRule *stop)
+{
+    return predict_stop(gen_at_rest(r, p, P, base), p, P, stop);
+}
+
+static SoakAction gen_at_rest(SoakRng *r, const double p[3], const RobotParameter *P,
+                              const RobotParameter *base)
 {
     enum { MOVE, HOME, LINE, CIRCLE, MOVE_OUT, CIRCLE_OUT, BAD, FF, PARAM_OK, PARAM_BAD,
            MOTORS_OFF, STOP, RESET, IDLE, NKIND };

@@ -55,10 +55,15 @@ typedef struct SoakAction {
     const char *what;        /* a name for the log */
 } SoakAction;
 
+/* The safe stop the operator predicts Main1's check with (soak_stop.h): a_q [rad/s^2, motor
+ * side] the drives' quickstop_decel, dt [s] the cycle the path is sampled at; a_q 0: none. */
+typedef struct SoakStopRule { double a_q, dt; } SoakStopRule;
+
 /* At rest (STATE_WAIT, motors on, no error): p = the set TCP now, P = the parameter set in
- * force (the workspace), base = the set the operator varies (the robot's true one). */
+ * force (the workspace), base = the set the operator varies (the robot's true one). A move,
+ * HOME or circle whose safe stop leaves the workspace (stop) is marked ws_invalid. */
 SoakAction soak_gen_at_rest(SoakRng *r, const double p[3], const RobotParameter *P,
-                            const RobotParameter *base);
+                            const RobotParameter *base, const SoakStopRule *stop);
 /* While a motion runs (state: MainState; jog_circle: a circle jog): mostly nothing; at a
  * low rate a STOP, a new jog speed or a command that must be refused. */
 SoakAction soak_gen_in_motion(SoakRng *r, int state, int jog_circle, int refuse_safe);

@@ -29,6 +29,8 @@ void soak_print(FILE *f, const SoakStats *s)
     if (s->sent[0])
         fprintf(f, "  %-10s sent %8" PRIu64 "  refused %8" PRIu64 " (unknown codes)\n", "other",
                 s->sent[0], s->refused[0]);
+    fprintf(f, "paths the workspace check must refuse %" PRIu64 ", refused by it %" PRIu64
+            " (a STOP or fault during the check decides none)\n", s->ws_meant, s->ws_refusals);
     fprintf(f, "jogs back into the workspace after a border stop: %" PRIu64 "\n", s->jogs_back);
     fprintf(f, "parameter sets: %" PRIu64 " applied, %" PRIu64 " refused\n", s->params_applied,
             s->params_refused);

@@ -112,6 +112,8 @@ typedef struct Soak {
     int stop_reaction;                 /* a stop of the drives runs (quick stop / MC_Stop) */
     double stop_allow_m;               /* the TCP allowance while it runs */
     int ramp_seen;                     /* the bus master's common ramp runs (service mode) */
+    int ws_watch, ws_expect;           /* an accepted path in its check; the operator's verdict */
+    const char *ws_what;
     long long heap_ref;
     int heap_started;
     double next_progress;
@@ -133,7 +135,9 @@ static void state_bounds(void)
     double tf_max = soak_move_tf(1.3, SOAK_ACC_MIN);
     uint64_t pts = (uint64_t)ceil(tf_max / T_BUS) + 3;
     S.state_bound[STATE_WAIT] = UINT64_MAX;
-    S.state_bound[STATE_CHECK_WORKSPACE] = (pts + MAIN_WS_BUDGET - 1) / MAIN_WS_BUDGET + 2;
+    /* points a cycle: the budget's units over a point's (the point test and its safe stop) */
+    uint64_t unit = 1 + PATH_WS_STOP_UNITS, per = (MAIN_WS_BUDGET + unit - 1) / unit;
+    S.state_bound[STATE_CHECK_WORKSPACE] = (pts + per - 1) / per + 2;
     S.state_bound[STATE_MOVING] = secs(tf_max) + 2;
     S.state_bound[STATE_STOPPING] = secs(tf_max) + 2;
     /* one cycle; two when a speed change is taken in the cycle that leaves it (the command
@@ -174,6 +178,7 @@ static int send(const SoakAction *a)
     S.st->sent[code]++;
     S.st->commands++;
     S.st->meant_invalid += a->must_refuse || (a->kind == ACT_PARAM && !a->param_valid);
+    S.st->ws_meant += a->ws_invalid != 0;
     S.pend = (Pending){c.counter, S.instant, *a, S.state};
     if (S.o.trace)
         fprintf(stderr, "%10.4f s  %-28s code %2d  target (%.4f %.4f %.4f) dir (%.3f %.3f %.3f) "
@@ -242,6 +247,11 @@ static void answered(const MainReply *rp, const MainStatus *ms, const ModelParam
         if (code == CMD_STOP && ms->state != STATE_WAIT) {
             S.stop_accepted = S.instant;
             S.st->stops_commanded++;
+        }
+        if (code == CMD_MOVE || code == CMD_HOME || code == CMD_JOG_CIRCLE) {
+            S.ws_watch = 1;   /* check_states compares the check's verdict with ws_invalid */
+            S.ws_expect = p->act.ws_invalid;
+            S.ws_what = p->act.what;
         }
         if (code == CMD_MOVE || code == CMD_HOME)
             S.motion = 1;
@@ -332,6 +342,20 @@ static void check_states(const MainStatus *ms, const ErrorStatus *es, int64_t t)
         if (S.o.trace)
             fprintf(stderr, "%10.4f s    state %s -> %s %s\n", (double)S.instant * T_BUS,
                     main_state_name(S.state), main_state_name(s), ms->message);
+        if (S.state == STATE_CHECK_WORKSPACE && S.ws_watch) {
+            /* the check's verdict against the operator's own (soak_stop.h, point_out): a STOP
+             * or a fault during the check decides nothing */
+            int passed = s == STATE_MOVING || s == STATE_REF_CHANGE;
+            int refused = s == STATE_WAIT && ms->refused;
+            S.st->ws_refusals += refused;
+            if (passed && S.ws_expect)
+                soak_violation(S.st, t, "%s passed the workspace check; it must be refused",
+                               S.ws_what);
+            else if (refused && !S.ws_expect)
+                soak_violation(S.st, t, "%s refused by the workspace check (%s); the operator "
+                               "predicts it inside", S.ws_what, ms->message);
+            S.ws_watch = 0;
+        }
         S.state = s;
         S.state_since = S.instant;
     }
@@ -576,7 +600,8 @@ static void operate(const MainStatus *ms, int64_t t)
         RobotParameter ws = S.param_before.P;   /* the workspace in force */
         if (S.param_before.generation == 0)
             robot_param_default(&ws);
-        SoakAction a = soak_gen_at_rest(&S.rng, ms->p_set, &ws, &S.base);
+        SoakStopRule stop = {S.tw->dp.axis[0].quickstop_decel, T_BUS};
+        SoakAction a = soak_gen_at_rest(&S.rng, ms->p_set, &ws, &S.base, &stop);
         /* Main1's border stop ends inside (tests/soak/README.md, finding 4, fixed); should a
          * set pose still be outside, every move from it would be refused: the operator jogs
          * back in, 2 cm towards the cylinder's axis, stopped after 0.2 s (counted: 0 is

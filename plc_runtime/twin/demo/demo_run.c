@@ -79,6 +79,8 @@ typedef struct Demo {
     int measuring;           /* segment being measured, or -1 */
     int in_motion;           /* the segment's set positions still change at the drives */
     int main1_done;          /* Main1 is back in STATE_WAIT (the drives may still follow) */
+    int started;             /* the segment's set positions have begun to change: the motion,
+                                after Main1's workspace check (its cycles at rest not counted) */
     long motion_cycles;
     double sum_e2;           /* sum of squared TCP errors of the segment */
     double sum_ff2[DEMO_AXES];
@@ -249,6 +251,9 @@ static void observe(const DriveCommand cmd[DRIVE_AXES])
     }
     if (!D.in_motion)
         return;            /* the rest after the motion: only the peaks above */
+    if (!D.started && still)
+        return;            /* the workspace check before it: at rest, not the motion's window */
+    D.started = 1;
     D.motion_cycles++;
     int arm;
     if (tcp(s_m, p_act) != 0 || path_ws_point(P, p_act, 1, &arm) != KIN_OK)
@@ -294,6 +299,7 @@ static void begin_segment(int seg)
     f->in_workspace = 1;
     D.measuring = seg;
     D.in_motion = 1;
+    D.started = 0;
     D.main1_done = 0;
     D.motion_cycles = 0;
     D.sum_e2 = 0;

@@ -2,7 +2,7 @@
  * ends inside the workspace (tasks/README.md, STATE_CHECK_WORKSPACE; tests/soak/README.md,
  * finding 8): a fast move to a target near the wall is refused with the reason and nothing
  * moves, the same move at a lower acceleration is accepted, a fast line jog is border-stopped
- * earlier, and on the twin a class-#1 overrun late in the fastest accepted move near the wall
+ * earlier, a circle near the wall is refused at its speed and accepted slower, and on the twin a class-#1 overrun late in the fastest accepted move near the wall
  * (the bus master's common ramp, plc_runtime/twin/sync_stop.h) keeps the TCP inside. The
  * expectations come from this file's own computation of the ramp (the quintic of 5.1 sampled
  * at the cycle, kin_inverse / kin_joint_velocity, kin_forward at the ramp's end). */
@@ -232,6 +232,60 @@ static void test_line_jog_stops_earlier(void **state)
             }
 }
 
+/* The largest excess of the ramp's end from the circle about (0, y, 0) of radius r at w
+ * (Main1's 360 points, the speed w r along the tangent through the inverse Jacobian). */
+static double circle_stop_excess(double y, double r, double w)
+{
+    double worst = -INFINITY;
+    for (int k = 0; k < 360; k++) {
+        double phi = MAIN_TWO_PI * k / MAIN_CIRCLE_POINTS, th[3], dth[3], pe[3];
+        double p[3] = {r * sin(phi), y, r * cos(phi)}, v[3] = {w * r * cos(phi), 0.0, -w * r * sin(phi)};
+        assert_int_equal(kin_joint_velocity(&P, p, v, th, dth, NULL), KIN_OK);
+        ramp_end(th, dth, pe);
+        worst = fmax(worst, excess(pe));
+    }
+    return worst;
+}
+
+static const char *circle_at(double y, double r, double w)
+{
+    robot_param_default(&P);
+    assert_int_equal(main_core_init(&C, &P, T_S), 0);
+    MainCommand m = {.code = CMD_MOVE, .target = {0.0, y, r}, .acc = 20.0};
+    assert_null(main_core_command(&C, &m));
+    main_core_step(&C);
+    cycle_until(STATE_WAIT, 20000);
+    MainCommand j = {.code = CMD_JOG_CIRCLE, .centre = {0.0, 0.0, 0.0}, .speed = w, .acc = 400.0};
+    assert_null(main_core_command(&C, &j));
+    for (int k = 0; k < 2000 && C.state == STATE_CHECK_WORKSPACE; k++)
+        main_core_step(&C);
+    return C.state == STATE_REF_CHANGE ? NULL : C.message;
+}
+
+/* A circle 20 mm inside the wall at 14 rad/s (6.0 m/s): the tangent's ramp leaves the cylinder
+ * (this file's computation), refused with the reason; at 8 rad/s every end inside, accepted,
+ * and a JOG_SPEED above the checked speed refused, one below it taken. */
+static void test_circle_near_the_wall(void **state)
+{
+    (void)state;
+    robot_param_default(&P);
+    assert_true(circle_stop_excess(-0.75, 0.43, 14.0) > 0.0);
+    const char *why = circle_at(-0.75, 0.43, 14.0);
+    assert_non_null(why);
+    assert_true(C.refused);
+    assert_true(strncmp(why, "safe stop from (", 16) == 0);
+    robot_param_default(&P);
+    assert_true(circle_stop_excess(-0.75, 0.43, 8.0) < 0.0);
+    assert_null(circle_at(-0.75, 0.43, 8.0));
+    main_core_step(&C);
+    cycle_until(STATE_JOGGING, 10);
+    MainCommand fast = {.code = CMD_JOG_SPEED, .speed = 10.0, .acc = 400.0};
+    assert_string_equal(main_core_command(&C, &fast),
+                        "jog speed: faster than the circle's checked safe stops: stop, start anew");
+    MainCommand slow = {.code = CMD_JOG_SPEED, .speed = 6.0, .acc = 400.0};
+    assert_null(main_core_command(&C, &slow));
+}
+
 /* --- on the twin: an overrun late in the fastest accepted move near the wall -------------- */
 
 #define TABLE \
@@ -400,6 +454,7 @@ int main(void)
         cmocka_unit_test(test_fast_move_to_the_wall_refused),
         cmocka_unit_test(test_lower_acc_accepted),
         cmocka_unit_test(test_line_jog_stops_earlier),
+        cmocka_unit_test(test_circle_near_the_wall),
         cmocka_unit_test(test_overrun_late_in_the_fastest_accepted_move),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -248,8 +248,9 @@ static const char *speed_change(MainCore *c, double vf, double acc)
         PathLineJog j = c->seg.u.line;
         if (path_line_jog_change(&j, c->t + c->T, vf, acc) != PATH_OK ||
             !line_stop_ok(c, &j, c->T, acc))
-            return c->stop_safe_out ? "jog speed: the safe stop at this speed would leave the workspace"
-                                    : "jog speed: its stop at this acc would leave the workspace";
+            return c->stop_safe_out
+                       ? "jog speed: the safe stop at this speed would leave the workspace"
+                       : "jog speed: its stop at this acc would leave the workspace";
     }
     c->change_t = c->t + c->T;
     c->change_vf = vf;
@@ -522,13 +523,13 @@ static void circle_turn(MainCore *c)
  * border. */
 /* The safe stop from the jog's stop ramp (jog stop, from its time 0): at speed v the ramp's
  * displacement is about D (v / v0)^2 (T_s is proportional to v; D the displacement from the
- * ramp's start at v0), so along the line its end runs at s(tau) + |D| q(tau)^2, q = v / v0, whose
- * rate is v0 q (T_r + 2 |D| / v0 q'(tau)): it grows while the ramp still brakes softly (q' of the
- * cubic -6 tau (1 - tau), of the quintic -30 tau^2 (1 - tau)^2), is largest where
- * tau (1 - tau) = m (cubic m = T_r v0 / (12 |D|), quintic m = sqrt(T_r v0 / (60 |D|))) when m < 1/4,
- * then falls and rises to the ramp's own end. So besides the ramp's start and its end the one
- * point to check is that maximum (plus half a cycle of travel for T_s's rounding up); the
- * remainder is FK's second-order change of D along the ramp. p: the point checked. */
+ * ramp's start at v0), so along the line its end runs at f = s(tau) + |D| q(tau)^2 with
+ * q = v / v0, and df/dtau = q (v0 T_r + 2 |D| q'): it grows while the ramp still brakes softly
+ * (q' of the cubic -6 tau (1 - tau), of the quintic -30 tau^2 (1 - tau)^2), is largest where
+ * tau (1 - tau) = m (cubic m = T_r v0 / (12 |D|), quintic m = sqrt(T_r v0 / (60 |D|))) when
+ * m < 1/4, then falls and rises to the ramp's own end. So besides the ramp's start and its end
+ * the one point to check is that maximum (plus half a cycle of travel for T_s's rounding up);
+ * the remainder is FK's second-order change of D along the ramp. p: the point checked. */
 static int ramp_safe_stops_inside(MainCore *c, const PathLineJog *stop, const double D[3],
                                   double p[3])
 {

@@ -2,7 +2,8 @@
  * ends inside the workspace (tasks/README.md, STATE_CHECK_WORKSPACE; tests/soak/README.md,
  * finding 8): a fast move to a target near the wall is refused with the reason and nothing
  * moves, the same move at a lower acceleration is accepted, a fast line jog is border-stopped
- * earlier, a circle near the wall is refused at its speed and accepted slower, and on the twin a class-#1 overrun late in the fastest accepted move near the wall
+ * earlier, a circle near the wall is refused at its speed and accepted slower, and on the twin
+ * a class-#1 overrun late in the fastest accepted move near the wall
  * (the bus master's common ramp, plc_runtime/twin/sync_stop.h) keeps the TCP inside. The
  * expectations come from this file's own computation of the ramp (the quintic of 5.1 sampled
  * at the cycle, kin_inverse / kin_joint_velocity, kin_forward at the ramp's end). */

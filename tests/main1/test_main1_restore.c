@@ -42,7 +42,7 @@ static double motor_speed(int i)
     return om[i];
 }
 
-/* Motors on at home, then a move out to p and, after r cycles of the home move at acc, the
+/* Motors on at home, then a move out to p and, after r cycles of the home move's motion at acc, the
  * resolver of axis 2 out for OUTAGE_CYCLES; the robot stopped (STATE_ERROR) and at rest.
  * *zero: the plant's motor angle of axis 2 at count 0 (from the first, direct homing). */
 static double theta_loss; /* rad motor: axis 2's plant angle when its resolver went */
@@ -57,6 +57,7 @@ static void fault_on_the_way_home(const double p[3], double acc, int r, double *
     assert_true(h_move(p[0], p[1], p[2], acc).accepted);
     h_until_state(STATE_WAIT, 5000);
     assert_true(h_send((MainCommand){.code = CMD_HOME, .acc = acc}, 10).accepted);
+    h_until_state(STATE_MOVING, 500); /* r counts from the motion, not the workspace check */
     h_cycles(r);
     assert_int_equal(h_status().state, STATE_MOVING);
     theta_loss = motor_angle(AXIS2);
@@ -103,14 +104,15 @@ static void test_restart_restores_the_count(void **state)
     h_finish();
 }
 
-/* 0.3 m out at 160 m/s^2 (the thesis' fastest move) and the fault near the home move's peak
- * speed: the motor turns more than the quarter turn a restore accepts while unseen. */
+/* 0.3 m out at 160 m/s^2 (the thesis' fastest move) and the fault at the home move's peak
+ * speed, half its duration T = sqrt(10/sqrt(3) * 0.3 m / 160 m/s^2) = 104 ms = 260 cycles in: the
+ * motor turns more than the quarter turn a restore accepts while unseen. */
 static void test_restart_refuses_after_half_a_turn(void **state)
 {
     static const double out[3] = {0.3, -0.6545, 0.0};
     double zero;
     (void)state;
-    fault_on_the_way_home(out, 160.0, 150, &zero);
+    fault_on_the_way_home(out, 160.0, 130, &zero);
     printf("axis 2 turned %.3f rad motor while its reference was lost\n", motor_angle(AXIS2) - theta_loss);
     assert_true(fabs(motor_angle(AXIS2) - theta_loss) > PI); /* the premise: over half a turn */
     assert_true(h_code(CMD_RESET).accepted);

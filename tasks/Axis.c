@@ -203,6 +203,7 @@ static void publish(AxisProgram *p)
     s->cyclic_active = p->move.Active;
     s->busy = p->power.Busy || p->home.Busy || p->stop.Busy || p->reset.Busy;
     s->done = p->home.Done || p->stop.Done || p->reset.Done;
+    s->stopping = (uint8_t)mc_axis_stopping(ax);
     s->error = id != 0;
     s->warning = p->read_error.Warning;
     s->error_id = id;

@@ -41,6 +41,7 @@ static const PlcMember state_members[] = {
     PLC_MEMBER(AxisState, cyclic_active, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, busy, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, done, &plc_type_bool, ""),
+    PLC_MEMBER(AxisState, stopping, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, error, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, warning, &plc_type_bool, ""),
     PLC_MEMBER(AxisState, error_id, &plc_type_uint, ""),

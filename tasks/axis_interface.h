@@ -44,6 +44,8 @@ typedef struct AxisState {
     uint8_t cyclic_active;  /* BOOL: MC_BR_MoveCyclicPosition.Active */
     uint8_t busy;           /* BOOL: a command (power, home, stop, reset) is in progress */
     uint8_t done;           /* BOOL: the last home / stop / reset command is done */
+    uint8_t stopping;       /* BOOL: not yet at rest: a stop ramp runs or the drive is still
+                             * switching off (mc_axis_stopping); a RESET waits for its end */
     uint8_t error;          /* BOOL: ErrorStop, or the last command was refused */
     uint8_t warning;        /* BOOL: the drive warns (e.g. torque at its limit for a moment) */
     uint16_t error_id;      /* UINT: MC_ErrorID (tasks/motion/mc_error.h), 0: none */

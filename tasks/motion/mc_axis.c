@@ -169,6 +169,13 @@ int mc_axis_brake_permitted(const MC_Axis *ax)
     return !ax->brake_master || (ax->brake_master->status & DRIVE_ST_BRAKE_OPEN);
 }
 
+int mc_axis_stopping(const MC_Axis *ax)
+{
+    return ax->bound && (ax->ramp_decel > 0.0 || ax->off_pending ||
+                         (!(ax->cmd->control & DRIVE_CTRL_ENABLE) &&
+                          (ax->st->status & DRIVE_ST_BRAKE_OPEN)));
+}
+
 uint32_t mc_axis_take_motion(MC_Axis *ax)
 {
     ax->stop_hold = 0;

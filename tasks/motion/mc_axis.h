@@ -97,6 +97,12 @@ void mc_axis_power_off(MC_Axis *ax);
 void mc_axis_start_ramp(MC_Axis *ax, double decel);
 /* 1 if this axis' brake may open: own brake, or the brake master's is open. */
 int mc_axis_brake_permitted(const MC_Axis *ax);
+/* 1 while the axis is not yet at rest: a stop ramp runs (MC_Stop, the cyclic move's end, an
+ * ErrorStop with the drive on), or its drive is still switching off after ENABLE fell (with
+ * its brake open it holds until the brake has closed), or, ENABLE low, the drive still
+ * reports its brake open (after a fault the brake closes brake_delay later: axis 1's closes
+ * axes 2-3's too). */
+int mc_axis_stopping(const MC_Axis *ax);
 /* Take the motion: returns the new motion id; a block holding an older one is aborted. */
 uint32_t mc_axis_take_motion(MC_Axis *ax);
 /* The state a command issued now would find (refusal checks); the actual position. */

@@ -20,6 +20,7 @@
 #include "tasks/main/param_ff.h"
 #include "tasks/main/state_machine.h"
 #include "tasks/model_interface.h"
+#include "tasks/motion/mc_axis.h"
 #include "tasks/motion/mc_error.h"
 
 #define RESET_PULSE_CYCLES 3   /* MC_Reset.Execute held: the drive's FAULT_RESET round trip */
@@ -84,6 +85,9 @@ typedef struct Main1 {
     uint32_t pending_counter, param_counter;
     double pending_t;
     int reset_pulse;
+    int pending_reset;             /* a RESET waits for the axes' stop ramps to end */
+    uint32_t pending_reset_counter;
+    double pending_reset_t;
     int was_at_home;
     int refused_old;
     double theta_act[4];
@@ -381,6 +385,39 @@ static const char *cmd_reset(Main1 *m)
     return main_core_command(&m->core, &(MainCommand){.code = CMD_RESET});
 }
 
+/* An axis still stopping: its set ramp runs (MC_Stop not yet Done, the cyclic move's end
+ * ramp, an ErrorStop with the drive on) or its drive is still switching off (AxisState
+ * .stopping), or it is powered and the drive still follows (|v_act| over MAIN1_STAND_SPEED).
+ * A reset then would release MC_Stop mid-ramp, the restart would meet the refusals of a
+ * stopping axis (1005: soak seed 3, 63.3868 s), or a brake still closing would stop the
+ * axes it holds after the reset (axis 1's: 1105 on axes 2-3). */
+static int axes_stopping(const Main1 *m)
+{
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        const AxisState *a = m->ax[i];
+        if (!a->bound)
+            continue;
+        if (a->stopping || (a->state == MC_STATE_STOPPING && !a->done) ||
+            (a->power_on && !(fabs(a->v_act) <= MAIN1_STAND_SPEED)))
+            return 1;
+    }
+    return 0;
+}
+
+/* A RESET taken while the axes stopped: carried out and answered when they stand, refused
+ * after MAIN1_RESET_WAIT_S (STATE_ERROR stays, a later RESET is a new try). */
+static void reset_pending(Main1 *m)
+{
+    m->pending_reset_t += m->T;
+    if (!axes_stopping(m)) {
+        m->pending_reset = 0;
+        answer(m, m->pending_reset_counter, cmd_reset(m));
+    } else if (m->pending_reset_t > MAIN1_RESET_WAIT_S) {
+        m->pending_reset = 0;
+        answer(m, m->pending_reset_counter, "reset: axes still stopping");
+    }
+}
+
 /* NULL: accepted and answered now; the parameter set may answer later. */
 static const char *command(Main1 *m, const MainCommand *c, int *later)
 {
@@ -389,6 +426,13 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
         return "unknown command";
     switch (c->code) {
     case CMD_RESET:
+        if (m->core.state == STATE_ERROR && axes_stopping(m)) {
+            m->pending_reset = 1;
+            m->pending_reset_counter = c->counter;
+            m->pending_reset_t = 0.0;
+            *later = 1;
+            return NULL;
+        }
         return cmd_reset(m);
     case CMD_MOTORS_ON:
         if (m->core.state != STATE_WAIT)
@@ -466,6 +510,10 @@ static void handshake(Main1 *m)
     }
     if (m->pending_ff) {
         ff_pending(m);
+        return;
+    }
+    if (m->pending_reset) {
+        reset_pending(m);
         return;
     }
     if (!m->cmd || m->cmd->counter == m->reply->ack_counter)

@@ -47,6 +47,12 @@ typedef enum MainCommandCode {
  * has confirmed them, or refused after this (four writes of 2 bus cycles each; each write
  * has its own MC_PARID_TIMEOUT_S of 50 ms). Any other command is answered in its cycle. */
 #define MAIN1_FF_WRITE_TIMEOUT_S 0.25
+/* s: a RESET in STATE_ERROR while an axis still runs its stop ramp (ErrorHandling's MC_Stop,
+ * an ErrorStop's ramp) is answered once every axis stands (PLCopen: MC_Reset only at
+ * standstill, MC_Stop Done at rest), or refused after this, "reset: axes still stopping".
+ * The longest ramp is MotorSpeedMax / AXIS_STOP_DECEL_MOTOR = 628 / 3141.6 = 0.20 s, and the
+ * drives follow their set ramp with their position loop's lag (ms): 0.25 s covers both. */
+#define MAIN1_RESET_WAIT_S 0.25
 
 /* The source in force this cycle (the outcome of the choice). */
 typedef enum MainModel {

@@ -91,10 +91,14 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
         }
         break;
     case MOTORS_RESTART:
+        /* Off only the axes that lost power (MC_Power wants a new edge). An axis still on
+         * keeps it, whatever it shows: a block's refusal (1005 "stopping", 1008, ...) is
+         * no lost axis, and an ErrorStop with the drive on comes back through MC_Reset to
+         * Standstill. Axis 1 off would close the brakes of axes 2-3 (1105: soak seed 3). */
         for (int i = 0; i < AXIS_COUNT; i++) {
             req[i]->cyclic = 0;
             req[i]->home = 0;
-            req[i]->power = st[i]->power_on && !st[i]->error;
+            req[i]->power = st[i]->power_on;
         }
         if (++m->settle >= MOTORS_RESTART_CYCLES) {
             m->phase = MOTORS_FIRST;

@@ -134,6 +134,137 @@ static void test_safe_stop_after_violation(void **state)
     h_finish();
 }
 
+/* A RESET while the other axes still run their MC_Stop ramps (soak seed 3, fault mean 3 s,
+ * t = 63.3868 s: axis 1 still Stopping, its cyclic move refused with 1005, the restart took
+ * that for a lost axis and switched axis 1 off, whose brake signal stopped axes 2-3 with
+ * 1105). PLCopen: MC_Reset leaves ErrorStop only at standstill, MC_Stop is Done at rest. So
+ * the RESET is answered (accepted) once every axis stands, within MAIN1_RESET_WAIT_S; no
+ * axis powered at the RESET loses its power, none goes to ErrorStop again, no new stop is
+ * latched, and the robot ends ready (motors on, STATE_WAIT, every axis cyclic). */
+static uint32_t stops_latched(void)
+{
+    ErrorStatus es;
+    assert_int_equal(plc_client_read(H.rt, H.pv_estatus, &error_status_type, &es), 0);
+    return es.stops;
+}
+
+/* Axis 2 faults 80 ms into the move (the arms fast), the others ramp down with MC_Stop;
+ * returns with the RESET written, 2 ms into the ramps. */
+static void reset_into_ramps(void)
+{
+    start_moving();
+    h_cycles(120);
+    fake_drive_fault(&H.drv[1], DRIVE_ERR_LAG, 0);   /* FAULT_RESET clears it */
+    h_until_state(STATE_ERROR, 10);
+    h_cycles(5);
+    double v0 = 0.0;
+    for (int i = 0; i < 3; i++)
+        if (i != 1)
+            v0 = fmax(v0, fabs(H.drv[i].meas.v_act));
+    /* still ramping, or the test means nothing: over 62.8 rad/s motor is at least 20 ms of
+     * ramp left at 3141.6 rad/s^2 */
+    assert_true(v0 > 0.02 * AXIS_STOP_DECEL_MOTOR);
+    assert_int_equal(h_axis(0).state, MC_STATE_STOPPING);
+    MainCommand c = {.code = CMD_RESET, .counter = ++H.counter};
+    h_write_command(&c);
+}
+
+static void test_reset_during_stop_ramp(void **state)
+{
+    (void)state;
+    reset_into_ramps();
+    uint32_t stops = stops_latched();
+    int on[AXIS_COUNT], es[AXIS_COUNT], lost = 0, errorstops = 0, answered_at = -1, moving = 0;
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        on[i] = h_axis(i).power_on;
+        es[i] = h_axis(i).state == MC_STATE_ERRORSTOP;   /* axis 2, until MC_Reset */
+    }
+    assert_true(on[0] && !on[1] && on[2] && on[3]);
+    int ready = 0;
+    /* the answer within MAIN1_RESET_WAIT_S, then the restart (8 cycles and axis 2's power-on
+     * and homing) and the cyclic move: 1 s is ample */
+    for (int k = 1; k <= 2500 && !ready; k++) {
+        h_cycle();
+        MainReply r = h_reply();
+        if (answered_at < 0 && r.ack_counter == H.counter) {
+            answered_at = k;
+            assert_true(r.accepted);
+            for (int i = 0; i < AXIS_COUNT; i++) {   /* answered when every axis stands */
+                AxisState a = h_axis(i);
+                moving += (a.state == MC_STATE_STOPPING && !a.done) ||
+                          (a.power_on && !(fabs(a.v_act) <= 1.0));
+            }
+        }
+        for (int i = 0; i < AXIS_COUNT; i++) {
+            AxisState a = h_axis(i);
+            if (on[i] && !a.power_on) {
+                lost++;
+                print_message("axis %d switched off at cycle %d after the RESET: %u %s\n",
+                              i + 1, k, (unsigned)a.error_id, a.error_text);
+            }
+            on[i] = a.power_on;
+            int now = a.state == MC_STATE_ERRORSTOP;
+            if (now && !es[i]) {
+                errorstops++;
+                print_message("axis %d ErrorStop %u (%s) at cycle %d after the RESET\n", i + 1,
+                              (unsigned)a.error_id, a.error_text, k);
+            }
+            es[i] = now;
+        }
+        MainStatus s = h_status();
+        ready = s.motors_on && s.state == STATE_WAIT && !s.error;
+    }
+    assert_int_equal(lost, 0);
+    assert_int_equal(errorstops, 0);
+    assert_int_equal(moving, 0);
+    assert_true(answered_at > 1);   /* not at once: the ramps ran */
+    assert_true(answered_at <= (int)(MAIN1_RESET_WAIT_S / H_T) + 1);
+    assert_true(ready);
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        AxisState a = h_axis(i);
+        assert_false(a.error);
+        assert_int_equal(a.state, MC_STATE_SYNCHRONIZED_MOTION);
+    }
+    assert_int_equal(stops_latched(), stops);   /* no new stop */
+    MainReply r = h_move(0.0, -0.8, 0.0, 50.0);  /* and it moves */
+    assert_true(r.accepted);
+    h_until_state(STATE_MOVING, 100);
+    h_until_state(STATE_WAIT, 20000);
+    h_finish();
+}
+
+/* An axis that does not come to rest within MAIN1_RESET_WAIT_S (a sluggish drive: its
+ * position loop's lag 0.2 s, so from > 60 rad/s it is still over 1 rad/s after 0.8 s):
+ * the RESET is refused, "reset: axes still stopping", STATE_ERROR stays and no axis
+ * changes its power; a RESET once it stands is accepted and the robot recovers. */
+static void test_reset_refused_while_stopping(void **state)
+{
+    (void)state;
+    reset_into_ramps();
+    int f = fabs(H.drv[0].meas.v_act) > fabs(H.drv[2].meas.v_act) ? 0 : 2;   /* the faster */
+    H.drv[f].tau = 0.2;
+    int on0 = h_axis(0).power_on, onf = h_axis(f).power_on;
+    MainReply r = h_reply();
+    int k = 0;
+    for (; k < 2500 && r.ack_counter != H.counter; k++) {
+        h_cycle();
+        r = h_reply();
+    }
+    assert_int_equal(r.ack_counter, H.counter);
+    assert_false(r.accepted);
+    assert_string_equal(r.reason, "reset: axes still stopping");
+    /* the bound, to the cycle: refused in the first cycle past MAIN1_RESET_WAIT_S */
+    assert_true(k >= (int)(MAIN1_RESET_WAIT_S / H_T) && k <= (int)(MAIN1_RESET_WAIT_S / H_T) + 2);
+    assert_int_equal(h_status().state, STATE_ERROR);
+    assert_int_equal(h_axis(0).power_on, on0);
+    assert_int_equal(h_axis(f).power_on, onf);
+    assert_true(fabs(H.drv[f].meas.v_act) > 1.0);   /* it was still moving */
+    H.drv[f].tau = H_DRIVE_TAU;
+    h_cycles(500);
+    check_recovery();
+    h_finish();
+}
+
 /* A program's plc_fail: an ERROR stops the axes and is listed with the program's name and
  * status; a WARNING (Main1's workspace refusal) is listed and stops nothing. */
 static int raise_now;
@@ -182,6 +313,8 @@ int main(void)
         cmocka_unit_test(test_axis_error_stops_all),
         cmocka_unit_test(test_lag_error_over_limit),
         cmocka_unit_test(test_safe_stop_after_violation),
+        cmocka_unit_test(test_reset_during_stop_ramp),
+        cmocka_unit_test(test_reset_refused_while_stopping),
         cmocka_unit_test(test_failure_raised),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -125,11 +125,69 @@ static void test_restart_refuses_after_half_a_turn(void **state)
     h_finish();
 }
 
+/* A RESET during the fault's own reaction (soak, relaxed injection rule, seed 5 at 53.83 s):
+ * axis 1's resolver fails at rest at home; its drive, ENABLE low with the brake open, holds
+ * until its brake has closed (brake_delay, 25 ms) and then switches off, and that brake signal
+ * closes axes 2-3's brakes: 1105 for them, the fault's consequence. A RESET 20 ms after the
+ * fault comes before that (before the fix it was taken at once, the restart's switch-on came
+ * just after the brake had closed: 1105 on axes 2-3 after the answer). It is answered once no axis is stopping or switching off (within
+ * MAIN1_RESET_WAIT_S), so the 1105s fall before it; after the answer no axis enters ErrorStop,
+ * and the restart brings the robot back (axis 1's count restored where it stands). */
+static void test_reset_waits_for_the_brakes(void **state)
+{
+    (void)state;
+    h_register_io = twin_register;
+    h_start(twin_table);
+    h_motors_on(MODEL_FF_EXACT);
+    h_cycles(250);
+    twin_set_encoder_fault(twin_driver_instance(), 0, 1);
+    h_cycles(5);
+    twin_set_encoder_fault(twin_driver_instance(), 0, 0);
+    /* 22 ms after the fault: axis 1's brake still closing (the RESET anywhere from 48 to 58
+     * cycles after the outage's end met its closing before the fix) */
+    h_cycles(50);
+    assert_int_equal(h_status().state, STATE_ERROR);
+    assert_int_equal(h_axis(0).state, MC_STATE_ERRORSTOP);
+    MainCommand c = {.code = CMD_RESET, .counter = ++H.counter};
+    h_write_command(&c);
+    int answered_at = -1, es[AXIS_COUNT], after = 0, ready = 0;
+    for (int i = 0; i < AXIS_COUNT; i++)
+        es[i] = h_axis(i).state == MC_STATE_ERRORSTOP;
+    for (int k = 1; k <= 5000 && !ready; k++) {
+        h_cycle();
+        MainReply r = h_reply();
+        if (answered_at < 0 && r.ack_counter == c.counter) {
+            answered_at = k;
+            assert_true(r.accepted);
+        }
+        for (int i = 0; i < AXIS_COUNT; i++) {
+            AxisState a = h_axis(i);
+            int now = a.state == MC_STATE_ERRORSTOP;
+            if (now && !es[i] && answered_at >= 0) {
+                after++;
+                print_message("axis %d ErrorStop %u (%s) %d cycles after the RESET's answer\n",
+                              i + 1, (unsigned)a.error_id, a.error_text, k - answered_at);
+            }
+            es[i] = now;
+        }
+        MainStatus s = h_status();
+        ready = s.motors_on && s.state == STATE_WAIT && !s.error;
+    }
+    assert_int_equal(after, 0);
+    assert_true(answered_at > 1 && answered_at <= (int)(MAIN1_RESET_WAIT_S / H_T) + 1);
+    MainStatus s = h_status();
+    if (!ready)
+        fail_msg("not ready after the RESET: %s", s.message);
+    assert_string_equal(s.message, "position restored after a lost reference: axis 1");
+    h_finish();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_restart_restores_the_count),
         cmocka_unit_test(test_restart_refuses_after_half_a_turn),
+        cmocka_unit_test(test_reset_waits_for_the_brakes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -50,6 +50,8 @@
 #define ANSWER_BOUND_PARAM ((uint64_t)(APP_PARAM_CHECK_TIMEOUT_S * PER_S) + 1)
 #define ANSWER_BOUND_FF ((uint64_t)(MAIN1_FF_WRITE_TIMEOUT_S * PER_S) + 2) /* FF_SOURCE: the
                                         * drives confirm or the timeout refuses, read next */
+#define ANSWER_BOUND_RESET ((uint64_t)(MAIN1_RESET_WAIT_S * PER_S) + 2) /* RESET while an
+                                        * axis stops: answered once they stand, or refused */
 #define MOTORS_ON_BOUND (1 * PER_S)    /* MOTORS_ON accepted -> motors_on (8.3 order, 1 s) */
 #define RESET_BOUND 2                  /* RESET accepted -> STATE_ERROR left */
 #define STOP_BOUND (1 * PER_S)         /* STOP accepted -> STATE_WAIT: the longest ramp
@@ -667,7 +669,8 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
         } else if (!svc) {
             uint64_t bound = S.pend.act.kind == ACT_PARAM ? ANSWER_BOUND_PARAM
                              : S.pend.act.cmd.code == CMD_FF_SOURCE ? ANSWER_BOUND_FF
-                                                                    : ANSWER_BOUND;
+                             : S.pend.act.cmd.code == CMD_RESET ? ANSWER_BOUND_RESET
+                                                                : ANSWER_BOUND;
             if (S.instant - S.pend.since > bound) {
                 soak_violation(st, t, "%s (counter %u) not answered in %llu instants",
                                S.pend.act.what, S.pend.counter, (unsigned long long)bound);

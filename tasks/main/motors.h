@@ -35,9 +35,10 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
                 double T);
 void motors_on(Motors *m);
 void motors_off(Motors *m);
-/* After MC_Reset: MOTORS_RESTART_CYCLES with the cyclic move off and the axes that lost
- * power switched off (PLCopen wants new Enable edges), then the start sequence again (an
- * axis still powered and homed passes its step at once). */
+/* After MC_Reset (Main1 takes a RESET only once no axis is stopping): MOTORS_RESTART_CYCLES
+ * with the cyclic move off and the axes that lost power switched off (PLCopen wants new
+ * Enable edges; an axis still powered stays on whatever refusal it shows), then the start
+ * sequence again (an axis still powered and homed passes its step at once). */
 #define MOTORS_RESTART_CYCLES 8
 void motors_restart(Motors *m);
 

@@ -486,8 +486,8 @@ static void check_plant(const MainStatus *ms, const ErrorStatus *es, int64_t t)
  * at_home (the axes standing within the home tolerance, 0.01 rad arm: finding 11; before, the
  * set pose, up to ~63 ms ahead of the arms, finding 9) and the plant's arms within
  * HOME_POSE_RAD of 0 and standing (|w| < 1 rad/s motor, check_plant's rule). The restart now
- * restores a lost count where the brake caught it (restore-position homing), but a RESET during
- * the other axes' stop ramps is a finding of its own (tests/soak/README.md). */
+ * restores a lost count where the brake caught it (restore-position homing), and a RESET during
+ * the other axes' stop ramps waits for them (finding 9's follow-up, tests/soak/README.md). */
 static int robot_at_home(const MainStatus *ms)
 {
     double th[4], dth[4], s_m[4], w_m[4];

@@ -337,6 +337,55 @@ static void test_recovery_without_a_jump(void **state)
     finish();
 }
 
+/* Axis_0i.state.stopping: high while a stop ramp runs, for the ramp's length. From 50 rad/s
+ * motor at AXIS_STOP_DECEL_MOTOR (3141.6 rad/s^2) the set speed falls 1.2566 rad/s a cycle:
+ * 50 / 1.2566 = 39.8, so 40 ramp steps (the cycle the ramp starts in takes the first); the
+ * state published after steps 1..39 says stopping, after the 40th (speed 0) at rest; then low, Standstill (the cyclic move's end) or Stopping with MC_Stop Done
+ * while stop stays high. */
+static int ramp_cycles(void)
+{
+    int n = 0;
+    for (int k = 0; k < 100; k++) {
+        run_cycles(1, 1);
+        n += state_of(0).stopping;
+    }
+    return n;
+}
+
+static void move_at_50(void)
+{
+    want[0].cyclic = 1;
+    double s0 = state_of(0).s_act;
+    for (int k = 0; k < 50; k++) {
+        want[0].s_set = s0 + 50.0 * T * k;
+        run_cycles(1, 1);
+    }
+    assert_true(state_of(0).cyclic_active);
+    assert_false(state_of(0).stopping);
+}
+
+static void test_stopping_while_the_ramp_runs(void **state)
+{
+    (void)state;
+    start(table, 1, NULL);
+    want[0].power = 1;
+    run_cycles(5, 1);
+    want[0].home = 1;
+    run_cycles(5, 1);
+    want[0].home = 0;
+    move_at_50();
+    want[0].cyclic = 0;   /* the cyclic move's end: its stop ramp */
+    assert_int_equal(ramp_cycles(), 39);
+    assert_int_equal(state_of(0).state, MC_STATE_STANDSTILL);
+    move_at_50();
+    want[0].stop = 1;     /* MC_Stop: Stopping, Done at rest, held while stop is high */
+    assert_int_equal(ramp_cycles(), 39);
+    AxisState a = state_of(0);
+    assert_int_equal(a.state, MC_STATE_STOPPING);
+    assert_true(a.done);
+    finish();
+}
+
 /* No I/O driver declared the bus variables: the axes are unbound and say so. */
 static void test_axis_without_a_drive(void **state)
 {
@@ -378,6 +427,7 @@ int main(void)
         cmocka_unit_test(test_start_only_in_home_position),
         cmocka_unit_test(test_axis_1_off_closes_the_shared_brake),
         cmocka_unit_test(test_recovery_without_a_jump),
+        cmocka_unit_test(test_stopping_while_the_ramp_runs),
         cmocka_unit_test(test_axis_without_a_drive),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

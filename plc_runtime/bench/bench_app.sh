@@ -7,7 +7,10 @@
 #     plc_rt_run, commanded through the 9.6 move and back home again and again
 #     (tests/twin/bench_app_rt.c), with reaction log (a host stall is counted, the run goes
 #     on): the motions, its cycle-time violations, the twin's late and skipped bus cycles, and
-#     class #1's start latency (the runtime's histogram) against cyclictest's;
+#     class #1's start latency (the runtime's histogram) against cyclictest's: the run alone on
+#     class #1's CPU before, and a second cyclictest at the same time as the application, on
+#     CPU 0 (the twin's; a few us of its 0.4 ms taken), so the host's stalls of that minute
+#     show in both;
 #  2. the closed loop (application + twin) in emulated X20CP1486 time: `plc demo thesis-100
 #     --ff exact` and `plc demo tour`, emulated seconds per wall second.
 # usage: bench_app.sh PLC_BIN BENCH_APP_RT_BIN [SECONDS]
@@ -31,7 +34,10 @@ fi
 echo "== the application in real time: ${secs} s cyclictest, then ${secs} s of moves (tasks/tasks.cfg, twin)"
 echo "kernel: $(uname -r); $(grep -c ^processor /proc/cpuinfo) CPUs; load average $(cut -d' ' -f1-3 /proc/loadavg)"
 cyclictest -p 90 -i 400 -a 1 -t 1 -m -q -D "$secs" -h 1000 > "$tmp/ct.txt" 2>/dev/null
+cyclictest -p 90 -i 400 -a 0 -t 1 -m -q -D "$secs" -h 1000 > "$tmp/ct0.txt" 2>/dev/null &
+ct0=$!
 "$app" "$secs" "$tmp/plc.json" 2> "$tmp/plc.err" || true
+wait "$ct0" || true
 
 python3 - "$tmp" "$(cd "$(dirname "$0")" && pwd)" <<'PY'
 import json, os, sys
@@ -51,6 +57,7 @@ if k["histogram_overflow"]:
     ph[1000] = k["histogram_overflow"]
 pm = int(k["latency_us"]["max"])
 ch, cm = cyclictest(os.path.join(tmp, "ct.txt"))
+c0h, c0m = cyclictest(os.path.join(tmp, "ct0.txt"))
 io = d.get("io", {})
 print("run: %.1f s, class #1 %d cycles, %d cycle-time violations (all classes %d); "
       "twin: %d bus cycles, %d late, %d skipped, host time per bus cycle mean %.1f us, max %.1f us"
@@ -60,15 +67,17 @@ print("run: %.1f s, class #1 %d cycles, %d cycle-time violations (all classes %d
 for c in d["classes"]:
     if c["violations"]:
         print("  class #%d: %d violations of %d cycles" % (c["class"], c["violations"], c["cycles"]))
-print("%-12s %9s %10s %8s %10s %8s" % ("start latency", "samples", "median_us", "p99_us", "p99.9_us", "max_us"))
-for name, h, m in (("cyclictest", ch, cm), ("plc class#1", ph, pm)):
+print("%-32s %9s %10s %8s %10s %8s" % ("start latency", "samples", "median_us", "p99_us", "p99.9_us", "max_us"))
+for name, h, m in (("cyclictest", ch, cm), ("plc class#1", ph, pm),
+                   ("cyclictest, CPU 0, the same run", c0h, c0m)):
     if h:
-        print("%-13s %9d %10d %8d %10d %8d" % (name, sum(h.values()), quantile(h, 0.5),
+        print("%-32s %9d %10d %8d %10d %8d" % (name, sum(h.values()), quantile(h, 0.5),
               quantile(h, 0.99), quantile(h, 0.999), m))
-if ch and ph:
-    print("ratio plc/cyclictest: median %.2f, p99.9 %.2f, max %.2f"
-          % (quantile(ph, 0.5) / max(quantile(ch, 0.5), 1),
-             quantile(ph, 0.999) / max(quantile(ch, 0.999), 1), pm / max(cm, 1)))
+for label, h, m in (("cyclictest before", ch, cm), ("cyclictest the same run", c0h, c0m)):
+    if h and ph:
+        print("ratio plc/%s: median %.2f, p99.9 %.2f, max %.2f"
+              % (label, quantile(ph, 0.5) / max(quantile(h, 0.5), 1),
+                 quantile(ph, 0.999) / max(quantile(h, 0.999), 1), pm / max(m, 1)))
 print("(1 us bins up to 999 us; 1000 means >= 1 ms)")
 PY
 

@@ -246,11 +246,15 @@ static const char *speed_change(MainCore *c, double vf, double acc)
         /* the border check stops the jog one sample after the change at the earliest, with
          * the new acceleration: a softer one may need more room than is left */
         PathLineJog j = c->seg.u.line;
+        c->change_line_ok = 0;
         if (path_line_jog_change(&j, c->t + c->T, vf, acc) != PATH_OK ||
             !line_stop_ok(c, &j, c->T, acc))
             return c->stop_safe_out
                        ? "jog speed: the safe stop at this speed would leave the workspace"
                        : "jog speed: its stop at this acc would leave the workspace";
+        c->change_line = j;   /* ref_change's own path_line_jog_change: the same inputs */
+        c->change_line_t = c->t + c->T;
+        c->change_line_ok = 1;
     }
     c->change_t = c->t + c->T;
     c->change_vf = vf;
@@ -449,6 +453,18 @@ static int jog_sample(MainCore *c, double t)
 
 static void line_border(MainCore *c);
 
+/* Whether speed_change planned the change in force (change_t, change_vf, change_acc) on
+ * the path in force: it did it on a copy with those inputs, so the result is the same bits
+ * as planning it again (~420 instructions). Taken once. */
+static int line_change_planned(MainCore *c)
+{
+    const PathLineJog *j = &c->change_line;
+    int ok = c->change_line_ok && j->vc.vf == c->change_vf && j->vc.acc == c->change_acc &&
+             c->change_line_t == c->change_t;
+    c->change_line_ok = 0;
+    return ok;
+}
+
 /* STATE_REF_CHANGE (7.2): the path of the new speed from the jog's state at change_t (a
  * time within this cycle), then this cycle's sample on it; a jog from rest starts here. */
 static void ref_change(MainCore *c)
@@ -458,10 +474,16 @@ static void ref_change(MainCore *c)
         double tc = c->change_t;
         if (c->jog == 2)
             c->phi_base = circle_angle(c, tc);
-        PathStatus st = c->jog == 1
-                            ? path_line_jog_change(&c->seg.u.line, tc, c->change_vf, c->change_acc)
-                            : path_circle_jog_change(&c->seg.u.circle, tc, c->change_vf,
-                                                     c->change_acc);
+        PathStatus st;
+        if (c->jog == 1 && line_change_planned(c)) {
+            c->seg.u.line = c->change_line;
+            st = PATH_OK;
+        } else {
+            st = c->jog == 1
+                     ? path_line_jog_change(&c->seg.u.line, tc, c->change_vf, c->change_acc)
+                     : path_circle_jog_change(&c->seg.u.circle, tc, c->change_vf,
+                                              c->change_acc);
+        }
         if (st != PATH_OK) {
             main_core_error(c, "jog: speed change refused by the path");
             return;
@@ -564,13 +586,17 @@ static int line_stop_inside(MainCore *c, const PathLineJog *j, double ts, double
     }
     c->stop_safe_out = 1;   /* until the safe stops passed */
     if (c->stop_decel > 0.0) {
-        PathSample s;
-        double ex, D[3];
-        if (path_line_jog_eval(&stop, 0.0, &s) != PATH_OK ||
-            safe_stop_end(c, s.p, s.v, p, &ex) != KIN_OK)
+        /* the stop's sample at its time 0 without path_line_jog_eval: s = 0 there, so the
+         * position is p0 and the velocity u vs (the same bits; ~220 instructions less) */
+        double ex, D[3], sp[3], sv[3];
+        for (int k = 0; k < 3; k++) {
+            sp[k] = stop.p0[k];
+            sv[k] = stop.u[k] * stop.vc.vs;
+        }
+        if (safe_stop_end(c, sp, sv, p, &ex) != KIN_OK)
             return 0;
         for (int k = 0; k < 3; k++)
-            D[k] = p[k] - s.p[k];
+            D[k] = p[k] - sp[k];
         if (!ramp_safe_stops_inside(c, &stop, D, p))
             return 0;
     }

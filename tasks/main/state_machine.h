@@ -45,6 +45,11 @@ typedef struct MainCore {
     double jog_vf, jog_acc;   /* target speed and acceleration of the jog in force */
     double change_t;          /* STATE_REF_CHANGE: time on the old path where it changes */
     double change_vf, change_acc;
+    /* a line jog's speed change as speed_change planned it (to check its stop): ref_change
+     * takes it instead of planning it again when change_t, change_vf, change_acc match */
+    PathLineJog change_line;
+    double change_line_t;     /* s: the change_t it was planned at */
+    int change_line_ok;
     int stop_scheduled;       /* Main1's own stop (circle: full turn; line: border) is on its way */
     int jog_from_outside;     /* a line jog that began outside the workspace, not yet back in */
     int stop_safe_out;        /* the last line-jog stop check failed on the safe stop */

@@ -57,7 +57,7 @@ PathStatus path_line_jog_eval(const PathLineJog *j, double t, PathSample *out)
 
 PathStatus path_line_jog_change(PathLineJog *j, double t, double vf, double acc)
 {
-    PathSample now;
+    double p[3];
     PathScalar sc;
     PathVelocityChange vc;
     PathStatus st;
@@ -65,12 +65,18 @@ PathStatus path_line_jog_change(PathLineJog *j, double t, double vf, double acc)
 
     if (!j)
         return PATH_BAD_INPUT;
-    if ((st = path_line_jog_eval(j, t, &now)) != PATH_OK ||
-        (st = path_velocity_change_eval(&j->vc, t, &sc)) != PATH_OK ||
-        (st = path_velocity_change_init(&vc, sc.v, vf, acc, j->vc.profile)) != PATH_OK)
+    /* the position as path_line_jog_eval computes it, from one evaluation of the profile
+     * (the Main1 border check plans a stop every jogging cycle) */
+    if ((st = path_velocity_change_eval(&j->vc, t, &sc)) != PATH_OK)
         return st;
     for (i = 0; i < 3; i++)
-        j->p0[i] = now.p[i];
+        p[i] = j->p0[i] + j->u[i] * sc.s;
+    if (!robot_all_finite(p, 3))
+        return PATH_BAD_TIME; /* so late that the position overflows */
+    if ((st = path_velocity_change_init(&vc, sc.v, vf, acc, j->vc.profile)) != PATH_OK)
+        return st;
+    for (i = 0; i < 3; i++)
+        j->p0[i] = p[i];
     j->vc = vc;
     return PATH_OK;
 }

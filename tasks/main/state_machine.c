@@ -189,6 +189,7 @@ static const char *start_line(MainCore *c, const MainCommand *cmd)
     c->jog_acc = cmd->acc;
     c->profile = (PathProfile)cmd->profile;
     c->stop_scheduled = 0;   /* an earlier jog's border stop: this one is checked afresh */
+    c->change_line_ok = 0;   /* an earlier jog's planned change is not this one's */
     c->jog_from_outside = ws_excess(c->P, c->smp.p) > 0.0;
     c->state = STATE_REF_CHANGE;   /* 7.2: the path is made in STATE_REF_CHANGE */
     c->change_t = 0.0;

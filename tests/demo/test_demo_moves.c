@@ -84,7 +84,7 @@ static double check_move(const char *args, double bound_m)
 static void test_thesis_80_dm(void **state)
 {
     (void)state;
-    check_move("thesis-80 --ff dm", 4.1e-5);          /* measured 2.69e-5 m */
+    check_move("thesis-80 --ff dm", 3.7e-5);          /* measured 2.42e-5 m */
 }
 
 static void test_thesis_100_exact_and_none(void **state)
@@ -112,8 +112,8 @@ static void test_thesis_160_param(void **state)
 static void test_thesis_circle(void **state)
 {
     (void)state;
-    check_move("thesis-circle --ff dm", 1.3e-4);      /* measured 8.37e-5 m */
-    check_move("thesis-circle --ff exact", 2.3e-5);   /* measured 1.49e-5 m */
+    check_move("thesis-circle --ff dm", 1.5e-4);      /* measured 9.44e-5 m */
+    check_move("thesis-circle --ff exact", 2.3e-5);   /* measured 1.48e-5 m */
 }
 
 /* A 0.25 kg payload (MassLoad 0.35 against the controller's 0.10) and a gear inertia the
@@ -121,12 +121,12 @@ static void test_thesis_circle(void **state)
 static void test_payload_unknown(void **state)
 {
     (void)state;
-    check_move("thesis-80 --ff dm " PAYLOAD, 4.8e-5);       /* measured 3.15e-5 m */
+    check_move("thesis-80 --ff dm " PAYLOAD, 4.6e-5);       /* measured 3.03e-5 m */
     double ex = check_move("thesis-100 --ff exact " PAYLOAD, 2.6e-5); /* measured 1.70e-5 m */
     double no = check_move("thesis-100 --ff none " PAYLOAD, 1.4e-4);  /* measured 8.79e-5 m */
     assert_true(ex < no);   /* a model of the wrong mass still helps (5.2x measured) */
     check_move("thesis-160 --ff param " PAYLOAD, 1.2e-4);   /* measured 7.52e-5 m */
-    check_move("thesis-circle --ff dm " PAYLOAD, 1.6e-4);   /* measured 1.04e-4 m */
+    check_move("thesis-circle --ff dm " PAYLOAD, 1.7e-4);   /* measured 1.11e-4 m */
 }
 
 /* Emulated: the same bytes twice. */

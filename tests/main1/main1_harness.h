@@ -56,6 +56,7 @@ typedef struct Harness {
     int pv_cmd[AXIS_COUNT], pv_bus[AXIS_COUNT], pv_state[AXIS_COUNT];
     int pv_command, pv_reply, pv_status, pv_prq, pv_param, pv_errors, pv_estatus, pv_initial;
     uint32_t counter, param_counter;
+    uint32_t posted;           /* h_post: the counter awaiting its answer, 0: none */
     uint64_t cycle;
     ModelOutput dm_out[2];     /* what the fake models publish */
     double dm_tau_per_seq;     /* N m: nonzero, the fake models' torque encodes their seq */
@@ -281,6 +282,38 @@ static inline MainReply h_send(MainCommand c, int max_cycles)
     }
     fail_msg("command %d (counter %u) not answered in %d cycles", c.code, c.counter, max_cycles);
     return h_reply();
+}
+
+/* Commands from a callback between instants (plc_runtime_set_between), where a test cannot
+ * wait in h_send: h_post writes c with a new counter, h_posted_acked says once that Main1 has
+ * answered the last one posted. */
+static inline void h_post(MainCommand c)
+{
+    c.counter = ++H.counter;
+    h_write_command(&c);
+    H.posted = c.counter;
+}
+
+static inline int h_posted_acked(void)
+{
+    if (H.posted && h_reply().ack_counter == H.posted) {
+        H.posted = 0;
+        return 1;
+    }
+    return 0;
+}
+
+/* table, and when fault_cycle is not 0 a [fault] section that makes Main1 900 us late in
+ * class-#1 cycle fault_cycle (the injected cycle-time violation of the safe-stop tests). */
+static inline void h_table_with_overrun(char *buf, size_t size, const char *table,
+                                        uint64_t fault_cycle)
+{
+    int n = snprintf(buf, size, "%s", table);
+    assert_true(n > 0 && (size_t)n < size);
+    if (fault_cycle)
+        assert_true((size_t)snprintf(buf + n, size - (size_t)n,
+                                     "[fault]\nprogram = Main1\nextra = 900 us\ncycles = %llu\n",
+                                     (unsigned long long)fault_cycle) < size - (size_t)n);
 }
 
 static inline MainReply h_code(int32_t code)

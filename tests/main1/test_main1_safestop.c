@@ -35,7 +35,6 @@ typedef enum Phase { P_MOTORS, P_FF, P_REST, P_MOVING, P_SERVICE, P_AFTER, P_RES
 
 typedef struct Script {
     Phase phase;
-    uint32_t waiting;         /* command counter awaiting its ack, 0: none */
     int64_t t_phase;          /* ns: when the phase began */
     int pv_st[AXIS_COUNT];
     /* the calibration run: the class-#1 cycle of the move's peak speed */
@@ -76,22 +75,6 @@ static DriveStatus drive_status(int i)
     return st;
 }
 
-static void send(MainCommand c)
-{
-    c.counter = ++H.counter;
-    h_write_command(&c);
-    S.waiting = c.counter;
-}
-
-static int acked(void)
-{
-    if (S.waiting && h_reply().ack_counter == S.waiting) {
-        S.waiting = 0;
-        return 1;
-    }
-    return 0;
-}
-
 static void next(Phase p, int64_t t)
 {
     S.phase = p;
@@ -108,27 +91,27 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
     MainStatus ms = h_status();
     switch (S.phase) {
     case P_MOTORS:
-        if (!S.waiting && !ms.motors_on && t == 400000)
-            send((MainCommand){.code = CMD_MOTORS_ON});
-        acked();
+        if (!H.posted && !ms.motors_on && t == 400000)
+            h_post((MainCommand){.code = CMD_MOTORS_ON});
+        h_posted_acked();
         if (ms.motors_on) {
-            send((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_EXACT, .switchspeed = 0.5});
+            h_post((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_EXACT, .switchspeed = 0.5});
             next(P_FF, t);
         }
         break;
     case P_FF:
-        if (acked())
+        if (h_posted_acked())
             next(P_REST, t);
         break;
     case P_REST: /* 0.1 s at rest: the drives settle under gravity */
         if (t - S.t_phase >= 100000000) {
-            send((MainCommand){.code = CMD_MOVE, .target = {TARGET[0], TARGET[1], TARGET[2]},
+            h_post((MainCommand){.code = CMD_MOVE, .target = {TARGET[0], TARGET[1], TARGET[2]},
                                .acc = 100.0});
             next(P_MOVING, t);
         }
         break;
     case P_MOVING:
-        acked();
+        h_posted_acked();
         for (int i = 0; i < 3; i++) {
             DriveStatus st = drive_status(i);
             if (fabs(st.v_act) > S.peak_speed) {
@@ -142,7 +125,7 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
             for (int i = 0; i < 3; i++)
                 S.v0[i] = S.v_prev[i] = fabs(drive_status(i).v_act);
             next(P_SERVICE, t);
-        } else if (S.waiting == 0 && t - S.t_phase > 4000000 && ms.state == STATE_WAIT) {
+        } else if (H.posted == 0 && t - S.t_phase > 4000000 && ms.state == STATE_WAIT) {
             next(P_DONE, t); /* the calibration run: the move ended */
         }
         break;
@@ -188,22 +171,22 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
             ErrorList l = h_errors();
             for (uint32_t k = 0; k < l.count && k < ERROR_LIST_MAX; k++)
                 S.safe_stop_listed |= l.entry[k].code == ERR_CODE_SAFE_STOP;
-            send((MainCommand){.code = CMD_RESET});
+            h_post((MainCommand){.code = CMD_RESET});
             next(P_RESET, t);
         }
         break;
     case P_RESET:
-        acked();
-        if (!S.waiting && ms.motors_on && !ms.error) {
-            send((MainCommand){.code = CMD_MOVE, .target = {0.0, -0.8, 0.0}, .acc = 50.0});
+        h_posted_acked();
+        if (!H.posted && ms.motors_on && !ms.error) {
+            h_post((MainCommand){.code = CMD_MOVE, .target = {0.0, -0.8, 0.0}, .acc = 50.0});
             next(P_MOVE2, t);
-        } else if (!S.waiting && !ms.motors_on && t - S.t_phase == 40000000) {
-            send((MainCommand){.code = CMD_MOTORS_ON}); /* the axes were switched off */
+        } else if (!H.posted && !ms.motors_on && t - S.t_phase == 40000000) {
+            h_post((MainCommand){.code = CMD_MOTORS_ON}); /* the axes were switched off */
         }
         break;
     case P_MOVE2:
-        acked();
-        if (!S.waiting && t - S.t_phase > 4000000 && ms.state == STATE_WAIT &&
+        h_posted_acked();
+        if (!H.posted && t - S.t_phase > 4000000 && ms.state == STATE_WAIT &&
             t - S.t_phase > 400000000) {
             S.final_error = sqrt(ms.p_act[0] * ms.p_act[0] + (ms.p_act[1] + 0.8) * (ms.p_act[1] + 0.8) +
                                  ms.p_act[2] * ms.p_act[2]);
@@ -221,11 +204,7 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
 static void run(uint64_t fault_cycle, double seconds)
 {
     char table[1024];
-    int n = snprintf(table, sizeof table, "%s", TABLE_HEAD);
-    if (fault_cycle)
-        snprintf(table + n, sizeof table - (size_t)n,
-                 "[fault]\nprogram = Main1\nextra = 900 us\ncycles = %llu\n",
-                 (unsigned long long)fault_cycle);
+    h_table_with_overrun(table, sizeof table, TABLE_HEAD, fault_cycle);
     memset(&S, 0, sizeof S);
     DriveParamSet dp;
     assert_int_equal(drive_params_load("plc_runtime/twin/acopos.params", &dp, NULL), 0);

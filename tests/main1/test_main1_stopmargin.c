@@ -297,7 +297,6 @@ static void test_circle_near_the_wall(void **state)
 
 typedef struct Run {
     int phase; /* 0 motors, 1 ff, 2 to START, 3 fast move, 4 service, 5 done */
-    uint32_t waiting;
     int64_t t_phase, t_service;
     double acc;
     uint64_t moving_cycle; /* the class-#1 cycle the fast move's status first says MOVING */
@@ -306,22 +305,6 @@ typedef struct Run {
 } Run;
 
 static Run R;
-
-static void send(MainCommand c)
-{
-    c.counter = ++H.counter;
-    h_write_command(&c);
-    R.waiting = c.counter;
-}
-
-static int acked(void)
-{
-    if (R.waiting && h_reply().ack_counter == R.waiting) {
-        R.waiting = 0;
-        return 1;
-    }
-    return 0;
-}
 
 static void between(PlcRuntime *rt, int64_t t, void *user)
 {
@@ -332,33 +315,33 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
     const Twin *tw = twin_driver_instance();
     switch (R.phase) {
     case 0:
-        if (!R.waiting && !ms.motors_on && t == 400000)
-            send((MainCommand){.code = CMD_MOTORS_ON});
-        acked();
+        if (!H.posted && !ms.motors_on && t == 400000)
+            h_post((MainCommand){.code = CMD_MOTORS_ON});
+        h_posted_acked();
         if (ms.motors_on) {
-            send((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_EXACT, .switchspeed = 0.5});
+            h_post((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_EXACT, .switchspeed = 0.5});
             R.phase = 1;
         }
         break;
     case 1:
-        if (acked()) {
-            send((MainCommand){.code = CMD_MOVE, .target = {START[0], START[1], START[2]},
+        if (h_posted_acked()) {
+            h_post((MainCommand){.code = CMD_MOVE, .target = {START[0], START[1], START[2]},
                                .acc = 20.0});
             R.phase = 2;
             R.t_phase = t;
         }
         break;
     case 2:
-        acked();
-        if (!R.waiting && t - R.t_phase > 4000000 && ms.state == STATE_WAIT) {
-            send((MainCommand){.code = CMD_MOVE, .target = {TARGET[0], TARGET[1], TARGET[2]},
+        h_posted_acked();
+        if (!H.posted && t - R.t_phase > 4000000 && ms.state == STATE_WAIT) {
+            h_post((MainCommand){.code = CMD_MOVE, .target = {TARGET[0], TARGET[1], TARGET[2]},
                                .acc = R.acc});
             R.phase = 3;
             R.t_phase = t;
         }
         break;
     case 3:
-        acked();
+        h_posted_acked();
         if (ms.refused)
             R.refused = 1;
         if (ms.state == STATE_MOVING && !R.moving_cycle)
@@ -366,7 +349,7 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
         if (plc_client_service_mode(rt)) {
             R.phase = 4;
             R.t_service = t;
-        } else if (!R.waiting && t - R.t_phase > 4000000 && ms.state == STATE_WAIT) {
+        } else if (!H.posted && t - R.t_phase > 4000000 && ms.state == STATE_WAIT) {
             R.phase = 5; /* the calibration run: the move ended */
         }
         break;
@@ -395,11 +378,7 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
 static void run(double acc, uint64_t fault_cycle, double seconds)
 {
     char table[1024];
-    int n = snprintf(table, sizeof table, "%s", TABLE);
-    if (fault_cycle)
-        snprintf(table + n, sizeof table - (size_t)n,
-                 "[fault]\nprogram = Main1\nextra = 900 us\ncycles = %llu\n",
-                 (unsigned long long)fault_cycle);
+    h_table_with_overrun(table, sizeof table, TABLE, fault_cycle);
     memset(&R, 0, sizeof R);
     R.acc = acc;
     R.max_ws_excess = -INFINITY;

@@ -32,7 +32,6 @@ static const double TARGET[3] = {-0.1, -0.75, 0.3}; /* MODEL.md / thesis 9.6.1's
 
 typedef struct Run {
     int phase;                /* 0 motors, 1 ff, 2 rest, 3 moving, 4 service, 5 done */
-    uint32_t waiting;
     int64_t t_phase;
     RobotParameter P;
     double p_start[3];        /* m: the TCP at rest before the move (the line's start) */
@@ -47,22 +46,6 @@ typedef struct Run {
 } Run;
 
 static Run R;
-
-static void send(MainCommand c)
-{
-    c.counter = ++H.counter;
-    h_write_command(&c);
-    R.waiting = c.counter;
-}
-
-static int acked(void)
-{
-    if (R.waiting && h_reply().ack_counter == R.waiting) {
-        R.waiting = 0;
-        return 1;
-    }
-    return 0;
-}
 
 static void tcp(double p[3])
 {
@@ -123,16 +106,16 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
     double p[3];
     switch (R.phase) {
     case 0:
-        if (!R.waiting && !ms.motors_on && t == 400000)
-            send((MainCommand){.code = CMD_MOTORS_ON});
-        acked();
+        if (!H.posted && !ms.motors_on && t == 400000)
+            h_post((MainCommand){.code = CMD_MOTORS_ON});
+        h_posted_acked();
         if (ms.motors_on) {
-            send((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_EXACT, .switchspeed = 0.5});
+            h_post((MainCommand){.code = CMD_FF_SOURCE, .ff = MODEL_FF_EXACT, .switchspeed = 0.5});
             R.phase = 1;
         }
         break;
     case 1:
-        if (acked()) {
+        if (h_posted_acked()) {
             R.phase = 2;
             R.t_phase = t;
         }
@@ -141,14 +124,14 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
         if (t - R.t_phase >= 100000000) {
             R.P = twin_driver_instance()->pp.robot; /* the true robot (MODEL.md's) */
             tcp(R.p_start);
-            send((MainCommand){.code = CMD_MOVE, .target = {TARGET[0], TARGET[1], TARGET[2]},
+            h_post((MainCommand){.code = CMD_MOVE, .target = {TARGET[0], TARGET[1], TARGET[2]},
                                .acc = ACC});
             R.phase = 3;
             R.t_phase = t;
         }
         break;
     case 3: {
-        acked();
+        h_posted_acked();
         const Twin *tw = twin_driver_instance();
         for (int i = 0; i < 3; i++)
             if (fabs(tw->st_seen[i].v_act) > R.peak_speed) {
@@ -158,7 +141,7 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
         if (plc_client_service_mode(rt)) {
             R.phase = 4;
             R.t_service = t;
-        } else if (!R.waiting && t - R.t_phase > 4000000 && ms.state == STATE_WAIT) {
+        } else if (!H.posted && t - R.t_phase > 4000000 && ms.state == STATE_WAIT) {
             R.phase = 5; /* the calibration run: the move ended */
         }
         break;
@@ -185,12 +168,9 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
 
 static void run(const char *safe_stop, uint64_t fault_cycle, double seconds)
 {
-    char table[1024];
-    int n = snprintf(table, sizeof table, "%ssafe_stop = %s\n", TABLE_HEAD, safe_stop);
-    if (fault_cycle)
-        snprintf(table + n, sizeof table - (size_t)n,
-                 "[fault]\nprogram = Main1\nextra = 900 us\ncycles = %llu\n",
-                 (unsigned long long)fault_cycle);
+    char head[1024], table[1024];
+    snprintf(head, sizeof head, "%ssafe_stop = %s\n", TABLE_HEAD, safe_stop);
+    h_table_with_overrun(table, sizeof table, head, fault_cycle);
     memset(&R, 0, sizeof R);
     h_register_io = twin_register;
     h_start(table);

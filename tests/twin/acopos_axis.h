@@ -9,8 +9,10 @@
 #define TESTS_TWIN_ACOPOS_AXIS_H
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include "plc_runtime/twin/acopos_drive.h"
+#include "plc_runtime/twin/drive_params.h"
 #include "robot/dynamics.h"
 
 typedef struct AxisPlant {
@@ -83,6 +85,22 @@ static inline double axis_sample(AcoposDrive *d, AxisPlant *pl, const DriveComma
     double i = acopos_sample(d, cmd, pl->theta, pl->omega, &brake_closed);
     axis_step(pl, i, brake_closed, ACOPOS_CURRENT_SAMPLE_NS * 1e-9);
     return i;
+}
+
+/* The drive tests' fixture: axis 1 of the twin's drive table (plc_runtime/twin/acopos.params)
+ * into *p and its plant at home (axis_from_model, the file's torque constant) into *pl;
+ * 0, or -1 with the file's error on stderr. */
+static inline int acopos_axis1_load(AcoposParams *p, AxisPlant *pl)
+{
+    DriveParamSet set;
+    ParseError e;
+    if (drive_params_load("plc_runtime/twin/acopos.params", &set, &e) != 0) {
+        fprintf(stderr, "%s:%d: %s\n", e.file, e.line, e.reason);
+        return -1;
+    }
+    *p = set.axis[0];
+    axis_from_model(pl, 0, p->torque_constant);
+    return 0;
 }
 
 #endif

@@ -22,15 +22,9 @@ static AxisPlant PL;    /* axis 1 at home, with gravity */
 
 static int setup(void **state)
 {
-    DriveParamSet set;
-    ParseError e;
     (void)state;
-    if (drive_params_load("plc_runtime/twin/acopos.params", &set, &e) != 0) {
-        fprintf(stderr, "%s:%d: %s\n", e.file, e.line, e.reason);
+    if (acopos_axis1_load(&P, &PL) != 0)
         return -1;
-    }
-    P = set.axis[0];
-    axis_from_model(&PL, 0, P.torque_constant);
     return PL.J > 0 ? 0 : -1;
 }
 

@@ -64,15 +64,9 @@ static void bus_cycle(Bus *b, const DriveCommand *cmd, DriveStatus *st)
 
 static int setup(void **state)
 {
-    DriveParamSet set;
-    ParseError e;
     (void)state;
-    if (drive_params_load("plc_runtime/twin/acopos.params", &set, &e) != 0) {
-        fprintf(stderr, "%s:%d: %s\n", e.file, e.line, e.reason);
+    if (acopos_axis1_load(&P, &PL0) != 0)
         return -1;
-    }
-    P = set.axis[0];
-    axis_from_model(&PL0, 0, P.torque_constant);
     return PL0.J > 0 && P.brake_delay > 0 ? 0 : -1;
 }
 

@@ -164,9 +164,7 @@ static void test_bad_input(void **state)
 static int setup(void **state)
 {
     (void)state;
-    const char *build = getenv("BUILD");
-    snprintf(plc, sizeof plc, "%s/bin/plc", build ? build : "build");
-    return access(plc, X_OK) == 0 ? 0 : -1;
+    return cli_binary("plc", plc, sizeof plc);
 }
 
 int main(void)

@@ -12,36 +12,13 @@
 
 #include <cmocka.h>
 
-#include "tasks/motion/mc_blocks.h"
-#include "tests/motion/fake_drive.h"
-
-#define T 0.0004   /* s: the bus cycle = class #1 cycle of Figure 8.1 */
-
-static DriveCommand cmd;
-static DriveStatus st;
-static FakeDrive drv;
-static MC_Axis ax;
-
-static const MC_AxisParams params = {
-    .cycle_s = T, .home_position = 0.0, .home_tolerance = 0.22,
-    .s_min = -0.70 * 22.0, .s_max = 1.60 * 22.0,        /* MODEL.md arm limits x GearRatio 22 */
-    .speed_max = 628.0, .jump_max = 628.0 * T, .stop_decel = 1000.0,
-    .power_timeout_s = 0.1, .home_timeout_s = 0.1};
+#include "tests/motion/axis_rig.h"
 
 static int setup(void **state)
 {
     (void)state;
-    memset(&cmd, 0, sizeof cmd);
-    fake_drive_init(&drv, 0.002);
-    st = drv.out;
-    assert_int_equal(mc_axis_bind(&ax, &cmd, &st, NULL, &params), 0);
+    rig_bind(0.22);   /* rad motor: AxisConfig's 0.01 rad arm x GearRatio 22 */
     return 0;
-}
-
-static void bus(void)
-{
-    fake_drive_step(&drv, &cmd, &st, T);
-    mc_axis_update(&ax);
 }
 
 static void power_on(MC_Power_typ *p)

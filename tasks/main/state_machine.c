@@ -138,12 +138,6 @@ static const char *start_move(MainCore *c, const double target[3], double acc)
     return NULL;
 }
 
-/* m outside the workspace cylinder (0 inside): radial plus vertical excess. */
-static double ws_excess(const RobotParameter *P, const double p[3])
-{
-    return path_ws_excess(P, p);
-}
-
 /* Where the safe stop from path sample s ends (robot/path_workspace.h: the bus master's common
  * ramp at the drives' quickstop_decel), the speed from the sample's velocity through the
  * inverse Jacobian. KIN_OK, OUTSIDE_WORKSPACE with *excess [m], or the kinematics' status. */
@@ -157,7 +151,7 @@ static KinStatus safe_stop_end_cs(MainCore *c, const double cs[3], const double 
     if (st == KIN_OK)
         st = path_ws_stop_end(c->P, cs, sn, w, c->stop_decel, c->T, p_end);
     if (st == KIN_OK && (st = kin_workspace_check(c->P, p_end)) == KIN_OUTSIDE_WORKSPACE)
-        *excess = ws_excess(c->P, p_end);
+        *excess = path_ws_excess(c->P, p_end);
     return st;
 }
 
@@ -190,7 +184,7 @@ static const char *start_line(MainCore *c, const MainCommand *cmd)
     c->profile = (PathProfile)cmd->profile;
     c->stop_scheduled = 0;   /* an earlier jog's border stop: this one is checked afresh */
     c->change_line_ok = 0;   /* an earlier jog's planned change is not this one's */
-    c->jog_from_outside = ws_excess(c->P, c->smp.p) > 0.0;
+    c->jog_from_outside = path_ws_excess(c->P, c->smp.p) > 0.0;
     c->state = STATE_REF_CHANGE;   /* 7.2: the path is made in STATE_REF_CHANGE */
     c->change_t = 0.0;
     c->change_vf = cmd->speed;
@@ -619,7 +613,7 @@ static int line_stop_ok(MainCore *c, const PathLineJog *j, double ts, double acc
         c->jog_from_outside = 0;
         return 1;
     }
-    return c->jog_from_outside && ws_excess(c->P, p) < ws_excess(c->P, j->p0);
+    return c->jog_from_outside && path_ws_excess(c->P, p) < path_ws_excess(c->P, j->p0);
 }
 
 static void line_border(MainCore *c)

@@ -20,14 +20,19 @@ static void home_refuse(MC_Home_typ *fb, uint16_t id)
     fb->ErrorID = id;
 }
 
-/* mcHOME_DEFAULT: restore after a lost reference (8.3's direct homing needs the robot at home,
- * which a robot stopped by a resolver fault is not), direct at the first homing. */
+/* mcHOME_DEFAULT: restore after a lost reference while the drive keeps a count to restore
+ * (DRIVE_ST_REF_KEPT; 8.3's direct homing needs the robot at home, which a robot stopped by a
+ * resolver fault is not), direct at the first homing and when the drive keeps no count (a
+ * drive power cycle, a refused restore): the start rule (axis_start.c) then asks the home
+ * position, as at the first homing. */
 static int32_t home_mode(const MC_Home_typ *fb)
 {
     const MC_Axis *ax = fb->Axis;
+    uint32_t s = ax->st->status;
     if (fb->HomingMode != mcHOME_DEFAULT)
         return fb->HomingMode;
-    return ax->referenced && !(ax->st->status & DRIVE_ST_HOMED) ? mcHOME_RESTORE_POS : mcHOME_DIRECT;
+    return ax->referenced && !(s & DRIVE_ST_HOMED) && (s & DRIVE_ST_REF_KEPT) ? mcHOME_RESTORE_POS
+                                                                            : mcHOME_DIRECT;
 }
 
 static uint16_t home_refusal(const MC_Home_typ *fb, int32_t mode)

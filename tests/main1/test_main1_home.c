@@ -175,6 +175,15 @@ static void test_home_arrival_waits_for_the_axes(void **state)
     h_finish();
 }
 
+/* MOTORS_OFF, and the cycles until the motors are off (1 s at most, the 8.3 sequence). */
+static void motors_off(void)
+{
+    assert_true(h_code(CMD_MOTORS_OFF).accepted);
+    for (int k = 0; k < 2500 && h_status().motors_on; k++)
+        checked_cycle();
+    assert_false(h_status().motors_on);
+}
+
 /* The STOP near the end of the HOME move is taken (the move's remaining 10 e^3 of its way,
  * e = 0.03, is more than the cubic stop needs): the set pose ends short of home, within 8.3's
  * home tolerance. The robot stands in the home position: at_home, and an axis that lost its
@@ -195,11 +204,11 @@ static void test_home_cut_short_within_tolerance(void **state)
     for (int k = 0; k < 50 && !s.at_home; k++)   /* the drives' lag: 20 tau */
         s = checked_cycle();
     assert_true(s.at_home);
-    assert_true(h_code(CMD_MOTORS_OFF).accepted);
-    for (int k = 0; k < 2500 && h_status().motors_on; k++)
-        checked_cycle();
-    for (int i = 0; i < AXIS_COUNT; i++)
-        H.drv[i].homed = 0;                      /* every reference lost (a resolver fault) */
+    motors_off();
+    for (int i = 0; i < AXIS_COUNT; i++) {      /* every reference lost, no count kept to */
+        H.drv[i].homed = 0;                      /* restore (a drive power cycle): the start */
+        H.drv[i].had_home = 0;                   /* rule's "in the home position" decides */
+    }
     h_cycles(5);
     assert_true(h_status().at_home);             /* the robot has not moved */
     h_motors_on(MODEL_FF_EXACT);                 /* fails the test if an axis does not start */
@@ -218,9 +227,7 @@ static void test_home_cut_short_far_away(void **state)
     until_state(STATE_WAIT, 5000);
     for (int k = 0; k < 200; k++)
         assert_false(checked_cycle().at_home);
-    assert_true(h_code(CMD_MOTORS_OFF).accepted);
-    for (int k = 0; k < 2500 && h_status().motors_on; k++)
-        checked_cycle();
+    motors_off();
     H.drv[1].homed = 0;                          /* axis 2 lost its reference, and its drive */
     H.drv[1].had_home = 0;                       /* keeps no count to restore (a power cycle) */
     assert_true(h_code(CMD_MOTORS_ON).accepted);

@@ -146,6 +146,25 @@ static void test_refused_restore(void **state)
     assert_true(fabs(st.s_act - 0.0) < 1e-12);
 }
 
+/* The reference lost and the drive keeps no count to restore (a drive power cycle: no
+ * REF_KEPT): the default homing is direct, as at the first homing (the start rule of
+ * axis_start.c asks the home position for it), not a restore the drive would refuse. */
+static void test_no_kept_count_homes_directly(void **state)
+{
+    (void)state;
+    homed_then_lost(0.0);
+    drv.had_home = 0;
+    for (unsigned k = 0; k < MC_ROUND_TRIP_CYCLES; k++)   /* the status shows it a round trip later */
+        bus();
+    assert_false(st.status & DRIVE_ST_REF_KEPT);
+    MC_Home_typ h = home_default();
+    assert_true(h.Done);
+    assert_false(h.Restored || h.Error);
+    assert_int_equal(drv.rx.home_mode, DRIVE_HOME_DIRECT);
+    assert_true(st.status & DRIVE_ST_HOMED);
+    assert_true(fabs(st.s_act - 0.0) < 1e-12); /* the counter set to Position */
+}
+
 static void test_restore_without_reference_is_refused(void **state)
 {
     (void)state;
@@ -169,6 +188,7 @@ int main(void)
         cmocka_unit_test_setup(test_first_homing_is_direct, setup),
         cmocka_unit_test_setup(test_lost_reference_is_restored, setup),
         cmocka_unit_test_setup(test_refused_restore, setup),
+        cmocka_unit_test_setup(test_no_kept_count_homes_directly, setup),
         cmocka_unit_test_setup(test_restore_without_reference_is_refused, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

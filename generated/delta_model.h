@@ -22,6 +22,10 @@
  *   inputs  P, theta[4], dtheta[4], ddtheta[4]
  *   outputs tau_arm[4], lambda[3], p[3], pd[3], pdd[3]; no internal state
  *   returns DELTA_OK, DELTA_DEGENERATE, DELTA_NOT_FINITE, DELTA_UNREACHABLE, DELTA_SINGULAR
+ * delta_exact_inverse_at: exact inverse dynamics, arm side, at a known plate state.
+ *   inputs  P, c[4], s[4], dtheta[4], ddtheta[4], p[3], pd[3], pdd[3]
+ *   outputs tau_arm[4], lambda[3]; no internal state
+ *   returns DELTA_OK, DELTA_NOT_FINITE, DELTA_SINGULAR
  * delta_theta_model: reduced model in theta: M_theta(theta), b(theta, dtheta).
  *   inputs  P, theta[4], dtheta[4]
  *   outputs M_theta[16], b[4], p[3]; no internal state
@@ -101,6 +105,27 @@ DeltaStatus delta_constraint_bias(const RobotParameter *P, const double q[7], co
  * kin_forward (robot/kinematics.c), same root; sigma the Hadamard ratio of Phi_p.
  */
 DeltaStatus delta_exact_inverse(const RobotParameter *P, const double theta[4], const double dtheta[4], const double ddtheta[4], double tau_arm[4], double lambda[3], double p[3], double pd[3], double pdd[3]);
+
+/* delta_exact_inverse_at -- exact inverse dynamics, arm side, at a known plate state
+ * Inputs:  P  the parameter set (read at run time, never cached)
+ *          c  [4] cos of the axis angles
+ *          s  [4] sin of the axis angles
+ *          dtheta[4] their rates [rad/s]
+ *          ddtheta[4] accelerations [rad/s^2]
+ *          p  [3] plate centre [m]
+ *          pd [3] plate velocity [m/s]
+ *          pdd[3] plate acceleration [m/s^2]
+ * Outputs:
+ *          tau_arm[4] arm-side torques r_i (tau_m,i - tau_f,i) [N m]
+ *          lambda[3] multipliers of Phi_i [N/m]: M qdd + h = Q + Phi_q^T lambda
+ * Returns: DELTA_OK, DELTA_NOT_FINITE, DELTA_SINGULAR
+ * State:   none (pure function of its arguments)
+ * Outputs are finite only when it returns DELTA_OK. The caller guarantees
+ * c = cos theta, s = sin theta, and p, pd, pdd the plate state of (theta, dtheta,
+ * ddtheta) (the closure and its rates hold to rounding): nothing here checks that.
+ * Same formula as delta_exact_inverse after its lift; sigma as there.
+ */
+DeltaStatus delta_exact_inverse_at(const RobotParameter *P, const double c[4], const double s[4], const double dtheta[4], const double ddtheta[4], const double p[3], const double pd[3], const double pdd[3], double tau_arm[4], double lambda[3]);
 
 /* delta_theta_model -- reduced model in theta: M_theta(theta), b(theta, dtheta)
  * Inputs:  P  the parameter set (read at run time, never cached)

@@ -2,7 +2,10 @@
 theta, dtheta, ddtheta to the arm-side torques with no integration. Closed-form forward
 kinematics (the trilateration of robot/kinematics.c), the plate rates exactly from the
 velocity and acceleration constraints, Lagrange's equations in q, and the constraint forces
-eliminated through the plate rows. The sines and cosines of the axis angles are taken once."""
+eliminated through the plate rows. The sines and cosines of the axis angles are taken once.
+delta_exact_inverse_at is the same formula from a known plate state (the caller's cos/sin of
+the angles, p, pd, pdd): the same stages with the trig, forward kinematics and plate-rate
+solve left out (_Lift's given)."""
 import sympy as sp
 
 from . import dependents, dynamics, model
@@ -72,15 +75,26 @@ def _plate_rates(fi, ft, x, g=None):
     return [-(fi[3 * i] * v[0] + fi[3 * i + 1] * v[1] + fi[3 * i + 2] * v[2]) for i in range(3)]
 
 
+# What an exact kernel is given, in order: each level adds to the one before. "theta": the
+# angles only (trig, forward kinematics, plate rates computed); "cs": cos/sin of the angles;
+# "p": also the plate centre; "rates": also its velocity and acceleration.
+LEVELS = ("theta", "cs", "p", "rates")
+
+
 class _Lift:
     """The stages shared by the exact kernels: trig once, forward kinematics, constraint
     blocks, the inverse of dPhi/dp, exact plate velocity and acceleration, the dependents.
-    With at_rest_accel the axis accelerations are zero (the bias of the theta model)."""
+    With at_rest_accel the axis accelerations are zero (the bias of the theta model).
+    given (LEVELS): what the caller passes instead, whose stages are left out; the
+    symbols SN, CS, PX, PD, PDD are then the kernel's inputs."""
 
-    def __init__(self, at_rest_accel=False):
-        self.stages = [_trig_stage()]
-        fk, self.fk_checks = _fk_stages()
-        self.stages += fk
+    def __init__(self, at_rest_accel=False, given="theta"):
+        has = LEVELS.index(given)
+        self.stages = [] if has >= 1 else [_trig_stage()]
+        self.fk_checks = None
+        if has < 2:
+            fk, self.fk_checks = _fk_stages()
+            self.stages += fk
         on_p = {q[4]: PX[0], q[5]: PX[1], q[6]: PX[2]}
         rates = {qd[4]: PD[0], qd[5]: PD[1], qd[6]: PD[2],
                  qdd[4]: PDD[0], qdd[5]: PDD[1], qdd[6]: PDD[2]}
@@ -97,6 +111,8 @@ class _Lift:
         adj = sp.Matrix(3, 3, fp).adjugate()
         self.stages.append([(self.det, sp.Matrix(3, 3, fp).det(method="berkowitz").expand())])
         self.stages.append([(self.fi[k], adj[k] / self.det) for k in range(9)])
+        if has >= 3:
+            return
         self.stages.append(list(zip(PD, _plate_rates(self.fi, self.ft, qd[:3]))))
         g = _syms("gam", 3)
         self.stages.append([(g[i], self.sub(gamma[i])) for i in range(3)])
@@ -114,13 +130,15 @@ class _Lift:
         self.stages.append(dependents.stage(self.sub))
 
     def measures(self):
-        """The status-only outputs: h2, the elbow triangle's side and height, sigma."""
-        h2, d, n = self.fk_checks
+        """The status-only outputs: h2, the elbow triangle's side and height (when forward
+        kinematics is part of the kernel), sigma."""
         rows = row_norms(sp.Matrix(3, 3, self.fp))
-        sigma = self.det / (rows[0] * rows[1] * rows[2])
+        sigma = [Output("sigma", [self.det / (rows[0] * rows[1] * rows[2])], kind="measure")]
+        if self.fk_checks is None:
+            return sigma
+        h2, d, n = self.fk_checks
         return [Output("reach2", [h2], kind="measure"), Output("tri_side", [d], kind="measure"),
-                Output("tri_height", [n], kind="measure"),
-                Output("sigma", [sigma], kind="measure")]
+                Output("tri_height", [n], kind="measure")] + sigma
 
 
 # In this order: no elbow plane (or a NaN there), no meeting point, a singular Phi_p. The
@@ -142,8 +160,9 @@ def _theta_args(with_ddtheta):
     return args
 
 
-def exact_function():
-    lift = _Lift()
+def _inverse_dynamics(lift):
+    """The stages after the lift: r = M qdd + h on the lifted state, lambda from the plate
+    rows (dPhi/dp^T lambda = r_p), tau_arm = r_theta - dPhi/dth lambda. Returns (tau, lambda)."""
     res = dynamics.residual(True, keep_dependents=True)
     lift.add_dependents()
     r = _syms("res", 7)
@@ -153,15 +172,73 @@ def exact_function():
     lift.stages.append([(lam[i], fi[i] * r[4] + fi[3 + i] * r[5] + fi[6 + i] * r[6])
                         for i in range(3)])
     tau = [r[i] - ft[i] * lam[i] for i in range(3)] + [r[3]]
+    return tau, lam
+
+
+TAU_OUT = "arm-side torques r_i (tau_m,i - tau_f,i) [N m]"
+LAMBDA_OUT = "multipliers of Phi_i [N/m]: M qdd + h = Q + Phi_q^T lambda"
+
+
+def _plate_outputs(given):
+    """The plate state a kernel computes (what it is not given), as outputs."""
+    has = LEVELS.index(given)
+    out = []
+    if has < 2:
+        out.append(Output("p", list(PX), "plate centre [m] (forward kinematics, lower root)"))
+    if has < 3:
+        out += [Output("pd", list(PD), "plate velocity [m/s]"),
+                Output("pdd", list(PDD), "plate acceleration [m/s^2]")]
+    return out
+
+
+def exact_function():
+    lift = _Lift()
+    tau, lam = _inverse_dynamics(lift)
     return Function(
         "delta_exact_inverse", "exact inverse dynamics, arm side (no integration)",
         _theta_args(True),
-        [Output("tau_arm", tau, "arm-side torques r_i (tau_m,i - tau_f,i) [N m]"),
-         Output("lambda", list(lam), "multipliers of Phi_i [N/m]: M qdd + h = Q + Phi_q^T lambda"),
-         Output("p", list(PX), "plate centre [m] (forward kinematics, lower root)"),
-         Output("pd", list(PD), "plate velocity [m/s]"),
-         Output("pdd", list(PDD), "plate acceleration [m/s^2]")] + lift.measures(),
+        [Output("tau_arm", tau, TAU_OUT), Output("lambda", list(lam), LAMBDA_OUT)]
+        + _plate_outputs("theta") + lift.measures(),
         CHECK_NOTE, lift.stages, CHECKS)
+
+
+# With p given there is no forward kinematics to fail: a NaN sigma (a non-finite parameter
+# or an overflow) is DELTA_NOT_FINITE, then the singularity check.
+AT_CHECKS = [("!isfinite(sigma)", "DELTA_NOT_FINITE"), singular_check()]
+AT_NOTE = ["Outputs are finite only when it returns DELTA_OK. The caller guarantees",
+           "c = cos theta, s = sin theta, and p, pd, pdd the plate state of (theta, dtheta,",
+           "ddtheta) (the closure and its rates hold to rounding): nothing here checks that.",
+           "Same formula as delta_exact_inverse after its lift; sigma as there."]
+
+
+def _at_args(given):
+    has = LEVELS.index(given)
+    args = [Arg("c", "const double c[4]", tuple(CS), "[4] cos of the axis angles"),
+            Arg("s", "const double s[4]", tuple(SN), "[4] sin of the axis angles")]
+    args += _theta_args(True)[1:]
+    if has >= 2:
+        args.append(Arg("p", "const double p[3]", tuple(PX), "[3] plate centre [m]"))
+    if has >= 3:
+        args += [Arg("pd", "const double pd[3]", tuple(PD), "[3] plate velocity [m/s]"),
+                 Arg("pdd", "const double pdd[3]", tuple(PDD),
+                     "[3] plate acceleration [m/s^2]")]
+    return args
+
+
+def exact_at_function(given="rates"):
+    """delta_exact_inverse from a known plate state: the caller's cos/sin of the angles and
+    (from the level given on) p, pd, pdd, so those stages are left out."""
+    lift = _Lift(given=given)
+    tau, lam = _inverse_dynamics(lift)
+    has_p = LEVELS.index(given) >= 2
+    fn = Function(
+        "delta_exact_inverse_at", "exact inverse dynamics, arm side, at a known plate state",
+        _at_args(given),
+        [Output("tau_arm", tau, TAU_OUT), Output("lambda", list(lam), LAMBDA_OUT)]
+        + _plate_outputs(given) + lift.measures(),
+        AT_NOTE if has_p else CHECK_NOTE, lift.stages, AT_CHECKS if has_p else CHECKS)
+    fn.joint_cse = True  # called every moving class-#1 cycle: 13 % fewer instructions
+    return fn
 
 
 def theta_model_function():

@@ -1,8 +1,9 @@
 """files.py -- the list of generated files of the 7-coordinate model (delta_model.h): for
 each, the functions it holds, their C signatures and the words of their header comments.
 generate.py walks FILES in order. Every function is called by robot/ (constraint,
-constraint bias, exact inverse, theta model) or is the tests' independent check of those
-(energy and power: the power balance and the virtual work; codegen/README.md)."""
+constraint bias, exact inverse from theta and at a known plate state, theta model) or is the
+tests' independent check of those (energy and power: the power balance and the virtual
+work; codegen/README.md)."""
 import functools
 
 from . import dependents, dynamics, exact
@@ -74,6 +75,11 @@ def fn_exact():
 
 
 @functools.lru_cache(maxsize=None)
+def fn_exact_at():
+    return exact.exact_at_function("rates")
+
+
+@functools.lru_cache(maxsize=None)
 def fn_theta_model():
     return exact.theta_model_function()
 
@@ -93,7 +99,7 @@ def _file(title, purpose, fns):
     return lambda: c_file(title, purpose, [f() for f in fns], HEADER)
 
 
-FUNCTIONS = [fn_energy, fn_power, fn_constraint, fn_constraint_bias, fn_exact,
+FUNCTIONS = [fn_energy, fn_power, fn_constraint, fn_constraint_bias, fn_exact, fn_exact_at,
              fn_theta_model]
 
 FILES = [
@@ -104,8 +110,10 @@ FILES = [
                                [fn_constraint, fn_constraint_bias])),
     ("delta_exact.c", _file("delta_exact.c", ["the exact model: closed-form inverse dynamics.",
                                           "Forward kinematics, exact plate rates, Lagrange "
-                                          "in q, constraint forces eliminated."],
-                          [fn_exact])),
+                                          "in q, constraint forces eliminated.",
+                                          "delta_exact_inverse_at: the same from a known "
+                                          "plate state (no trig, no forward kinematics)."],
+                          [fn_exact, fn_exact_at])),
     ("delta_theta_model.c", _file("delta_theta_model.c", ["the reduced model in theta for the plant.",
                                                       "M_theta(theta) ddtheta + b(theta, dtheta) "
                                                       "= tau_arm, constraints eliminated."],

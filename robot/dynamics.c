@@ -1,5 +1,6 @@
 /* dynamics.c -- the exact model: closed-form inverse dynamics (one generated kernel,
- * delta_exact_inverse, plus statuses and friction) and the reduced mass matrix in theta
+ * delta_exact_inverse, or delta_exact_inverse_at from a known plate state, plus statuses
+ * and friction) and the reduced mass matrix in theta
  * on the 7-coordinate kernels of generated/delta_model.h. In both the constraint forces are
  * eliminated through the plate rows of Lagrange's equations (one 3x3 inverse). Also the
  * one place where arm-side torques become motor torques (dyn_motor_torques). */
@@ -205,11 +206,12 @@ static DynStatus overflow_status(const RobotParameter *P)
 
 /* The status of an exact kernel (forward kinematics as kin_forward): the generated one,
  * with the 4th-axis shaft range on its plate centre p checked between UNREACHABLE and
- * SINGULAR (the kernel returns the first failing check in that order). */
+ * SINGULAR (the kernel returns the first failing check in that order). A NaN check
+ * quantity from finite inputs is a non-finite parameter or an overflow. */
 static DynStatus exact_status(const RobotParameter *P, DeltaStatus st, const double p[3])
 {
     switch (st) {
-    case DELTA_NOT_FINITE: return DYN_OVERFLOW;
+    case DELTA_NOT_FINITE: return overflow_status(P);
     case DELTA_DEGENERATE: return DYN_SINGULAR;
     case DELTA_UNREACHABLE: return DYN_UNREACHABLE;
     default: break;
@@ -217,6 +219,17 @@ static DynStatus exact_status(const RobotParameter *P, DeltaStatus st, const dou
     if (!dyn_shaft_in_range(P, p))
         return DYN_SHAFT_RANGE;
     return st == DELTA_OK ? DYN_OK : DYN_SINGULAR;
+}
+
+/* Motor torques from arm-side ones, friction of axes 1-3 at dtheta added when asked. */
+static void motor_side(const RobotParameter *P, const double tau_arm[4], const double dtheta[4],
+                       int friction, double tau[4])
+{
+    int i;
+    dyn_motor_torques(P, tau_arm, tau);
+    if (friction)
+        for (i = 0; i < 3; i++)
+            tau[i] += dyn_friction(P, P->GearRatio * dtheta[i]);
 }
 
 DynStatus dyn_inverse_dynamics_ex(const RobotParameter *P, const double theta[4],
@@ -237,10 +250,7 @@ DynStatus dyn_inverse_dynamics_ex(const RobotParameter *P, const double theta[4]
                                              pd, pdd), p);
     if (st != DYN_OK)
         return st;
-    dyn_motor_torques(P, r.tau_arm, r.tau);
-    if (friction)
-        for (i = 0; i < 3; i++)
-            r.tau[i] += dyn_friction(P, P->GearRatio * dtheta[i]);
+    motor_side(P, r.tau_arm, dtheta, friction, r.tau);
     if (!robot_all_finite(r.tau, 4) || !robot_all_finite(r.tau_arm, 4) ||
         !robot_all_finite(r.lambda, 3))
         return overflow_status(P);
@@ -255,6 +265,32 @@ DynStatus dyn_inverse_dynamics_ex(const RobotParameter *P, const double theta[4]
         r.qdd[4 + i] = pdd[i];
     }
     *out = r;
+    return DYN_OK;
+}
+
+DynStatus dyn_inverse_dynamics_at(const RobotParameter *P, const double c[4], const double s[4],
+                                  const double dtheta[4], const double ddtheta[4],
+                                  const double p[3], const double pd[3], const double pdd[3],
+                                  int friction, double tau[4])
+{
+    double tau_arm[4], lambda[3], t[4];
+    DynStatus st;
+    int i;
+    if (!robot_all_finite(c, 4) || !robot_all_finite(s, 4) || !robot_all_finite(dtheta, 4) ||
+        !robot_all_finite(ddtheta, 4) || !robot_all_finite(p, 3) || !robot_all_finite(pd, 3) ||
+        !robot_all_finite(pdd, 3))
+        return DYN_BAD_INPUT;
+    if (!dyn_params_in_range(P))
+        return DYN_BAD_PARAM;
+    st = exact_status(P, delta_exact_inverse_at(P, c, s, dtheta, ddtheta, p, pd, pdd, tau_arm,
+                                                lambda), p);
+    if (st != DYN_OK)
+        return st;
+    motor_side(P, tau_arm, dtheta, friction, t);
+    if (!robot_all_finite(t, 4))
+        return overflow_status(P);
+    for (i = 0; i < 4; i++)
+        tau[i] = t[i];
     return DYN_OK;
 }
 

@@ -80,6 +80,23 @@ DynStatus dyn_inverse_dynamics_ex(const RobotParameter *P, const double theta[4]
                                   const double dtheta[4], const double ddtheta[4],
                                   int friction, DynInverse *out);
 
+/* dyn_inverse_dynamics from a known plate state, for a caller that has it already (Main1:
+ * p, v, a of a path sample, the angles by inverse kinematics with their cos and sin): one
+ * generated call, delta_exact_inverse_at, with no trig, no forward kinematics and no
+ * plate-rate solve (~30 % fewer instructions, tests/bench). c[i] = cos theta_i,
+ * s[i] = sin theta_i (axes 1-4); dtheta, ddtheta the axis rates [rad/s, rad/s^2]; p, pd, pdd
+ * the plate centre [m] and its velocity [m/s] and acceleration [m/s^2]. The caller
+ * guarantees they belong together to rounding (p on the closure of theta, pd = J dtheta,
+ * pdd its derivative): nothing here checks that, and an inconsistent state gives the
+ * torques of no motion. Statuses as dyn_inverse_dynamics, less DYN_UNREACHABLE (there is
+ * no forward kinematics to fail): DYN_BAD_INPUT (any input not finite), DYN_BAD_PARAM,
+ * DYN_SHAFT_RANGE (on p), DYN_SINGULAR (sigma of dPhi/dp at p), DYN_OVERFLOW; tau written
+ * only on DYN_OK. */
+DynStatus dyn_inverse_dynamics_at(const RobotParameter *P, const double c[4], const double s[4],
+                                  const double dtheta[4], const double ddtheta[4],
+                                  const double p[3], const double pd[3], const double pdd[3],
+                                  int friction, double tau[4]);
+
 /* Reduced model in theta (arm side): M_theta(theta) ddtheta + b(theta, dtheta) = tau_arm,
  * tau_arm_i = r_i * tau_motor_i (friction excluded). M_theta row-major 4x4, symmetric. */
 DynStatus dyn_theta_model(const RobotParameter *P, const double theta[4],

@@ -102,6 +102,13 @@ static void test_parameters_out_of_range(void **state)
     robot_param_default(&P);
     P.MassTravel = NAN; /* not checked up front: caught on the non-finite result */
     expect_status(&P, zero, zero, zero, DYN_BAD_PARAM);
+    robot_param_default(&P);
+    P.l4 = NAN; /* the elbow triangle NaN: the kernel's DELTA_NOT_FINITE, blamed on the set */
+    expect_status(&P, zero, zero, zero, DYN_BAD_PARAM);
+    {
+        double M[16], b[4];
+        assert_int_equal(dyn_theta_model(&P, zero, zero, M, b), DYN_BAD_PARAM);
+    }
 }
 
 /* At home |D - A| = 0.6545 + Middleheight - Middle2 = 0.6745 m. */

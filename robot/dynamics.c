@@ -207,11 +207,12 @@ static DynStatus overflow_status(const RobotParameter *P)
 /* The status of an exact kernel (forward kinematics as kin_forward): the generated one,
  * with the 4th-axis shaft range on its plate centre p checked between UNREACHABLE and
  * SINGULAR (the kernel returns the first failing check in that order). A NaN check
- * quantity from finite inputs is a non-finite parameter or an overflow. */
+ * quantity (DYN_OVERFLOW here) may be a non-finite parameter: the caller passes the status
+ * through failed(). */
 static DynStatus exact_status(const RobotParameter *P, DeltaStatus st, const double p[3])
 {
     switch (st) {
-    case DELTA_NOT_FINITE: return overflow_status(P);
+    case DELTA_NOT_FINITE: return DYN_OVERFLOW;
     case DELTA_DEGENERATE: return DYN_SINGULAR;
     case DELTA_UNREACHABLE: return DYN_UNREACHABLE;
     default: break;
@@ -219,6 +220,14 @@ static DynStatus exact_status(const RobotParameter *P, DeltaStatus st, const dou
     if (!dyn_shaft_in_range(P, p))
         return DYN_SHAFT_RANGE;
     return st == DELTA_OK ? DYN_OK : DYN_SINGULAR;
+}
+
+/* The status a failed call returns: an overflow from finite inputs is blamed on the
+ * parameter set when a field of it is not finite. Outside exact_status, so the set is
+ * walked only on that path (inlined there, it costs ~20 instructions a call). */
+static DynStatus failed(const RobotParameter *P, DynStatus st)
+{
+    return st == DYN_OVERFLOW ? overflow_status(P) : st;
 }
 
 /* Motor torques from arm-side ones, friction of axes 1-3 at dtheta added when asked. */
@@ -249,7 +258,7 @@ DynStatus dyn_inverse_dynamics_ex(const RobotParameter *P, const double theta[4]
     st = exact_status(P, delta_exact_inverse(P, theta, dtheta, ddtheta, r.tau_arm, r.lambda, p,
                                              pd, pdd), p);
     if (st != DYN_OK)
-        return st;
+        return failed(P, st);
     motor_side(P, r.tau_arm, dtheta, friction, r.tau);
     if (!robot_all_finite(r.tau, 4) || !robot_all_finite(r.tau_arm, 4) ||
         !robot_all_finite(r.lambda, 3))
@@ -285,7 +294,7 @@ DynStatus dyn_inverse_dynamics_at(const RobotParameter *P, const double c[4], co
     st = exact_status(P, delta_exact_inverse_at(P, c, s, dtheta, ddtheta, p, pd, pdd, tau_arm,
                                                 lambda), p);
     if (st != DYN_OK)
-        return st;
+        return failed(P, st);
     motor_side(P, tau_arm, dtheta, friction, t);
     if (!robot_all_finite(t, 4))
         return overflow_status(P);
@@ -322,7 +331,7 @@ DynStatus dyn_theta_model(const RobotParameter *P, const double theta[4],
         return DYN_BAD_PARAM;
     st = exact_status(P, delta_theta_model(P, theta, dtheta, M, bb, p), p);
     if (st != DYN_OK)
-        return st;
+        return failed(P, st);
     if (!robot_all_finite(M, 16) || !robot_all_finite(bb, 4))
         return overflow_status(P);
     for (i = 0; i < 16; i++)

@@ -11,6 +11,7 @@
 
 typedef struct BenchState {
     double theta[4], dtheta[4], ddtheta[4];
+    double c[4], s[4], p[3], pd[3], pdd[3]; /* the same state as Main1 has it */
 } BenchState;
 
 typedef struct BenchCase {
@@ -20,6 +21,22 @@ typedef struct BenchCase {
 } BenchCase;
 
 static volatile double sink; /* keeps the calls from being optimised away */
+
+/* p, pd, pdd of the state by the hand-written lift (0 where it fails: that call fails too). */
+static void plate_state(BenchState *x)
+{
+    static RobotParameter P;
+    DynLift L;
+    int i;
+    robot_param_default(&P);
+    if (dyn_lift(&P, x->theta, x->dtheta, x->ddtheta, &L) != DYN_OK)
+        return;
+    for (i = 0; i < 3; i++) {
+        x->p[i] = L.q[4 + i];
+        x->pd[i] = L.qd[4 + i];
+        x->pdd[i] = L.qdd[4 + i];
+    }
+}
 
 /* A smooth motion through the workspace: every axis a sine of its own frequency. */
 static void make_states(BenchState *s)
@@ -32,7 +49,10 @@ static void make_states(BenchState *s)
             s[k].theta[i] = (i < 3 ? 0.3 : 0.0) + a * sin(w * t);
             s[k].dtheta[i] = a * w * cos(w * t);
             s[k].ddtheta[i] = -a * w * w * sin(w * t);
+            s[k].c[i] = cos(s[k].theta[i]);
+            s[k].s[i] = sin(s[k].theta[i]);
         }
+        plate_state(&s[k]);
     }
 }
 
@@ -58,6 +78,28 @@ static void run_exact_friction(const RobotParameter *P, const BenchState *s, lon
     }
 }
 
+static void run_exact_at_f(const RobotParameter *P, const BenchState *s, long n, int friction)
+{
+    long k;
+    double tau[4];
+    for (k = 0; k < n; k++) {
+        const BenchState *x = &s[k % BENCH_STATES];
+        if (dyn_inverse_dynamics_at(P, x->c, x->s, x->dtheta, x->ddtheta, x->p, x->pd, x->pdd,
+                                    friction, tau) == DYN_OK)
+            sink = tau[0];
+    }
+}
+
+static void run_exact_at(const RobotParameter *P, const BenchState *s, long n)
+{
+    run_exact_at_f(P, s, n, 0);
+}
+
+static void run_exact_at_friction(const RobotParameter *P, const BenchState *s, long n)
+{
+    run_exact_at_f(P, s, n, 1);
+}
+
 static void run_theta_model(const RobotParameter *P, const BenchState *s, long n)
 {
     long k;
@@ -72,6 +114,11 @@ static void run_theta_model(const RobotParameter *P, const BenchState *s, long n
 static const BenchCase cases[] = {
     {"exact", "dyn_inverse_dynamics", run_exact},
     {"exact-friction", "dyn_inverse_dynamics", run_exact_friction},
+    {"exact-at", "dyn_inverse_dynamics_at", run_exact_at},
+    {"exact-at-friction", "dyn_inverse_dynamics_at", run_exact_at_friction},
+    /* the two generated kernels alone (the wrappers' checks, friction excluded) */
+    {"exact-kernel", "delta_exact_inverse", run_exact},
+    {"exact-at-kernel", "delta_exact_inverse_at", run_exact_at},
     {"theta-model", "dyn_theta_model", run_theta_model},
 };
 

@@ -7,7 +7,6 @@
 #include "robot/finite.h"
 #include "robot/kinematics.h"
 
-#define KIN_TWO_PI_3 2.0943951023931954923 /* 2*pi/3 */
 #define KIN_PI 3.14159265358979323846
 /* Singular when the velocity relation's denominator s.E' falls below this fraction of
  * l3*l4: the joint speed for a unit plate speed would exceed ~1e6 times its nominal
@@ -40,45 +39,6 @@ static void set_arm(KinInfo *info, int arm)
         info->arm = arm;
 }
 
-/* cos and sin of arm i's angle i * KIN_TWO_PI_3 as libm (glibc 2.36) gives them for that
- * double, as hex literals: the same bits, so every result stays what it was, without the
- * two libm calls per rotation (a tenth of the inverse kinematics' instructions; Main1 rotates
- * 9-12 times a cycle). Another i is computed. */
-static const double kin_arm_cos[3] = {0x1p+0, -0x1.0000000000002p-1, -0x1.ffffffffffff9p-2};
-static const double kin_arm_sin[3] = {0x0p+0, 0x1.bb67ae8584ca9p-1, -0x1.bb67ae8584cacp-1};
-
-static void arm_rotation(int i, double *c, double *s)
-{
-    if (i >= 0 && i < 3) {
-        *c = kin_arm_cos[i];
-        *s = kin_arm_sin[i];
-    } else {
-        double a = i * KIN_TWO_PI_3;
-        *c = cos(a);
-        *s = sin(a);
-    }
-}
-
-void kin_to_arm(int i, const double v[3], double v_arm[3])
-{
-    double c, s;
-    arm_rotation(i, &c, &s);
-    double x = v[0], y = v[1], z = v[2];
-    v_arm[0] = x * c - z * s;
-    v_arm[1] = y;
-    v_arm[2] = x * s + z * c;
-}
-
-void kin_from_arm(int i, const double v_arm[3], double v[3])
-{
-    double c, s;
-    arm_rotation(i, &c, &s);
-    double x = v_arm[0], y = v_arm[1], z = v_arm[2];
-    v[0] = x * c + z * s;
-    v[1] = y;
-    v[2] = -x * s + z * c;
-}
-
 /* The elbow from cos and sin of the arm angle (kin_elbow, kin_forward_cs). */
 static void elbow_cs(const RobotParameter *P, double c, double s, double E[3])
 {
@@ -92,11 +52,10 @@ void kin_elbow(const RobotParameter *P, double theta, double E[3])
     elbow_cs(P, cos(theta), sin(theta), E);
 }
 
-/* dE/dtheta and d2E/dtheta2 in arm coordinates. */
-static void elbow_derivatives(const RobotParameter *P, double theta, double dE[3],
+/* dE/dtheta and d2E/dtheta2 in arm coordinates, from c = cos theta, s = sin theta. */
+static void elbow_derivatives(const RobotParameter *P, double c, double s, double dE[3],
                               double ddE[3])
 {
-    double s = sin(theta), c = cos(theta);
     dE[0] = 0.0;
     dE[1] = -P->l4 * c + P->l4r * s;
     dE[2] = -P->l4 * s - P->l4r * c;
@@ -250,17 +209,23 @@ KinStatus kin_inverse(const RobotParameter *P, const double p[3], double theta[3
     return KIN_OK;
 }
 
-/* d = B - E of arm i in arm coordinates. */
-static void forearm_vector(const RobotParameter *P, int i, double theta, const double p[3],
-                           double d[3])
+/* d = B - E of arm i in arm coordinates, E from c = cos theta, s = sin theta. */
+static void forearm_vector_cs(const RobotParameter *P, int i, double c, double s,
+                              const double p[3], double d[3])
 {
     double B[3], E[3];
     int k;
     kin_to_arm(i, p, B);
     B[2] += P->lmitt;
-    kin_elbow(P, theta, E);
+    elbow_cs(P, c, s, E);
     for (k = 0; k < 3; k++)
         d[k] = B[k] - E[k];
+}
+
+static void forearm_vector(const RobotParameter *P, int i, double theta, const double p[3],
+                           double d[3])
+{
+    forearm_vector_cs(P, i, cos(theta), sin(theta), p, d);
 }
 
 KinStatus kin_passive(const RobotParameter *P, const double theta[3], const double p[3],
@@ -287,17 +252,18 @@ KinStatus kin_passive(const RobotParameter *P, const double theta[3], const doub
     return KIN_OK;
 }
 
-/* Per arm: s . (v' - E' dtheta) = 0, so dtheta = s.v' / s.E'. */
-static KinStatus joint_rates(const RobotParameter *P, const double p[3], const double v[3],
-                             const double a[3], const double theta[3], double dtheta[3],
-                             double *ddtheta, KinInfo *info)
+/* Per arm: s . (v' - E' dtheta) = 0, so dtheta = s.v' / s.E'. The arm angles as their
+ * cos c, sin s. */
+static KinStatus joint_rates_cs(const RobotParameter *P, const double c[3], const double sn[3],
+                                const double p[3], const double v[3], const double a[3],
+                                double dtheta[3], double *ddtheta, KinInfo *info)
 {
     int i, k;
     for (i = 0; i < 3; i++) {
         double s[3], va[3], dE[3], ddE[3], den;
-        forearm_vector(P, i, theta[i], p, s);
+        forearm_vector_cs(P, i, c[i], sn[i], p, s);
         kin_to_arm(i, v, va);
-        elbow_derivatives(P, theta[i], dE, ddE);
+        elbow_derivatives(P, c[i], sn[i], dE, ddE);
         den = dot3(s, dE);
         if (fabs(den) < KIN_SINGULAR_EPS * P->l3 * P->l4) {
             set_arm(info, i + 1);
@@ -322,6 +288,20 @@ static KinStatus joint_rates(const RobotParameter *P, const double p[3], const d
         return KIN_BAD_INPUT;
     }
     return KIN_OK;
+}
+
+/* joint_rates_cs from the angles: cos and sin once per arm. */
+static KinStatus joint_rates(const RobotParameter *P, const double p[3], const double v[3],
+                             const double a[3], const double theta[3], double dtheta[3],
+                             double *ddtheta, KinInfo *info)
+{
+    double c[3], s[3];
+    int i;
+    for (i = 0; i < 3; i++) {
+        c[i] = cos(theta[i]);
+        s[i] = sin(theta[i]);
+    }
+    return joint_rates_cs(P, c, s, p, v, a, dtheta, ddtheta, info);
 }
 
 /* Both public rate functions: inputs checked, theta by IK, then the rates (a == NULL:
@@ -352,6 +332,18 @@ KinStatus kin_joint_acceleration(const RobotParameter *P, const double p[3],
                                  double dtheta[3], double ddtheta[3], KinInfo *info)
 {
     return rates_at(P, p, v, a, theta, dtheta, ddtheta, info);
+}
+
+KinStatus kin_joint_acceleration_cs(const RobotParameter *P, const double c[3],
+                                    const double s[3], const double p[3], const double v[3],
+                                    const double a[3], double dtheta[3], double ddtheta[3],
+                                    KinInfo *info)
+{
+    set_arm(info, 0);
+    if (!robot_all_finite(c, 3) || !robot_all_finite(s, 3) || !robot_all_finite(p, 3) ||
+        !robot_all_finite(v, 3) || !robot_all_finite(a, 3))
+        return KIN_BAD_INPUT;
+    return joint_rates_cs(P, c, s, p, v, a, dtheta, ddtheta, info);
 }
 
 KinStatus kin_workspace_check(const RobotParameter *P, const double p[3])

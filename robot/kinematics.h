@@ -4,6 +4,8 @@
 #ifndef KINEMATICS_H
 #define KINEMATICS_H
 
+#include <math.h>
+
 #include "robot/robot_param.h"
 
 typedef enum KinStatus {
@@ -29,9 +31,44 @@ typedef struct KinPassive {
 
 const char *kin_status_str(KinStatus s);
 
+/* cos and sin of arm i's angle i * 2 pi / 3 as libm (glibc 2.36) gives them for that double,
+ * as hex literals: the same bits as computing them, without two libm calls a rotation.
+ * Inline with the rotations below: Main1 rotates ~25 times a cycle (~30 instructions a call
+ * otherwise). Another i is computed. */
+static inline void kin_arm_rotation(int i, double *c, double *s)
+{
+    static const double kc[3] = {0x1p+0, -0x1.0000000000002p-1, -0x1.ffffffffffff9p-2};
+    static const double ks[3] = {0x0p+0, 0x1.bb67ae8584ca9p-1, -0x1.bb67ae8584cacp-1};
+    if (i >= 0 && i < 3) {
+        *c = kc[i];
+        *s = ks[i];
+    } else {
+        double a = i * 2.0943951023931954923;   /* 2 pi / 3 */
+        *c = cos(a);
+        *s = sin(a);
+    }
+}
+
 /* Arm i (0..2) sits at alpha_i = i*2pi/3. Base frame <-> arm frame. */
-void kin_to_arm(int i, const double v[3], double v_arm[3]);
-void kin_from_arm(int i, const double v_arm[3], double v[3]);
+static inline void kin_to_arm(int i, const double v[3], double v_arm[3])
+{
+    double c, s;
+    kin_arm_rotation(i, &c, &s);
+    double x = v[0], y = v[1], z = v[2];
+    v_arm[0] = x * c - z * s;
+    v_arm[1] = y;
+    v_arm[2] = x * s + z * c;
+}
+
+static inline void kin_from_arm(int i, const double v_arm[3], double v[3])
+{
+    double c, s;
+    kin_arm_rotation(i, &c, &s);
+    double x = v_arm[0], y = v_arm[1], z = v_arm[2];
+    v[0] = x * c + z * s;
+    v[1] = y;
+    v[2] = -x * s + z * c;
+}
 
 /* Elbow E of arm i in arm coordinates for upper-arm angle theta. */
 void kin_elbow(const RobotParameter *P, double theta, double E[3]);
@@ -70,6 +107,14 @@ KinStatus kin_joint_velocity(const RobotParameter *P, const double p[3], const d
 KinStatus kin_joint_acceleration(const RobotParameter *P, const double p[3],
                                  const double v[3], const double a[3], double theta[3],
                                  double dtheta[3], double ddtheta[3], KinInfo *info);
+
+/* kin_joint_acceleration at a pose known as the cos c, sin s of its arm angles (and p, the
+ * plate centre they close on): the same rates for c = cos theta, s = sin theta, with no
+ * inverse kinematics and no trig. Errors: BAD_INPUT, SINGULAR. */
+KinStatus kin_joint_acceleration_cs(const RobotParameter *P, const double c[3],
+                                    const double s[3], const double p[3], const double v[3],
+                                    const double a[3], double dtheta[3], double ddtheta[3],
+                                    KinInfo *info);
 
 /* KIN_OK when p lies in the workspace cylinder, else OUTSIDE_WORKSPACE or BAD_INPUT. */
 KinStatus kin_workspace_check(const RobotParameter *P, const double p[3]);

@@ -644,8 +644,7 @@ static void bridge_dm2(PlcContext *ctx, Main1 *m)
         m->out.seq < m->rest_since_seq || !main_core_at_rest(&m->core))
         return;
     JointSet rest;
-    memset(&rest, 0, sizeof rest);
-    memcpy(rest.theta, m->out.theta, sizeof rest.theta);
+    setpoint_at_rest(m->out.theta, &rest);
     double tau[4];
     if (exact_at(m, &rest, tau) != DYN_OK) {
         plc_log(ctx, PLC_LOG_WARN, "Main1: static torque at rest: exact model failed");

@@ -1,5 +1,5 @@
-/* error_text.c -- bounded text building without snprintf (error_text.h). text_fixed3 rounds
- * the exact binary value of x to three decimals as printf does; the one case it cannot decide
+/* error_text.c -- bounded text building without snprintf (error_text.h). text_fixed3 / 1
+ * round the exact binary value of x to three / one decimals as printf does; the one case it cannot decide
  * cheaply (a remainder that rounds to exactly one half: a tie, or next to one) and values
  * outside +-1e9 go to snprintf, which is rare (lag errors are below 1e3 rad). */
 #include "tasks/error_text.h"
@@ -56,27 +56,37 @@ void text_int(TextBuf *t, int v)
     put_u64(t, v < 0 ? (uint64_t)(-(int64_t)v) : (uint64_t)v);
 }
 
-/* With a < 1e9, 1000 a < 2^50: y = fl(1000 a) is within 2^-4 of the exact product, so
- * n = floor(y) is the exact product's floor or one above it (then the remainder is a hair
- * below 0); r = fma(a, 1000, -n) is the remainder rounded once, and rounding is monotonic:
- * r > 0.5 means the exact remainder is above one half, r < 0.5 below. */
-void text_fixed3(TextBuf *t, double x)
+/* With a < 1e9, scale a < 2^50 (scale 10 or 1000): y = fl(scale a) is within 2^-4 of the
+ * exact product, so n = floor(y) is the exact product's floor or one above it (then the
+ * remainder is a hair below 0); r = fma(a, scale, -n) is the remainder rounded once, and
+ * rounding is monotonic: r > 0.5 means the exact remainder is above one half, r < 0.5 below.
+ * scale: 10^decimals, fmt the printf format it matches. */
+static void fixed(TextBuf *t, double x, double scale, const char *fmt)
 {
     double a = fabs(x);
-    double n = floor(a * 1000.0);
-    double r = fma(a, 1000.0, -n);
+    double n = floor(a * scale);
+    double r = fma(a, scale, -n);
     if (!(a < 1e9) || r == 0.5) {
         char tmp[64];
-        snprintf(tmp, sizeof tmp, "%.3f", x);
+        snprintf(tmp, sizeof tmp, fmt, x);
         text_str(t, tmp, sizeof tmp);
         return;
     }
-    uint64_t k = (uint64_t)n + (r > 0.5);
+    uint64_t k = (uint64_t)n + (r > 0.5), unit = (uint64_t)scale;
     if (signbit(x))
         put(t, '-');
-    put_u64(t, k / 1000);
+    put_u64(t, k / unit);
     put(t, '.');
-    put(t, (char)('0' + k / 100 % 10));
-    put(t, (char)('0' + k / 10 % 10));
-    put(t, (char)('0' + k % 10));
+    for (uint64_t d = unit / 10; d > 0; d /= 10)
+        put(t, (char)('0' + k / d % 10));
+}
+
+void text_fixed3(TextBuf *t, double x)
+{
+    fixed(t, x, 1000.0, "%.3f");
+}
+
+void text_fixed1(TextBuf *t, double x)
+{
+    fixed(t, x, 10.0, "%.1f");
 }

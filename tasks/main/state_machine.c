@@ -2,12 +2,29 @@
 #include "tasks/main/state_machine.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <string.h>
 
+#include "tasks/error_text.h"
+
+/* The texts are built without snprintf (tasks/error_text.h): a refusal with numbers costs
+ * ~6,000 instructions through printf, in the class-#1 cycle. */
 static void say(MainCore *c, const char *text)
 {
-    snprintf(c->message, sizeof c->message, "%s", text);
+    TextBuf t;
+    text_init(&t, c->message, sizeof c->message);
+    text_str(&t, text, sizeof c->message);
+}
+
+/* "(x, y, z)" with "%.3f" and sep between the numbers */
+static void text_point(TextBuf *t, const double p[3], const char *sep)
+{
+    text_str(t, "(", 1);
+    for (int k = 0; k < 3; k++) {
+        if (k)
+            text_str(t, sep, 2);
+        text_fixed3(t, p[k]);
+    }
+    text_str(t, ")", 1);
 }
 
 static int finite3(const double v[3])
@@ -20,11 +37,16 @@ static int finite3(const double v[3])
 static int take_sample(MainCore *c, const PathSample *s)
 {
     JointSet js;
-    KinStatus st = setpoint_from_sample(c->P, s, c->js.theta[3], &js);
+    KinStatus st = setpoint_from_sample(&c->ws_fast, &c->arm_memo, s, c->js.theta[3], &js);
     if (st != KIN_OK) {
         char why[MAIN1_TEXT_MAX];
-        snprintf(why, sizeof why, "set value: %s at (%.3f, %.3f, %.3f) m", kin_status_str(st),
-                 s->p[0], s->p[1], s->p[2]);
+        TextBuf t;
+        text_init(&t, why, sizeof why);
+        text_str(&t, "set value: ", sizeof why);
+        text_str(&t, kin_status_str(st), sizeof why);
+        text_str(&t, " at ", 4);
+        text_point(&t, s->p, ", ");
+        text_str(&t, " m", 2);
         main_core_error(c, why);
         return -1;
     }
@@ -53,6 +75,7 @@ int main_core_set_params(MainCore *c, const RobotParameter *P)
         return -1;
     c->P = P;
     path_ws_fast_init(&c->ws_fast, P);
+    setpoint_memo_clear(&c->arm_memo);
     memcpy(c->home, home, sizeof home);
     return 0;
 }
@@ -76,9 +99,7 @@ int main_core_take_actual(MainCore *c, const double theta[4])
         return -1;
     memset(&c->smp, 0, sizeof c->smp);
     memcpy(c->smp.p, p, sizeof p);
-    memset(&c->js, 0, sizeof c->js);
-    for (int i = 0; i < 4; i++)
-        c->js.theta[i] = theta[i];
+    setpoint_at_rest(theta, &c->js);
     return 0;
 }
 
@@ -159,7 +180,7 @@ static KinStatus safe_stop_end(MainCore *c, const double p[3], const double v[3]
                                double p_end[3], double *excess)
 {
     double cs[3], sn[3];
-    KinStatus st = path_ws_arm_cs(&c->ws_fast, p, cs, sn, NULL);
+    KinStatus st = setpoint_arm_cs(&c->ws_fast, &c->arm_memo, p, cs, sn);
     *excess = 0.0;
     return st == KIN_OK ? safe_stop_end_cs(c, cs, sn, p, v, p_end, excess) : st;
 }
@@ -286,7 +307,11 @@ static const char *stop_move(MainCore *c)
 static const char *busy_reason(const MainCore *c)
 {
     static char buf[MAIN1_TEXT_MAX];
-    snprintf(buf, sizeof buf, "busy in %s: stop first", main_state_name(c->state));
+    TextBuf t;
+    text_init(&t, buf, sizeof buf);
+    text_str(&t, "busy in ", sizeof buf);
+    text_str(&t, main_state_name(c->state), sizeof buf);
+    text_str(&t, ": stop first", sizeof buf);
     return buf;
 }
 
@@ -341,18 +366,31 @@ const char *main_core_command(MainCore *c, const MainCommand *cmd)
 
 static void refuse_path(MainCore *c, const PathWsFailure *f)
 {
-    if (f->where == PATH_WS_STOP && f->reason == KIN_OUTSIDE_WORKSPACE)
-        snprintf(c->message, sizeof c->message,
-                 "safe stop from (%.3f,%.3f,%.3f) t=%.3f s ends %.1f mm outside: reset",
-                 f->p[0], f->p[1], f->p[2], f->t, f->excess * 1e3);
-    else if (f->where == PATH_WS_STOP)
-        snprintf(c->message, sizeof c->message,
-                 "safe stop from (%.3f,%.3f,%.3f) t=%.3f s: its end %s: reset", f->p[0],
-                 f->p[1], f->p[2], f->t, kin_status_str(f->reason));
-    else
-        snprintf(c->message, sizeof c->message,
-                 "path outside the workspace at (%.3f, %.3f, %.3f) m: %s%s: reset", f->p[0],
-                 f->p[1], f->p[2], kin_status_str(f->reason), f->arm ? " (arm)" : "");
+    TextBuf t;
+    text_init(&t, c->message, sizeof c->message);
+    if (f->where == PATH_WS_STOP) {
+        text_str(&t, "safe stop from ", sizeof c->message);
+        text_point(&t, f->p, ",");
+        text_str(&t, " t=", 3);
+        text_fixed3(&t, f->t);
+        if (f->reason == KIN_OUTSIDE_WORKSPACE) {
+            text_str(&t, " s ends ", sizeof c->message);
+            text_fixed1(&t, f->excess * 1e3);
+            text_str(&t, " mm outside: reset", sizeof c->message);
+        } else {
+            text_str(&t, " s: its end ", sizeof c->message);
+            text_str(&t, kin_status_str(f->reason), sizeof c->message);
+            text_str(&t, ": reset", sizeof c->message);
+        }
+    } else {
+        text_str(&t, "path outside the workspace at ", sizeof c->message);
+        text_point(&t, f->p, ", ");
+        text_str(&t, " m: ", 4);
+        text_str(&t, kin_status_str(f->reason), sizeof c->message);
+        if (f->arm)
+            text_str(&t, " (arm)", 6);
+        text_str(&t, ": reset", sizeof c->message);
+    }
     c->refused = 1;
     c->state = STATE_WAIT;
     c->jog = 0;
@@ -620,7 +658,9 @@ static void line_border(MainCore *c)
 {
     if (c->stop_scheduled || c->jog_vf == 0.0)
         return;   /* stopping already */
-    if (!line_stop_ok(c, &c->seg.u.line, c->t + 2.0 * c->T, c->jog_acc))
+    /* the time as the samples reach it, (t + T) + T: the same bits, so the set value two
+     * cycles later finds the check's arm angles in arm_memo */
+    if (!line_stop_ok(c, &c->seg.u.line, (c->t + c->T) + c->T, c->jog_acc))
         schedule_stop(c, c->t + c->T, "jog stopped at the workspace border");
 }
 

@@ -38,6 +38,7 @@ typedef struct MainCore {
     double t;                 /* s: time on seg of the last sample */
     PathWsCheck ws;           /* STATE_CHECK_WORKSPACE of a move */
     PathWsFast ws_fast;       /* the point test of P (circle check, a line jog's border) */
+    ArmCsMemo arm_memo;       /* the border check's arm angles for the set values after it */
     int ws_circle_next;       /* circle check: next point, MAIN_CIRCLE_POINTS when done */
     double stop_decel;        /* rad/s^2 motor: the safe stop's (MAIN_STOP_DECEL at init) */
     double circle_w_checked;  /* rad/s: the circle speed whose safe stops were checked */

@@ -1,5 +1,5 @@
 /* test_error_text.c -- ErrorHandling's text builder (tasks/error_text.h) against C's own
- * printf, the specification of the texts it replaces: "%.3f" on a million values of every
+ * printf, the specification of the texts it replaces: "%.3f" and "%.1f" on a million values of every
  * magnitude the lag can take, on the decimal half-way points (x.xxx5, where the rounding is
  * decided by the last bits of the binary value), on exact ties (odd multiples of 1/16) and
  * on the edges (zero, -0, 1e9, non-finite); "%d" and "%.Ns" with truncation at the buffer. */
@@ -26,6 +26,17 @@ static void check_fixed3(double x)
         fail_msg("%.17g: printf \"%s\", text_fixed3 \"%s\"", x, want, got);
 }
 
+static void check_fixed1(double x)
+{
+    char want[64], got[64];
+    TextBuf t;
+    snprintf(want, sizeof want, "%.1f", x);
+    text_init(&t, got, sizeof got);
+    text_fixed1(&t, x);
+    if (strcmp(want, got) != 0)
+        fail_msg("%.17g: printf \"%s\", text_fixed1 \"%s\"", x, want, got);
+}
+
 static uint64_t rng = 0x9e3779b97f4a7c15u;
 static uint64_t next(void)   /* xorshift64*: a fixed, portable sequence */
 {
@@ -43,6 +54,7 @@ static void test_fixed3_random(void **state)
         double u = (double)(next() >> 11) / 9007199254740992.0;
         double x = pow(10.0, -6.0 + 15.0 * u);
         check_fixed3(next() & 1 ? -x : x);
+        check_fixed1(next() & 1 ? -x : x);
     }
 }
 
@@ -67,13 +79,35 @@ static void test_fixed3_half_way(void **state)
     }
 }
 
+/* "%.1f" (the mm of a refused path's safe stop): the half-way points k/10 + 0.05, and the
+ * exact ties m + 0.25, m + 0.75 */
+static void test_fixed1_half_way(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 200000; k++) {
+        double x = (k + 0.5) / 10.0;
+        for (int s = 0; s < 3; s++)
+            x = nextafter(x, 0.0);
+        for (int s = 0; s < 7; s++, x = nextafter(x, INFINITY)) {
+            check_fixed1(x);
+            check_fixed1(-x);
+        }
+    }
+    for (int j = 1; j < 20000; j += 2) {
+        check_fixed1(j / 4.0);
+        check_fixed1(-j / 4.0);
+    }
+}
+
 static void test_fixed3_edges(void **state)
 {
     (void)state;
     const double x[] = {0.0, -0.0, 0.5, 0.0005, -0.0004999, 0.9995, 999999999.9995,
                         1e9, -1e9, 1e300, 5e-324, INFINITY, -INFINITY, NAN};
-    for (size_t k = 0; k < sizeof x / sizeof x[0]; k++)
+    for (size_t k = 0; k < sizeof x / sizeof x[0]; k++) {
         check_fixed3(x[k]);
+        check_fixed1(x[k]);
+    }
 }
 
 static void test_str_int_and_cut(void **state)
@@ -107,6 +141,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fixed3_random),
         cmocka_unit_test(test_fixed3_half_way),
+        cmocka_unit_test(test_fixed1_half_way),
         cmocka_unit_test(test_fixed3_edges),
         cmocka_unit_test(test_str_int_and_cut),
     };

@@ -37,6 +37,7 @@
  * bit for bit what a new evaluation would give. */
 typedef struct ExactMemo {
     int valid;
+    int at_sample;                 /* computed from the set sample (exact_model), else from theta */
     uint32_t generation;           /* of the parameter set it used */
     double theta[4], dtheta[4], ddtheta[4];
     double tau[4];                 /* N m, motor side */
@@ -607,27 +608,59 @@ static void clamp(const Main1 *m, double tau[4])
         tau[i] = tau[i] > lim ? lim : tau[i] < -lim ? -lim : tau[i];
 }
 
+static int exact_memo_hit(const ExactMemo *x, const Main1 *m, const JointSet *js, int at_sample)
+{
+    return x->valid && x->at_sample == at_sample && x->generation == m->generation &&
+           memcmp(x->theta, js->theta, sizeof x->theta) == 0 &&
+           memcmp(x->dtheta, js->dtheta, sizeof x->dtheta) == 0 &&
+           memcmp(x->ddtheta, js->ddtheta, sizeof x->ddtheta) == 0;
+}
+
+static void exact_memo_keep(ExactMemo *x, const Main1 *m, const JointSet *js, int at_sample)
+{
+    memcpy(x->theta, js->theta, sizeof x->theta);
+    memcpy(x->dtheta, js->dtheta, sizeof x->dtheta);
+    memcpy(x->ddtheta, js->ddtheta, sizeof x->ddtheta);
+    x->at_sample = at_sample;
+    x->generation = m->generation;
+    x->valid = 1;
+}
+
+/* The exact model at the angles of js alone (forward kinematics inside): a rest pose. */
 static DynStatus exact_at(Main1 *m, const JointSet *js, double tau[4])
 {
     ExactMemo *x = &m->exact;
-    if (!x->valid || x->generation != m->generation ||
-        memcmp(x->theta, js->theta, sizeof x->theta) != 0 ||
-        memcmp(x->dtheta, js->dtheta, sizeof x->dtheta) != 0 ||
-        memcmp(x->ddtheta, js->ddtheta, sizeof x->ddtheta) != 0) {
+    if (!exact_memo_hit(x, m, js, 0)) {
         x->status = dyn_inverse_dynamics(m->core.P, js->theta, js->dtheta, js->ddtheta, 1, x->tau);
-        memcpy(x->theta, js->theta, sizeof x->theta);
-        memcpy(x->dtheta, js->dtheta, sizeof x->dtheta);
-        memcpy(x->ddtheta, js->ddtheta, sizeof x->ddtheta);
-        x->generation = m->generation;
-        x->valid = 1;
+        exact_memo_keep(x, m, js, 0);
     }
     memcpy(tau, x->tau, sizeof x->tau);
     return x->status;
 }
 
+/* The exact model at this cycle's set values: the plate state is the path sample they came
+ * from and the arms' cos/sin are the inverse kinematics' own, so no trig, no forward
+ * kinematics and no plate-rate solve (dyn_inverse_dynamics_at: ~2,600 instructions, where
+ * dyn_inverse_dynamics takes ~3,900; the same torques to ~4e-15, tests/dynamics). */
 static DynStatus exact_model(Main1 *m, double tau[4])
 {
-    return exact_at(m, &m->core.js, tau);
+    const MainCore *c = &m->core;
+    const JointSet *js = &c->js;
+    ExactMemo *x = &m->exact;
+    if (!exact_memo_hit(x, m, js, 1)) {
+        double cs[4], sn[4];
+        for (int i = 0; i < 3; i++) {
+            cs[i] = js->cs[i];
+            sn[i] = js->sn[i];
+        }
+        cs[3] = cos(js->theta[3]);
+        sn[3] = sin(js->theta[3]);
+        x->status = dyn_inverse_dynamics_at(c->P, cs, sn, js->dtheta, js->ddtheta, c->smp.p,
+                                            c->smp.v, c->smp.a, 1, x->tau);
+        exact_memo_keep(x, m, js, 1);
+    }
+    memcpy(tau, x->tau, sizeof x->tau);
+    return x->status;
 }
 
 /* DynModel2 is chosen when the robot comes to rest, and its first torque reaches the axes up

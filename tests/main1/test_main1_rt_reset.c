@@ -7,7 +7,8 @@
  * asserted. Class #1's budget is 80 ms (cycle 0.4 ms + tolerance 79.6 ms), as in
  * test_plc_rt's overrun tests: above a loaded VM's host stalls, far below the 240 ms; a run
  * a host stall disturbed (a violation not planned, or a lag-error stop of the move in a run
- * with a start over 1 ms late) is repeated, at most 3 runs, the last one asserted. */
+ * with a start over 1 ms late or a late bus cycle) is repeated, at most 3 runs, the last one
+ * asserted. */
 #define _GNU_SOURCE /* flock (plc_rt_lock.h) */
 #include <math.h>
 #include <pthread.h>
@@ -256,15 +257,19 @@ static void test_reset_then_move_in_real_time(void **state)
         }
         rt = run_once(&cfg, &c);
         /* A shorter stall (> 1 ms late start) while the arms move fast stops the move by a
-         * lag error (at v rad/s, a frozen set position lags v * stall): the host's, too. */
+         * lag error (at v rad/s, a frozen set position lags v * stall): the host's, too; so
+         * does a stall of the bus thread, which class #1's latency does not see (a bus cycle
+         * finished after the class-#1 release it fed, or a bus slot missed). */
+        uint64_t bus_late = rt->io ? rt->io->late + rt->io->skipped : 0;
         int stalled_move = c.failed && strcmp(c.failed, MOVE_ERROR) == 0 &&
-                           rt->prof[0].latency.max_ns > 1 * MS;
+                           (rt->prof[0].latency.max_ns > 1 * MS || bus_late > 0);
         if (rt->violations == 1 && rt->viol[0].cycle == stall_cycle && !stalled_move)
             break;
         print_message("host stall: %llu violation(s), the planned one on cycle %llu, max start "
-                      "latency %.1f ms, failed step: %s; again\n",
+                      "latency %.1f ms, bus late / skipped %llu, failed step: %s; again\n",
                       (unsigned long long)rt->violations, (unsigned long long)stall_cycle,
-                      (double)rt->prof[0].latency.max_ns / 1e6, c.failed ? c.failed : "none");
+                      (double)rt->prof[0].latency.max_ns / 1e6, (unsigned long long)bus_late,
+                      c.failed ? c.failed : "none");
     }
     print_message("failed step: %s; reset %d; drives off %d; safe stop listed %d; final error "
                   "%.2e m\n", c.failed ? c.failed : "none", c.reset_rc, c.all_off,

@@ -40,6 +40,13 @@ for t in test_error_handling test_app_params; do
     w=$(sed -n "s/^#   main1\/$t: \([0-9]*\) .*/\1/p" "$TABLE")
     [ -n "$w" ] && echo "measured worst cycle with events ($t): $w (target <= 15000): $(verdict "$w" 15000)"
 done
+# every state of the two state machines, the exact model as feed-forward: moves (workspace
+# check, refusal, stop), line and circle jogs (the border check, a JOG_SPEED checking two
+# stops), the commands and the model choice
+for t in test_main1_move test_main1_jog test_main1_commands; do
+    w=$(sed -n "s/^#   main1\/$t: \([0-9]*\) .*/\1/p" "$TABLE")
+    [ -n "$w" ] && echo "measured worst cycle of the state machines ($t): $w (target <= 15000): $(verdict "$w" 15000)"
+done
 echo "measured, the application (plc demo under callgrind, make bench-costs):"
 sed -n '/^# one class-#1 cycle of the application/,/^$/p' "$TABLE" | sed -n 's/^#   //p' |
     while IFS= read -r l; do

@@ -25,24 +25,29 @@
 typedef enum DriveHomeMode { DRIVE_HOME_DIRECT = 0, DRIVE_HOME_RESTORE = 1 } DriveHomeMode;
 typedef enum DriveMode { DRIVE_MODE_POSITION = 0,  /* cascade of Fig. 6.1: s_set + torque_load feed-forward */
                          DRIVE_MODE_TORQUE = 1 } DriveMode; /* loops off, current from torque_load only (9.1) */
-/* The parameter channel (the acyclic ParID service that MC_BR_WriteParID uses, carried in the
- * cyclic frame): a DriveCommand.par_seq different from the last one the drive saw asks it to
- * write par_value to parameter par_id; the drive answers in DriveStatus with par_ack = that
- * seq, par_result (DriveParResult) and par_value = the value now in force (a read-back). One
- * request per frame; the value holds until the next write (or the drive's power-on, which
- * restores the drive table). par_seq 0 is "no request". Values SI, motor side. */
+/* The parameter channel (the acyclic ParID service that MC_BR_WriteParID and MC_BR_ReadParID
+ * use, carried in the cyclic frame): a DriveCommand.par_seq different from the last one the
+ * drive saw asks it to write par_value to parameter par_id, or, with DRIVE_PAR_READ or-ed into
+ * par_id, only to report it; the drive answers in DriveStatus with par_ack = that seq,
+ * par_result (DriveParResult) and par_value = the value now in force (a read-back). One
+ * request per frame; a written value holds until the next write (or the drive's power-on,
+ * which restores the drive table). par_seq 0 is "no request". Values SI, motor side. */
+#define DRIVE_PAR_READ 0x100  /* or-ed into DriveCommand.par_id: read, write nothing */
 typedef enum DriveParId {
     DRIVE_PAR_NONE = 0,
     DRIVE_PAR_FF_KV_TORQUE = 1,   /* N m s/rad: Fig. 6.4 kv_torque, speed-proportional losses */
     DRIVE_PAR_FF_INERTIA = 2,     /* kg m^2: Fig. 6.4 inertia (motor side) */
     DRIVE_PAR_FF_TORQUE_POS = 3,  /* N m: Fig. 6.4 torque_pos, added while v_feed > 0 (>= 0) */
-    DRIVE_PAR_FF_TORQUE_NEG = 4   /* N m: Fig. 6.4 torque_neg, added while v_feed < 0 (<= 0) */
+    DRIVE_PAR_FF_TORQUE_NEG = 4,  /* N m: Fig. 6.4 torque_neg, added while v_feed < 0 (<= 0) */
+    DRIVE_PAR_QUICKSTOP_DECEL = 5 /* rad/s^2: the quick-stop ramp's deceleration (drive table,
+                                   * DRIVE_CTRL_QUICKSTOP), read only */
 } DriveParId;
-#define DRIVE_PAR_COUNT 5
+#define DRIVE_PAR_COUNT 6
 typedef enum DriveParResult {
     DRIVE_PAR_OK = 0,
     DRIVE_PAR_UNKNOWN_ID = 1,     /* no such parameter */
-    DRIVE_PAR_OUT_OF_RANGE = 2    /* not finite or outside the parameter's range: not written */
+    DRIVE_PAR_OUT_OF_RANGE = 2,   /* not finite or outside the parameter's range: not written */
+    DRIVE_PAR_READ_ONLY = 3       /* a write to a read-only parameter: not written */
 } DriveParResult;
 
 typedef struct DriveCommand {

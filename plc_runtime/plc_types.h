@@ -64,6 +64,9 @@ extern const PlcType plc_type_bool, plc_type_sint, plc_type_int, plc_type_dint, 
 #define PLC_ARRAY_TYPE(elem_, n_) {PLC_T_ARRAY, NULL, 0, (n_), 0, (elem_), NULL, 0, NULL, 0}
 #define PLC_STRING_TYPE(n_) {PLC_T_STRING, NULL, 0, (n_), 0, NULL, NULL, 0, NULL, 0}
 #define PLC_MEMBER(ctype_, field_, type_, unit_) {#field_, offsetof(ctype_, field_), (type_), (unit_)}
+/* The number of entries of a PlcMember (or PlcEnumValue) array: a STRUCT type's member count
+ * from its table, so a member added to the table cannot be left out of the count. */
+#define PLC_COUNT(array_) ((int)(sizeof(array_) / sizeof((array_)[0])))
 #define PLC_STRUCT_TYPE(ctype_, members_, n_) \
     {PLC_T_STRUCT, #ctype_, sizeof(ctype_), 0, 0, NULL, (members_), (n_), NULL, 0}
 #define PLC_ENUM_TYPE(name_, values_, n_) {PLC_T_ENUM, (name_), 0, 0, 0, NULL, NULL, 0, (values_), (n_)}

@@ -10,6 +10,7 @@
 #include "tasks/AxisConfig.h"
 #include "tasks/axis_ff.h"
 #include "tasks/axis_interface.h"
+#include "tasks/axis_quickstop.h"
 #include "tasks/axis_start.h"
 #include "tasks/motion/mc_blocks.h"
 #include "tasks/motion/mc_drive_types.h"
@@ -37,6 +38,7 @@ typedef struct AxisProgram {
     MC_ReadActualTorque_typ read_torque;
     MC_BR_ReadCyclicPosition_typ read_cyclic;
     AxisFf ff;                            /* the drive's Fig. 6.4 parameters */
+    AxisQuickStop qs;                     /* the drive's quick-stop deceleration */
 } AxisProgram;
 
 static AxisProgram axes[AXIS_COUNT] = {{.index = 0}, {.index = 1}, {.index = 2}, {.index = 3}};
@@ -93,6 +95,7 @@ static int axis_init(PlcContext *ctx, void *user)
     p->read_torque = (MC_ReadActualTorque_typ){.Axis = ax, .Enable = 1};
     p->read_cyclic = (MC_BR_ReadCyclicPosition_typ){.Axis = ax, .Enable = 1};
     axis_ff_init(&p->ff, ax);
+    axis_quickstop_init(&p->qs, ax);
     p->power_old = 0;
     p->refused = 0;
     p->blocked = 0;
@@ -152,7 +155,9 @@ static void run_blocks(AxisProgram *p)
     MC_ReadActualPosition(&p->read_position);
     MC_ReadActualTorque(&p->read_torque);
     MC_BR_ReadCyclicPosition(&p->read_cyclic);
-    if (p->axis.bound) {   /* an axis without a drive has no parameters to write */
+    /* an axis without a drive has no parameters; the quick-stop read goes first, and the
+     * channel is its own while it is in flight */
+    if (p->axis.bound && !axis_quickstop_step(&p->qs)) {
         double want[AXIS_FF_PARAMS];
         ff_wanted(rq, want);
         axis_ff_step(&p->ff, want);
@@ -173,7 +178,7 @@ static uint16_t current_error(const AxisProgram *p)
                             p->move.Error ? p->move.ErrorID : 0,
                             p->write.Error ? p->write.ErrorID : 0,
                             p->read_status.Error ? p->read_status.ErrorID : 0};
-    for (size_t k = 0; k < sizeof ids / sizeof ids[0]; k++)
+    for (size_t k = 0; k < PLC_COUNT(ids); k++)
         if (ids[k])
             return ids[k];
     return 0;
@@ -225,6 +230,8 @@ static void publish(AxisProgram *p)
     s->ff_inertia = p->ff.have[1];
     s->ff_torque_pos = p->ff.have[2];
     s->ff_torque_neg = p->ff.have[3];
+    s->quickstop_decel = p->qs.decel;
+    s->quickstop_error_id = p->qs.error_id;
 }
 
 static void axis_cyclic(PlcContext *ctx, void *user)

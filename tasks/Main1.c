@@ -420,6 +420,40 @@ static void reset_pending(Main1 *m)
 }
 
 /* NULL: accepted and answered now; the parameter set may answer later. */
+/* The safe stop's deceleration is the drives' own (Axis_0i.state.quickstop_decel, read from
+ * the drive table over the parameter channel): the workspace rule predicts the bus master's
+ * common ramp from it (robot/path_workspace.h), which takes one deceleration for the three
+ * arms. Taken at rest only, so a path is run with the value it was checked with; 0 (no motion
+ * starts, stop_decel_refusal says why) until the three arm drives have answered alike. */
+static void follow_stop_decel(Main1 *m)
+{
+    double a = m->ax[0]->quickstop_decel;
+    for (int i = 1; i < 3; i++)
+        if (m->ax[i]->quickstop_decel != a)
+            a = 0.0;
+    if (!(a > 0.0))
+        a = 0.0;
+    if (a != m->core.stop_decel && main_core_at_rest(&m->core))
+        m->core.stop_decel = a;
+}
+
+static const char *stop_decel_refusal(const Main1 *m)
+{
+    for (int i = 0; i < 3; i++)
+        if (m->ax[i]->quickstop_error_id)
+            return "safe stop: a drive did not report its quick-stop deceleration "
+                   "(MC_BR_ReadParID failed): no motion";
+    for (int i = 0; i < 3; i++)
+        if (!(m->ax[i]->quickstop_decel > 0.0))
+            return "safe stop: the drives' quick-stop deceleration is not read yet";
+    return "safe stop: the arm drives' quick-stop decelerations differ (one common ramp)";
+}
+
+static int starts_motion(int32_t code)
+{
+    return code == CMD_MOVE || code == CMD_HOME || code == CMD_JOG_LINE || code == CMD_JOG_CIRCLE;
+}
+
 static const char *command(Main1 *m, const MainCommand *c, int *later)
 {
     *later = 0;
@@ -476,6 +510,8 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
             return "an axis reports an error: reset first";
     if (c->code != CMD_STOP && c->code != CMD_JOG_SPEED && drives_ff_state(m) != 1)
         return "feed-forward: the drives' Fig. 6.4 parameters are not in force (FF_SOURCE)";
+    if (starts_motion(c->code) && !(m->core.stop_decel > 0.0))
+        return stop_decel_refusal(m);
     return main_core_command(&m->core, c);
 }
 
@@ -873,6 +909,7 @@ static void main1_cyclic(PlcContext *ctx, void *user)
     follow_pff(m);   /* before follow_params: a cycle after the set it belongs to */
     follow_params(ctx, m);
     read_actual(m);
+    follow_stop_decel(m);
     if (m->eh && m->eh->stop && m->core.state != STATE_ERROR)
         main_core_error(&m->core, m->eh->text);
     if (motors_step(&m->motors, m->req, m->ax, m->T) || m->motors.phase != MOTORS_ON) {

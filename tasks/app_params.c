@@ -15,7 +15,7 @@ static const PlcMember request_members[] = {
     PLC_MEMBER(AppParamRequest, reserved, &plc_type_udint, ""),
     PLC_MEMBER(AppParamRequest, P, &values, ""),
 };
-const PlcType app_param_request_type = PLC_STRUCT_TYPE(AppParamRequest, request_members, 3);
+const PlcType app_param_request_type = PLC_STRUCT_TYPE(AppParamRequest, request_members, PLC_COUNT(request_members));
 
 static const PlcType axes = PLC_ARRAY_TYPE(&plc_type_lreal, 4);
 static const PlcMember ff_members[] = {
@@ -25,7 +25,7 @@ static const PlcMember ff_members[] = {
     PLC_MEMBER(ParamFf, torque_pos, &axes, "N m"),
     PLC_MEMBER(ParamFf, torque_neg, &axes, "N m"),
 };
-static const PlcType ff_type = PLC_STRUCT_TYPE(ParamFf, ff_members, 5);
+static const PlcType ff_type = PLC_STRUCT_TYPE(ParamFf, ff_members, PLC_COUNT(ff_members));
 
 static const PlcMember verdict_members[] = {
     PLC_MEMBER(AppParamVerdict, counter, &plc_type_udint, ""),
@@ -34,7 +34,7 @@ static const PlcMember verdict_members[] = {
     PLC_MEMBER(AppParamVerdict, ff_ok, &plc_type_bool, ""),
     PLC_MEMBER(AppParamVerdict, ff, &ff_type, ""),
 };
-const PlcType app_param_verdict_type = PLC_STRUCT_TYPE(AppParamVerdict, verdict_members, 5);
+const PlcType app_param_verdict_type = PLC_STRUCT_TYPE(AppParamVerdict, verdict_members, PLC_COUNT(verdict_members));
 
 AppParamResult app_params_apply(const AppParamRequest *rq, const AppParamVerdict *v,
                                 uint32_t counter, ModelParamSet *param, char *reason)

@@ -20,7 +20,7 @@ static const PlcMember request_members[] = {
     PLC_MEMBER(AxisRequest, ff_torque_pos, &plc_type_lreal, "N m"),
     PLC_MEMBER(AxisRequest, ff_torque_neg, &plc_type_lreal, "N m"),
 };
-const PlcType axis_request_type = PLC_STRUCT_TYPE(AxisRequest, request_members, 12);
+const PlcType axis_request_type = PLC_STRUCT_TYPE(AxisRequest, request_members, PLC_COUNT(request_members));
 
 static const PlcEnumValue state_values[] = {
     {"Disabled", MC_STATE_DISABLED}, {"Standstill", MC_STATE_STANDSTILL},
@@ -59,8 +59,10 @@ static const PlcMember state_members[] = {
     PLC_MEMBER(AxisState, ff_inertia, &plc_type_lreal, "kg m^2"),
     PLC_MEMBER(AxisState, ff_torque_pos, &plc_type_lreal, "N m"),
     PLC_MEMBER(AxisState, ff_torque_neg, &plc_type_lreal, "N m"),
+    PLC_MEMBER(AxisState, quickstop_decel, &plc_type_lreal, "rad/s^2"),
+    PLC_MEMBER(AxisState, quickstop_error_id, &plc_type_uint, ""),
 };
-const PlcType axis_state_type = PLC_STRUCT_TYPE(AxisState, state_members, 25);
+const PlcType axis_state_type = PLC_STRUCT_TYPE(AxisState, state_members, PLC_COUNT(state_members));
 
 static const PlcMember config_members[] = {
     PLC_MEMBER(AxisConfigData, gear_ratio, &plc_type_lreal, ""),
@@ -74,4 +76,4 @@ static const PlcMember config_members[] = {
     PLC_MEMBER(AxisConfigData, brake_master, &plc_type_dint, ""),
     PLC_MEMBER(AxisConfigData, bound, &plc_type_bool, ""),
 };
-const PlcType axis_config_type = PLC_STRUCT_TYPE(AxisConfigData, config_members, 10);
+const PlcType axis_config_type = PLC_STRUCT_TYPE(AxisConfigData, config_members, PLC_COUNT(config_members));

@@ -66,6 +66,11 @@ typedef struct AxisState {
     double ff_inertia;      /* kg m^2 */
     double ff_torque_pos;   /* N m */
     double ff_torque_neg;   /* N m */
+    /* The drive table's quick-stop deceleration (MC_BR_ReadParID once the drive is there):
+     * the bus master's safe stop decelerates with it, Main1's workspace rule predicts that
+     * stop from it. */
+    double quickstop_decel; /* rad/s^2, motor side; 0 until read */
+    uint16_t quickstop_error_id; /* UINT: the read's error (MC_ErrorID), 0: none */
 } AxisState;
 
 /* The axis' parameters, as AxisConfig set them (read only for everyone else). */

@@ -24,7 +24,7 @@ static const PlcMember param_members[] = {
     PLC_MEMBER(ModelParamSet, generation, &plc_type_udint, ""),
     PLC_MEMBER(ModelParamSet, P, &param_values, "SI"),
 };
-const PlcType model_type_param_set = PLC_STRUCT_TYPE(ModelParamSet, param_members, 2);
+const PlcType model_type_param_set = PLC_STRUCT_TYPE(ModelParamSet, param_members, PLC_COUNT(param_members));
 
 static const PlcMember setpoint_members[] = {
     PLC_MEMBER(ModelSetpoint, seq, &plc_type_ulint, ""),
@@ -42,21 +42,21 @@ static const PlcMember setpoint_members[] = {
     PLC_MEMBER(ModelSetpoint, at_rest, &plc_type_bool, ""),
     PLC_MEMBER(ModelSetpoint, rates_valid, &plc_type_bool, ""),
 };
-const PlcType model_type_setpoint = PLC_STRUCT_TYPE(ModelSetpoint, setpoint_members, 14);
+const PlcType model_type_setpoint = PLC_STRUCT_TYPE(ModelSetpoint, setpoint_members, PLC_COUNT(setpoint_members));
 
 static const PlcMember jacobian_members[] = {
     PLC_MEMBER(ModelJacobianOutput, seq, &plc_type_ulint, ""),
     PLC_MEMBER(ModelJacobianOutput, status, &plc_type_dint, ""),
 };
 const PlcType model_type_jacobian_output =
-    PLC_STRUCT_TYPE(ModelJacobianOutput, jacobian_members, 2);
+    PLC_STRUCT_TYPE(ModelJacobianOutput, jacobian_members, PLC_COUNT(jacobian_members));
 
 static const PlcMember request_members[] = {
     PLC_MEMBER(ModelInitialRequest, count, &plc_type_udint, ""),
     PLC_MEMBER(ModelInitialRequest, theta, &lreal4, "rad"),
 };
 const PlcType model_type_initial_request =
-    PLC_STRUCT_TYPE(ModelInitialRequest, request_members, 2);
+    PLC_STRUCT_TYPE(ModelInitialRequest, request_members, PLC_COUNT(request_members));
 
 static const PlcMember initial_members[] = {
     PLC_MEMBER(ModelInitialOutput, count, &plc_type_udint, ""),
@@ -69,7 +69,7 @@ static const PlcMember initial_members[] = {
     PLC_MEMBER(ModelInitialOutput, tau, &lreal4, "N m"),
 };
 const PlcType model_type_initial_output =
-    PLC_STRUCT_TYPE(ModelInitialOutput, initial_members, 8);
+    PLC_STRUCT_TYPE(ModelInitialOutput, initial_members, PLC_COUNT(initial_members));
 
 static const PlcMember output_members[] = {
     PLC_MEMBER(ModelOutput, seq, &plc_type_ulint, ""),
@@ -90,4 +90,4 @@ static const PlcMember output_members[] = {
     PLC_MEMBER(ModelOutput, started_from, &plc_type_usint, ""),
     PLC_MEMBER(ModelOutput, cycle_ns, &plc_type_lint, "ns"),
 };
-const PlcType model_type_output = PLC_STRUCT_TYPE(ModelOutput, output_members, 17);
+const PlcType model_type_output = PLC_STRUCT_TYPE(ModelOutput, output_members, PLC_COUNT(output_members));

@@ -251,33 +251,42 @@ static double quick_stop_ramp(AcoposDrive *d)
     return d->s_set + d->qs_speed * TS_POSITION;
 }
 
-/* The Fig. 6.4 parameters the channel may write, with the drive table's ranges (drive_params.c:
- * ff_torque_neg is added while v_feed < 0, so it is <= 0). */
-static double *par_field(AcoposDrive *d, int32_t id, double *lo, double *hi)
+/* The parameters the channel knows, with the drive table's ranges for those it may write
+ * (drive_params.c: ff_torque_neg is added while v_feed < 0, so it is <= 0); *writable 0: read
+ * only (the quick-stop deceleration: the drive table's, the PLC reads it for its stop rule). */
+static double *par_field(AcoposDrive *d, int32_t id, double *lo, double *hi, int *writable)
 {
+    *writable = 1;
     switch (id) {
     case DRIVE_PAR_FF_KV_TORQUE: *lo = 0, *hi = 1; return &d->p.ff_kv_torque;
     case DRIVE_PAR_FF_INERTIA: *lo = 0, *hi = 1; return &d->p.ff_inertia;
     case DRIVE_PAR_FF_TORQUE_POS: *lo = 0, *hi = 100; return &d->p.ff_torque_pos;
     case DRIVE_PAR_FF_TORQUE_NEG: *lo = -100, *hi = 0; return &d->p.ff_torque_neg;
+    case DRIVE_PAR_QUICKSTOP_DECEL: *writable = 0; return &d->p.quickstop_decel;
     default: return NULL;
     }
 }
 
-/* One request of the parameter channel, answered at once: a refused value leaves the old one. */
+/* One request of the parameter channel, answered at once: a refused value leaves the old one;
+ * a read (DRIVE_PAR_READ) reports the value in force. */
 static void parameter_channel(AcoposDrive *d, const DriveCommand *cmd)
 {
     double lo = 0, hi = 0, *f;
+    int writable;
     if (cmd->par_seq == 0 || cmd->par_seq == d->par_seq)
         return;
     d->par_seq = cmd->par_seq;
-    f = par_field(d, cmd->par_id, &lo, &hi);
+    f = par_field(d, cmd->par_id & ~DRIVE_PAR_READ, &lo, &hi, &writable);
     if (!f) {
         d->par_result = DRIVE_PAR_UNKNOWN_ID;
         d->par_value = 0;
         return;
     }
-    if (isfinite(cmd->par_value) && cmd->par_value >= lo && cmd->par_value <= hi) {
+    if (cmd->par_id & DRIVE_PAR_READ) {
+        d->par_result = DRIVE_PAR_OK;
+    } else if (!writable) {
+        d->par_result = DRIVE_PAR_READ_ONLY;
+    } else if (isfinite(cmd->par_value) && cmd->par_value >= lo && cmd->par_value <= hi) {
         *f = cmd->par_value;
         d->par_result = DRIVE_PAR_OK;
     } else {

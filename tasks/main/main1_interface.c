@@ -40,7 +40,7 @@ static const PlcMember command_members[] = {
     PLC_MEMBER(MainCommand, ff, &model_type_ff_source, ""),
     PLC_MEMBER(MainCommand, switchspeed, &plc_type_lreal, "m/s | rad/s"),
 };
-const PlcType main_command_type = PLC_STRUCT_TYPE(MainCommand, command_members, 10);
+const PlcType main_command_type = PLC_STRUCT_TYPE(MainCommand, command_members, PLC_COUNT(command_members));
 
 static const PlcMember reply_members[] = {
     PLC_MEMBER(MainReply, ack_counter, &plc_type_udint, ""),
@@ -48,7 +48,7 @@ static const PlcMember reply_members[] = {
     PLC_MEMBER(MainReply, reason, &text, ""),
     PLC_MEMBER(MainReply, answered, &plc_type_udint, ""),
 };
-const PlcType main_reply_type = PLC_STRUCT_TYPE(MainReply, reply_members, 4);
+const PlcType main_reply_type = PLC_STRUCT_TYPE(MainReply, reply_members, PLC_COUNT(reply_members));
 
 static const PlcMember status_members[] = {
     PLC_MEMBER(MainStatus, state, &state_enum, ""),
@@ -72,7 +72,7 @@ static const PlcMember status_members[] = {
     PLC_MEMBER(MainStatus, switchspeed, &plc_type_lreal, "m/s | rad/s"),
     PLC_MEMBER(MainStatus, message, &text, ""),
 };
-const PlcType main_status_type = PLC_STRUCT_TYPE(MainStatus, status_members, 20);
+const PlcType main_status_type = PLC_STRUCT_TYPE(MainStatus, status_members, PLC_COUNT(status_members));
 
 const char *main_state_name(int s)
 {

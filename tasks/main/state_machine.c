@@ -85,7 +85,6 @@ int main_core_init(MainCore *c, const RobotParameter *P, double T)
     memset(c, 0, sizeof *c);
     c->T = T;
     c->state = STATE_WAIT;
-    c->stop_decel = MAIN_STOP_DECEL;
     if (!(T > 0.0) || main_core_set_params(c, P) != 0)
         return -1;
     const double zero[4] = {0.0, 0.0, 0.0, 0.0};

@@ -19,11 +19,6 @@
  * 9,600 of the 15,000 of issue 9: 11 units a cycle, worst (11 - 1 + 7) x 560 = 9,500. That is
  * 11 points a cycle, 4.4 ms of check per 100 ms of path sampled at 0.4 ms. */
 #define MAIN_WS_BUDGET 11
-/* rad/s^2, motor side: the deceleration of the bus master's safe stop, the drives'
- * quickstop_decel (plc_runtime/twin/acopos.params; an application parameter that must match
- * the drive table: test_main1_stopmargin compares them). Every path point's safe stop must end
- * inside the workspace (robot/path_workspace.h). */
-#define MAIN_STOP_DECEL 4000.0
 #define MAIN_CIRCLE_POINTS 360   /* points of a circle's workspace check (1 degree apart) */
 #define MAIN_TWO_PI 6.283185307179586
 
@@ -40,7 +35,10 @@ typedef struct MainCore {
     PathWsFast ws_fast;       /* the point test of P (circle check, a line jog's border) */
     ArmCsMemo arm_memo;       /* the border check's arm angles for the set values after it */
     int ws_circle_next;       /* circle check: next point, MAIN_CIRCLE_POINTS when done */
-    double stop_decel;        /* rad/s^2 motor: the safe stop's (MAIN_STOP_DECEL at init) */
+    double stop_decel;        /* rad/s^2 motor: the bus master's safe stop decelerates with the
+                               * drives' quickstop_decel (Main1 reads it from them): every path
+                               * point's safe stop must end inside (robot/path_workspace.h);
+                               * 0 (at init): no safe stop is checked */
     double circle_w_checked;  /* rad/s: the circle speed whose safe stops were checked */
     int jog;                  /* 1 line, 2 circle (the jog pending or in force) */
     double jog_vf, jog_acc;   /* target speed and acceleration of the jog in force */

@@ -121,6 +121,24 @@ typedef struct MC_BR_WriteParID_typ {
 } MC_BR_WriteParID_typ;
 void MC_BR_WriteParID(MC_BR_WriteParID_typ *fb);
 
+/* B&R: reads one drive parameter over the same channel (DRIVE_PAR_READ), here the drive
+ * table's quick-stop deceleration (DRIVE_PAR_QUICKSTOP_DECEL). On the rising edge of Execute
+ * the request goes out; Done with Value when the drive answers OK, Error with
+ * MC_ERR_PARID_REFUSED (an unknown ParID; DriveResult), MC_ERR_PARID_TIMEOUT, or MC_ERR_STATE
+ * while another block's request is in flight on the axis (Value kept). */
+typedef struct MC_BR_ReadParID_typ {
+    MC_Axis *Axis;
+    uint8_t Execute;
+    int32_t ParID;          /* DriveParId */
+    uint8_t Done, Busy, Error;
+    uint16_t ErrorID;
+    int32_t DriveResult;    /* DriveParResult of the drive's answer */
+    double Value;           /* SI, motor side: the value in force in the drive */
+    uint8_t execute_old;
+    uint32_t seq, cycles;
+} MC_BR_ReadParID_typ;
+void MC_BR_ReadParID(MC_BR_ReadParID_typ *fb);
+
 /* --- read blocks (Enable): Valid while the value is current --- */
 typedef struct MC_ReadStatus_typ {
     MC_Axis *Axis;

@@ -17,7 +17,7 @@ static const PlcMember command_members[] = {
     PLC_MEMBER(DriveCommand, par_id, &plc_type_dint, ""),
     PLC_MEMBER(DriveCommand, par_value, &plc_type_lreal, ""),
 };
-const PlcType mc_drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, 9);
+const PlcType mc_drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, PLC_COUNT(command_members));
 
 static const PlcMember status_members[] = {
     PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),
@@ -31,4 +31,4 @@ static const PlcMember status_members[] = {
     PLC_MEMBER(DriveStatus, par_result, &plc_type_dint, ""),
     PLC_MEMBER(DriveStatus, par_value, &plc_type_lreal, ""),
 };
-const PlcType mc_drive_status_type = PLC_STRUCT_TYPE(DriveStatus, status_members, 10);
+const PlcType mc_drive_status_type = PLC_STRUCT_TYPE(DriveStatus, status_members, PLC_COUNT(status_members));

@@ -33,10 +33,15 @@ static void cycle_until_wait(int max)
     fail_msg("not at rest after %d cycles (state %s)", max, main_state_name(C.state));
 }
 
+/* rad/s^2 motor: the safe stop's deceleration Main1 reads from the drives (the shipped drive
+ * table's quickstop_decel, test_main1_stopmargin) */
+#define QS_DECEL 4000.0
+
 static void start_at(double x, double y, double z)
 {
     robot_param_default(&P);
     assert_int_equal(main_core_init(&C, &P, T_S), 0);
+    C.stop_decel = QS_DECEL;
     MainCommand m = {.code = CMD_MOVE, .target = {x, y, z}, .acc = 20.0};
     assert_null(main_core_command(&C, &m));
     cycle_until_wait(20000);

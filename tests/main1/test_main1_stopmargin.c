@@ -23,7 +23,7 @@
 #include "tests/support/fk_bound.h"
 
 #define T_S 0.4e-3 /* s: class #1 = the bus cycle */
-#define A_Q 4000.0 /* rad/s^2 motor: acopos.params quickstop_decel (test_the_constant_is_the_drives) */
+#define A_Q 4000.0 /* rad/s^2 motor: acopos.params quickstop_decel (test_the_rule_takes_the_drives) */
 /* m: the TCP's tracking error on top of the ramp's geometry: the soak's (7 x the reference
  * moves' largest TCP error 1.4e-4 m at 160 m/s^2) */
 #define TRACKING_M 1e-3
@@ -37,6 +37,7 @@ static const double TARGET[3] = {0.43, -0.75, 0.0}; /* m: 20 mm inside the wall 
 
 static RobotParameter P;
 static MainCore C;
+static double a_q_rule = A_Q; /* rad/s^2 motor: the deceleration this file's computation takes */
 
 static double excess(const double p[3])   /* m outside the cylinder, < 0 inside */
 {
@@ -49,7 +50,7 @@ static double excess(const double p[3])   /* m outside the cylinder, < 0 inside 
 static void ramp_end(const double th[3], const double w[3], double pe[3])
 {
     double wm = fmax(fabs(w[0]), fmax(fabs(w[1]), fabs(w[2])));
-    double n = ceil(wm * P.GearRatio / A_Q / T_S - 1e-9), ts[3];
+    double n = ceil(wm * P.GearRatio / a_q_rule / T_S - 1e-9), ts[3];
     for (int i = 0; i < 3; i++)
         ts[i] = th[i] + w[i] * n * T_S / 2.0;
     assert_int_equal(kin_forward(&P, ts, pe, NULL), KIN_OK);
@@ -96,6 +97,7 @@ static void core_at_start(void)
 {
     robot_param_default(&P);
     assert_int_equal(main_core_init(&C, &P, T_S), 0);
+    C.stop_decel = A_Q;   /* what Main1 reads from the drives (test_the_rule_takes_the_drives) */
     MainCommand m = {.code = CMD_MOVE, .target = {START[0], START[1], START[2]}, .acc = 20.0};
     assert_null(main_core_command(&C, &m));
     main_core_step(&C);
@@ -114,15 +116,61 @@ static int core_accepts(double acc)
     return C.state == STATE_MOVING;
 }
 
-static void test_the_constant_is_the_drives(void **state)
+/* Main1 on drives whose quick-stop deceleration is a_q (the harness' fake drives, read over
+ * the parameter channel): the move START -> TARGET at acc, 1 when it runs, 0 when its check
+ * refuses it; *why the refusal (a command's or the check's). */
+static int main1_runs_move(double a_q, double a_q_axis2, double acc, char *why, size_t n)
+{
+    h_start(h_table);
+    for (int i = 0; i < AXIS_COUNT; i++)
+        H.drv[i].par[DRIVE_PAR_QUICKSTOP_DECEL] = i == 1 ? a_q_axis2 : a_q;
+    h_motors_on(MODEL_FF_EXACT);
+    MainReply r = h_move(START[0], START[1], START[2], 20.0);
+    int runs = 0;
+    if (r.accepted) {
+        assert_true(h_until_state(STATE_WAIT, 20000));
+        r = h_move(TARGET[0], TARGET[1], TARGET[2], acc);
+    }
+    if (r.accepted) {
+        for (int k = 0; k < 20000 && h_status().state == STATE_CHECK_WORKSPACE; k++)
+            h_cycle();
+        runs = h_status().state == STATE_MOVING;
+        snprintf(why, n, "%s", h_status().message);
+    } else {
+        snprintf(why, n, "%s", r.reason);
+    }
+    h_finish();
+    return runs;
+}
+
+/* The safe stop's deceleration is the drives': the shipped drive table's is A_Q (and the fake
+ * drives'); with drives that stop at half of it, a move this file's computation accepts at A_Q
+ * but not at A_Q / 2 is refused by Main1 too, and drives that disagree start no motion. */
+static void test_the_rule_takes_the_drives(void **state)
 {
     (void)state;
     DriveParamSet set;
     ParseError e;
+    char why[MAIN1_TEXT_MAX];
+    int k;
     assert_int_equal(drive_params_load("plc_runtime/twin/acopos.params", &set, &e), 0);
-    for (int i = 0; i < 3; i++)   /* the arms' drives: the application's a_q must be theirs */
-        assert_true(set.axis[i].quickstop_decel == MAIN_STOP_DECEL);
-    assert_true(A_Q == MAIN_STOP_DECEL);
+    for (int i = 0; i < 3; i++)
+        assert_true(set.axis[i].quickstop_decel == A_Q);
+    assert_true(FAKE_DRIVE_QUICKSTOP_DECEL == A_Q);
+    const double acc = 60.0;
+    robot_param_default(&P);
+    assert_true(move_stop_excess(acc, &k) < 0.0);   /* inside at A_Q ... */
+    a_q_rule = A_Q / 2.0;
+    double ex = move_stop_excess(acc, &k);
+    a_q_rule = A_Q;
+    assert_true(ex > 0.0);                          /* ... outside at A_Q / 2 */
+    assert_true(main1_runs_move(A_Q, A_Q, acc, why, sizeof why));
+    assert_false(main1_runs_move(A_Q / 2.0, A_Q / 2.0, acc, why, sizeof why));
+    printf("drives at %.0f rad/s^2: %s\n", A_Q / 2.0, why);
+    assert_true(strncmp(why, "safe stop from (", 16) == 0);
+    assert_false(main1_runs_move(A_Q, 3000.0, 20.0, why, sizeof why));
+    printf("axis 2 at 3000 rad/s^2: %s\n", why);
+    assert_non_null(strstr(why, "decelerations differ"));
 }
 
 /* 160 m/s^2 towards a target 20 mm inside the wall: the ramp from late samples runs past it
@@ -208,7 +256,7 @@ static void test_line_jog_stops_earlier(void **state)
 {
     (void)state;
     double r_new, r_old;
-    double ex_new = jog_run(MAIN_STOP_DECEL, 2.0, 200.0, 0, &r_new);
+    double ex_new = jog_run(A_Q, 2.0, 200.0, 0, &r_new);
     double ex_old = jog_run(0.0, 2.0, 200.0, 0, &r_old);
     printf("line jog 2 m/s, 200 m/s^2: rest at r = %.4f m (own stop only: %.4f m); the ramp's "
            "end: %.2f mm out at most (own stop only: %.2f mm)\n", r_new, r_old, ex_new * 1e3,
@@ -225,7 +273,7 @@ static void test_line_jog_stops_earlier(void **state)
     for (int prof = 0; prof <= 1; prof++)
         for (int i = 0; i < 3; i++)
             for (int k = 0; k < 3; k++) {
-                double ex = jog_run(MAIN_STOP_DECEL, v[i], acc[k], prof, &r_new);
+                double ex = jog_run(A_Q, v[i], acc[k], prof, &r_new);
                 double crawl = acc[k] * acc[k] * T_S * T_S * T_S / (4.5 * v[i]);
                 if (ex > crawl + ROUND_M)
                     fail_msg("jog %g m/s %g m/s^2 profile %d: a ramp's end %.3e m out", v[i],
@@ -252,6 +300,7 @@ static const char *circle_at(double y, double r, double w)
 {
     robot_param_default(&P);
     assert_int_equal(main_core_init(&C, &P, T_S), 0);
+    C.stop_decel = A_Q;
     MainCommand m = {.code = CMD_MOVE, .target = {0.0, y, r}, .acc = 20.0};
     assert_null(main_core_command(&C, &m));
     main_core_step(&C);
@@ -430,7 +479,7 @@ static void test_overrun_late_in_the_fastest_accepted_move(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_the_constant_is_the_drives),
+        cmocka_unit_test(test_the_rule_takes_the_drives),
         cmocka_unit_test(test_fast_move_to_the_wall_refused),
         cmocka_unit_test(test_lower_acc_accepted),
         cmocka_unit_test(test_line_jog_stops_earlier),

@@ -2,7 +2,8 @@
  * one bus cycle of delay each way (as the drive frame specifies), the position loop as an
  * ideal first-order lag, brake, enable, FAULT_RESET and SET_HOME edges (direct, and restore
  * after an encoder fault lost the reference: accepted, or refused when told), injectable faults,
- * the parameter channel (the Fig. 6.4 parameters kept, a refusing or silent drive injectable). */
+ * the parameter channel (the Fig. 6.4 parameters kept, the quick-stop deceleration read only, a
+ * refusing or silent drive injectable). */
 #ifndef FAKE_DRIVE_H
 #define FAKE_DRIVE_H
 
@@ -27,16 +28,21 @@ typedef struct FakeDrive {
     int home_refused;       /* the last SET_HOME edge (RESTORE) was refused */
     int off;                /* the drive switches its controller off by itself (e.g. STO) */
     uint32_t ctrl_old;
-    double par[DRIVE_PAR_COUNT]; /* the parameters by DriveParId (1..4: Fig. 6.4) */
+    double par[DRIVE_PAR_COUNT]; /* the parameters by DriveParId (1..4: Fig. 6.4, 5: the
+                                  * quick-stop deceleration, FAKE_DRIVE_QUICKSTOP_DECEL) */
     uint32_t par_seq;       /* the last request answered */
     uint32_t par_writes;    /* values written */
     int par_refuse;         /* test: every write is refused (DRIVE_PAR_OUT_OF_RANGE) */
     int par_mute;           /* test: requests are never answered */
 } FakeDrive;
 
+/* rad/s^2: the shipped drive table's quickstop_decel (plc_runtime/twin/acopos.params) */
+#define FAKE_DRIVE_QUICKSTOP_DECEL 4000.0
+
 static inline void fake_drive_init(FakeDrive *d, double pos)
 {
     memset(d, 0, sizeof *d);
+    d->par[DRIVE_PAR_QUICKSTOP_DECEL] = FAKE_DRIVE_QUICKSTOP_DECEL;
     d->pos = pos;
     d->tau = 0.002;
     d->torque_per_rad = 50.0;
@@ -68,16 +74,19 @@ static inline void fake_drive_step(FakeDrive *d, const DriveCommand *handed, Dri
     int enabled = (c->control & DRIVE_CTRL_ENABLE) && !d->fault && !d->off;
     int brake_open = enabled && (c->control & DRIVE_CTRL_BRAKE_RELEASE);
     if (c->par_seq && c->par_seq != d->par_seq && !d->par_mute) {
-        int known = c->par_id > DRIVE_PAR_NONE && c->par_id < DRIVE_PAR_COUNT;
+        int32_t id = c->par_id & ~DRIVE_PAR_READ, read = (c->par_id & DRIVE_PAR_READ) != 0;
+        int known = id > DRIVE_PAR_NONE && id < DRIVE_PAR_COUNT;
         d->par_seq = c->par_seq;
         d->meas.par_result = !known ? DRIVE_PAR_UNKNOWN_ID
+                             : read ? DRIVE_PAR_OK
+                             : id == DRIVE_PAR_QUICKSTOP_DECEL ? DRIVE_PAR_READ_ONLY
                              : d->par_refuse || !isfinite(c->par_value) ? DRIVE_PAR_OUT_OF_RANGE
                                                                        : DRIVE_PAR_OK;
-        if (d->meas.par_result == DRIVE_PAR_OK) {
-            d->par[c->par_id] = c->par_value;
+        if (d->meas.par_result == DRIVE_PAR_OK && !read) {
+            d->par[id] = c->par_value;
             d->par_writes++;
         }
-        d->meas.par_value = known ? d->par[c->par_id] : 0.0;
+        d->meas.par_value = known ? d->par[id] : 0.0;
         d->meas.par_ack = d->par_seq;
     }
     if ((rise & DRIVE_CTRL_SET_HOME) && c->home_mode == DRIVE_HOME_RESTORE) {

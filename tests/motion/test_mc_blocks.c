@@ -538,6 +538,74 @@ static void test_write_parid(void **state)
     assert_int_equal(cmd.par_seq, seq);
 }
 
+/* MC_BR_ReadParID: the drive table's quick-stop deceleration comes back with Done, nothing is
+ * written; a write to it is refused as read only; an unknown ParID is MC_ERR_PARID_REFUSED; a
+ * read while a write is in flight waits its turn (MC_ERR_STATE); a silent drive times out. */
+static void test_read_parid(void **state)
+{
+    (void)state;
+    MC_BR_ReadParID_typ r = {.Axis = &ax, .Execute = 1, .ParID = DRIVE_PAR_QUICKSTOP_DECEL};
+    MC_BR_ReadParID(&r);
+    assert_true(r.Busy);
+    assert_int_equal(cmd.par_id, DRIVE_PAR_QUICKSTOP_DECEL | DRIVE_PAR_READ);
+    int cycles = 0;
+    while (r.Busy && cycles < 10) {
+        bus();
+        MC_BR_ReadParID(&r);
+        cycles++;
+    }
+    assert_int_equal(cycles, 2);   /* the bus round trip, as a write */
+    assert_true(r.Done && !r.Error);
+    assert_true(r.Value == FAKE_DRIVE_QUICKSTOP_DECEL);
+    uint32_t writes = drv.par_writes;
+    r.Execute = 0;
+    MC_BR_ReadParID(&r);
+    assert_false(r.Done);
+
+    MC_BR_WriteParID_typ w = {.Axis = &ax, .Execute = 1, .ParID = DRIVE_PAR_QUICKSTOP_DECEL,
+                              .Value = 100.0};
+    MC_BR_WriteParID(&w);
+    r.Execute = 1;   /* the channel is busy with the write */
+    MC_BR_ReadParID(&r);
+    assert_true(r.Error && !r.Busy);
+    assert_int_equal(r.ErrorID, MC_ERR_STATE);
+    assert_true(r.Value == FAKE_DRIVE_QUICKSTOP_DECEL);   /* kept */
+    r.Execute = 0;
+    MC_BR_ReadParID(&r);
+    for (int k = 0; k < 10 && w.Busy; k++) {
+        bus();
+        MC_BR_WriteParID(&w);
+    }
+    assert_true(w.Error);
+    assert_int_equal(w.DriveResult, DRIVE_PAR_READ_ONLY);
+    assert_true(w.ValueRead == FAKE_DRIVE_QUICKSTOP_DECEL);
+    assert_int_equal(drv.par_writes, writes);
+
+    MC_BR_ReadParID_typ u = {.Axis = &ax, .Execute = 1, .ParID = 77};
+    MC_BR_ReadParID(&u);
+    for (int k = 0; k < 10 && u.Busy; k++) {
+        bus();
+        MC_BR_ReadParID(&u);
+    }
+    assert_true(u.Error);
+    assert_int_equal(u.ErrorID, MC_ERR_PARID_REFUSED);
+    assert_int_equal(u.DriveResult, DRIVE_PAR_UNKNOWN_ID);
+
+    drv.par_mute = 1;
+    MC_BR_ReadParID_typ m = {.Axis = &ax, .Execute = 1, .ParID = DRIVE_PAR_QUICKSTOP_DECEL};
+    MC_BR_ReadParID(&m);
+    cycles = 0;
+    while (m.Busy && cycles < 1000) {
+        bus();
+        MC_BR_ReadParID(&m);
+        cycles++;
+    }
+    assert_true(m.Error);
+    assert_int_equal(m.ErrorID, MC_ERR_PARID_TIMEOUT);
+    assert_true(m.Value == 0.0);   /* never read */
+    drv.par_mute = 0;
+}
+
 static void test_error_texts_are_distinct(void **state)
 {
     (void)state;
@@ -571,6 +639,7 @@ int main(void)
         cmocka_unit_test_setup(test_drive_warning_is_not_an_error, setup),
         cmocka_unit_test_setup(test_home_while_moving_and_idle_reset, setup),
         cmocka_unit_test_setup(test_write_parid, setup),
+        cmocka_unit_test_setup(test_read_parid, setup),
         cmocka_unit_test(test_error_texts_are_distinct),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -235,6 +235,18 @@ static void test_parameter_channel(void **state)
     assert_true(d.p.ff_kv_torque == 0.0);
     st = par_write(&d, &pl, &c, 5, 99, 1.0);
     assert_int_equal(st.par_result, DRIVE_PAR_UNKNOWN_ID);
+    /* a read reports the value in force and writes nothing (the value sent is ignored) */
+    st = par_write(&d, &pl, &c, 6, DRIVE_PAR_FF_INERTIA | DRIVE_PAR_READ, 0.5);
+    assert_int_equal(st.par_ack, 6);
+    assert_int_equal(st.par_result, DRIVE_PAR_OK);
+    assert_true(st.par_value == PL.J && d.p.ff_inertia == PL.J);
+    /* the quick-stop deceleration: the drive table's, read only */
+    st = par_write(&d, &pl, &c, 7, DRIVE_PAR_QUICKSTOP_DECEL | DRIVE_PAR_READ, 0.0);
+    assert_int_equal(st.par_result, DRIVE_PAR_OK);
+    assert_true(st.par_value == P.quickstop_decel);
+    st = par_write(&d, &pl, &c, 8, DRIVE_PAR_QUICKSTOP_DECEL, 100.0);
+    assert_int_equal(st.par_result, DRIVE_PAR_READ_ONLY);
+    assert_true(st.par_value == P.quickstop_decel && d.p.quickstop_decel == P.quickstop_decel);
     acopos_init(&d, &P);
     assert_true(d.p.ff_inertia == 0.0);
 

@@ -16,6 +16,7 @@ const PlcType model_type_select = PLC_ENUM_TYPE("ModelSelect", select_values, 3)
 
 static const PlcType lreal3 = PLC_ARRAY_TYPE(&plc_type_lreal, 3);
 static const PlcType lreal4 = PLC_ARRAY_TYPE(&plc_type_lreal, MODEL_AXES);
+static const PlcType usint4 = PLC_ARRAY_TYPE(&plc_type_usint, 4);
 /* RobotParameter is DELTA_PARAM_COUNT doubles (checked at compile time in robot_param.c);
  * the field names are the generated table's (robot_param_fields), by index. */
 static const PlcType param_values = PLC_ARRAY_TYPE(&plc_type_lreal, DELTA_PARAM_COUNT);
@@ -88,6 +89,7 @@ static const PlcMember output_members[] = {
     PLC_MEMBER(ModelOutput, valid, &plc_type_bool, ""),
     PLC_MEMBER(ModelOutput, diverged, &plc_type_bool, ""),
     PLC_MEMBER(ModelOutput, started_from, &plc_type_usint, ""),
+    PLC_MEMBER(ModelOutput, reserved, &usint4, ""),   /* kept 0: the struct is described whole */
     PLC_MEMBER(ModelOutput, cycle_ns, &plc_type_lint, "ns"),
 };
 const PlcType model_type_output = PLC_STRUCT_TYPE(ModelOutput, output_members, PLC_COUNT(output_members));

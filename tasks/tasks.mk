@@ -46,7 +46,8 @@ BENCH_TARGETS += bench-axis
 # links is a prerequisite, or a changed robot/ would leave it stale for make bench-costs).
 MAIN1_TWIN_TEST := $(BUILD)/tests/main1/test_main1_twin $(BUILD)/tests/main1/test_main1_safestop \
                    $(BUILD)/tests/main1/test_main1_rt_reset $(BUILD)/tests/main1/test_main1_syncstop \
-                   $(BUILD)/tests/main1/test_main1_restore $(BUILD)/tests/main1/test_main1_stopmargin
+                   $(BUILD)/tests/main1/test_main1_restore $(BUILD)/tests/main1/test_main1_stopmargin \
+                   $(BUILD)/tests/main1/test_pv_types
 $(MAIN1_TWIN_TEST): $(BUILD)/tests/main1/%: tests/main1/%.c $(TASKS_LIB) $(BUILD)/lib/libtwin.a \
                     $(BUILD)/lib/libtwin_drive.a $(BUILD)/lib/libtwin_plant.a \
                     $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a \

@@ -7,18 +7,21 @@
  * Before a row is printed the move is checked as in the thesis' STATE_CHECK_WORKSPACE
  * (robot/path_workspace.h, what Main1 calls): both end points must lie in the workspace
  * and be reachable within the arm limits, and so must every sampled point of the line
- * between them. Refused: exit status 2 and one line on stderr naming the point and the
- * reason. */
+ * between them. With --stop-decel A (rad/s^2, motor side: the drives' quick-stop
+ * deceleration) also the safe stop from every sampled point, the bus master's common ramp,
+ * must end inside the cylinder, as Main1 checks it (tasks/README.md, "The safe stop stays
+ * inside"). Refused: exit status 2 and one line on stderr naming the point and the reason. */
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include "cli/cli_common.h"
+#include "common/finite_number.h"
 #include "cli/delta_commands.h"
 #include "robot/kinematics.h"
 #include "robot/path.h"
 #include "robot/path_workspace.h"
 
-static const char *usage = "path X0 Y0 Z0 X1 Y1 Z1 ACC DT [--params FILE]";
+static const char *usage = "path X0 Y0 Z0 X1 Y1 Z1 ACC DT [--params FILE] [--stop-decel A]";
 
 static int refuse(const char *what, const double p[3], const char *why, int arm)
 {
@@ -36,6 +39,19 @@ static int refuse_failure(const RobotParameter *P, const PathWsFailure *f)
 {
     char what[64], why[160];
 
+    if (f->where == PATH_WS_STOP && f->reason == KIN_OUTSIDE_WORKSPACE) {
+        snprintf(why, sizeof why, "the safe stop from it ends %.1f mm outside the workspace "
+                 "(radius %g m, y in [%g, %g] m)", f->excess * 1e3, P->WorkspaceRadius,
+                 P->WorkspaceYMin, P->WorkspaceYMax);
+        snprintf(what, sizeof what, "point at t = %.6g s", f->t);
+        return refuse(what, f->p, why, 0);
+    }
+    if (f->where == PATH_WS_STOP) {
+        snprintf(why, sizeof why, "the safe stop from it ends at no pose: %s",
+                 kin_status_str(f->reason));
+        snprintf(what, sizeof what, "point at t = %.6g s", f->t);
+        return refuse(what, f->p, why, 0);
+    }
     if (f->where == PATH_WS_START)
         snprintf(what, sizeof what, "start point");
     else if (f->where == PATH_WS_END)
@@ -61,10 +77,12 @@ static void print_row(const PathSample *s)
 
 /* STATE_CHECK_WORKSPACE (robot/path_workspace.h), run to its end at once: here the whole
  * move is checked before its first row is printed. */
-static int check_move(const RobotParameter *P, const PathSegment *seg, double dt)
+static int check_move(const RobotParameter *P, const PathSegment *seg, double dt,
+                      double stop_decel)
 {
     PathWsCheck chk;
-    PathWsStatus st = path_ws_begin(&chk, P, seg, dt); /* seg, dt accepted by the caller */
+    /* seg, dt accepted by the caller; stop_decel 0: the path alone */
+    PathWsStatus st = path_ws_begin_stop(&chk, P, seg, dt, stop_decel);
 
     while (st == PATH_WS_PENDING)
         st = path_ws_run(&chk, 4096);
@@ -130,6 +148,29 @@ static int check_request(const RobotParameter *P, const double in[8], const Path
     return CLI_EXIT_OK;
 }
 
+/* Takes "--stop-decel A" out of argv (the other options are cli_parse's): *a = A, 0 when not
+ * given. A must be a finite number > 0. */
+static int take_stop_decel(int *argc, char **argv, double *a)
+{
+    int n = 0;
+    *a = 0.0;
+    for (int i = 0; i < *argc; i++) {
+        if (strcmp(argv[i], "--stop-decel") != 0) {
+            argv[n++] = argv[i];
+            continue;
+        }
+        if (i + 1 >= *argc || parse_finite_number(argv[i + 1], a) != 0 || !(*a > 0.0)) {
+            fprintf(stderr, "delta: --stop-decel needs a number > 0 (rad/s^2, motor side: the "
+                    "drives' quick-stop deceleration)\n");
+            cli_usage(usage);
+            return CLI_EXIT_USAGE;
+        }
+        i++;
+    }
+    *argc = n;
+    return CLI_EXIT_OK;
+}
+
 int cmd_path(int argc, char **argv)
 {
     static const char *const names[] = {"X0", "Y0", "Z0", "X1", "Y1", "Z1", "ACC", "DT"};
@@ -138,9 +179,11 @@ int cmd_path(int argc, char **argv)
     PathSegment seg;
     PathSampler smp;
     PathStatus st;
+    double stop_decel;
     int rc;
 
-    if ((rc = cli_parse(argc, argv, &a, usage)) != 0 ||
+    if ((rc = take_stop_decel(&argc, argv, &stop_decel)) != 0 ||
+        (rc = cli_parse(argc, argv, &a, usage)) != 0 ||
         (rc = cli_no_friction(&a, usage)) != 0 ||
         (rc = cli_numbers(&a, 8, in, names, usage)) != 0 ||
         (rc = check_positive("ACC", in[6], a.argv[6], "maximum acceleration, m/s^2")) ||
@@ -157,7 +200,7 @@ int cmd_path(int argc, char **argv)
         cli_usage(usage);
         return CLI_EXIT_USAGE;
     }
-    if ((rc = check_move(&a.param, &seg, in[7])) != 0)
+    if ((rc = check_move(&a.param, &seg, in[7], stop_decel)) != 0)
         return rc;
     return print_move(&seg, in[7]);
 }

@@ -77,8 +77,34 @@ def test_params_file_workspace(delta, tmp_path):
     assert r.returncode == 0, r.stderr
 
 
+# The safe-stop rule of Main1 (tasks/README.md, "The safe stop stays inside"; the same move
+# and verdicts as tests/main1/test_main1_stopmargin.c, whose own computation says where the
+# bus master's common stop ramp ends): across the cylinder to 20 mm inside the wall, 160 m/s^2
+# is refused at the drives' 4000 rad/s^2 and 60 m/s^2 accepted; the path alone passes.
+WALL_START, WALL_TARGET = (-0.3, -0.75, 0.0), (0.43, -0.75, 0.0)
+
+
+def test_stop_decel_refuses_what_main1_refuses(delta):
+    assert delta("path", *WALL_START, *WALL_TARGET, 160, CYCLE).returncode == 0
+    r = delta("path", *WALL_START, *WALL_TARGET, 160, CYCLE, "--stop-decel", 4000)
+    assert r.returncode == 2 and r.stdout == ""
+    line = r.stderr.strip()
+    assert re.match(r"delta: path: point at t = [0-9.]+ s \(.*\): the safe stop from it ends "
+                    r"[0-9.]+ mm outside the workspace \(radius 0.45 m", line), line
+    r = delta("path", *WALL_START, *WALL_TARGET, 60, CYCLE, "--stop-decel", 4000)
+    assert r.returncode == 0, r.stderr
+    # a softer quick stop needs more room: 60 m/s^2 no longer fits at 2000 rad/s^2
+    r = delta("path", *WALL_START, *WALL_TARGET, 60, CYCLE, "--stop-decel", 2000)
+    assert r.returncode == 2 and "safe stop" in r.stderr
+
+
 @pytest.mark.parametrize("args", [
     [],
+    [0, -0.7, 0, 0, -0.8, 0, 80, 4e-4, "--stop-decel"],          # without its value
+    [0, -0.7, 0, 0, -0.8, 0, 80, 4e-4, "--stop-decel", 0],       # not > 0
+    [0, -0.7, 0, 0, -0.8, 0, 80, 4e-4, "--stop-decel", -4000],
+    [0, -0.7, 0, 0, -0.8, 0, 80, 4e-4, "--stop-decel", "4000x"],
+    [0, -0.7, 0, 0, -0.8, 0, 80, 4e-4, "--stop-decel", "inf"],
     [0, -0.7, 0, 0, -0.8, 0, 80],                      # too few
     [0, -0.7, 0, 0, -0.8, 0, 80, 4e-4, 1],             # too many
     [0, -0.7, 0, 0, -0.8, 0, 80, "x"],                 # not a number

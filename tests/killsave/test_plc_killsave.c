@@ -116,6 +116,7 @@ typedef struct Child {
     int pv_cmd, pv_prq, pv_reply, pv_param;
     uint32_t cmd_counter, prq_counter;
     int waiting;              /* a PARAM_SET sent, its answer not yet seen */
+    uint32_t committed;       /* the generation the last set sent is to have in force */
     uint32_t seen_gen;
     uint64_t saves;
     volatile sig_atomic_t stop;
@@ -190,11 +191,17 @@ static void hmi(PlcRuntime *rt, int64_t t_ns)
         }
         C.waiting = 0;
     }
-    if (!C.waiting) {   /* the next set: a new request counter, then PARAM_SET */
+    /* The reply and the set in force are two variables read one after the other: in real time
+     * a class-#1 cycle end can fall between the two reads (the new set's reply seen, the set
+     * read still the old one), and a next set built on that old generation would repeat the
+     * one just sent under a new generation. So the next set waits until the one answered is
+     * in force (in emulation the same instant: the reply and the set come in one cycle). */
+    if (!C.waiting && S.generation >= C.committed) {   /* a new request counter, PARAM_SET */
         AppParamRequest rq = {.counter = ++C.prq_counter};
         set_for(S.generation + 1, &rq.P);
         MainCommand cmd = {.counter = ++C.cmd_counter, .code = CMD_PARAM_SET};
         say("commit %u", S.generation + 1);
+        C.committed = S.generation + 1;
         if (tx_write(C.pv_prq, &app_param_request_type, &rq) != 0 ||
             tx_write(C.pv_cmd, &main_command_type, &cmd) != 0) {
             say("FAIL the transaction failed");

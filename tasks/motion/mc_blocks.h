@@ -134,8 +134,7 @@ typedef struct MC_BR_ReadParID_typ {
     uint16_t ErrorID;
     int32_t DriveResult;    /* DriveParResult of the drive's answer */
     double Value;           /* SI, motor side: the value in force in the drive */
-    uint8_t execute_old;
-    uint32_t seq, cycles;
+    MC_BR_WriteParID_typ request;   /* internal: the channel's request (mc_parid.c) */
 } MC_BR_ReadParID_typ;
 void MC_BR_ReadParID(MC_BR_ReadParID_typ *fb);
 

@@ -53,26 +53,36 @@ static void expect_same_set(const RobotParameter *P, PathWsFast *f, ArmCsMemo *m
     assert_true(js.theta[3] == 0.25 && js.dtheta[3] == 0.0 && js.ddtheta[3] == 0.0);
 }
 
+/* The default set, its fast test and an empty memo, as MainCore holds them. */
+typedef struct Rig {
+    RobotParameter P;
+    PathWsFast f;
+    ArmCsMemo m;
+} Rig;
+
+static void rig_init(Rig *r)
+{
+    robot_param_default(&r->P);
+    path_ws_fast_init(&r->f, &r->P);
+    setpoint_memo_clear(&r->m);
+}
+
 static void test_reference_moves(void **state)
 {
     static const DynMoveId moves[] = {DYN_MOVE_PTP80, DYN_MOVE_PTP100, DYN_MOVE_PTP160,
                                       DYN_MOVE_CIRCLE};
-    RobotParameter P;
-    PathWsFast f;
-    ArmCsMemo m;
     (void)state;
-    robot_param_default(&P);
-    path_ws_fast_init(&f, &P);
-    setpoint_memo_clear(&m);
+    Rig r;
+    rig_init(&r);
     for (size_t k = 0; k < sizeof moves / sizeof moves[0]; k++) {
         DynMove mv;
         double worst = 0.0;
         int n = 0;
-        assert_int_equal(dynmodel_move_init(&mv, moves[k], &P, 0.0), 0);
+        assert_int_equal(dynmodel_move_init(&mv, moves[k], &r.P, 0.0), 0);
         for (double t = 0.0; t <= mv.t_end; t += REF_CYCLE_S, n++) {
             PathSample s;
             assert_int_equal(path_eval(&mv.seg, t, &s), PATH_OK);
-            expect_same_set(&P, &f, &m, &s, &worst);
+            expect_same_set(&r.P, &r.f, &r.m, &s, &worst);
         }
         print_message("%-40s %5d samples, max |dtheta| %.1e rad\n", dynmodel_move_name(moves[k]),
                       n, worst);
@@ -83,53 +93,45 @@ static void test_reference_moves(void **state)
 /* A set value the border check's memo served is the same as one computed afresh. */
 static void test_memo_gives_the_same_set(void **state)
 {
-    RobotParameter P;
-    PathWsFast f;
-    ArmCsMemo m;
     (void)state;
-    robot_param_default(&P);
-    path_ws_fast_init(&f, &P);
-    setpoint_memo_clear(&m);
+    Rig r;
+    rig_init(&r);
     PathSample s = {0.0, {0.1, -0.8, -0.2}, {0.3, 0.1, -0.2}, {1.0, 2.0, 3.0}};
     JointSet a, b;
-    assert_int_equal(setpoint_from_sample(&f, &m, &s, 0.0, &a), KIN_OK);
+    assert_int_equal(setpoint_from_sample(&r.f, &r.m, &s, 0.0, &a), KIN_OK);
     double c[3], sn[3];
-    assert_int_equal(setpoint_arm_cs(&f, &m, s.p, c, sn), KIN_OK);   /* the check keeps it */
-    assert_int_equal(setpoint_from_sample(&f, &m, &s, 0.0, &b), KIN_OK);
+    assert_int_equal(setpoint_arm_cs(&r.f, &r.m, s.p, c, sn), KIN_OK);   /* the check keeps it */
+    assert_int_equal(setpoint_from_sample(&r.f, &r.m, &s, 0.0, &b), KIN_OK);
     assert_memory_equal(&a, &b, sizeof a);
     /* a stale entry is not used for another point */
     PathSample s2 = s;
     s2.p[0] = 0.1000001;
-    assert_int_equal(setpoint_from_sample(&f, &m, &s2, 0.0, &b), KIN_OK);
+    assert_int_equal(setpoint_from_sample(&r.f, &r.m, &s2, 0.0, &b), KIN_OK);
     assert_true(b.theta[0] != a.theta[0] || b.theta[1] != a.theta[1] ||
                 b.theta[2] != a.theta[2]);
 }
 
 static void test_refusals_leave_the_set(void **state)
 {
-    RobotParameter P;
-    PathWsFast f;
-    ArmCsMemo m;
     (void)state;
-    robot_param_default(&P);
-    path_ws_fast_init(&f, &P);
-    setpoint_memo_clear(&m);
+    Rig r;
+    rig_init(&r);
     JointSet js, before;
     memset(&js, 0x5a, sizeof js);
     before = js;
     PathSample far = {0.0, {3.0, -0.8, 0.0}, {0, 0, 0}, {0, 0, 0}};
-    assert_int_equal(setpoint_from_sample(&f, &m, &far, 0.0, &js), KIN_UNREACHABLE);
+    assert_int_equal(setpoint_from_sample(&r.f, &r.m, &far, 0.0, &js), KIN_UNREACHABLE);
     assert_memory_equal(&js, &before, sizeof js);
     /* inside the reach, but an arm beyond ThetaMax: narrow the limits around home */
-    RobotParameter Q = P;
+    RobotParameter Q = r.P;
     Q.ThetaMin = -0.1;
     Q.ThetaMax = 0.1;
-    path_ws_fast_init(&f, &Q);
+    path_ws_fast_init(&r.f, &Q);
     PathSample low = {0.0, {0.0, -1.0, 0.0}, {0, 0, 0}, {0, 0, 0}};
-    assert_int_equal(setpoint_from_sample(&f, &m, &low, 0.0, &js), KIN_OUTSIDE_LIMITS);
+    assert_int_equal(setpoint_from_sample(&r.f, &r.m, &low, 0.0, &js), KIN_OUTSIDE_LIMITS);
     assert_memory_equal(&js, &before, sizeof js);
     PathSample nan = {0.0, {NAN, -0.8, 0.0}, {0, 0, 0}, {0, 0, 0}};
-    assert_int_not_equal(setpoint_from_sample(&f, &m, &nan, 0.0, &js), KIN_OK);
+    assert_int_not_equal(setpoint_from_sample(&r.f, &r.m, &nan, 0.0, &js), KIN_OK);
     assert_memory_equal(&js, &before, sizeof js);
 }
 

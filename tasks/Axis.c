@@ -157,7 +157,7 @@ static void run_blocks(AxisProgram *p)
     MC_BR_ReadCyclicPosition(&p->read_cyclic);
     /* an axis without a drive has no parameters; the quick-stop read goes first, and the
      * channel is its own while it is in flight */
-    if (p->axis.bound && !axis_quickstop_step(&p->qs)) {
+    if (p->axis.bound && (p->qs.decel > 0.0 || !axis_quickstop_step(&p->qs))) {
         double want[AXIS_FF_PARAMS];
         ff_wanted(rq, want);
         axis_ff_step(&p->ff, want);

@@ -39,32 +39,27 @@ static int refuse_failure(const RobotParameter *P, const PathWsFailure *f)
 {
     char what[64], why[160];
 
-    if (f->where == PATH_WS_STOP && f->reason == KIN_OUTSIDE_WORKSPACE) {
-        snprintf(why, sizeof why, "the safe stop from it ends %.1f mm outside the workspace "
-                 "(radius %g m, y in [%g, %g] m)", f->excess * 1e3, P->WorkspaceRadius,
-                 P->WorkspaceYMin, P->WorkspaceYMax);
-        snprintf(what, sizeof what, "point at t = %.6g s", f->t);
-        return refuse(what, f->p, why, 0);
-    }
-    if (f->where == PATH_WS_STOP) {
-        snprintf(why, sizeof why, "the safe stop from it ends at no pose: %s",
-                 kin_status_str(f->reason));
-        snprintf(what, sizeof what, "point at t = %.6g s", f->t);
-        return refuse(what, f->p, why, 0);
-    }
     if (f->where == PATH_WS_START)
         snprintf(what, sizeof what, "start point");
     else if (f->where == PATH_WS_END)
         snprintf(what, sizeof what, "end point");
     else
         snprintf(what, sizeof what, "point at t = %.6g s", f->t);
-    if (f->reason == KIN_OUTSIDE_WORKSPACE)
+    if (f->where == PATH_WS_STOP && f->reason == KIN_OUTSIDE_WORKSPACE)
+        snprintf(why, sizeof why, "the safe stop from it ends %.1f mm outside the workspace "
+                 "(radius %g m, y in [%g, %g] m)", f->excess * 1e3, P->WorkspaceRadius,
+                 P->WorkspaceYMin, P->WorkspaceYMax);
+    else if (f->where == PATH_WS_STOP)
+        snprintf(why, sizeof why, "the safe stop from it ends at no pose: %s",
+                 kin_status_str(f->reason));
+    else if (f->reason == KIN_OUTSIDE_WORKSPACE)
         snprintf(why, sizeof why, "%s (radius %g m, y in [%g, %g] m)",
                  kin_status_str(f->reason), P->WorkspaceRadius, P->WorkspaceYMin,
                  P->WorkspaceYMax);
     else
         snprintf(why, sizeof why, "%s", kin_status_str(f->reason));
-    return refuse(what, f->p, why, f->arm);
+    /* a safe stop's end is no arm's failure: its point passed the arm limits */
+    return refuse(what, f->p, why, f->where == PATH_WS_STOP ? 0 : f->arm);
 }
 
 /* x + 0.0 turns a negative zero (e.g. -0.0·velocity at rest) into 0: "0", not "-0". */

@@ -16,6 +16,7 @@
 
 #include "params/param_file.h"
 #include "plc_runtime/plc_app.h"
+#include "plc_runtime/plc_emulate.h"
 #include "tasks/app_params.h"
 #include "tasks/axis_interface.h"
 #include "tasks/main/error_interface.h"
@@ -186,6 +187,15 @@ static inline void h_finish(void)
     plc_runtime_exit(H.rt);
     plc_runtime_destroy(H.rt);
     plc_registry_clear();
+}
+
+/* The started runtime on the emulated X20CP1486 timeline for `seconds` of virtual time, the
+ * test's script `between` run at every bus instant (the twin's tests: h_register_io set). */
+static inline void h_emulate(PlcBetweenFn between, double seconds)
+{
+    plc_runtime_set_between(H.rt, between, NULL);
+    PlcRunLimits lim = {0, (int64_t)(seconds * 1e9), NULL};
+    assert_int_equal(plc_emulate_run(H.rt, &lim, NULL), 0);
 }
 
 static inline void h_run_class(int c, uint64_t cycle)

@@ -218,9 +218,7 @@ static void run(uint64_t fault_cycle, double seconds)
         assert_true(S.pv_st[i] >= 0);
         S.t_still[i] = -1;
     }
-    plc_runtime_set_between(H.rt, between, NULL);
-    PlcRunLimits lim = {0, (int64_t)(seconds * 1e9), NULL};
-    assert_int_equal(plc_emulate_run(H.rt, &lim, NULL), 0);
+    h_emulate(between, seconds);
 }
 
 static void test_safe_stop_during_move(void **state)

@@ -433,9 +433,7 @@ static void run(double acc, uint64_t fault_cycle, double seconds)
     R.max_ws_excess = -INFINITY;
     h_register_io = twin_register;
     h_start(table);
-    plc_runtime_set_between(H.rt, between, NULL);
-    PlcRunLimits lim = {0, (int64_t)(seconds * 1e9), NULL};
-    assert_int_equal(plc_emulate_run(H.rt, &lim, NULL), 0);
+    h_emulate(between, seconds);
 }
 
 /* The fastest accepted acceleration to TARGET (Main1's own verdict, to 0.5 m/s^2), a

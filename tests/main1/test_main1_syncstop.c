@@ -174,9 +174,7 @@ static void run(const char *safe_stop, uint64_t fault_cycle, double seconds)
     memset(&R, 0, sizeof R);
     h_register_io = twin_register;
     h_start(table);
-    plc_runtime_set_between(H.rt, between, NULL);
-    PlcRunLimits lim = {0, (int64_t)(seconds * 1e9), NULL};
-    assert_int_equal(plc_emulate_run(H.rt, &lim, NULL), 0);
+    h_emulate(between, seconds);
 }
 
 static void test_stop_keeps_the_path(void **state)

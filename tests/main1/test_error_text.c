@@ -15,26 +15,27 @@
 
 #include "tasks/error_text.h"
 
-static void check_fixed3(double x)
+/* text_fixedN(x) against printf's fmt for x: the same bytes. */
+static void check_fixed(double x, const char *fmt, void (*fixed)(TextBuf *, double),
+                        const char *name)
 {
     char want[64], got[64];
     TextBuf t;
-    snprintf(want, sizeof want, "%.3f", x);
+    snprintf(want, sizeof want, fmt, x);
     text_init(&t, got, sizeof got);
-    text_fixed3(&t, x);
+    fixed(&t, x);
     if (strcmp(want, got) != 0)
-        fail_msg("%.17g: printf \"%s\", text_fixed3 \"%s\"", x, want, got);
+        fail_msg("%.17g: printf \"%s\", %s \"%s\"", x, want, name, got);
+}
+
+static void check_fixed3(double x)
+{
+    check_fixed(x, "%.3f", text_fixed3, "text_fixed3");
 }
 
 static void check_fixed1(double x)
 {
-    char want[64], got[64];
-    TextBuf t;
-    snprintf(want, sizeof want, "%.1f", x);
-    text_init(&t, got, sizeof got);
-    text_fixed1(&t, x);
-    if (strcmp(want, got) != 0)
-        fail_msg("%.17g: printf \"%s\", text_fixed1 \"%s\"", x, want, got);
+    check_fixed(x, "%.1f", text_fixed1, "text_fixed1");
 }
 
 static uint64_t rng = 0x9e3779b97f4a7c15u;

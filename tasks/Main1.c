@@ -419,7 +419,6 @@ static void reset_pending(Main1 *m)
     }
 }
 
-/* NULL: accepted and answered now; the parameter set may answer later. */
 /* The safe stop's deceleration is the drives' own (Axis_0i.state.quickstop_decel, read from
  * the drive table over the parameter channel): the workspace rule predicts the bus master's
  * common ramp from it (robot/path_workspace.h), which takes one deceleration for the three
@@ -454,6 +453,7 @@ static int starts_motion(int32_t code)
     return code == CMD_MOVE || code == CMD_HOME || code == CMD_JOG_LINE || code == CMD_JOG_CIRCLE;
 }
 
+/* NULL: accepted and answered now; the parameter set may answer later. */
 static const char *command(Main1 *m, const MainCommand *c, int *later)
 {
     *later = 0;

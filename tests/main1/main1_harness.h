@@ -44,6 +44,15 @@ static const char *const h_table_class1 =
     "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, FakeDM1, "
     "FakeDM2, ErrorHandling\n"
     "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
+/* tasks/tasks.cfg's layout with the real model programs (Jacobian1, Initial, NeWmoving,
+ * NewDynamic) on the fake drives. */
+static const char *const h_table_dm =
+    "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+    "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Jacobian1, "
+    "Initial, ErrorHandling\n"
+    "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = NeWmoving\n"
+    "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = NewDynamic\n"
+    "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
 /* Without the dynamic models (a layout that has none). */
 static const char *const h_table_no_dm =
     "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"

@@ -17,14 +17,6 @@
 #include "robot/dynmodel.h"
 #include "tests/main1/main1_harness.h"
 
-static const char *const dm_table =
-    "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
-    "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Jacobian1, "
-    "Initial, ErrorHandling\n"
-    "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = NeWmoving\n"
-    "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = NewDynamic\n"
-    "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
-
 static ModelOutput dm_output(const char *name)
 {
     ModelOutput o;
@@ -74,7 +66,7 @@ static void home(void)
  * last one ended: each reaches its target with ff = dm, no stop. */
 static void quick_second_command(int gap)
 {
-    h_start(dm_table);
+    h_start(h_table_dm);
     h_motors_on(MODEL_FF_DM);
     h_cycles(250);
     assert_true(h_move(0.2, -0.85, 0.1, 50.0).accepted);
@@ -120,7 +112,7 @@ static void test_second_command_within_class5_cycle(void **state)
 static void test_motors_off_after_motion(void **state)
 {
     (void)state;
-    h_start(dm_table);
+    h_start(h_table_dm);
     h_motors_on(MODEL_FF_DM);
     h_cycles(250);
     assert_true(h_move(0.2, -0.85, 0.1, 50.0).accepted);
@@ -152,7 +144,7 @@ static void test_motors_off_after_motion(void **state)
 static void test_restart_after_stop_holds_rest_pose(void **state)
 {
     (void)state;
-    h_start(dm_table);
+    h_start(h_table_dm);
     h_motors_on(MODEL_FF_DM);
     h_cycles(250);
     /* a jog below switchspeed (0.5 m/s) runs on DynModel2, D = 157 cycles (the soak: a jog,

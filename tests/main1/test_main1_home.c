@@ -14,15 +14,6 @@
 #include "tasks/AxisConfig.h"
 #include "tests/main1/main1_harness.h"
 
-/* tests/main1/test_main1_dm_restart.c's layout: the real model programs, as tasks/tasks.cfg */
-static const char *const dm_table =
-    "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
-    "programs = FakeBus, AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Jacobian1, "
-    "Initial, ErrorHandling\n"
-    "[class 3]\ncycle = 3.2 ms\ntolerance = 3.2 ms\nprograms = NeWmoving\n"
-    "[class 5]\ncycle = 62.4 ms\ntolerance = 62.4 ms\nprograms = NewDynamic\n"
-    "[class 8]\ncycle = 500 ms\ntolerance = 500 ms\nprograms = ParamCheck\n";
-
 static const double away[3] = {0.2, -0.85, 0.1};   /* m: inside the cylinder, 0.33 m from home */
 #define ACC 50.0                                      /* m/s^2 */
 #define STAND_SPEED 1.0   /* rad/s motor: "standing" (Main1.c, the soak's rule) */
@@ -138,7 +129,7 @@ static void move_away(void)
 static void test_home_arrival_waits_for_the_axes(void **state)
 {
     (void)state;
-    start(dm_table, MODEL_FF_DM);
+    start(h_table_dm, MODEL_FF_DM);
     move_away();
     /* 0.2 m/s <= switchspeed (0.5 m/s): DynModel2 while jogging; towards the cylinder's axis */
     assert_true(h_send((MainCommand){.code = CMD_JOG_LINE, .dir = {-0.2, 0.0, -0.1},

@@ -265,17 +265,23 @@ static void test_axis_1_off_closes_the_shared_brake(void **state)
     finish();
 }
 
+/* Axis_00 powered (5 cycles), then a homing edge held 5 cycles and released. */
+static void power_and_home_axis1(void)
+{
+    want[0].power = 1;
+    run_cycles(5, 1);
+    want[0].home = 1;
+    run_cycles(5, 1);
+    want[0].home = 0;
+}
+
 /* Power, home, a cyclic move; a lag fault; reset + power again: the set position starts
  * from the actual position, and the stale request still enabled does not move the axis. */
 static void test_recovery_without_a_jump(void **state)
 {
     (void)state;
     start(table, 1, NULL);
-    want[0].power = 1;
-    run_cycles(5, 1);
-    want[0].home = 1;
-    run_cycles(5, 1);
-    want[0].home = 0;
+    power_and_home_axis1();
     AxisState s = state_of(0);
     assert_true(s.homed);
     assert_int_equal(s.state, MC_STATE_STANDSTILL);
@@ -368,11 +374,7 @@ static void test_stopping_while_the_ramp_runs(void **state)
 {
     (void)state;
     start(table, 1, NULL);
-    want[0].power = 1;
-    run_cycles(5, 1);
-    want[0].home = 1;
-    run_cycles(5, 1);
-    want[0].home = 0;
+    power_and_home_axis1();
     move_at_50();
     want[0].cyclic = 0;   /* the cyclic move's end: its stop ramp */
     assert_int_equal(ramp_cycles(), 39);

@@ -42,11 +42,11 @@ include robot/robot.mk
 include params/params.mk
 include tasks/tasks.mk
 include plc_runtime/plc_runtime.mk
-include plc_runtime/twin/drive.mk
-include plc_runtime/twin/plant.mk
-include plc_runtime/twin/twin.mk
-include plc_runtime/twin/experiments/experiments.mk
-include plc_runtime/twin/demo/demo.mk
+include twin/drive.mk
+include twin/plant.mk
+include twin/twin.mk
+include twin/experiments/experiments.mk
+include twin/demo/demo.mk
 include tests/killsave/killsave.mk
 include tests/support/support.mk
 include cli/cli.mk

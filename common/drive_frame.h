@@ -14,7 +14,7 @@
 #define DRIVE_CTRL_QUICKSTOP     0x10u /* quick stop (level): the drive ramps its own set speed to 0 with
                                         * quickstop_decel from the actual speed, holds, closes the brake and
                                         * switches off; set by the bus master when the PLC stops cycling
-                                        * (the twin: after its own common ramp, plc_runtime/twin/sync_stop.h,
+                                        * (the twin: after its own common ramp, twin/sync_stop.h,
                                         * or at once when it cannot plan one) */
 /* DriveCommand.home_mode, taken on the SET_HOME edge (acopos_drive.h says how):
  * DIRECT: the position counter is set so s_act = home_position (B&R's direct homing);

@@ -1,7 +1,7 @@
 /* ini_lines.h -- the line reader under the project's INI files read with libinih (the
  * parameter file, the drive table): opens only a regular file, and refuses, naming the line,
  * what inih would drop silently -- a NUL byte, a CR without LF, text after a "[section]".
- * Header-only, C library and POSIX only, so params/ and plc_runtime/twin/ share it. */
+ * Header-only, C library and POSIX only, so params/ and twin/ share it. */
 #ifndef COMMON_INI_LINES_H
 #define COMMON_INI_LINES_H
 

@@ -479,10 +479,10 @@ static int cmd_doctor(int argc, char **argv)
 }
 
 /* `plc experiment ...`: the commissioning experiments on the twin, defined by the binary's
- * twin side (plc_runtime/twin/experiments/exper_cli.c), like plc_io_app_register. */
+ * twin side (twin/experiments/exper_cli.c), like plc_io_app_register. */
 int plc_experiment_main(int argc, char **argv);
 /* `plc demo ...`: the reference moves on the twin, commanded like an HMI
- * (plc_runtime/twin/demo/demo_cli.c). */
+ * (twin/demo/demo_cli.c). */
 int plc_demo_main(int argc, char **argv);
 
 int main(int argc, char **argv)

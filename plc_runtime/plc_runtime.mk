@@ -93,12 +93,12 @@ PLC_INSTALL_OBJS = $(PLC_INSTALL_DIR)/twin.o $(PLC_INSTALL_DIR)/demo_run.o \
                    $(PLC_INSTALL_DIR)/exper_cli.o
 # Every path derives from SYSCONFDIR, as the table's: the same stamp rebuilds them.
 PLC_INSTALL_COMPILE = $(CC) $(CPPFLAGS) $(PLC_INSTALL_DEFAULTS) $(ALL_CFLAGS) -c $< -o $@
-$(PLC_INSTALL_DIR)/twin.o: plc_runtime/twin/twin.c $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
+$(PLC_INSTALL_DIR)/twin.o: twin/twin.c $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
 	$(PLC_INSTALL_COMPILE)
-$(PLC_INSTALL_DIR)/demo_run.o: plc_runtime/twin/demo/demo_run.c \
+$(PLC_INSTALL_DIR)/demo_run.o: twin/demo/demo_run.c \
                                $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
 	$(PLC_INSTALL_COMPILE)
-$(PLC_INSTALL_DIR)/exper_cli.o: plc_runtime/twin/experiments/exper_cli.c \
+$(PLC_INSTALL_DIR)/exper_cli.o: twin/experiments/exper_cli.c \
                                 $(PLC_INSTALL_DIR)/plc_main.config-path | $(SETUP_DEB)
 	$(PLC_INSTALL_COMPILE)
 $(PLC_INSTALL_DIR)/plc: $(PLC_INSTALL_DIR)/plc_main.o $(PLC_INSTALL_OBJS) $(PLC_APP_OBJS) $(PLC_LIB) \
@@ -117,7 +117,7 @@ plc-install: $(PLC_INSTALL_DIR)/plc
 	    install -m 644 $(PLC_APP_CONFIG) $(DESTDIR)$(PLC_INSTALL_CONFIG); \
 	    echo "installed the task table $(PLC_APP_CONFIG) as $(DESTDIR)$(PLC_INSTALL_CONFIG)"; \
 	fi
-	@for f in plc_runtime/twin/acopos.params plc_runtime/twin/plant.params; do \
+	@for f in twin/acopos.params twin/plant.params; do \
 	    to=$(DESTDIR)$(SYSCONFDIR)/plc/$$(basename $$f); \
 	    if [ -e $$to ]; then echo "keeping existing $$to"; \
 	    else install -m 644 $$f $$to && echo "installed the twin's $$f as $$to"; fi; \

@@ -20,7 +20,7 @@
  *
  * The safe stop (path_ws_begin_stop): a motion is accepted only if the safe stop from every
  * point of it ends inside the cylinder too. The stop is the bus master's common ramp
- * (plc_runtime/twin/sync_stop.h): from the last set position theta and the set speed measured
+ * (twin/sync_stop.h): from the last set position theta and the set speed measured
  * over the last bus cycle w, every axis decelerates to 0 in the same T_s = max_i |w_i| G / a_q
  * (a_q the drives' quickstop_decel, motor side; G the gear) rounded up to whole cycles, and
  * ends at theta + w T_s / 2. The check takes FK there (exactly, kin_forward) against the

@@ -18,7 +18,7 @@
 
 #include "tests/support/cli_run.h"
 
-#define PAYLOAD "--plant plc_runtime/twin/examples/plant-payload.params"
+#define PAYLOAD "--plant twin/examples/plant-payload.params"
 
 /* MODEL.md: MotorTorqueMax 8 N m (the drives clip there; the plant's torque is
  * k_t,true x current, so a clipped current shows as 8.0 exactly); MotorSpeedMax 628 rad/s. */

@@ -46,7 +46,7 @@ static int setup(void **state)
 static void test_json(void **state)
 {
     (void)state;
-    assert_int_equal(run("torque-constant --plant plc_runtime/twin/examples/plant-kt3.params"), 0);
+    assert_int_equal(run("torque-constant --plant twin/examples/plant-kt3.params"), 0);
     expect_out("{\"experiment\": \"torque-constant\", \"measured\": {\"torque_constant_factor\": 3");
     expect_out("\"true\": {\"torque_constant_factor\": 3, \"torque_constant\": 1.8, ");
     expect_out("\"figures\": {");

@@ -1,4 +1,4 @@
-/* test_experiments.c -- the chapter-9 experiments (plc_runtime/twin/experiments/exper.h) on the
+/* test_experiments.c -- the chapter-9 experiments (twin/experiments/exper.h) on the
  * default plant and on the mismatched example plants: each recovers the plant's true value
  * (read from the plant file only for the comparison) within a tolerance argued from how the
  * experiment measures. */
@@ -11,14 +11,14 @@
 
 #include <cmocka.h>
 
-#include "plc_runtime/twin/experiments/exper.h"
+#include "twin/experiments/exper.h"
 
 static ExperSetup setup_for(const char *plant)
 {
     ExperSetup s;
     ParseError err;
     char text[PARSE_ERROR_TEXT_MAX];
-    if (drive_params_load("plc_runtime/twin/acopos.params", &s.dp, &err) != 0)
+    if (drive_params_load("twin/acopos.params", &s.dp, &err) != 0)
         fail_msg("%s", parse_error_text(&err, text, sizeof text));
     plant_params_default(&s.pp);
     if (plant && plant_params_load(plant, &s.pp, &err) != 0)
@@ -27,8 +27,8 @@ static ExperSetup setup_for(const char *plant)
     return s;
 }
 
-static const char *const plants[] = {NULL, "plc_runtime/twin/examples/plant-kt3.params",
-                                     "plc_runtime/twin/examples/plant-payload.params"};
+static const char *const plants[] = {NULL, "twin/examples/plant-kt3.params",
+                                     "twin/examples/plant-payload.params"};
 
 static void expect(const ExperResult *r, const char *key, double rel_tol, const char *plant)
 {

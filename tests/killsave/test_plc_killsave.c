@@ -37,7 +37,7 @@
 #include "plc_runtime/plc_retain.h"
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "robot/robot_param.h"
 #include "tasks/app_params.h"
 #include "tests/plc_runtime/plc_rt_lock.h"

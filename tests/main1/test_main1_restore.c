@@ -13,7 +13,7 @@
 
 #include <cmocka.h>
 
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tests/main1/main1_harness.h"
 
 #define PI 3.141592653589793
@@ -24,9 +24,9 @@ static const char *const twin_table =
     "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
     "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Jacobian1, Initial, "
     "ErrorHandling\n"
-    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n";
+    "[io]\ndriver = twin\ndrive_params = twin/acopos.params\n";
 
-static double Q; /* rad motor: one resolver count (2 pi / 65536, plc_runtime/twin/acopos.params) */
+static double Q; /* rad motor: one resolver count (2 pi / 65536, twin/acopos.params) */
 
 static double motor_angle(int i)
 {

@@ -26,7 +26,7 @@
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_iodriver.h"
 #include "plc_runtime/plc_rt.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tasks/main/error_interface.h"
 #include "tasks/main/main1_interface.h"
 #include "tests/plc_runtime/plc_rt_lock.h"
@@ -42,7 +42,7 @@ static const char *const TABLE =
     "[system]\nreaction = service\n"
     "[class 1]\ncycle = 0.4 ms\ntolerance = 79.6 ms\n"
     "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling, Stall\n"
-    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n";
+    "[io]\ndriver = twin\ndrive_params = twin/acopos.params\n";
 static const double TARGET[3] = {0.0, -0.8, 0.0}; /* m: inside the workspace, off home */
 
 static volatile int stall_request;   /* the client asks Stall to block once */

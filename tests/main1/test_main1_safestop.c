@@ -2,7 +2,7 @@
  * emulated X20CP1486 (plc_emulate_run, the real scheduler) with Main1, ErrorHandling and the
  * axis layer against the digital twin: during the 9.6 move at 100 m/s^2 a [fault] makes Main1
  * overrun by 900 us on one class-#1 cycle (reaction service). The classes stop, the bus runs
- * on, the bus master stops the axes on one common ramp (plc_runtime/twin/sync_stop.h: every
+ * on, the bus master stops the axes on one common ramp (twin/sync_stop.h: every
  * axis down to 0 at the same instant max |v| / quickstop_decel), then the drives' quick-stop
  * end (DRIVE_CTRL_QUICKSTOP: hold, brake, off):
  * no torque over MotorTorqueMax, no fault, no end stop, brakes closed; clients still read; the
@@ -17,14 +17,14 @@
 #include <cmocka.h>
 
 #include "plc_runtime/plc_emulate.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tests/main1/main1_harness.h"
 
 #define TABLE_HEAD \
     "[system]\nreaction = service\ncost_model = fixed\ncost = 10 us\n" \
     "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n" \
     "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling\n" \
-    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n"
+    "[io]\ndriver = twin\ndrive_params = twin/acopos.params\n"
 #define MOTOR_TORQUE_MAX 8.0  /* N m, MODEL.md MotorTorqueMax (= the drives' torque_max) */
 static double QS_DECEL;        /* rad/s^2: acopos.params quickstop_decel (read in run) */
 
@@ -207,7 +207,7 @@ static void run(uint64_t fault_cycle, double seconds)
     h_table_with_overrun(table, sizeof table, TABLE_HEAD, fault_cycle);
     memset(&S, 0, sizeof S);
     DriveParamSet dp;
-    assert_int_equal(drive_params_load("plc_runtime/twin/acopos.params", &dp, NULL), 0);
+    assert_int_equal(drive_params_load("twin/acopos.params", &dp, NULL), 0);
     QS_DECEL = dp.axis[0].quickstop_decel;
     h_register_io = twin_register;
     h_start(table);

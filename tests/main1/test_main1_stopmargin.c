@@ -4,7 +4,7 @@
  * moves, the same move at a lower acceleration is accepted, a fast line jog is border-stopped
  * earlier, a circle near the wall is refused at its speed and accepted slower, and on the twin
  * a class-#1 overrun late in the fastest accepted move near the wall
- * (the bus master's common ramp, plc_runtime/twin/sync_stop.h) keeps the TCP inside. The
+ * (the bus master's common ramp, twin/sync_stop.h) keeps the TCP inside. The
  * expectations come from this file's own computation of the ramp (the quintic of 5.1 sampled
  * at the cycle, kin_inverse / kin_joint_velocity, kin_forward at the ramp's end). */
 #include <setjmp.h>
@@ -15,8 +15,8 @@
 #include <cmocka.h>
 
 #include "plc_runtime/plc_emulate.h"
-#include "plc_runtime/twin/drive_params.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/drive_params.h"
+#include "twin/twin.h"
 #include "robot/kinematics.h"
 #include "tasks/main/state_machine.h"
 #include "tests/main1/main1_harness.h"
@@ -153,7 +153,7 @@ static void test_the_rule_takes_the_drives(void **state)
     ParseError e;
     char why[MAIN1_TEXT_MAX];
     int k;
-    assert_int_equal(drive_params_load("plc_runtime/twin/acopos.params", &set, &e), 0);
+    assert_int_equal(drive_params_load("twin/acopos.params", &set, &e), 0);
     for (int i = 0; i < 3; i++)
         assert_true(set.axis[i].quickstop_decel == A_Q);
     assert_true(FAKE_DRIVE_QUICKSTOP_DECEL == A_Q);
@@ -342,7 +342,7 @@ static void test_circle_near_the_wall(void **state)
     "[system]\nreaction = service\ncost_model = fixed\ncost = 10 us\n" \
     "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n" \
     "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling\n" \
-    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\nsafe_stop = path\n"
+    "[io]\ndriver = twin\ndrive_params = twin/acopos.params\nsafe_stop = path\n"
 
 typedef struct Run {
     int phase; /* 0 motors, 1 ff, 2 to START, 3 fast move, 4 service, 5 done */

@@ -1,7 +1,7 @@
 /* test_main1_syncstop.c -- the path-keeping safe stop on the emulated X20CP1486 (plc_emulate_run)
  * with Main1, ErrorHandling and the axis layer against the digital twin: a fast straight move
  * (the thesis' 9.6.1 target at 160 m/s^2), a 900 us overrun of Main1 at the move's peak speed
- * (class #1, reaction service). The bus master's common ramp (plc_runtime/twin/sync_stop.h) keeps
+ * (class #1, reaction service). The bus master's common ramp (twin/sync_stop.h) keeps
  * the TCP within the derived bound of the straight path and inside the workspace; the drives'
  * own per-axis quick stop ([io] safe_stop = drive, the old behaviour) leaves the path by more
  * than that bound, so the test tells the two apart. */
@@ -13,7 +13,7 @@
 #include <cmocka.h>
 
 #include "plc_runtime/plc_emulate.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "robot/kinematics.h"
 #include "tests/main1/main1_harness.h"
 #include "tests/support/fk_bound.h"
@@ -22,7 +22,7 @@
     "[system]\nreaction = service\ncost_model = fixed\ncost = 10 us\n" \
     "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n" \
     "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, ErrorHandling\n" \
-    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n"
+    "[io]\ndriver = twin\ndrive_params = twin/acopos.params\n"
 /* m: the TCP's tracking error allowed on top of the ramp's geometry: the soak's (SOAK_WS_TOL_M,
  * 7 x the reference moves' largest TCP error 1.4e-4 m at 160 m/s^2) */
 #define TRACKING_M 1e-3

@@ -1,5 +1,5 @@
 /* test_main1_twin.c -- closed loop: Main1, ErrorHandling and the real axis programs against
- * the digital twin (plc_runtime/twin: four simulated ACOPOS drives and the robot plant) as the
+ * the digital twin (twin: four simulated ACOPOS drives and the robot plant) as the
  * I/O driver, cycle by cycle on the emulated timeline (the bus cycle, then class #1, the
  * thesis layout's class-#1 programs: make bench-costs measures its cycles). Motors
  * on in the 8.3 order, the 9.6.1 move (80 m/s^2) with the exact model as feed-forward and
@@ -11,14 +11,14 @@
 
 #include <cmocka.h>
 
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tests/main1/main1_harness.h"
 
 static const char *const twin_table =
     "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
     "programs = AxisConfig, Main1, Axis_00, Axis_01, Axis_02, Axis_03, Jacobian1, Initial, "
     "ErrorHandling\n"
-    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n";
+    "[io]\ndriver = twin\ndrive_params = twin/acopos.params\n";
 
 typedef struct MoveFigures {
     double max_lag[3];      /* rad motor: the drives' lag error */

@@ -12,7 +12,7 @@
 #include <cmocka.h>
 
 #include "plc_runtime/plc_types.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tasks/app_params.h"
 #include "tasks/axis_interface.h"
 #include "tasks/main/error_interface.h"

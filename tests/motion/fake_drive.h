@@ -36,7 +36,7 @@ typedef struct FakeDrive {
     int par_mute;           /* test: requests are never answered */
 } FakeDrive;
 
-/* rad/s^2: the shipped drive table's quickstop_decel (plc_runtime/twin/acopos.params) */
+/* rad/s^2: the shipped drive table's quickstop_decel (twin/acopos.params) */
 #define FAKE_DRIVE_QUICKSTOP_DECEL 4000.0
 
 static inline void fake_drive_init(FakeDrive *d, double pos)

@@ -346,8 +346,8 @@ static void test_make_install(void **state)
     assert_int_equal(run("check --config /tmp/plc_inst/etc/plc/plc.cfg"), 0);
     /* The twin's drive table and plant file, installed as they are in the source tree. */
     static const char *const twin_files[][2] = {
-        {"plc_runtime/twin/acopos.params", "/tmp/plc_inst/etc/plc/acopos.params"},
-        {"plc_runtime/twin/plant.params", "/tmp/plc_inst/etc/plc/plant.params"}};
+        {"twin/acopos.params", "/tmp/plc_inst/etc/plc/acopos.params"},
+        {"twin/plant.params", "/tmp/plc_inst/etc/plc/plant.params"}};
     for (int i = 0; i < 2; i++) {
         slurp(twin_files[i][0]);
         memcpy(shipped, out, sizeof shipped);

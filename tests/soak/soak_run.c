@@ -16,7 +16,7 @@
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_runtime.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tasks/app_params.h"
 #include "tasks/main/error_interface.h"
 #include "tasks/main/state_machine.h"
@@ -432,7 +432,7 @@ static double stop_allowance(const double dtheta[4])
     return SOAK_WS_TOL_M + sum * (S.base.l4 + S.base.l3);
 }
 
-/* The bus master's common ramp (plc_runtime/twin/sync_stop.h), derived from its plan: the arm
+/* The bus master's common ramp (twin/sync_stop.h), derived from its plan: the arm
  * angles run on the straight joint segment c(u) = FK(theta + u dtheta), u in [0, 1], from where
  * they are to at most the whole ramp's dtheta = v_arm T_s / 2 (the plan's set speeds). The
  * cylinder is convex, so the chord c(0) c(1) is outside it by at most its endpoints' excess, and

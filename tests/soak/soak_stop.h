@@ -1,6 +1,6 @@
 /* soak_stop.h -- the soak operator's own prediction of Main1's safe-stop rule (tasks/README.md,
  * STATE_CHECK_WORKSPACE): a path is refused when the bus master's common ramp
- * (plc_runtime/twin/sync_stop.h) from one of its samples would end outside the workspace
+ * (twin/sync_stop.h) from one of its samples would end outside the workspace
  * cylinder. Computed independently of robot/path_workspace.c: the quintic of 5.1 sampled here,
  * kin_inverse / kin_joint_velocity for the arm angles and rates, kin_forward at the ramp's end. */
 #ifndef SOAK_STOP_H

@@ -1,6 +1,6 @@
 /* fk_bound.h -- a numerical bound of the forward kinematics' second derivative along a straight
  * segment in joint space: how far the TCP can leave a straight line while the arm angles move
- * along one (the bus master's path-keeping stop, plc_runtime/twin/sync_stop.h). The bound over
+ * along one (the bus master's path-keeping stop, twin/sync_stop.h). The bound over
  * the whole workspace was too loose to use (tests/soak/README.md, finding 8). Test support. */
 #ifndef FK_BOUND_H
 #define FK_BOUND_H

@@ -11,8 +11,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include "plc_runtime/twin/acopos_drive.h"
-#include "plc_runtime/twin/drive_params.h"
+#include "twin/acopos_drive.h"
+#include "twin/drive_params.h"
 #include "robot/dynamics.h"
 
 typedef struct AxisPlant {
@@ -87,14 +87,14 @@ static inline double axis_sample(AcoposDrive *d, AxisPlant *pl, const DriveComma
     return i;
 }
 
-/* The drive tests' fixture: axis 1 of the twin's drive table (plc_runtime/twin/acopos.params)
+/* The drive tests' fixture: axis 1 of the twin's drive table (twin/acopos.params)
  * into *p and its plant at home (axis_from_model, the file's torque constant) into *pl;
  * 0, or -1 with the file's error on stderr. */
 static inline int acopos_axis1_load(AcoposParams *p, AxisPlant *pl)
 {
     DriveParamSet set;
     ParseError e;
-    if (drive_params_load("plc_runtime/twin/acopos.params", &set, &e) != 0) {
+    if (drive_params_load("twin/acopos.params", &set, &e) != 0) {
         fprintf(stderr, "%s:%d: %s\n", e.file, e.line, e.reason);
         return -1;
     }

@@ -20,7 +20,7 @@
 #include "plc_runtime/plc_iodriver.h"
 #include "plc_runtime/plc_profile.h"
 #include "plc_runtime/plc_rt.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tasks/main/main1_interface.h"
 #include "tasks/model_interface.h"
 

@@ -9,7 +9,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/robot_plant.h"
 #include "robot/dynamics.h"
 
 #define DT 50e-6

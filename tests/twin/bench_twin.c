@@ -11,7 +11,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 
 #define TWO_PI 6.283185307179586
 enum { HOLD, HOLD_NO_COULOMB, SINE, NSCEN };
@@ -33,7 +33,7 @@ static int run(int s, long cycles, double *mean_us, double *max_us)
     ParseError err;
     char text[PARSE_ERROR_TEXT_MAX];
     const double home[4] = {0, 0, 0, 0};
-    if (drive_params_load("plc_runtime/twin/acopos.params", &dp, &err) != 0) {
+    if (drive_params_load("twin/acopos.params", &dp, &err) != 0) {
         fprintf(stderr, "bench_twin: %s\n", parse_error_text(&err, text, sizeof text));
         return -1;
     }

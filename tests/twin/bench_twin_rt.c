@@ -12,7 +12,7 @@
 
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tests/plc_runtime/plc_rt_lock.h"
 
 #define TWO_PI 6.283185307179586
@@ -82,7 +82,7 @@ int main(int argc, char **argv)
     int noio = argc > 2 && strcmp(argv[2], "noio") == 0;
     const char *table = "[system]\ntick = 400 us\nreaction = log\ncpu = 1\nnonrt_cpu = 0\n"
                         "[class 1]\ncycle = 400 us\ntolerance = 400 us\nprograms = Hold\n"
-                        "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n";
+                        "[io]\ndriver = twin\ndrive_params = twin/acopos.params\n";
     char text[1024];
     snprintf(text, sizeof text, "%.*s", noio ? (int)(strstr(table, "[io]") - table) : 1023, table);
     table = text;

@@ -2,14 +2,14 @@
  * at home with gravity, Coulomb and viscous friction, tests/twin/acopos_axis.h): feed-forward, the
  * current lag, the limits (warning, not fault), the lag-error and overspeed faults, the resolver,
  * the brake, disabling mid-move, the encoder fault and its reset, homing, torque mode, and the
- * sample times of the three loops. Parameters: plc_runtime/twin/acopos.params, axis 1. */
+ * sample times of the three loops. Parameters: twin/acopos.params, axis 1. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <cmocka.h>
-#include "plc_runtime/twin/drive_params.h"
+#include "twin/drive_params.h"
 #include "tests/twin/acopos_axis.h"
 
 #define TS (ACOPOS_CURRENT_SAMPLE_NS * 1e-9)

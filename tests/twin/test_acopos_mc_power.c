@@ -9,7 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <cmocka.h>
-#include "plc_runtime/twin/drive_params.h"
+#include "twin/drive_params.h"
 #include "tasks/motion/mc_blocks.h"
 #include "tests/twin/acopos_axis.h"
 
@@ -20,7 +20,7 @@
 static AcoposParams P;
 static AxisPlant PL0;
 
-/* One drive on the bus as plc_runtime/twin/twin.c's twin_bus_cycle has it: the PLC's command
+/* One drive on the bus as twin/twin.c's twin_bus_cycle has it: the PLC's command
  * is in flight for one bus cycle and acts in the next; the status the PLC reads was measured
  * at the end of the bus cycle before (a command of PLC cycle k is seen in cycle k + 2). */
 typedef struct Bus {

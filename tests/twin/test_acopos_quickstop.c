@@ -4,14 +4,14 @@
  * needs, without a lag fault; it holds, the brake closes, the drive switches off, and it needs
  * QUICKSTOP low and a new ENABLE edge to switch on again (at its actual position, no jump).
  * Also: the set values frozen for two bus cycles before the bit arrives (what service mode gives),
- * a quick stop in torque mode, and one while disabled. Parameters: plc_runtime/twin/acopos.params. */
+ * a quick stop in torque mode, and one while disabled. Parameters: twin/acopos.params. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <cmocka.h>
-#include "plc_runtime/twin/drive_params.h"
+#include "twin/drive_params.h"
 #include "tests/twin/acopos_axis.h"
 
 #define TS (ACOPOS_CURRENT_SAMPLE_NS * 1e-9)

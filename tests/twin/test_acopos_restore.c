@@ -2,14 +2,14 @@
  * ncRESTORE_POS) after a resolver outage on the rigid-axis plant of acopos_axis.h (axis 1 at
  * home, gravity, friction, brake): the count restored to the plant's true angle within one
  * resolver count, a restore after half a revolution refused, none without a count to restore.
- * Parameters: plc_runtime/twin/acopos.params, axis 1. */
+ * Parameters: twin/acopos.params, axis 1. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <cmocka.h>
-#include "plc_runtime/twin/drive_params.h"
+#include "twin/drive_params.h"
 #include "tests/twin/acopos_axis.h"
 
 #define TS (ACOPOS_CURRENT_SAMPLE_NS * 1e-9)

@@ -1,17 +1,17 @@
 /* test_acopos_tuning.c -- the tuning procedure of thesis 9.5 run on the drive model and MODEL.md's
  * axis 1 at home (tests/twin/acopos_axis.h), the tuned speed loop against its analytic second-order
- * behaviour, the 0.0009 rad position step, and the gains in plc_runtime/twin/acopos.params checked
- * to be the procedure's result. Prints the figures of plc_runtime/twin/README.md (Tuning). */
+ * behaviour, the 0.0009 rad position step, and the gains in twin/acopos.params checked
+ * to be the procedure's result. Prints the figures of twin/README.md (Tuning). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <cmocka.h>
-#include "plc_runtime/twin/drive_params.h"
+#include "twin/drive_params.h"
 #include "tests/twin/acopos_axis.h"
 
 #define TS (ACOPOS_CURRENT_SAMPLE_NS * 1e-9)
-#define PARAMS_FILE "plc_runtime/twin/acopos.params"
+#define PARAMS_FILE "twin/acopos.params"
 #define GRID 1.1 /* the procedure's search step: gains on a x1.1 grid */
 
 /* "Too much oscillation" (9.5), made measurable: the speed loop's load step (P only) may

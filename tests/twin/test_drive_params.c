@@ -1,4 +1,4 @@
-/* test_drive_params.c -- the drive parameter file (plc_runtime/twin/acopos.params): the shipped
+/* test_drive_params.c -- the drive parameter file (twin/acopos.params): the shipped
  * file loads and every axis passes validation; [axisN] overrides [all]; and each refusal (I/O,
  * syntax, unknown section or key, duplicate, not a number, out of range, missing, fields that do
  * not fit together) names file, line, section and key, and leaves the set in force untouched. */
@@ -10,9 +10,9 @@
 #include <string.h>
 #include <unistd.h>
 #include <cmocka.h>
-#include "plc_runtime/twin/drive_params.h"
+#include "twin/drive_params.h"
 
-#define SHIPPED "plc_runtime/twin/acopos.params"
+#define SHIPPED "twin/acopos.params"
 
 /* A complete [all] section: every field, valid values (the shipped axis-1 gains). */
 static const char *ALL =

@@ -5,7 +5,7 @@
  * brakes, an end stop, a model-range failure. */
 #define _GNU_SOURCE
 #include "tests/dynamics/tolerance.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/robot_plant.h"
 
 static long allocations;
 

@@ -4,7 +4,7 @@
  * torque the direction was stale and the closing brake's friction pushed along the motion,
  * accelerating the axis at brake_torque / J (~19,000 rad/s^2 motor) into an overspeed. */
 #include "tests/dynamics/tolerance.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/robot_plant.h"
 
 #define DT 50e-6 /* s: the twin's current-loop sample */
 

@@ -3,7 +3,7 @@
  * FrictionCoulomb leaves a resting axis at rest, just above it moves it; a slow reversal
  * through zero speed sticks and slips a bounded number of times (no chatter). */
 #include "tests/dynamics/tolerance.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/robot_plant.h"
 #include "robot/dynamics.h"
 
 #define DT 50e-6 /* s: the twin's current-loop sample */

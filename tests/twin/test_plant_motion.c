@@ -5,7 +5,7 @@
  * steps as four calls of 50 us. */
 #include "tests/dynamics/tolerance.h"
 #include "generated/delta_model.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/robot_plant.h"
 #include "robot/dynamics.h"
 
 #define DT 50e-6 /* s: the twin's current-loop sample */

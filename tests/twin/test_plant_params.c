@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <unistd.h>
 #include "tests/dynamics/tolerance.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/robot_plant.h"
 
 static void test_shipped_file_is_the_default(void **state)
 {
@@ -17,7 +17,7 @@ static void test_shipped_file_is_the_default(void **state)
     got = def;
     got.robot.MassLoad = 99.0; /* must be overwritten by the file */
     got.torque_constant[2] = 5.0;
-    if (plant_params_load("plc_runtime/twin/plant.params", &got, &err) != 0)
+    if (plant_params_load("twin/plant.params", &got, &err) != 0)
         fail_msg("plant.params: line %d: %s", err.line, err.reason);
     assert_memory_equal(&got, &def, sizeof def);
 }
@@ -29,23 +29,23 @@ static void test_examples(void **state)
     int i;
     (void)state;
     plant_params_default(&pp);
-    assert_int_equal(plant_params_load("plc_runtime/twin/examples/plant-kt3.params", &pp, &err), 0);
+    assert_int_equal(plant_params_load("twin/examples/plant-kt3.params", &pp, &err), 0);
     for (i = 0; i < 4; i++) /* thesis 10.1: three times the motor data */
         assert_close(pp.torque_constant[i], 3.0 * PLANT_DEFAULT_TORQUE_CONSTANT, 1e-15);
     plant_params_default(&pp);
-    assert_int_equal(plant_params_load("plc_runtime/twin/examples/plant-payload.params", &pp, &err), 0);
+    assert_int_equal(plant_params_load("twin/examples/plant-payload.params", &pp, &err), 0);
     assert_true(pp.robot.MassLoad == 0.35); /* MODEL.md's 0.35 kg load */
     assert_true(pp.robot.GearInertia > 0.0);
     /* the solver files: CVODE at the reference tolerance / at the former twin's */
     plant_params_default(&pp);
     assert_int_equal(pp.integrator, PLANT_ERK);
-    assert_int_equal(plant_params_load("plc_runtime/twin/examples/plant-reference.params", &pp,
+    assert_int_equal(plant_params_load("twin/examples/plant-reference.params", &pp,
                                        &err), 0);
     assert_int_equal(pp.integrator, PLANT_CVODE);
     assert_true(pp.rtol == PLANT_REFERENCE_RTOL);
     assert_true(pp.robot.MassLoad == 0.1); /* only [solver]: the robot is MODEL.md's */
     plant_params_default(&pp);
-    assert_int_equal(plant_params_load("plc_runtime/twin/examples/plant-cvode.params", &pp, &err),
+    assert_int_equal(plant_params_load("twin/examples/plant-cvode.params", &pp, &err),
                      0);
     assert_int_equal(pp.integrator, PLANT_CVODE);
     assert_true(pp.rtol == PLANT_CVODE_RTOL);

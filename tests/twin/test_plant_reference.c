@@ -3,7 +3,7 @@
  * currents that jump at every 50 us step as the drives' current loop makes them. Checks
  * that continuing CVODE's history across the jumps (robot_plant.c) costs no accuracy. */
 #include "tests/dynamics/tolerance.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/robot_plant.h"
 #include "robot/dynamics.h"
 
 #define DT 50e-6

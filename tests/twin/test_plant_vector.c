@@ -5,7 +5,7 @@
 #include <string.h>
 #include <nvector/nvector_serial.h>
 #include "tests/dynamics/tolerance.h"
-#include "plc_runtime/twin/plant_vector.h"
+#include "twin/plant_vector.h"
 
 #define N 8
 #define NVEC 4

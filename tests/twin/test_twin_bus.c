@@ -12,7 +12,7 @@
 
 #include <cmocka.h>
 
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "robot/dynamics.h"
 
 #define TWO_PI 6.283185307179586
@@ -27,7 +27,7 @@ static void load_params(void)
 {
     ParseError err;
     char text[PARSE_ERROR_TEXT_MAX];
-    if (drive_params_load("plc_runtime/twin/acopos.params", &dp, &err) != 0)
+    if (drive_params_load("twin/acopos.params", &dp, &err) != 0)
         fail_msg("%s", parse_error_text(&err, text, sizeof text));
     plant_params_default(&pp);
     for (int i = 0; i < DRIVE_AXES; i++)

@@ -17,7 +17,7 @@
 
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_runtime.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "tests/plc_runtime/plc_test.h"
 
 #define MAXC 4000
@@ -84,7 +84,7 @@ static int setup(void **state)
 #define TABLE(io_extra)                                                                      \
     "[system]\ntick = 400 us\ncost_model = fixed\ncost = 50 us\n"                            \
     "[class 1]\ncycle = 400 us\ntolerance = 400 us\nprograms = Hold\n"                       \
-    "[io]\ndriver = twin\ndrive_params = plc_runtime/twin/acopos.params\n" io_extra
+    "[io]\ndriver = twin\ndrive_params = twin/acopos.params\n" io_extra
 
 static PlcConfig cfg;
 
@@ -169,7 +169,7 @@ static void test_refusals(void **state)
                    "programs = Hold\n[io]\ndriver = twin\ndrive_params = /nonexistent.params\n",
                    "drive_params: /nonexistent.params");
     /* the options taken: another plant file (the x3 torque constant of 10.1) and a pose */
-    PlcRuntime *rt = plc_test_start(&cfg, TABLE("plant = plc_runtime/twin/examples/plant-kt3.params\n"
+    PlcRuntime *rt = plc_test_start(&cfg, TABLE("plant = twin/examples/plant-kt3.params\n"
                                                 "theta0 = 0.1, -0.2, 0.3, 0.5\n"), 1, 0);
     const Twin *tw = *(Twin **)rt->io->drv.user;
     assert_true(tw->pp.torque_constant[0] == 1.8); /* the file's value, 3 x the drives' 0.6 */

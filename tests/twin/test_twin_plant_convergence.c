@@ -12,7 +12,7 @@
 
 #include <cmocka.h>
 
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "robot/dynamics.h"
 #include "robot/kinematics.h"
 #include "tests/support/dynmodel_moves.h"
@@ -65,7 +65,7 @@ static void run_move(DynMoveId id, Run *r)
     PlantParams pe, pr;
     DynMove mv;
     memset(r, 0, sizeof *r);
-    if (drive_params_load("plc_runtime/twin/acopos.params", &dp, &err) != 0)
+    if (drive_params_load("twin/acopos.params", &dp, &err) != 0)
         fail_msg("%s", parse_error_text(&err, text, sizeof text));
     params(&pe, PLANT_ERK, PLANT_CVODE_RTOL);
     params(&pr, PLANT_CVODE, PLANT_REFERENCE_RTOL);

@@ -1,4 +1,4 @@
-/* test_twin_sync_stop.c -- the bus master's common stop ramp (plc_runtime/twin/sync_stop.h)
+/* test_twin_sync_stop.c -- the bus master's common stop ramp (twin/sync_stop.h)
  * against its specification: every axis at zero set speed from the same bus sample on, each
  * within its quick-stop deceleration, the set positions along the initial velocity direction,
  * the stop point s0 + v T_s / 2; the history (stale frames, speeds only from consecutive fresh
@@ -12,7 +12,7 @@
 
 #include <math.h>
 
-#include "plc_runtime/twin/sync_stop.h"
+#include "twin/sync_stop.h"
 
 #define T 400e-6 /* s: the bus cycle */
 

@@ -29,10 +29,10 @@
 #include "common/drive_frame.h"
 #include "common/parse_error.h"
 #include "plc_runtime/plc_types.h"
-#include "plc_runtime/twin/acopos_drive.h"
-#include "plc_runtime/twin/drive_params.h"
-#include "plc_runtime/twin/robot_plant.h"
-#include "plc_runtime/twin/sync_stop.h"
+#include "twin/acopos_drive.h"
+#include "twin/drive_params.h"
+#include "twin/robot_plant.h"
+#include "twin/sync_stop.h"
 
 #define TWIN_SAMPLES_PER_BUS 8                          /* current-loop samples per bus cycle */
 #define TWIN_BUS_CYCLE_NS (TWIN_SAMPLES_PER_BUS * ACOPOS_CURRENT_SAMPLE_NS) /* 400 us */
@@ -91,7 +91,7 @@ void twin_free(Twin *tw);
 void twin_set_encoder_fault(Twin *tw, int axis, int on);
 
 /* The I/O driver "twin" (plc_iodriver.h). Options of [io]: drive_params = FILE (default the
- * source tree's plc_runtime/twin/acopos.params), plant = FILE (default MODEL.md's robot,
+ * source tree's twin/acopos.params), plant = FILE (default MODEL.md's robot,
  * plant_params_default), theta0 = A, B, C, D (rad, arm side; default home 0, 0, 0, 0),
  * safe_stop = path | drive (service mode: the master's common ramp, sync_stop.h, with each
  * drive's own quick stop as the fallback; or that quick stop always; default path). It

@@ -4,10 +4,10 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "plc_runtime/twin/experiments/exper.h"
+#include "twin/experiments/exper.h"
 
 #ifndef EXPER_DEFAULT_DRIVE_PARAMS
-#define EXPER_DEFAULT_DRIVE_PARAMS "plc_runtime/twin/acopos.params"
+#define EXPER_DEFAULT_DRIVE_PARAMS "twin/acopos.params"
 #endif
 
 static void usage(FILE *f)

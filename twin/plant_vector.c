@@ -3,7 +3,7 @@
  * the serial module's own: every result the same bits, in fewer instructions. */
 #include <math.h>
 #include <nvector/nvector_serial.h>
-#include "plc_runtime/twin/plant_vector.h"
+#include "twin/plant_vector.h"
 
 static void vscale(sunrealtype c, N_Vector x, N_Vector z)
 {

@@ -1,7 +1,7 @@
 # drive.mk -- libtwin_drive.a, the simulated ACOPOS drive of the digital twin and its parameter
-# table (plc_runtime/twin/acopos_drive.c, drive_params.c); the twin (twin.mk) links it. Not cyclic
+# table (twin/acopos_drive.c, drive_params.c); the twin (twin.mk) links it. Not cyclic
 # PLC code (the outside world), but acopos_sample is bounded and allocation-free all the same.
-TWIN_DRIVE_SRC := plc_runtime/twin/acopos_drive.c plc_runtime/twin/drive_params.c
+TWIN_DRIVE_SRC := twin/acopos_drive.c twin/drive_params.c
 TWIN_DRIVE_OBJ := $(TWIN_DRIVE_SRC:%.c=$(BUILD)/obj/%.o)
 TWIN_DRIVE_LIB := $(BUILD)/lib/libtwin_drive.a
 # Link needs: libinih (the parameter file) and libm; no other project library.

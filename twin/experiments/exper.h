@@ -7,8 +7,8 @@
 
 #include <stdio.h>
 
-#include "plc_runtime/twin/drive_params.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/drive_params.h"
+#include "twin/robot_plant.h"
 
 #define EXPER_KEYS_MAX 12
 #define EXPER_ERR_MAX 256

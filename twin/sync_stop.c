@@ -1,7 +1,7 @@
 /* sync_stop.c -- the bus master's path-keeping safe stop (sync_stop.h): the history of the
  * frames class #1 handed over, the common time-scaled ramp planned from it at the first
  * service-mode bus cycle, and its samples in closed form. No heap, no loop over the ramp. */
-#include "plc_runtime/twin/sync_stop.h"
+#include "twin/sync_stop.h"
 
 #include <math.h>
 #include <string.h>

@@ -2,7 +2,7 @@
  * timeline with the twin as its bus, an HMI that commands Main1 through its handshake
  * (Main1.command / .reply / .status, plc_client.h transactions) once per bus cycle, and an
  * observer that measures each motion against the twin's plant (the only place truth is read). */
-#include "plc_runtime/twin/demo/demo.h"
+#include "twin/demo/demo.h"
 
 #include <math.h>
 #include <signal.h>
@@ -29,7 +29,7 @@
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_runtime.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 #include "robot/dynamics.h"
 #include "robot/kinematics.h"
 #include "robot/path_workspace.h"
@@ -37,7 +37,7 @@
 #include "tasks/model_interface.h"
 
 #ifndef DEMO_DEFAULT_DRIVE_PARAMS
-#define DEMO_DEFAULT_DRIVE_PARAMS "plc_runtime/twin/acopos.params"
+#define DEMO_DEFAULT_DRIVE_PARAMS "twin/acopos.params"
 #endif
 #ifndef DEMO_DEFAULT_CONFIG
 #define DEMO_DEFAULT_CONFIG "tasks/tasks.cfg"

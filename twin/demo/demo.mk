@@ -1,13 +1,13 @@
-# demo.mk -- libtwin_demo.a, `plc demo MOVE` (plc_runtime/twin/demo/): the reference moves with
+# demo.mk -- libtwin_demo.a, `plc demo MOVE` (twin/demo/): the reference moves with
 # the whole application on the twin, commanded like an HMI, linked into the plc binary; its
 # tests tests/demo/test_*.c. Included after experiments.mk (it links libtwin.a).
-DEMO_SRC := $(wildcard plc_runtime/twin/demo/*.c)
+DEMO_SRC := $(wildcard twin/demo/*.c)
 DEMO_OBJ := $(DEMO_SRC:%.c=$(BUILD)/obj/%.o)
 DEMO_LIB := $(BUILD)/lib/libtwin_demo.a
 LIBS += $(DEMO_LIB)
 
-$(BUILD)/obj/plc_runtime/twin/demo/demo_run.o: CPPFLAGS += \
-    -DDEMO_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/plc_runtime/twin/acopos.params"' \
+$(BUILD)/obj/twin/demo/demo_run.o: CPPFLAGS += \
+    -DDEMO_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/twin/acopos.params"' \
     -DDEMO_DEFAULT_CONFIG='"$(CURDIR)/tasks/tasks.cfg"'
 
 $(DEMO_LIB): $(DEMO_OBJ)

@@ -2,7 +2,7 @@
 # plant; the I/O driver "twin") and the plc binary's driver hook (twin_app.c), linked into
 # $(BUILD)/bin/plc. Included after drive.mk and plant.mk (it links their libraries) and after
 # plc_runtime.mk (it adds itself to the plc binary's link).
-TWIN_SRC := plc_runtime/twin/twin.c plc_runtime/twin/sync_stop.c plc_runtime/twin/twin_app.c
+TWIN_SRC := twin/twin.c twin/sync_stop.c twin/twin_app.c
 TWIN_OBJ := $(TWIN_SRC:%.c=$(BUILD)/obj/%.o)
 TWIN_LIB := $(BUILD)/lib/libtwin.a
 LIBS += $(TWIN_LIB)
@@ -15,8 +15,8 @@ TWIN_LDLIBS = $(TWIN_DRIVE_LDLIBS) $(TWIN_PLANT_LDLIBS) $(PARAMS_LDLIBS) $(ROBOT
               $(GENERATED_LDLIBS)
 
 # The drive table the twin reads without a drive_params option: the source tree's.
-$(BUILD)/obj/plc_runtime/twin/twin.o: CPPFLAGS += \
-    -DTWIN_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/plc_runtime/twin/acopos.params"'
+$(BUILD)/obj/twin/twin.o: CPPFLAGS += \
+    -DTWIN_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/twin/acopos.params"'
 
 $(TWIN_LIB): $(TWIN_OBJ)
 	@mkdir -p $(@D)
@@ -46,7 +46,7 @@ $(TWIN_BENCH) $(TWIN_RT_BENCH): $(BUILD)/bench/%: tests/twin/%.c $(TWIN_TEST_LIB
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TWIN_TEST_LIBS) $(TWIN_TEST_LDLIBS)
 .PHONY: bench-twin bench-twin-rt
 bench-twin: $(SETUP) $(TWIN_BENCH)
-	plc_runtime/twin/bench_twin.sh $(TWIN_BENCH)
+	twin/bench_twin.sh $(TWIN_BENCH)
 bench-twin-rt: $(SETUP) $(TWIN_RT_BENCH)
 	-$(TWIN_RT_BENCH) $(TWIN_RT_SECONDS) 2>&1 | grep -v 'CYCLE-TIME VIOLATION'
 	-$(TWIN_RT_BENCH) $(TWIN_RT_SECONDS) noio 2>&1 | grep -v 'CYCLE-TIME VIOLATION'

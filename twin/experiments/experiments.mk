@@ -1,15 +1,15 @@
 # experiments.mk -- libtwin_exper.a, the chapter-9 commissioning experiments on the twin
-# (plc_runtime/twin/experiments/: `plc experiment NAME`), linked into the plc binary, and
+# (twin/experiments/: `plc experiment NAME`), linked into the plc binary, and
 # its tests tests/experiments/test_*.c. Included after twin.mk (it links libtwin.a).
-EXPER_SRC := $(wildcard plc_runtime/twin/experiments/*.c)
+EXPER_SRC := $(wildcard twin/experiments/*.c)
 EXPER_OBJ := $(EXPER_SRC:%.c=$(BUILD)/obj/%.o)
 EXPER_LIB := $(BUILD)/lib/libtwin_exper.a
 LIBS += $(EXPER_LIB)
 # Link needs: the twin and what it calls (TWIN_LIBS, TWIN_LDLIBS of twin.mk).
 EXPER_LIBS = $(EXPER_LIB) $(TWIN_LIBS)
 
-$(BUILD)/obj/plc_runtime/twin/experiments/exper_cli.o: CPPFLAGS += \
-    -DEXPER_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/plc_runtime/twin/acopos.params"'
+$(BUILD)/obj/twin/experiments/exper_cli.o: CPPFLAGS += \
+    -DEXPER_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/twin/acopos.params"'
 
 $(EXPER_LIB): $(EXPER_OBJ)
 	@mkdir -p $(@D)

@@ -10,7 +10,7 @@
 #include <string.h>
 #include "common/finite_number.h"
 #include "params/param_file.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/robot_plant.h"
 
 #define MOTORS "motors"
 #define KT_MAX 100.0     /* N m/A: far above any servo motor; catches unit slips (mN m/A) */

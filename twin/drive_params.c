@@ -12,7 +12,7 @@
 #include <strings.h>
 #include "common/finite_number.h"
 #include "common/ini_lines.h"
-#include "plc_runtime/twin/drive_params.h"
+#include "twin/drive_params.h"
 
 #define F(name) #name, offsetof(AcoposParams, name)
 /* Ranges: what a servo axis of this class can plausibly have, wide enough for any motor an

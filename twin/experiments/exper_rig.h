@@ -1,12 +1,12 @@
 /* exper_rig.h -- the test rig of the experiments: a twin with axis 1 under the experiment's
  * command (position or torque mode) and axes 2-4 switched off with their brakes holding them
  * at the start pose (the thesis detached them; here they are clamped), recorded per bus cycle
- * through the drive's status only. Internal to plc_runtime/twin/experiments/. */
+ * through the drive's status only. Internal to twin/experiments/. */
 #ifndef EXPER_RIG_H
 #define EXPER_RIG_H
 
-#include "plc_runtime/twin/experiments/exper.h"
-#include "plc_runtime/twin/twin.h"
+#include "twin/experiments/exper.h"
+#include "twin/twin.h"
 
 #define RIG_T 4e-4          /* s: the bus cycle */
 #define RIG_ROUND_TRIP 3    /* bus cycles from a command to the status measured on it */

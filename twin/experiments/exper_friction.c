@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "plc_runtime/twin/experiments/exper_internal.h"
+#include "twin/experiments/exper_internal.h"
 #include "robot/dynamics.h"
 
 #define COUNT (6.283185307179586 / 65536.0) /* rad: a resolver count of the shipped table */

@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "plc_runtime/twin/experiments/exper_internal.h"
+#include "twin/experiments/exper_internal.h"
 #include "robot/dynamics.h"
 #include "robot/kinematics.h"
 #include "robot/path.h"

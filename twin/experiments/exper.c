@@ -4,7 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "plc_runtime/twin/experiments/exper_internal.h"
+#include "twin/experiments/exper_internal.h"
 
 static const struct {
     const char *name;

@@ -5,8 +5,8 @@
 
 #include <stddef.h>
 
-#include "plc_runtime/twin/experiments/exper.h"
-#include "plc_runtime/twin/experiments/exper_rig.h"
+#include "twin/experiments/exper.h"
+#include "twin/experiments/exper_rig.h"
 
 #define EXPER_OMEGA1 200.0   /* rad/s motor: thesis 9.3 */
 #define EXPER_OMEGA2 400.0

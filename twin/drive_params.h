@@ -1,12 +1,12 @@
 /* drive_params.h -- the drive parameter table of the four simulated ACOPOS drives (thesis 2.3.2:
  * the NC init module and parameter table the NC manager sends to the drives), read from an INI file
- * (plc_runtime/twin/acopos.params) with libinih, every value validated, all-or-nothing. */
+ * (twin/acopos.params) with libinih, every value validated, all-or-nothing. */
 #ifndef DRIVE_PARAMS_H
 #define DRIVE_PARAMS_H
 
 #include "common/drive_frame.h"
 #include "common/parse_error.h"
-#include "plc_runtime/twin/acopos_drive.h"
+#include "twin/acopos_drive.h"
 
 typedef struct DriveParamSet {
     AcoposParams axis[DRIVE_AXES]; /* axis i (0..3) is section [axis<i+1>], gAxis0<i+1> */

@@ -1,7 +1,7 @@
 /* twin.c -- the digital twin's composition (twin.h): the bus with one cycle of delay each way,
  * four ACOPOS drives and the robot plant, 8 current-loop samples per bus cycle, plant faults
  * as drive faults; and its registration as the I/O driver "twin". */
-#include "plc_runtime/twin/twin.h"
+#include "twin/twin.h"
 
 #include <errno.h>
 #include <math.h>
@@ -14,7 +14,7 @@
 
 /* The source tree's drive table: twin.mk passes its absolute path (make install: the installed one). */
 #ifndef TWIN_DEFAULT_DRIVE_PARAMS
-#define TWIN_DEFAULT_DRIVE_PARAMS "plc_runtime/twin/acopos.params"
+#define TWIN_DEFAULT_DRIVE_PARAMS "twin/acopos.params"
 #endif
 
 /* --- the frame's STRUCT descriptors ----------------------------------------------------- */

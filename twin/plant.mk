@@ -2,8 +2,8 @@
 # model integrated by SUNDIALS ARKODE or CVODE, plant_vector.[ch] the vector kernels they
 # call each step, its "true robot" file plant.params), its tests
 # (tests/twin/test_plant_*.c) and its benchmark (`make bench`, target bench-plant).
-TWIN_PLANT_SRC := plc_runtime/twin/robot_plant.c plc_runtime/twin/robot_plant_params.c \
-                  plc_runtime/twin/plant_vector.c
+TWIN_PLANT_SRC := twin/robot_plant.c twin/robot_plant_params.c \
+                  twin/plant_vector.c
 TWIN_PLANT_OBJ := $(TWIN_PLANT_SRC:%.c=$(BUILD)/obj/%.o)
 TWIN_PLANT_LIB := $(BUILD)/lib/libtwin_plant.a
 # Link needs: libtwin_plant.a calls libparams.a, librobot.a, libgenerated.a (link them
@@ -52,7 +52,7 @@ BENCH_TARGETS += bench-plant
 # callgrind instructions per bus cycle, the ERK against the former CVODE plant.
 .PHONY: bench-closed-loop
 bench-closed-loop: $(SETUP) $(BUILD)/bin/plc
-	plc_runtime/twin/bench_closed_loop.sh $(BUILD)/bin/plc
+	twin/bench_closed_loop.sh $(BUILD)/bin/plc
 
 BENCH_TARGETS += bench-closed-loop
 

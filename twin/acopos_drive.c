@@ -4,7 +4,7 @@
  * Bounded work per sample, no heap, no I/O. */
 #include <math.h>
 #include <string.h>
-#include "plc_runtime/twin/acopos_drive.h"
+#include "twin/acopos_drive.h"
 
 #define TS_CURRENT (ACOPOS_CURRENT_SAMPLE_NS * 1e-9)
 #define TS_SPEED (ACOPOS_SPEED_SAMPLE_NS * 1e-9)

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "plc_runtime/twin/experiments/exper_rig.h"
+#include "twin/experiments/exper_rig.h"
 #include "robot/dynamics.h"
 
 void rig_drive_corrected(const DriveParamSet *in, double f, DriveParamSet *out)

@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "plc_runtime/twin/demo/demo.h"
+#include "twin/demo/demo.h"
 #include "tasks/model_interface.h"
 
 static const char *const FF_NAME[] = {"none", "param", "dm", "exact"};
@@ -21,7 +21,7 @@ static void usage(FILE *f)
           "From power-on: motors on (8.3 order), home, the move, 0.1 s at rest; the whole task\n"
           "table (default " "tasks/tasks.cfg" ", [io] driver = twin) on the emulated X20CP1486\n"
           "timeline: deterministic, the same output every run (there is no real-time mode).\n"
-          "--plant: the true robot of the twin (e.g. plc_runtime/twin/examples/plant-payload.params)\n"
+          "--plant: the true robot of the twin (e.g. twin/examples/plant-payload.params)\n"
           "--profile: the profile table of the run, printed before the JSON\n"
           "--speed: adds wall_s, cpu_s, emulated_per_real and emulated_per_cpu (the motion\n"
           "      window's emulated seconds per host second, wall and CPU) and the whole run's\n"

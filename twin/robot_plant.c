@@ -12,8 +12,8 @@
 #include <nvector/nvector_serial.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 #include "generated/delta_model.h"
-#include "plc_runtime/twin/plant_vector.h"
-#include "plc_runtime/twin/robot_plant.h"
+#include "twin/plant_vector.h"
+#include "twin/robot_plant.h"
 #include "robot/dynamics.h"
 
 /* CVODE's tolerances (arm side) scale with rtol: atol rtol / 10 rad, rtol x 10 rad/s. The

@@ -47,6 +47,7 @@ include twin/plant.mk
 include twin/twin.mk
 include twin/experiments/experiments.mk
 include twin/demo/demo.mk
+include services/services.mk
 include tests/killsave/killsave.mk
 include tests/support/support.mk
 include cli/cli.mk

@@ -348,6 +348,14 @@ void plc_config_write(FILE *f, const PlcConfig *cfg)
             fprintf(f, "%.*s = %s\n", (int)(eq - o), o, eq + 1);
         }
     }
+    for (int i = 0; i < cfg->nservices; i++) {
+        const PlcServiceCfg *sv = &cfg->service[i];
+        fprintf(f, "\n[service %s]\n", sv->name);
+        for (int k = 0; k < sv->noptions; k++) {
+            const char *o = sv->option[k], *eq = strchr(o, '=');
+            fprintf(f, "%.*s = %s\n", (int)(eq - o), o, eq + 1);
+        }
+    }
     for (int i = 0; i < cfg->nprograms; i++)
         write_program(f, &cfg->program[i]);
     for (int i = 0; i < cfg->nfaults; i++) {

@@ -75,6 +75,17 @@ typedef struct PlcIoCfg {
     char option[PLC_IO_OPTIONS_MAX][PLC_IO_OPTION_MAX]; /* the other keys, "key=value", in order */
 } PlcIoCfg;
 
+/* A [service NAME] section: a runtime service (plc_service.h) that runs in this table, with
+ * its options. Several sections, each service at most once. */
+#define PLC_MAX_SERVICES 8
+#define PLC_SERVICE_OPTIONS_MAX 16
+typedef struct PlcServiceCfg {
+    int line;
+    char name[PLC_PROGRAM_NAME_MAX];
+    int noptions;
+    char option[PLC_SERVICE_OPTIONS_MAX][PLC_IO_OPTION_MAX]; /* "key=value", in order */
+} PlcServiceCfg;
+
 typedef struct PlcConfig {
     char source[256];            /* the file it was read from */
     int64_t tick_ns;             /* system tick: every cycle time is a multiple of it */
@@ -93,6 +104,8 @@ typedef struct PlcConfig {
     PlcFault fault[PLC_MAX_FAULTS];
     int nfaults;
     PlcIoCfg io;                 /* no [io] section: no driver */
+    PlcServiceCfg service[PLC_MAX_SERVICES];
+    int nservices;
 } PlcConfig;
 
 /* Fill cfg with an empty table (no class defined) and the [system] defaults. */

@@ -19,7 +19,7 @@
 
 #define PLC_CONFIG_MAX_KEYS 32 /* distinct keys remembered per section (duplicate check) */
 
-typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT, SEC_IO } SectionKind;
+typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT, SEC_IO, SEC_SERVICE } SectionKind;
 
 typedef struct Parser {
     PlcConfig *cfg;
@@ -140,6 +140,29 @@ static int section_io(Parser *p)
     return 0;
 }
 
+/* [service NAME]: a runtime service; each at most once. */
+static int section_service(Parser *p, const char *name)
+{
+    PlcConfig *cfg = p->cfg;
+    if (!plc_valid_program_name(name))
+        return FAIL(p, PARSE_ERR_VALUE, NULL, "bad service name '%s' (1..%d chars of A-Z a-z "
+                    "0-9 _)", name, PLC_PROGRAM_NAME_MAX - 1);
+    for (int i = 0; i < cfg->nservices; i++)
+        if (strcmp(cfg->service[i].name, name) == 0)
+            return FAIL(p, PARSE_ERR_DUPLICATE, NULL, "duplicate section [service %s] (first on "
+                        "line %d)", name, cfg->service[i].line);
+    if (cfg->nservices >= PLC_MAX_SERVICES)
+        return FAIL(p, PARSE_ERR_LIMIT, NULL, "too many [service] sections (at most %d)",
+                    PLC_MAX_SERVICES);
+    PlcServiceCfg *sv = &cfg->service[cfg->nservices];
+    memset(sv, 0, sizeof *sv);
+    sv->line = p->line;
+    snprintf(sv->name, sizeof sv->name, "%s", name);
+    p->index = cfg->nservices++;
+    p->sec = SEC_SERVICE;
+    return 0;
+}
+
 /* A line that starts with '[' (comment already cut, trimmed). */
 static int parse_section(Parser *p, char *head)
 {
@@ -168,8 +191,10 @@ static int parse_section(Parser *p, char *head)
         return section_fault(p);
     if (strcmp(name, "io") == 0)
         return section_io(p);
-    return FAIL(p, PARSE_ERR_UNKNOWN, NULL,
-                "unknown section [%s] (expected system, class N, program NAME, fault, io)", name);
+    if (strncmp(name, "service", 7) == 0 && isspace((unsigned char)name[7]))
+        return section_service(p, trim(name + 7));
+    return FAIL(p, PARSE_ERR_UNKNOWN, NULL, "unknown section [%s] (expected system, class N, "
+                "program NAME, fault, io, service NAME)", name);
 }
 
 /* --- the line reader inih calls ------------------------------------------------------------ */
@@ -459,6 +484,24 @@ static int io_key(Parser *p, const char *key, const char *val)
     return 0;
 }
 
+/* [service NAME]: every key is the service's option, kept as "key=value" (its value is the
+ * service's to check when it declares). */
+static int service_key(Parser *p, const char *key, const char *val)
+{
+    PlcServiceCfg *sv = &p->cfg->service[p->index];
+    if (!plc_valid_program_name(key))
+        return FAIL(p, PARSE_ERR_VALUE, key, "bad option name '%s' in [service %s] (A-Z a-z "
+                    "0-9 _)", key, sv->name);
+    if (sv->noptions >= PLC_SERVICE_OPTIONS_MAX)
+        return FAIL(p, PARSE_ERR_LIMIT, key, "too many options in [service %s] (at most %d)",
+                    sv->name, PLC_SERVICE_OPTIONS_MAX);
+    if (strlen(key) + 1 + strlen(val) >= PLC_IO_OPTION_MAX)
+        return FAIL(p, PARSE_ERR_LIMIT, key, "option '%s' in [service %s] too long (at most %d "
+                    "characters)", key, sv->name, PLC_IO_OPTION_MAX - 2);
+    snprintf(sv->option[sv->noptions++], PLC_IO_OPTION_MAX, "%s=%s", key, val);
+    return 0;
+}
+
 /* inih's handler: one 'key = value' (section from the reader, inih's own is not used).
  * 1 to go on, 0 after an error. */
 static int on_key(void *user, const char *section, const char *key, const char *val)
@@ -485,6 +528,7 @@ static int on_key(void *user, const char *section, const char *key, const char *
     case SEC_PROGRAM: rc = program_key(p, key, val); break;
     case SEC_FAULT: rc = fault_key(p, key, val); break;
     case SEC_IO: rc = io_key(p, key, val); break;
+    case SEC_SERVICE: rc = service_key(p, key, val); break;
     case SEC_NONE: break;
     }
     return rc == 0;

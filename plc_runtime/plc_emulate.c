@@ -7,10 +7,15 @@
  * it is still running, or not even started, at release + cycle + tolerance.
  * The I/O driver (plc_iodriver.h) is the outside world: its bus cycle runs at every k x the
  * class-#1 cycle, before anything else at that instant (so class #1 latches its inputs), and
- * consumes no virtual CPU. */
+ * consumes no virtual CPU. Services (plc_service.h) are polled at the same instants, before
+ * the bus cycle, at zero PLC cost; with a pace (plc_runtime_set_pace) each instant waits for
+ * its wall-clock time first. */
 #include "plc_runtime/plc_emulate.h"
 
+#include <errno.h>
 #include <string.h>
+
+#include "plc_runtime/plc_clock.h"
 
 typedef struct EmuJob {
     int active, started, violated;
@@ -37,18 +42,66 @@ typedef struct Emu {
     int64_t t;
     int counted;            /* class whose cycles --cycles counts */
     int stop;
-    int64_t next_bus;       /* next I/O bus cycle; INT64_MAX without a driver */
+    int64_t next_bus;       /* next bus instant; INT64_MAX without a driver, services, pace */
+    int64_t bus_period;     /* class #1's cycle (the first defined class's without [io]) */
     int64_t between_t;      /* the last bus instant PlcRunLimits.between saw */
+    const PlcRunLimits *lim;
+    int64_t wall0;          /* paced: CLOCK_MONOTONIC of virtual time 0, moved on by slips */
 } Emu;
 
-/* The non-cyclic world once per bus instant (PlcRunLimits.between). */
+/* Paced: wait until the wall-clock time of virtual instant t. Behind it by more than
+ * PLC_PACE_SLACK_NS (a host stall, a host too slow for the factor): the timeline is
+ * re-anchored there, so it runs on later, never faster to catch up and never skipping. */
+static void pace(Emu *e, int64_t t)
+{
+    PlcRuntime *rt = e->rt;
+    int64_t due = e->wall0 + (int64_t)((double)t / rt->pace), now = plc_mono_ns();
+    if (now - due > PLC_PACE_SLACK_NS) {
+        if (rt->pace_slips++ == 0 && rt->log_file) {
+            plc_log_time(rt->log_file, t);
+            fprintf(rt->log_file, " paced emulation: the host fell %.0f ms behind the wall "
+                    "clock at %g x real time (a stall, or too slow for this pace): the timeline "
+                    "runs on later from here (said once; counted at the end)\n",
+                    (double)(now - due) / 1e6, rt->pace);
+        }
+        rt->pace_slip_ns += now - due;
+        e->wall0 += now - due;
+        return;
+    }
+    struct timespec ts = {(time_t)(due / 1000000000LL), (long)(due % 1000000000LL)};
+    while (due > now && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR &&
+           !(e->lim->stop && *e->lim->stop))
+        ;
+}
+
+/* The non-cyclic world once per bus instant: the pace, the services, the between hook. */
 static void between(Emu *e, int64_t t)
 {
-    if (!e->rt->between || t <= e->between_t)
+    PlcRuntime *rt = e->rt;
+    if (t <= e->between_t)
         return;
     e->between_t = t;
-    e->rt->elapsed_ns = t;
-    e->rt->between(e->rt, t, e->rt->between_user);
+    rt->elapsed_ns = t;
+    if (rt->pace > 0)
+        pace(e, t);
+    plc_services_poll(rt, t);
+    if (rt->between)
+        rt->between(rt, t, rt->between_user);
+}
+
+/* 1 when a paced run was asked to stop (checked at every instant: a paced timeline is slow). */
+static int pace_stopped(const Emu *e)
+{
+    return e->rt->pace > 0 && e->lim->stop && *e->lim->stop;
+}
+
+/* The bus instant t: the non-cyclic world, then the bus cycle (when there is a driver). */
+static void bus_instant(Emu *e, int64_t t)
+{
+    between(e, t);
+    if (e->rt->io)
+        plc_io_bus_cycle(e->rt, t);
+    e->next_bus += e->bus_period;
 }
 
 static void start_job(Emu *e, int c)
@@ -264,7 +317,20 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
         if (e->cls[c].enabled && e->counted < 0)
             e->counted = c;
     }
-    e->next_bus = rt->io ? 0 : INT64_MAX; /* [io] needs class #1 (plc_config_parse.c) */
+    /* Bus instants at class #1's cycle ([io] needs class #1, plc_config_parse.c); without a
+     * driver only when services or a pace need them, so a plain table's events stay its
+     * classes' own. */
+    e->lim = lim;
+    e->bus_period = rt->cfg.cls[0].defined ? rt->cfg.cls[0].cycle_ns
+                    : e->counted >= 0 ? e->cls[e->counted].period : 0;
+    e->next_bus = (rt->io || rt->nsvc > 0 || rt->pace > 0) && e->bus_period > 0 ? 0 : INT64_MAX;
+    char err[PLC_ERR_MAX + 64];
+    if (plc_services_start(rt, err, sizeof err) != 0) {
+        if (rt->log_file)
+            fprintf(rt->log_file, "plc: %s\n", err);
+        return -1;
+    }
+    e->wall0 = plc_mono_ns();
     int64_t tend = lim->duration_ns > 0 ? lim->duration_ns : INT64_MAX;
     uint64_t steps = 0;
     for (;;) {
@@ -274,16 +340,19 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
             if (!rt->io || !rt->service_mode || (lim->stop && *lim->stop) ||
                 (e->stop && !rt->service_mode))
                 break;
-            int64_t until = tend != INT64_MAX ? tend : rt->service_ns + PLC_SERVICE_BUS_NS;
+            /* Paced, the PLC is operated: like real time it waits in service mode for a
+             * reset or the end of the run. */
+            int64_t until = tend != INT64_MAX ? tend
+                            : rt->pace > 0 ? INT64_MAX : rt->service_ns + PLC_SERVICE_BUS_NS;
             int resumed = 0;
-            while (e->next_bus < until && !resumed) {
+            while (e->next_bus < until && !resumed && !pace_stopped(e)) {
                 e->t = e->next_bus;
                 between(e, e->t);
                 resumed = !rt->service_mode;
                 if (resumed)
                     break; /* the bus cycle of this instant runs below, before class #1 */
                 plc_io_bus_cycle(rt, e->next_bus);
-                e->next_bus += e->cls[0].period;
+                e->next_bus += e->bus_period;
             }
             if (!resumed) {
                 e->t = until < tend ? until : tend;
@@ -298,9 +367,9 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
             break;
         /* Bounded: next_event stops at every bus instant, so at most one is due here. */
         while (e->next_bus <= e->t) {
-            between(e, e->next_bus);
-            plc_io_bus_cycle(rt, e->next_bus);
-            e->next_bus += e->cls[0].period;
+            bus_instant(e, e->next_bus);
+            if (pace_stopped(e))
+                e->stop = 1;
         }
         release_due(e);
         int run = pick_running(e);
@@ -329,6 +398,7 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
         check_deadlines(e);
     }
     rt->elapsed_ns = e->t;
+    plc_services_stop(rt);
     plc_runtime_drain_logs(rt);
     return 0;
 }

@@ -7,8 +7,9 @@
 #include "plc_runtime/plc_runtime.h"
 #include "plc_runtime/plc_trace.h"
 
-/* Run after plc_runtime_init. trace may be NULL. Returns 0 (the run ended at a limit or in
- * service mode); the profile and violation records are in rt. */
+/* Run after plc_runtime_init: the services start first and stop at the end. trace may be
+ * NULL. Returns 0 (the run ended at a limit or in service mode; the profile and violation
+ * records are in rt), or -1 when a service refused to start (said on rt->log_file). */
 int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace);
 
 #endif

@@ -1,7 +1,8 @@
 /* plc_main.c -- build/bin/plc, the soft-PLC executable: `plc run` executes the task
- * configuration in real time or on the emulated X20CP1486 timeline; `plc check` validates a
- * configuration; `plc config` prints the table in force; `plc programs` lists programs;
- * `plc vars` lists the process variables the programs declare. */
+ * configuration in real time or on the emulated X20CP1486 timeline (paced to the wall clock
+ * or not); `plc check` validates a configuration; `plc config` prints the table in force;
+ * `plc programs` / `drivers` / `services` list what is registered; `plc vars` lists the
+ * process variables; the binary's parts add subcommands of their own (plc_command.h). */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -11,6 +12,7 @@
 #include <unistd.h>
 
 #include "plc_runtime/plc_app.h"
+#include "plc_runtime/plc_command.h"
 #include "plc_runtime/plc_doctor.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_iodriver.h"
@@ -49,6 +51,7 @@ static void on_reset(int sig)
 typedef struct Options {
     const char *config, *profile, *trace, *retain;
     int emulate, stub_missing, quiet, has_cycles, cold;
+    double pace;          /* --pace FACTOR: 0 none */
     uint64_t cycles;
     int64_t duration_ns;
     const char *faults[PLC_MAX_FAULTS];
@@ -61,7 +64,8 @@ typedef struct Options {
 
 static void usage(FILE *f)
 {
-    fputs("usage: plc run [--config FILE] [--emulate x20cp1486] [--cycles N] [--duration S]\n"
+    fputs("usage: plc run [--config FILE] [--emulate x20cp1486 [--pace [FACTOR]]] [--cycles N]\n"
+          "               [--duration S]\n"
           "               [--profile FILE.json] [--trace FILE.json|FILE.vcd] [--fault P:US:K..L]\n"
           "               [--reaction log|service] [--cost-model fixed|reported|measured]\n"
           "               [--cpu-factor F] [--stub-missing] [--quiet] [--retain FILE [--cold]]\n"
@@ -72,8 +76,12 @@ static void usage(FILE *f)
           "       plc doctor [--json] [--seconds S] [--cpu N] [--root DIR]\n"
           "                           real-time readiness of this machine (exit 0 ready, 3 not)\n"
           "       plc drivers         list the registered I/O drivers ([io] driver = NAME)\n"
-          "       plc experiment NAME [--plant FILE] [--drive FILE]   a chapter-9 experiment on the twin\n"
-          "       plc demo MOVE [--ff SOURCE] [--plant FILE]   a reference move on the twin (emulated)\n"
+          "       plc services        list the registered services ([service NAME])\n",
+          f);
+    for (int i = 0; i < plc_command_count(); i++)
+        fprintf(f, "       %s\n", plc_command_usage(i));
+    fputs("--pace FACTOR locks the emulated timeline to the wall clock (1 real time, the default;\n"
+          "2 twice as fast): a host stall delays it, never a violation\n"
           "without --config: $PLC_CONFIG, else the application's table " PLC_DEFAULT_CONFIG "\n"
           "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n"
           "SIGINT, SIGTERM, SIGHUP and SIGPIPE end a run as its limit would: exit functions,\n"
@@ -114,6 +122,24 @@ static int parse_limit(Options *o, const char *a, const char *v)
     if (o->duration_ns <= 0) /* 0 would mean no limit: a run that never ends */
         return bad("--duration: '%s' rounds to 0 ns (the shortest run is 1 ns)", v);
     return 0;
+}
+
+/* --pace [FACTOR]: the factor, when the next argument is a number, else 1. The index of the
+ * last argument taken. 0 with *bad set after the message. */
+static int parse_pace(Options *o, int argc, char **argv, int i, int *failed)
+{
+    char *end;
+    o->pace = 1.0;
+    if (i + 1 >= argc || argv[i + 1][0] == '-')
+        return i;
+    double f = strtod(argv[i + 1], &end);
+    if (end == argv[i + 1] || *end || !(f > 0) || f > PLC_FACTOR_MAX) {
+        *failed = bad("--pace: '%s' is not a positive factor up to 1000 (1: real time)",
+                      argv[i + 1]);
+        return i;
+    }
+    o->pace = f;
+    return i + 1;
 }
 
 /* One option that takes the value v. 0, or 1 after the message. */
@@ -174,6 +200,13 @@ static int parse_options(int argc, char **argv, Options *o)
         }
         if (strcmp(a, "--cold") == 0) {
             o->cold = 1;
+            continue;
+        }
+        if (strcmp(a, "--pace") == 0) {
+            int failed = 0;
+            i = parse_pace(o, argc, argv, i, &failed);
+            if (failed)
+                return 1;
             continue;
         }
         int takes = 0;
@@ -389,6 +422,7 @@ static int run_timeline(const Options *o, PlcRuntime *rt, PlcTrace *tp, double *
                     rep.locked ? "locked" : "not locked");
         return rc;
     }
+    plc_runtime_set_pace(rt, o->pace);
     int rc = plc_emulate_run(rt, &lim, tp);
     clock_gettime(CLOCK_MONOTONIC, &w1);
     *wall_s = (double)(w1.tv_sec - w0.tv_sec) + (double)(w1.tv_nsec - w0.tv_nsec) / 1e9;
@@ -427,9 +461,12 @@ static int cmd_run(const Options *o)
         plc_trace_close(tp);
     plc_profile_print(stdout, rt);
     if (o->emulate)
-        printf("emulation speed: %.3f s virtual in %.3f s wall = %.0f x real time\n",
-               (double)rt->elapsed_ns / 1e9, wall_s,
+        printf("emulation speed: %.3f s virtual in %.3f s wall = %.*f x real time\n",
+               (double)rt->elapsed_ns / 1e9, wall_s, o->pace > 0 ? 3 : 0,
                wall_s > 0 ? (double)rt->elapsed_ns / 1e9 / wall_s : 0);
+    if (o->pace > 0)
+        printf("paced at %g x real time: %llu slips behind the wall clock, %.3f s in all\n",
+               o->pace, (unsigned long long)rt->pace_slips, (double)rt->pace_slip_ns / 1e9);
     if (o->profile && plc_profile_write_json(o->profile, rt) != 0) {
         fprintf(stderr, "plc: --profile %s: cannot write: %s\n", o->profile, strerror(errno));
         rc = -1;
@@ -478,12 +515,19 @@ static int cmd_doctor(int argc, char **argv)
     return plc_doctor_ready(&r) ? PLC_DOCTOR_EXIT_READY : PLC_DOCTOR_EXIT_NOT_READY;
 }
 
-/* `plc experiment ...`: the commissioning experiments on the twin, defined by the binary's
- * twin side (twin/experiments/exper_cli.c), like plc_io_app_register. */
-int plc_experiment_main(int argc, char **argv);
-/* `plc demo ...`: the reference moves on the twin, commanded like an HMI
- * (twin/demo/demo_cli.c). */
-int plc_demo_main(int argc, char **argv);
+/* The binary's parts: programs, I/O drivers, services, subcommands. 0, or 1 after saying
+ * which failed. */
+static int register_parts(void)
+{
+    const char *what = plc_app_register() != 0         ? "the application failed to register its programs"
+                       : plc_io_app_register() != 0      ? "an I/O driver failed to register"
+                       : plc_service_app_register() != 0 ? "a service failed to register"
+                       : plc_command_app_register() != 0 ? "a subcommand failed to register"
+                                                         : NULL;
+    if (what)
+        fprintf(stderr, "plc: %s\n", what);
+    return what != NULL;
+}
 
 int main(int argc, char **argv)
 {
@@ -491,14 +535,8 @@ int main(int argc, char **argv)
         usage(stderr);
         return 1;
     }
-    if (plc_app_register() != 0) {
-        fprintf(stderr, "plc: the application failed to register its programs\n");
+    if (register_parts())
         return 1;
-    }
-    if (plc_io_app_register() != 0) {
-        fprintf(stderr, "plc: an I/O driver failed to register\n");
-        return 1;
-    }
     const char *cmd = argv[1];
     if (strcmp(cmd, "help") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0) {
         usage(stdout);
@@ -518,17 +556,21 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "doctor") == 0)
         return cmd_doctor(argc, argv);
-    if (strcmp(cmd, "experiment") == 0)
-        return plc_experiment_main(argc - 1, argv + 1);
-    if (strcmp(cmd, "demo") == 0)
-        return plc_demo_main(argc - 1, argv + 1);
+    if (plc_command_find(cmd))
+        return plc_command_find(cmd)(argc - 1, argv + 1);
     if (strcmp(cmd, "drivers") == 0 && argc == 2) {
         for (int i = 0; i < plc_io_driver_count(); i++)
             printf("%s\n", plc_io_driver_at(i)->name);
         return 0;
     }
+    if (strcmp(cmd, "services") == 0 && argc == 2) {
+        for (int i = 0; i < plc_service_count(); i++)
+            printf("%s\n", plc_service_at(i)->name);
+        return 0;
+    }
     Options o;
-    if (strcmp(cmd, "config") == 0 || strcmp(cmd, "programs") == 0 || strcmp(cmd, "drivers") == 0)
+    if (strcmp(cmd, "config") == 0 || strcmp(cmd, "programs") == 0 || strcmp(cmd, "drivers") == 0 ||
+        strcmp(cmd, "services") == 0)
         return bad("'%s' takes no options", cmd);
     if (strcmp(cmd, "run") != 0 && strcmp(cmd, "check") != 0 && strcmp(cmd, "vars") != 0)
         return bad("unknown command '%s'", cmd);
@@ -536,6 +578,8 @@ int main(int argc, char **argv)
         return 1;
     if (o.cold && !o.retain)
         return bad("--cold needs --retain FILE%s", "");
+    if (o.pace > 0 && !o.emulate)
+        return bad("--pace needs --emulate x20cp1486 (real time is paced by the clock itself)%s", "");
     if (strcmp(cmd, "vars") == 0)
         return cmd_vars(&o);
     return strcmp(cmd, "run") == 0 ? cmd_run(&o) : cmd_check(&o);

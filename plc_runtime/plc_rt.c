@@ -1,6 +1,6 @@
 /* plc_rt.c -- the real-time scheduler: class threads, the watchdog, the I/O driver's bus
- * thread and the supervising main loop (non-real-time CPU: drains logs, enters service mode
- * and leaves it on a client's reset, watches the limits). */
+ * thread, one thread per service and the supervising main loop (non-real-time CPU: drains
+ * logs, enters service mode and leaves it on a client's reset, watches the limits). */
 #define _GNU_SOURCE
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_clock.h"
@@ -43,8 +43,22 @@ typedef struct RtClass {
     size_t nevents, cap;
 } RtClass;
 
+/* A service's thread: SCHED_OTHER on nonrt_cpu, so the threads its library starts inherit
+ * that CPU; its start, then its poll every period until the run stops, then its stop. */
+typedef struct RtService {
+    struct Rt *r;
+    int i;
+    pthread_t thread;
+    int created;
+    sem_t started;              /* posted once its start returned */
+    int rc;
+    char why[PLC_ERR_MAX + 128];
+} RtService;
+
 typedef struct Rt {
     PlcRuntime *rt;
+    RtService svc[PLC_MAX_SERVICES];
+    volatile int svc_go;        /* the epoch is set: services poll from now */
     RtClass cls[PLC_CLASS_COUNT];
     pthread_t watchdog;
     int watchdog_created;
@@ -348,6 +362,33 @@ static void *io_main(void *arg)
     return NULL;
 }
 
+static void *service_main(void *arg)
+{
+    RtService *s = arg;
+    Rt *r = s->r;
+    PlcRuntime *rt = r->rt;
+    const PlcServiceInst *in = &rt->svc[s->i];
+    int64_t period = in->svc.period_ns > 0 ? in->svc.period_ns : PLC_SERVICE_PERIOD_NS;
+    block_stop_signals();
+    s->rc = plc_service_start_one(rt, s->i, s->why, sizeof s->why);
+    sem_post(&s->started);
+    if (s->rc != 0)
+        return NULL;
+    int64_t next = plc_mono_ns();
+    while (!__atomic_load_n(&r->stop, __ATOMIC_ACQUIRE)) {
+        if (__atomic_load_n(&r->svc_go, __ATOMIC_ACQUIRE) && in->svc.poll)
+            in->svc.poll(rt, plc_mono_ns() - rt->epoch_ns, in->svc.user);
+        next += period;
+        int64_t now = plc_mono_ns();
+        if (next < now)
+            next = now; /* a slow poll: the next one at once, no burst to catch up */
+        if (sleep_until(r, next) != 0)
+            break;
+    }
+    plc_service_stop_one(rt, s->i);
+    return NULL;
+}
+
 static void on_wake(int sig) { (void)sig; }
 
 /* rt->wake: a failure's service mode wakes the supervisor at once (sem_post is lock free). */
@@ -464,6 +505,13 @@ static void stop_threads(Rt *r)
         join_waking(r->watchdog);
     if (r->io_created)
         join_waking(r->io);
+    for (int i = 0; i < r->rt->nsvc; i++)
+        if (r->svc[i].created) {
+            pthread_kill(r->svc[i].thread, SIGUSR2);
+            join_waking(r->svc[i].thread);
+            sem_destroy(&r->svc[i].started);
+            r->svc[i].created = 0;
+        }
 }
 
 /* Before the threads: the stop signal, locked memory, shallow idle states, the trace buffers
@@ -552,6 +600,38 @@ static int start_threads(Rt *r, ThreadArg *args, PlcRtReport *rep)
     return rc;
 }
 
+/* Every service started on its own thread, before the class threads (a service may declare
+ * nothing more, but a client it serves may act at once). 0, or -1 after the refusal is said. */
+static int start_services(Rt *r, PlcRtReport *rep)
+{
+    PlcRuntime *rt = r->rt;
+    int realtime = 0, failed = 0;
+    for (int i = 0; i < rt->nsvc; i++) {
+        RtService *s = &r->svc[i];
+        s->r = r;
+        s->i = i;
+        sem_init(&s->started, 0, 0);
+        int rc = start_thread(&s->thread, service_main, s, 0, rt->cfg.nonrt_cpu, &realtime, rep);
+        if (rc != 0) {
+            sem_destroy(&s->started);
+            if (rt->log_file)
+                fprintf(rt->log_file, "plc: cannot start the thread of service '%s': %s\n",
+                        rt->svc[i].svc.name, strerror(rc));
+            return -1;
+        }
+        s->created = 1;
+        while (sem_wait(&s->started) != 0 && errno == EINTR)
+            ;
+        if (s->rc != 0) {
+            if (rt->log_file)
+                fprintf(rt->log_file, "plc: %s\n", s->why);
+            failed = 1;
+            break;
+        }
+    }
+    return failed ? -1 : 0;
+}
+
 /* A reset asked for by plc_client_service_reset (another thread) or a signal handler
  * (`plc run`'s SIGUSR1): left here, in the thread that entered service mode and calls the
  * hooks. The classes resume RESUME_DELAY_NS on. */
@@ -620,11 +700,12 @@ int plc_rt_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace, PlcRtRe
     r->rt = rt;
     r->max_cycles = lim->cycles;
     prepare(r, trace, rep);
-    if (start_threads(r, args, rep) != 0) {
+    if (start_services(r, rep) != 0 || start_threads(r, args, rep) != 0) {
         stop_threads(r);
         release(r);
         return -1;
     }
+    __atomic_store_n(&r->svc_go, 1, __ATOMIC_RELEASE);
     supervise(r, lim);
     stop_threads(r);
     rt->elapsed_ns = plc_mono_ns() - rt->epoch_ns;

@@ -96,7 +96,7 @@ PlcRuntime *plc_runtime_create_ex(const PlcConfig *cfg, int emulated, int stub_m
     rt->ext.current = -1;
     for (int f = 0; f < rt->cfg.nfaults; f++)
         rt->prog[rt->cfg.fault[f].program].has_fault = 1;
-    if (plc_io_resolve(rt, err, errlen) != 0) {
+    if (plc_io_resolve(rt, err, errlen) != 0 || plc_services_resolve(rt, err, errlen) != 0) {
         plc_runtime_destroy(rt);
         return NULL;
     }
@@ -154,7 +154,7 @@ static void restore_retain(PlcRuntime *rt)
 
 int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
 {
-    if (plc_io_start(rt, err, errlen) != 0)
+    if (plc_services_declare(rt, err, errlen) != 0 || plc_io_start(rt, err, errlen) != 0)
         return -1;
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
         PlcContext *ctx = &rt->ctx[c];
@@ -320,6 +320,14 @@ void plc_runtime_set_between(PlcRuntime *rt, PlcBetweenFn fn, void *user)
 {
     rt->between = fn;
     rt->between_user = user;
+}
+
+int plc_runtime_set_pace(PlcRuntime *rt, double factor)
+{
+    if (!rt || !(factor >= 0.0) || factor > PLC_FACTOR_MAX)
+        return PLC_ERR_ARG;
+    rt->pace = factor;
+    return PLC_OK;
 }
 
 int plc_runtime_service_reset(PlcRuntime *rt, int64_t now_ns)

@@ -19,6 +19,7 @@
 #include "plc_runtime/plc_log.h"
 #include "plc_runtime/plc_profile.h"
 #include "plc_runtime/plc_retain.h"
+#include "plc_runtime/plc_service.h"
 
 #define PLC_MAX_VIOLATION_RECORDS 256
 #define PLC_MAX_SAFE_STOP 8
@@ -90,6 +91,14 @@ struct PlcIoBus {
     PlcArena scratch;
 };
 
+/* A service of this run ([service NAME]): the registered service and its section. */
+typedef struct PlcServiceInst {
+    PlcService svc;                          /* copied at create */
+    const PlcServiceCfg *cfg;                /* its section in rt->cfg */
+    const char *options[PLC_SERVICE_OPTIONS_MAX + 1]; /* "key=value", NULL-terminated */
+    int declared, started;
+} PlcServiceInst;
+
 typedef struct PlcSafeStop { PlcSafeStopFn fn; void *user; } PlcSafeStop;
 typedef void (*PlcBetweenFn)(struct PlcRuntime *rt, int64_t t_ns, void *user);
 
@@ -128,6 +137,11 @@ struct PlcRuntime {
     PlcIoBus *io;                            /* the I/O driver, or NULL (no [io]) */
     PlcBetweenFn between;                    /* emulated: the non-cyclic world per bus instant */
     void *between_user;
+    PlcServiceInst svc[PLC_MAX_SERVICES];    /* indexed like cfg.service */
+    int nsvc;
+    double pace;                             /* emulated: wall-clock pace factor, 0 none */
+    uint64_t pace_slips;                     /* times the host fell behind the pace */
+    int64_t pace_slip_ns;                    /* and by how much in all */
 };
 
 /* Create from a validated configuration. Resolves every program (registry or synthetic
@@ -186,6 +200,20 @@ int plc_io_start(PlcRuntime *rt, char *err, size_t errlen);
 void plc_io_bus_cycle(PlcRuntime *rt, int64_t t_ns);
 void plc_io_stop(PlcRuntime *rt);
 
+/* The services of the table (plc_service.c). resolve: at create, each [service NAME] by name
+ * (0, or -1 with err naming the line). declare: in plc_runtime_init, before the I/O driver
+ * and the programs. start / stop: by the scheduler, before the first cycle and after the last
+ * (plc_emulate.c on its thread; plc_rt.c each on its own thread, start_one / stop_one); a
+ * refused start stops the ones started and names the service. poll: emulated, at every bus
+ * instant. */
+int plc_services_resolve(PlcRuntime *rt, char *err, size_t errlen);
+int plc_services_declare(PlcRuntime *rt, char *err, size_t errlen);
+int plc_services_start(PlcRuntime *rt, char *err, size_t errlen);
+int plc_service_start_one(PlcRuntime *rt, int i, char *err, size_t errlen);
+void plc_services_poll(PlcRuntime *rt, int64_t t_ns);
+void plc_service_stop_one(PlcRuntime *rt, int i);
+void plc_services_stop(PlcRuntime *rt);
+
 /* Non-cyclic access to process variables (HMI, bridges, drive simulation, tests):
  * plc_client.h. */
 
@@ -200,6 +228,14 @@ typedef struct PlcRunLimits {
  * instant t_ns, before the bus cycle, on the emulator's thread: clients read, write
  * transactions, reset service mode (what their threads do in real time), deterministically. */
 void plc_runtime_set_between(PlcRuntime *rt, PlcBetweenFn fn, void *user);
+/* Emulated only (before plc_emulate_run): lock the timeline to the wall clock, factor x real
+ * time (1: real time, 2: twice as fast; 0: as fast as the host goes, the default). The
+ * statistics stay the emulated ones; a host that falls behind delays the timeline (said once,
+ * counted in pace_slips), never skips a cycle. PLC_OK, or PLC_ERR_ARG for a factor outside
+ * [0, PLC_FACTOR_MAX]. */
+int plc_runtime_set_pace(PlcRuntime *rt, double factor);
+#define PLC_PACE_SLACK_NS 20000000LL  /* behind the wall clock by more: a slip, re-anchored */
+
 /* Emulated, with an I/O driver: how long the bus runs on after service mode when the run has
  * no --duration (the drives' quick stop takes at most ~0.2 s). */
 #define PLC_SERVICE_BUS_NS 1000000000LL

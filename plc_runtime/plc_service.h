@@ -19,7 +19,7 @@ typedef struct PlcService {
     const char *name;   /* [service NAME]; [A-Za-z0-9_], shorter than PLC_SERVICE_NAME_MAX */
     /* Before the I/O driver's and the programs' init: read its options (the section's keys as
      * "key=value" strings, NULL-terminated; plc_service_option) and declare the variables it
-     * produces (plc_client_declare: e.g. Main1.command). 0, or non-zero to refuse the start
+     * produces (plc_client_declare: e.g. the command variable it writes). 0, or non-zero to refuse the start
      * with why filled ("service 'NAME': why" is printed). May be NULL. */
     int (*declare)(PlcRuntime *rt, const char *const *options, char *why, size_t whylen,
                    void *user);

@@ -86,6 +86,8 @@ typedef struct Main1 {
     uint32_t pending_counter, param_counter;
     double pending_t;
     int reset_pulse;
+    uint32_t taken_client, taken_request; /* of the command taken last: echoed in its answer */
+    MainReason reason;             /* the code of the last refusal (refuse) */
     int pending_reset;             /* a RESET waits for the axes' stop ramps to end */
     uint32_t pending_reset_counter;
     double pending_reset_t;
@@ -248,11 +250,23 @@ static void read_actual(Main1 *m)
 
 /* --- commands ------------------------------------------------------------------------ */
 
-static void answer(Main1 *m, uint32_t counter, const char *reason)
+/* A refusal: its code kept beside the text returned (answer takes both). */
+static const char *refuse(Main1 *m, MainReason code, const char *text)
+{
+    m->reason = code;
+    return text;
+}
+
+/* The answer to the command taken last (m->taken: one at a time, a later answer holds the
+ * next back), with its code; reason NULL: accepted. */
+static void answer(Main1 *m, uint32_t counter, MainReason code, const char *reason)
 {
     MainReply *r = m->reply;
     r->ack_counter = counter;
     r->accepted = reason == NULL;
+    r->code = reason ? (int32_t)code : REASON_NONE;
+    r->client = m->taken_client;
+    r->request = m->taken_request;
     size_t n = 0;   /* a plain bounded copy: snprintf costs ~700 instructions a command */
     for (; reason && reason[n] && n + 1 < sizeof r->reason; n++)
         r->reason[n] = reason[n];
@@ -303,16 +317,16 @@ static int drives_ff_state(Main1 *m)
 static const char *cmd_ff(Main1 *m, const MainCommand *c, int *later)
 {
     if (c->ff < MODEL_FF_NONE || c->ff > MODEL_FF_EXACT)
-        return "ff source: must be 0 none, 1 param, 2 dm or 3 exact";
+        return refuse(m, REASON_BAD_ARGUMENT, "ff source: must be 0 none, 1 param, 2 dm or 3 exact");
     if (!isfinite(c->switchspeed) || c->switchspeed < 0.0)
-        return "ff source: switchspeed must be finite and >= 0";
+        return refuse(m, REASON_BAD_ARGUMENT, "ff source: switchspeed must be finite and >= 0");
     if (!main_core_at_rest(&m->core))
-        return "ff source: change it at rest only";
+        return refuse(m, REASON_NOT_AT_REST, "ff source: change it at rest only");
     if (c->ff == MODEL_FF_DM && (!m->dm[0] || !m->dm[1]))
-        return "ff source: the dynamic models (NeWmoving, NewDynamic) do not run";
+        return refuse(m, REASON_FEED_FORWARD, "ff source: the dynamic models (NeWmoving, NewDynamic) do not run");
     follow_pff(m);
     if (c->ff == MODEL_FF_PARAM && !m->pff_ok)
-        return "ff source: param: the model has no static torque at home for this parameter set";
+        return refuse(m, REASON_FEED_FORWARD, "ff source: param: the model has no static torque at home for this parameter set");
     m->ff_before = m->ff;
     m->switchspeed_before = m->switchspeed;
     m->ff = c->ff;
@@ -331,8 +345,10 @@ static const char *cmd_ff(Main1 *m, const MainCommand *c, int *later)
 static void ff_pending(Main1 *m)
 {
     int r = drives_ff_state(m);
+    MainReason code = REASON_FEED_FORWARD;
     m->pending_ff_t += m->T;
     if (r == 0 && m->pending_ff_t > MAIN1_FF_WRITE_TIMEOUT_S) {
+        code = REASON_TIMEOUT;
         if (!m->ff_reason[0])
             snprintf(m->ff_reason, sizeof m->ff_reason,
                      "ff source: the drives did not confirm the feed-forward parameters");
@@ -345,7 +361,7 @@ static void ff_pending(Main1 *m)
         m->ff = m->ff_before;
         m->switchspeed = m->switchspeed_before;
     }
-    answer(m, m->pending_ff_counter, r > 0 ? NULL : m->ff_reason);
+    answer(m, m->pending_ff_counter, code, r > 0 ? NULL : m->ff_reason);
 }
 
 static void request_initial(Main1 *m)
@@ -383,7 +399,8 @@ static const char *cmd_reset(Main1 *m)
     }
     if (m->motors.phase == MOTORS_FAILED)
         motors_off(&m->motors);
-    return main_core_command(&m->core, &(MainCommand){.code = CMD_RESET});
+    const char *why = main_core_command(&m->core, &(MainCommand){.code = CMD_RESET});
+    return why ? refuse(m, m->core.reason, why) : NULL;
 }
 
 /* An axis still stopping: its set ramp runs (MC_Stop not yet Done, the cyclic move's end
@@ -412,10 +429,11 @@ static void reset_pending(Main1 *m)
     m->pending_reset_t += m->T;
     if (!axes_stopping(m)) {
         m->pending_reset = 0;
-        answer(m, m->pending_reset_counter, cmd_reset(m));
+        const char *why = cmd_reset(m);
+        answer(m, m->pending_reset_counter, m->reason, why);
     } else if (m->pending_reset_t > MAIN1_RESET_WAIT_S) {
         m->pending_reset = 0;
-        answer(m, m->pending_reset_counter, "reset: axes still stopping");
+        answer(m, m->pending_reset_counter, REASON_TIMEOUT, "reset: axes still stopping");
     }
 }
 
@@ -458,7 +476,7 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
 {
     *later = 0;
     if (c->code <= CMD_NONE || c->code > CMD_MOTORS_OFF)
-        return "unknown command";
+        return refuse(m, REASON_UNKNOWN_COMMAND, "unknown command");
     switch (c->code) {
     case CMD_RESET:
         if (m->core.state == STATE_ERROR && axes_stopping(m)) {
@@ -471,27 +489,27 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
         return cmd_reset(m);
     case CMD_MOTORS_ON:
         if (m->core.state != STATE_WAIT)
-            return "motors on: robot not in STATE_WAIT (reset an error first)";
+            return refuse(m, REASON_NOT_IN_WAIT, "motors on: robot not in STATE_WAIT (reset an error first)");
         motors_on(&m->motors);
         return NULL;
     case CMD_MOTORS_OFF:
         if (!main_core_at_rest(&m->core))
-            return "motors off: robot moving: stop first";
+            return refuse(m, REASON_NOT_AT_REST, "motors off: robot moving: stop first");
         /* 12.2: the axes get the set values D cycles late (157 with DynModel2): until the
          * rest pose itself reaches them they still move, and the motors-off set value (the
          * actual position) would be a step over the speed limit (soak seed 1, 64.35 s) */
         if (m->motors.phase == MOTORS_ON && m->core.state == STATE_WAIT &&
             memcmp(m->out.theta, m->core.js.theta, sizeof m->out.theta) != 0)
-            return "motors off: the axes are still reaching the rest pose (delay compensation)";
+            return refuse(m, REASON_NOT_AT_REST, "motors off: the axes are still reaching the rest pose (delay compensation)");
         motors_off(&m->motors);
         return NULL;
     case CMD_FF_SOURCE:
         return cmd_ff(m, c, later);
     case CMD_PARAM_SET:
         if (!main_core_at_rest(&m->core) || m->core.state == STATE_ERROR)
-            return "parameter set: only at rest in STATE_WAIT";
+            return refuse(m, REASON_NOT_AT_REST, "parameter set: only at rest in STATE_WAIT");
         if (!m->prq || !m->verdict)
-            return "parameter set: no Main1.param_request or ParamCheck is not running";
+            return refuse(m, REASON_PARAM_REFUSED, "parameter set: no Main1.param_request or ParamCheck is not running");
         m->pending_param = 1;
         m->pending_counter = c->counter;
         m->param_counter = m->prq->counter;
@@ -502,30 +520,35 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
         break;
     }
     if (m->core.state == STATE_ERROR)
-        return "error: the axes were stopped: reset first";
+        return refuse(m, REASON_RESET_FIRST, "error: the axes were stopped: reset first");
     if (m->motors.phase != MOTORS_ON && c->code != CMD_STOP)
-        return "motors off: MOTORS_ON first";
+        return refuse(m, REASON_MOTORS_OFF, "motors off: MOTORS_ON first");
     for (int i = 0; i < AXIS_COUNT; i++)
         if (m->ax[i]->bound && m->ax[i]->error && c->code != CMD_STOP)
-            return "an axis reports an error: reset first";
+            return refuse(m, REASON_RESET_FIRST, "an axis reports an error: reset first");
     if (c->code != CMD_STOP && c->code != CMD_JOG_SPEED && drives_ff_state(m) != 1)
-        return "feed-forward: the drives' Fig. 6.4 parameters are not in force (FF_SOURCE)";
+        return refuse(m, REASON_FEED_FORWARD, "feed-forward: the drives' Fig. 6.4 parameters are not in force (FF_SOURCE)");
     if (starts_motion(c->code) && !(m->core.stop_decel > 0.0))
-        return stop_decel_refusal(m);
-    return main_core_command(&m->core, c);
+        return refuse(m, REASON_SAFE_STOP, stop_decel_refusal(m));
+    const char *why = main_core_command(&m->core, c);
+    return why ? refuse(m, m->core.reason, why) : NULL;
 }
 
 static void param_pending(Main1 *m)
 {
     char reason[APP_PARAM_TEXT_MAX];
+    MainReason code = REASON_PARAM_REFUSED;
     m->pending_t += m->T;
     AppParamResult r = APP_PARAM_REFUSED;
-    if (!main_core_at_rest(&m->core) || m->core.state == STATE_ERROR)
+    if (!main_core_at_rest(&m->core) || m->core.state == STATE_ERROR) {
         snprintf(reason, sizeof reason, "parameter set: the robot left the rest");
-    else
+        code = REASON_NOT_AT_REST;
+    } else {
         r = app_params_apply(m->prq, m->verdict, m->param_counter, m->param, reason);
+    }
     if (r == APP_PARAM_WAITING && m->pending_t > APP_PARAM_CHECK_TIMEOUT_S) {
         snprintf(reason, sizeof reason, "parameter set: ParamCheck did not answer");
+        code = REASON_TIMEOUT;
         r = APP_PARAM_REFUSED;
     }
     if (r == APP_PARAM_WAITING)
@@ -536,7 +559,7 @@ static void param_pending(Main1 *m)
         m->pff_next_ok = m->verdict->ff_ok;
         m->pff_next_generation = m->param->generation;
     }
-    answer(m, m->pending_counter, r == APP_PARAM_APPLIED ? NULL : reason);
+    answer(m, m->pending_counter, code, r == APP_PARAM_APPLIED ? NULL : reason);
 }
 
 static void handshake(Main1 *m)
@@ -557,9 +580,12 @@ static void handshake(Main1 *m)
         return;
     MainCommand c = *m->cmd;
     int later;
+    m->taken_client = c.client;
+    m->taken_request = c.request;
+    m->reason = REASON_NONE;
     const char *why = command(m, &c, &later);
     if (!later)
-        answer(m, c.counter, why);
+        answer(m, c.counter, m->reason, why);
 }
 
 /* A new parameter set (applied, or restored by RETAIN): the path and the models use it
@@ -895,6 +921,8 @@ static void publish_status(Main1 *m)
     st->phi_done = c->phi_done;
     st->switchspeed = m->switchspeed;
     const char *msg = c->message[0] ? c->message : m->motors.message;
+    st->message_code = c->message[0] ? c->message_code
+                       : msg[0]    ? REASON_MOTORS_FAILED : REASON_NONE;
     size_t n = 0;   /* both are STRING[79] like the status: a plain bounded copy each cycle */
     for (; msg[n] && n + 1 < sizeof st->message; n++)
         st->message[n] = msg[n];

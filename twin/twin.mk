@@ -25,6 +25,10 @@ $(TWIN_LIB): $(TWIN_OBJ)
 
 # Into the plc binary (its recipe expands PLC_APP_LIBS / PLC_APP_LDLIBS when it runs).
 PLC_APP_LIBS += $(TWIN_LIBS)
+# The subcommands `plc demo` and `plc experiment` (twin_commands.c): an object of the binary,
+# not of libtwin, as it calls the demo's and the experiments' libraries.
+PLC_APP_OBJS += $(BUILD)/obj/twin/twin_commands.o
+$(PLC_BIN) $(PLC_INSTALL_DIR)/plc: $(BUILD)/obj/twin/twin_commands.o
 PLC_APP_LDLIBS += $(TWIN_LDLIBS)
 $(PLC_BIN) $(PLC_INSTALL_DIR)/plc: $(TWIN_LIBS)
 

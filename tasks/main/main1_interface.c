@@ -39,6 +39,8 @@ static const PlcMember command_members[] = {
     PLC_MEMBER(MainCommand, profile, &plc_type_dint, ""),
     PLC_MEMBER(MainCommand, ff, &model_type_ff_source, ""),
     PLC_MEMBER(MainCommand, switchspeed, &plc_type_lreal, "m/s | rad/s"),
+    PLC_MEMBER(MainCommand, client, &plc_type_udint, ""),
+    PLC_MEMBER(MainCommand, request, &plc_type_udint, ""),
 };
 const PlcType main_command_type = PLC_STRUCT_TYPE(MainCommand, command_members, PLC_COUNT(command_members));
 
@@ -47,6 +49,9 @@ static const PlcMember reply_members[] = {
     PLC_MEMBER(MainReply, accepted, &plc_type_bool, ""),
     PLC_MEMBER(MainReply, reason, &text, ""),
     PLC_MEMBER(MainReply, answered, &plc_type_udint, ""),
+    PLC_MEMBER(MainReply, code, &main_reason_type, ""),
+    PLC_MEMBER(MainReply, client, &plc_type_udint, ""),
+    PLC_MEMBER(MainReply, request, &plc_type_udint, ""),
 };
 const PlcType main_reply_type = PLC_STRUCT_TYPE(MainReply, reply_members, PLC_COUNT(reply_members));
 
@@ -71,6 +76,7 @@ static const PlcMember status_members[] = {
     PLC_MEMBER(MainStatus, phi_done, &plc_type_lreal, "rad"),
     PLC_MEMBER(MainStatus, switchspeed, &plc_type_lreal, "m/s | rad/s"),
     PLC_MEMBER(MainStatus, message, &text, ""),
+    PLC_MEMBER(MainStatus, message_code, &main_reason_type, ""),
 };
 const PlcType main_status_type = PLC_STRUCT_TYPE(MainStatus, status_members, PLC_COUNT(status_members));
 

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "plc_runtime/plc_types.h"
+#include "tasks/main/main1_reason.h" /* MainReason: the codes of refusals and messages */
 #include "tasks/model_interface.h"   /* ModelFfSource: the feed-forward sources */
 
 #define MAIN1_COMMAND_PV "Main1.command"   /* external: declared by the client before start */
@@ -70,13 +71,21 @@ typedef struct MainCommand {
     int32_t profile;      /* PathProfile: 0 cubic (thesis), 1 quintic (jerk-continuous) */
     int32_t ff;           /* ModelFfSource (none, param, dm, exact) */
     double switchspeed;   /* m/s or rad/s as the jog: 7.2's switch between the models */
+    uint32_t client;      /* UDINT: who sent it (the command queue's client number), echoed */
+    uint32_t request;     /* UDINT: that client's request number, echoed in the reply */
 } MainCommand;
 
+/* One answer per command. A command answered later (FF_SOURCE, PARAM_SET, a RESET while axes
+ * stop: MAIN1_*_S) holds every new one back until its answer: a client sends the next
+ * command only after the answer to its last (the command queue does so for all clients). */
 typedef struct MainReply {
     uint32_t ack_counter; /* UDINT: the counter of the last command answered */
     uint8_t accepted;     /* BOOL */
     char reason[MAIN1_TEXT_MAX]; /* STRING[79]: why refused, "" if accepted */
     uint32_t answered;    /* UDINT: commands answered since start */
+    int32_t code;         /* MainReason: REASON_NONE when accepted */
+    uint32_t client;      /* UDINT: the answered command's client and request, echoed */
+    uint32_t request;
 } MainReply;
 
 typedef struct MainStatus {
@@ -102,6 +111,7 @@ typedef struct MainStatus {
     double phi_done;      /* rad: circle jog, angle travelled */
     double switchspeed;   /* the switch speed in force */
     char message[MAIN1_TEXT_MAX]; /* STRING[79]: the latest refusal or error */
+    int32_t message_code; /* MainReason of message (REASON_WORKSPACE, REASON_ERROR, ...) */
 } MainStatus;
 
 extern const PlcType main_command_type, main_reply_type, main_status_type;

@@ -27,6 +27,13 @@ static void text_point(TextBuf *t, const double p[3], const char *sep)
     text_str(t, ")", 1);
 }
 
+/* A refusal of main_core_command: its code kept in c->reason beside the text returned. */
+static const char *refuse(MainCore *c, MainReason code, const char *text)
+{
+    c->reason = code;
+    return text;
+}
+
 static int finite3(const double v[3])
 {
     return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
@@ -142,15 +149,15 @@ double main_core_jog_speed(const MainCore *c)
 static const char *start_move(MainCore *c, const double target[3], double acc)
 {
     if (!finite3(target))
-        return "move: target not finite";
+        return refuse(c, REASON_BAD_ARGUMENT, "move: target not finite");
     if (!(acc > 0.0) || !isfinite(acc))
-        return "move: acc must be finite and > 0 m/s^2";
+        return refuse(c, REASON_BAD_ARGUMENT, "move: acc must be finite and > 0 m/s^2");
     PathSegment seg;
     seg.kind = PATH_KIND_PTP;
     if (path_ptp_init(&seg.u.ptp, c->smp.p, target, acc) != PATH_OK)
-        return "move: path refused (target too close for this acc)";
+        return refuse(c, REASON_PATH, "move: path refused (target too close for this acc)");
     if (path_ws_begin_stop(&c->ws, c->P, &seg, c->T, c->stop_decel) != PATH_WS_PENDING)
-        return "move: the path cannot be sampled at the cycle time";
+        return refuse(c, REASON_PATH, "move: the path cannot be sampled at the cycle time");
     c->seg = seg;
     c->move_acc = acc;
     c->jog = 0;
@@ -189,13 +196,14 @@ static const char *start_line(MainCore *c, const MainCommand *cmd)
     PathSegment seg;
     seg.kind = PATH_KIND_LINE_JOG;
     if (!isfinite(cmd->speed) || !(cmd->acc > 0.0) || !isfinite(cmd->acc))
-        return "jog: speed must be finite, acc finite and > 0";
+        return refuse(c, REASON_BAD_ARGUMENT, "jog: speed must be finite, acc finite and > 0");
     PathStatus st = path_line_jog_init(&seg.u.line, c->smp.p, cmd->dir, 0.0, cmd->speed,
                                        cmd->acc, (PathProfile)cmd->profile);
     if (st != PATH_OK)
-        return st == PATH_BAD_DIRECTION ? "jog: direction of zero length"
-               : st == PATH_BAD_PROFILE ? "jog: profile must be 0 (cubic) or 1 (quintic)"
-                                        : "jog: bad input";
+        return refuse(c, REASON_BAD_ARGUMENT,
+                      st == PATH_BAD_DIRECTION ? "jog: direction of zero length"
+                      : st == PATH_BAD_PROFILE ? "jog: profile must be 0 (cubic) or 1 (quintic)"
+                                               : "jog: bad input");
     c->seg = seg;
     c->t = 0.0;
     c->jog = 1;
@@ -218,9 +226,9 @@ static const char *start_circle(MainCore *c, const MainCommand *cmd)
     double r = sqrt(dx * dx + dz * dz);
     if (!finite3(cmd->centre) || !isfinite(cmd->speed) || !(cmd->acc > 0.0) ||
         !isfinite(cmd->acc))
-        return "circle: centre and speed must be finite, acc finite and > 0";
+        return refuse(c, REASON_BAD_ARGUMENT, "circle: centre and speed must be finite, acc finite and > 0");
     if (!(r > 1e-4))
-        return "circle: the plate lies on the centre (radius < 0.1 mm)";
+        return refuse(c, REASON_PATH, "circle: the plate lies on the centre (radius < 0.1 mm)");
     double centre[3] = {cmd->centre[0], c->smp.p[1], cmd->centre[2]};
     PathSegment seg;
     seg.kind = PATH_KIND_CIRCLE_JOG;
@@ -228,8 +236,9 @@ static const char *start_circle(MainCore *c, const MainCommand *cmd)
     PathStatus st = path_circle_jog_init(&seg.u.circle, centre, r, atan2(dx, dz), 0.0,
                                          cmd->speed, cmd->acc, (PathProfile)cmd->profile);
     if (st != PATH_OK)
-        return st == PATH_BAD_PROFILE ? "circle: profile must be 0 (cubic) or 1 (quintic)"
-                                      : "circle: bad input";
+        return refuse(c, REASON_BAD_ARGUMENT,
+                      st == PATH_BAD_PROFILE ? "circle: profile must be 0 (cubic) or 1 (quintic)"
+                                             : "circle: bad input");
     c->seg = seg;
     c->t = 0.0;
     c->jog = 2;
@@ -253,10 +262,10 @@ static int line_stop_ok(MainCore *c, const PathLineJog *j, double ts, double acc
 static const char *speed_change(MainCore *c, double vf, double acc)
 {
     if (!isfinite(vf) || !(acc > 0.0) || !isfinite(acc))
-        return "jog speed: speed must be finite, acc finite and > 0";
+        return refuse(c, REASON_BAD_ARGUMENT, "jog speed: speed must be finite, acc finite and > 0");
     /* the circle's safe stops were checked at its speed (check_circle): not a faster one */
     if (c->jog == 2 && fabs(vf) > c->circle_w_checked)
-        return "jog speed: faster than the circle's checked safe stops: stop, start anew";
+        return refuse(c, REASON_WORKSPACE, "jog speed: faster than the circle's checked safe stops: stop, start anew");
     if (c->jog == 1 && vf != 0.0 && c->state == STATE_JOGGING) {
         /* the border check stops the jog one sample after the change at the earliest, with
          * the new acceleration: a softer one may need more room than is left */
@@ -264,9 +273,10 @@ static const char *speed_change(MainCore *c, double vf, double acc)
         c->change_line_ok = 0;
         if (path_line_jog_change(&j, c->t + c->T, vf, acc) != PATH_OK ||
             !line_stop_ok(c, &j, c->T, acc))
-            return c->stop_safe_out
-                       ? "jog speed: the safe stop at this speed would leave the workspace"
-                       : "jog speed: its stop at this acc would leave the workspace";
+            return refuse(c, REASON_WORKSPACE,
+                          c->stop_safe_out
+                              ? "jog speed: the safe stop at this speed would leave the workspace"
+                              : "jog speed: its stop at this acc would leave the workspace");
         c->change_line = j;   /* ref_change's own path_line_jog_change: the same inputs */
         c->change_line_t = c->t + c->T;
         c->change_line_ok = 1;
@@ -316,10 +326,12 @@ static const char *busy_reason(const MainCore *c)
 
 const char *main_core_command(MainCore *c, const MainCommand *cmd)
 {
+    c->reason = REASON_NONE;
     switch (cmd->code) {
     case CMD_RESET:
         c->refused = 0;
         c->message[0] = '\0';
+        c->message_code = REASON_NONE;
         return NULL;
     case CMD_STOP:
         if (c->state == STATE_CHECK_WORKSPACE) {
@@ -337,27 +349,27 @@ const char *main_core_command(MainCore *c, const MainCommand *cmd)
         return NULL;
     case CMD_JOG_SPEED:
         if (c->state != STATE_JOGGING)
-            return "jog speed: not jogging";
+            return refuse(c, REASON_NOT_JOGGING, "jog speed: not jogging");
         if (c->jog == 2 && c->stop_scheduled)
-            return "jog speed: the circle is stopping after its full turn";
+            return refuse(c, REASON_NOT_JOGGING, "jog speed: the circle is stopping after its full turn");
         if (c->stop_scheduled)
-            return "jog speed: the jog is stopping at the workspace border";
+            return refuse(c, REASON_NOT_JOGGING, "jog speed: the jog is stopping at the workspace border");
         return speed_change(c, cmd->speed, cmd->acc);
     case CMD_MOVE:
     case CMD_HOME:
     case CMD_JOG_LINE:
     case CMD_JOG_CIRCLE:
         if (c->state != STATE_WAIT)
-            return busy_reason(c);
+            return refuse(c, REASON_BUSY, busy_reason(c));
         if (c->refused)
-            return "the last path left the workspace: reset first";
+            return refuse(c, REASON_RESET_FIRST, "the last path left the workspace: reset first");
         if (cmd->code == CMD_MOVE)
             return start_move(c, cmd->target, cmd->acc);
         if (cmd->code == CMD_HOME)
             return start_move(c, c->home, cmd->acc);
         return cmd->code == CMD_JOG_LINE ? start_line(c, cmd) : start_circle(c, cmd);
     default:
-        return "unknown command";
+        return refuse(c, REASON_UNKNOWN_COMMAND, "unknown command");
     }
 }
 
@@ -391,6 +403,7 @@ static void refuse_path(MainCore *c, const PathWsFailure *f)
         text_str(&t, ": reset", sizeof c->message);
     }
     c->refused = 1;
+    c->message_code = REASON_WORKSPACE;
     c->state = STATE_WAIT;
     c->jog = 0;
 }
@@ -546,8 +559,10 @@ static void schedule_stop(MainCore *c, double tc, const char *why)
     c->jog_vf = 0.0;
     c->stop_scheduled = 1;
     c->state = STATE_REF_CHANGE;
-    if (why)
+    if (why) {
         say(c, why);
+        c->message_code = REASON_WORKSPACE;
+    }
 }
 
 /* The circle stops after one full turn: the stop starts at the time t* that makes it end
@@ -721,8 +736,10 @@ void main_core_step(MainCore *c)
 
 void main_core_error(MainCore *c, const char *why)
 {
-    if (why)
+    if (why) {
         say(c, why);
+        c->message_code = REASON_ERROR;
+    }
     c->state = STATE_ERROR;
     c->jog = 0;
     c->stop_scheduled = 0;
@@ -735,5 +752,6 @@ void main_core_reset_error(MainCore *c, const double theta_act[4])
     if (main_core_take_actual(c, theta_act) == 0) {
         c->state = STATE_WAIT;
         c->message[0] = '\0';
+        c->message_code = REASON_NONE;
     }
 }

@@ -28,6 +28,8 @@ typedef struct MainCore {
     MainState state;
     int refused;              /* a workspace refusal waits for a reset */
     char message[MAIN1_TEXT_MAX];
+    MainReason message_code;  /* what message says (main1_reason.h) */
+    MainReason reason;        /* the code of main_core_command's last refusal */
     /* the path in force */
     PathSegment seg;
     double t;                 /* s: time on seg of the last sample */
@@ -68,7 +70,7 @@ int main_core_set_params(MainCore *c, const RobotParameter *P);
 /* The set pose from actual arm angles (motors on, after an error): no jump. 0 or -1. */
 int main_core_take_actual(MainCore *c, const double theta[4]);
 /* A motion command (MOVE, HOME, JOG_LINE, JOG_CIRCLE, JOG_SPEED, STOP, RESET): NULL when
- * accepted, else the reason (nothing changes). */
+ * accepted, else the reason (nothing changes), its code in c->reason. */
 const char *main_core_command(MainCore *c, const MainCommand *cmd);
 /* One cycle: advances the state and the set values. */
 void main_core_step(MainCore *c);

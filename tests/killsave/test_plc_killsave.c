@@ -247,6 +247,7 @@ static int child_main(const char *file, int period_ms, int realtime)
         say("FAIL %s", parse_error_text(&perr, text, sizeof text));
         return 3;
     }
+    cfg.nservices = 0; /* this child is the operator: not the table's command console */
     /* Real time on a shared VM: a late cycle is logged, not the shipped table's service mode,
      * so that the application goes on taking parameter sets (the saves go on either way). */
     if (realtime)

@@ -273,6 +273,7 @@ static PlcRuntime *figure81_with_fault(PlcReaction reaction, FILE *log)
     assert_int_equal(plc_config_parse_file(&cfg, "tasks/tasks.cfg", &perr), 0); /* Figure 8.1 */
     /* Its classes and programs, not its fieldbus: this runtime test links no I/O driver. */
     memset(&cfg.io, 0, sizeof cfg.io);
+    cfg.nservices = 0; /* nor its command console */
     /* Nor its measured costs (tasks/costs.cfg): every program at the 10 us default. */
     for (int i = 0; i < cfg.nprograms; i++)
         cfg.program[i].instructions = -1;

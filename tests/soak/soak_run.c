@@ -767,6 +767,7 @@ static int setup(const SoakOptions *o, PlcConfig *cfg, SoakStats *st)
         snprintf(st->error, sizeof st->error, "%.900s", parse_error_text(&perr, text, sizeof text));
         return -1;
     }
+    cfg->nservices = 0; /* the soak is the operator: not the table's command console */
     if (!cfg->io.defined || strcmp(cfg->io.driver, "twin") != 0 || cfg->reaction != PLC_REACT_SERVICE) {
         snprintf(st->error, sizeof st->error, "%.300s: the soak needs [io] driver = twin and "
                  "reaction = service", cfg->source);

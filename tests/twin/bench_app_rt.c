@@ -175,6 +175,7 @@ int main(int argc, char **argv)
         return 1;
     }
     cfg.reaction = PLC_REACT_LOG; /* a host stall is counted, the run goes on */
+    cfg.nservices = 0;            /* the bench is the operator: not the table's console */
     if (plc_io_app_register() != 0 || plc_app_register() != 0) {
         fprintf(stderr, "bench_app_rt: cannot register the application or the twin\n");
         return 1;

@@ -493,6 +493,7 @@ static int setup_config(const DemoOptions *o, PlcConfig *cfg, DemoResult *r)
         snprintf(r->error, sizeof r->error, "%.700s: the demo needs [io] driver = twin", cfg->source);
         return -1;
     }
+    cfg->nservices = 0; /* the demo is the operator: not the table's command console */
     snprintf(cfg->io.driver, sizeof cfg->io.driver, "%s", DEMO_DRIVER);
     return 0;
 }

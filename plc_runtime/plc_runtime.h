@@ -234,7 +234,8 @@ void plc_runtime_set_between(PlcRuntime *rt, PlcBetweenFn fn, void *user);
  * counted in pace_slips), never skips a cycle. PLC_OK, or PLC_ERR_ARG for a factor outside
  * [0, PLC_FACTOR_MAX]. */
 int plc_runtime_set_pace(PlcRuntime *rt, double factor);
-#define PLC_PACE_SLACK_NS 20000000LL  /* behind the wall clock by more: a slip, re-anchored */
+#define PLC_PACE_SLACK_NS 100000000LL /* behind the wall clock by more: a slip, re-anchored;
+                                       * less is caught up (a host hiccup of a few ms) */
 
 /* Emulated, with an I/O driver: how long the bus runs on after service mode when the run has
  * no --duration (the drives' quick stop takes at most ~0.2 s). */

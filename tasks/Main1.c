@@ -466,6 +466,25 @@ static const char *stop_decel_refusal(const Main1 *m)
     return "safe stop: the arm drives' quick-stop decelerations differ (one common ramp)";
 }
 
+/* AXIS_POWER: the Start motors page's switch of one axis, in 8.3's order. */
+static const char *axis_power(Main1 *m, int32_t axis)
+{
+    if (axis < 1 || axis > AXIS_COUNT)
+        return refuse(m, REASON_BAD_ARGUMENT, "axis power: axis must be 1..4");
+    if (m->core.state != STATE_WAIT)
+        return refuse(m, REASON_NOT_IN_WAIT, "axis power: robot not in STATE_WAIT (reset first)");
+    if (m->motors.phase == MOTORS_ON || m->motors.phase == MOTORS_CYCLIC)
+        return NULL;   /* on already */
+    if (m->motors.phase != MOTORS_OFF && m->motors.phase != MOTORS_BY_AXIS &&
+        m->motors.phase != MOTORS_FAILED)
+        return refuse(m, REASON_BUSY, "axis power: MOTORS_ON is starting the axes");
+    if (!motors_axis_order(m->ax, axis - 1))
+        return refuse(m, REASON_AXIS_ORDER, "axis power: axis 1 first, powered and homed (its "
+                      "brake releases axes 1-3)");
+    motors_axis_on(&m->motors, axis - 1);
+    return NULL;
+}
+
 static int starts_motion(int32_t code)
 {
     return code == CMD_MOVE || code == CMD_HOME || code == CMD_JOG_LINE || code == CMD_JOG_CIRCLE;
@@ -475,7 +494,7 @@ static int starts_motion(int32_t code)
 static const char *command(Main1 *m, const MainCommand *c, int *later)
 {
     *later = 0;
-    if (c->code <= CMD_NONE || c->code > CMD_MOTORS_OFF)
+    if (c->code <= CMD_NONE || c->code >= MAIN1_COMMAND_CODES)
         return refuse(m, REASON_UNKNOWN_COMMAND, "unknown command");
     switch (c->code) {
     case CMD_RESET:
@@ -492,6 +511,8 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
             return refuse(m, REASON_NOT_IN_WAIT, "motors on: robot not in STATE_WAIT (reset an error first)");
         motors_on(&m->motors);
         return NULL;
+    case CMD_AXIS_POWER:
+        return axis_power(m, c->axis);
     case CMD_MOTORS_OFF:
         if (!main_core_at_rest(&m->core))
             return refuse(m, REASON_NOT_AT_REST, "motors off: robot moving: stop first");
@@ -903,6 +924,10 @@ static void publish_status(Main1 *m)
     st->ff = m->ff;
     st->model = m->model;
     st->motors_on = m->motors.phase == MOTORS_ON;
+    st->axes_ready = 0;
+    for (int i = 0; i < AXIS_COUNT; i++)
+        if (m->ax[i]->power_on && m->ax[i]->homed)
+            st->axes_ready |= 1u << i;
     st->at_home = (uint8_t)robot_at_home(m);
     st->refused = (uint8_t)c->refused;
     st->error = c->state == STATE_ERROR;

@@ -123,9 +123,9 @@ static void status_line(Conn *c)
         return;
     }
     s.message[sizeof s.message - 1] = '\0';
-    say(c, "status state=%s motors_on=%d at_home=%d refused=%d error=%d service_mode=%d "
-        "p_act=%.6f,%.6f,%.6f code=%s message=%s\n", main_state_name(s.state), s.motors_on,
-        s.at_home, s.refused, s.error, plc_client_service_mode(console.rt), s.p_act[0],
+    say(c, "status state=%s motors_on=%d axes_ready=%d at_home=%d refused=%d error=%d "
+        "service_mode=%d p_act=%.6f,%.6f,%.6f code=%s message=%s\n", main_state_name(s.state),
+        s.motors_on, s.axes_ready, s.at_home, s.refused, s.error, plc_client_service_mode(console.rt), s.p_act[0],
         s.p_act[1], s.p_act[2], main_reason_name(s.message_code), s.message);
 }
 
@@ -157,7 +157,6 @@ static void take_line(Conn *c, char *line)
                 p++;
         }
     }
-    c->next_request = request + 1;
     if (strcmp(p, "status") == 0) {
         status_line(c);
         return;
@@ -171,6 +170,7 @@ static void take_line(Conn *c, char *line)
         c->closing = 1;
         return;
     }
+    c->next_request = request + 1;   /* numbers go to commands, not to status or help */
     MainCommand cmd;
     if (command_parse(p, &cmd, why, sizeof why) != 0) {
         say(c, "answer client=%u request=%u refused %s: %s\n", c->client, request,

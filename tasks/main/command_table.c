@@ -13,6 +13,8 @@ const CommandSpec command_table[] = {
     {CMD_MOTORS_ON, "motors on", "", 0, 0, "",
      "STATE_WAIT (8.3: axis 1 powered and homed first, then axes 2-4)", "now"},
     {CMD_MOTORS_OFF, "motors off", "", 0, 0, "", "at rest", "now"},
+    {CMD_AXIS_POWER, "axis on", "AXIS", 1, 1, "1..4",
+     "STATE_WAIT, motors off (8.3: axis 1 powered and homed before axes 2-4)", "now"},
     {CMD_HOME, "home", "[ACC]", 0, 1, "m/s^2", "STATE_WAIT, motors on, no refusal waiting", "now"},
     {CMD_MOVE, "move", "X Y Z ACC", 4, 4, "m m m m/s^2",
      "STATE_WAIT, motors on, no refusal waiting (then STATE_CHECK_WORKSPACE)", "now"},
@@ -158,6 +160,13 @@ int command_parse(const char *line, MainCommand *out, char *why, size_t whylen)
         out->speed = v[2];
         out->acc = v[3];
         out->profile = (int32_t)v[4];
+        break;
+    case CMD_AXIS_POWER:
+        out->axis = (int32_t)v[0];
+        if ((double)out->axis != v[0]) {
+            snprintf(why, whylen, "axis on: '%g' is not an axis number 1..4", v[0]);
+            return -1;
+        }
         break;
     case CMD_JOG_SPEED:
         out->speed = v[0];

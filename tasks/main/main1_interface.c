@@ -19,8 +19,10 @@ static const PlcEnumValue code_values[] = {
     {"NONE", CMD_NONE}, {"MOVE", CMD_MOVE}, {"HOME", CMD_HOME}, {"JOG_LINE", CMD_JOG_LINE},
     {"JOG_CIRCLE", CMD_JOG_CIRCLE}, {"JOG_SPEED", CMD_JOG_SPEED}, {"STOP", CMD_STOP},
     {"RESET", CMD_RESET}, {"FF_SOURCE", CMD_FF_SOURCE}, {"PARAM_SET", CMD_PARAM_SET},
-    {"MOTORS_ON", CMD_MOTORS_ON}, {"MOTORS_OFF", CMD_MOTORS_OFF}};
-static const PlcType code_enum = PLC_ENUM_TYPE("MainCommandCode", code_values, 12);
+    {"MOTORS_ON", CMD_MOTORS_ON}, {"MOTORS_OFF", CMD_MOTORS_OFF},
+    {"AXIS_POWER", CMD_AXIS_POWER}};
+static const PlcType code_enum = PLC_ENUM_TYPE("MainCommandCode", code_values,
+                                               MAIN1_COMMAND_CODES);
 
 
 static const PlcEnumValue model_values[] = {
@@ -41,6 +43,7 @@ static const PlcMember command_members[] = {
     PLC_MEMBER(MainCommand, switchspeed, &plc_type_lreal, "m/s | rad/s"),
     PLC_MEMBER(MainCommand, client, &plc_type_udint, ""),
     PLC_MEMBER(MainCommand, request, &plc_type_udint, ""),
+    PLC_MEMBER(MainCommand, axis, &plc_type_dint, ""),
 };
 const PlcType main_command_type = PLC_STRUCT_TYPE(MainCommand, command_members, PLC_COUNT(command_members));
 
@@ -60,6 +63,7 @@ static const PlcMember status_members[] = {
     PLC_MEMBER(MainStatus, ff, &model_type_ff_source, ""),
     PLC_MEMBER(MainStatus, model, &model_enum, ""),
     PLC_MEMBER(MainStatus, motors_on, &plc_type_bool, ""),
+    PLC_MEMBER(MainStatus, axes_ready, &plc_type_usint, ""),
     PLC_MEMBER(MainStatus, at_home, &plc_type_bool, ""),
     PLC_MEMBER(MainStatus, refused, &plc_type_bool, ""),
     PLC_MEMBER(MainStatus, error, &plc_type_bool, ""),

@@ -41,8 +41,11 @@ typedef enum MainCommandCode {
     CMD_FF_SOURCE = 8,   /* ff (ModelFfSource), switchspeed */
     CMD_PARAM_SET = 9,   /* apply Robot.param_request (app_params.h) */
     CMD_MOTORS_ON = 10,  /* thesis 8.3: axis 1 first, then 2-4, each homed */
-    CMD_MOTORS_OFF = 11
+    CMD_MOTORS_OFF = 11,
+    CMD_AXIS_POWER = 12  /* axis (1..4): power and home that axis alone, the Start motors
+                          * page's switch (8.3): axis 1 first, then 2-4; motors on once all are */
 } MainCommandCode;
+#define MAIN1_COMMAND_CODES 13
 
 /* s: an FF_SOURCE that changes the drives' Fig. 6.4 parameters is answered once every drive
  * has confirmed them, or refused after this (four writes of 2 bus cycles each; each write
@@ -73,6 +76,7 @@ typedef struct MainCommand {
     double switchspeed;   /* m/s or rad/s as the jog: 7.2's switch between the models */
     uint32_t client;      /* UDINT: who sent it (the command queue's client number), echoed */
     uint32_t request;     /* UDINT: that client's request number, echoed in the reply */
+    int32_t axis;         /* AXIS_POWER: 1..4 */
 } MainCommand;
 
 /* One answer per command. A command answered later (FF_SOURCE, PARAM_SET, a RESET while axes
@@ -93,6 +97,7 @@ typedef struct MainStatus {
     int32_t ff;           /* ModelFfSource chosen */
     int32_t model;        /* MainModel in force */
     uint8_t motors_on;    /* BOOL: every axis powered, homed, cyclic */
+    uint8_t axes_ready;   /* bit i: axis i + 1 powered and homed (the Start motors page) */
     uint8_t at_home;      /* BOOL: the axes stand (|v_act| <= 1 rad/s motor) within
                            * config.home_tolerance of home, at rest, the rest pose sent
                            * (8.3's home position from the actual positions) */

@@ -16,6 +16,25 @@ void motors_on(Motors *m)
     m->message[0] = '\0';
 }
 
+void motors_axis_on(Motors *m, int i)
+{
+    if (m->phase != MOTORS_BY_AXIS) {
+        m->phase = MOTORS_BY_AXIS;
+        m->wanted = 0;
+        m->homing = 0;
+        m->message[0] = '\0';
+    }
+    m->wanted |= 1u << i;
+    m->t_step = 0.0;   /* this axis' step */
+}
+
+static int axis_ready(const AxisState *s);
+
+int motors_axis_order(const AxisState *const st[AXIS_COUNT], int i)
+{
+    return i == 0 || !st[0]->bound || axis_ready(st[0]);
+}
+
 void motors_off(Motors *m)
 {
     m->phase = MOTORS_OFF;
@@ -125,6 +144,30 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
                     fail(m, i, st[i]);
                     return 0;
                 }
+            }
+        }
+        if (done) {
+            m->phase = MOTORS_CYCLIC;
+            m->t_step = 0.0;
+            cyclic_now = 1;
+            report_restored(m, st);
+        }
+        break;
+    case MOTORS_BY_AXIS:
+        for (int i = 0; i < AXIS_COUNT; i++) {
+            req[i]->cyclic = 0;
+            if (!((m->wanted >> i) & 1u)) {
+                req[i]->home = 0;
+                req[i]->power = 0;
+                done &= !st[i]->bound;
+                continue;
+            }
+            if (!st[i]->bound || start_axis(m, i, req[i], st[i]))
+                continue;
+            done = 0;
+            if (st[i]->error || m->t_step > MOTORS_STEP_TIMEOUT_S) {
+                fail(m, i, st[i]);
+                return 0;
             }
         }
         if (done) {

@@ -17,7 +17,9 @@ typedef enum MotorsPhase {
     MOTORS_CYCLIC,    /* cyclic set values on, from the actual positions */
     MOTORS_ON,
     MOTORS_FAILED,    /* a step failed: off until the next command */
-    MOTORS_RESTART    /* after a reset: cyclic off, unpowered axes off (new edges), then FIRST */
+    MOTORS_RESTART,   /* after a reset: cyclic off, unpowered axes off (new edges), then FIRST */
+    MOTORS_BY_AXIS    /* the Start motors page: the axes in `wanted` powered and homed, then
+                       * CYCLIC once every bound axis is */
 } MotorsPhase;
 
 typedef struct Motors {
@@ -25,6 +27,7 @@ typedef struct Motors {
     double t_step;          /* s in the current step */
     int settle;             /* cycles the home edge is held */
     unsigned homing;        /* bit i: axis i was homed in this start (its restored flag is new) */
+    unsigned wanted;        /* MOTORS_BY_AXIS: bit i, axis i switched on */
     char message[MAIN1_TEXT_MAX];
 } Motors;
 
@@ -34,6 +37,12 @@ typedef struct Motors {
 int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *const st[AXIS_COUNT],
                 double T);
 void motors_on(Motors *m);
+/* Axis i (0..3) on by itself (8.3's page): MOTORS_BY_AXIS. The caller checks the order
+ * (motors_axis_order). */
+void motors_axis_on(Motors *m, int i);
+/* 1 if axis i may be switched on now: axis 1 first (its brake signal releases axes 1-3),
+ * axes 2-4 once axis 1 is powered and homed. */
+int motors_axis_order(const AxisState *const st[AXIS_COUNT], int i);
 void motors_off(Motors *m);
 /* After MC_Reset (Main1 takes a RESET only once no axis is stopping): MOTORS_RESTART_CYCLES
  * with the cyclic move off and the axes that lost power switched off (PLCopen wants new

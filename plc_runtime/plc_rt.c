@@ -375,8 +375,15 @@ static void *service_main(void *arg)
     if (s->rc != 0)
         return NULL;
     int64_t next = plc_mono_ns();
+    int going = 0;
     while (!__atomic_load_n(&r->stop, __ATOMIC_ACQUIRE)) {
-        if (__atomic_load_n(&r->svc_go, __ATOMIC_ACQUIRE) && in->svc.poll)
+        if (!going && __atomic_load_n(&r->svc_go, __ATOMIC_ACQUIRE)) {
+            going = 1;   /* the first poll at runtime time 0, with the first cycle */
+            if (sleep_until(r, rt->epoch_ns) != 0)
+                break;
+            next = rt->epoch_ns;
+        }
+        if (going && in->svc.poll)
             in->svc.poll(rt, plc_mono_ns() - rt->epoch_ns, in->svc.user);
         next += period;
         int64_t now = plc_mono_ns();

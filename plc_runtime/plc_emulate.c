@@ -318,12 +318,13 @@ int plc_emulate_run(PlcRuntime *rt, const PlcRunLimits *lim, PlcTrace *trace)
             e->counted = c;
     }
     /* Bus instants at class #1's cycle ([io] needs class #1, plc_config_parse.c); without a
-     * driver only when services or a pace need them, so a plain table's events stay its
-     * classes' own. */
+     * driver only when services, a between hook or a pace need them, so a plain table's
+     * events stay its classes' own. */
     e->lim = lim;
     e->bus_period = rt->cfg.cls[0].defined ? rt->cfg.cls[0].cycle_ns
                     : e->counted >= 0 ? e->cls[e->counted].period : 0;
-    e->next_bus = (rt->io || rt->nsvc > 0 || rt->pace > 0) && e->bus_period > 0 ? 0 : INT64_MAX;
+    e->next_bus = (rt->io || rt->nsvc > 0 || rt->pace > 0 || rt->between) && e->bus_period > 0
+                  ? 0 : INT64_MAX;
     char err[PLC_ERR_MAX + 64];
     if (plc_services_start(rt, err, sizeof err) != 0) {
         if (rt->log_file)

@@ -14,3 +14,8 @@ $(SERVICES_LIB): $(SERVICES_OBJ)
 # Before the twin's and the runtime's archives: it calls libplc (plc_client.h).
 PLC_APP_LIBS := $(SERVICES_LIB) $(PLC_APP_LIBS)
 $(PLC_BIN) $(PLC_INSTALL_DIR)/plc: $(SERVICES_LIB)
+
+# Its tests (tests/services/test_*.c) link it before the common test libraries.
+$(BUILD)/tests/services/test_%: tests/services/test_%.c $(SERVICES_LIB) $(TEST_LIBS) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(SERVICES_LIB) $(TEST_LIBS) $(TEST_LDLIBS)

@@ -478,6 +478,11 @@ static void test_closed_stdout_pipe(void **state)
 
 int main(void)
 {
+    /* The shipped table runs the command console: on a socket of this test's own, so that
+     * another plc on this machine (another build's tests, an operator's) is no conflict. */
+    char sock[64];
+    snprintf(sock, sizeof sock, "/tmp/test_plc_cli_%ld.sock", (long)getpid());
+    setenv("PLC_CONSOLE_SOCKET", sock, 1);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_default_table_runs_the_application),
         cmocka_unit_test(test_bad_options_and_files),

@@ -1,4 +1,4 @@
-# boundaries.mk -- the module boundaries (README.md, Layout), enforced:
+# boundaries.mk -- the module boundaries (docs/boundaries.md), enforced:
 #  - `make check-boundaries` (run by `make test`): every project #include against the
 #    matrix mk/boundaries.txt, and nm -u of the cyclic robot library with the generated
 #    code: no SUNDIALS, libinih, stdio, heap or blocking call (mk/check_boundaries.sh);

@@ -131,6 +131,16 @@ int command_queue_waiting(CommandQueue *q)
     return n;
 }
 
+int command_queue_unanswered(CommandQueue *q, uint32_t client)
+{
+    pthread_mutex_lock(&q->lock);
+    int n = q->in_flight && q->sent.client == client;
+    for (int k = 0; k < q->n; k++)
+        n += q->wait[(q->head + k) % COMMAND_QUEUE_MAX].client == client;
+    pthread_mutex_unlock(&q->lock);
+    return n;
+}
+
 static void deliver(CommandQueue *q, const CommandAnswer *a)
 {
     const Client *c = a->client <= COMMAND_CLIENTS_MAX ? &q->client[a->client] : NULL;

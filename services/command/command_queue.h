@@ -48,5 +48,7 @@ int command_queue_submit(CommandQueue *q, uint32_t client, uint32_t request,
 void command_queue_poll(CommandQueue *q, int64_t t_ns);
 /* Commands waiting (not counting the one Main1 has). */
 int command_queue_waiting(CommandQueue *q);
+/* Commands of this client not answered yet: waiting, or the one Main1 has. */
+int command_queue_unanswered(CommandQueue *q, uint32_t client);
 
 #endif

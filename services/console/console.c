@@ -28,7 +28,8 @@ typedef struct Conn {
     int overlong;                   /* the line being read is too long: dropped at its end */
     char out[CONSOLE_OUT_MAX];
     size_t nout;
-    int closing;                    /* quit, or the peer went away */
+    int closing;                    /* the peer went away, or it said quit and has its answers */
+    int quitting;                   /* quit: closed once its commands are answered */
     uint32_t watch_request;         /* an accepted motion: its workspace check reported */
     int watching;
 } Conn;
@@ -166,8 +167,7 @@ static void take_line(Conn *c, char *line)
         return;
     }
     if (strcmp(p, "quit") == 0) {
-        say(c, "bye\n");
-        c->closing = 1;
+        c->quitting = 1;   /* its commands still queued are answered first */
         return;
     }
     c->next_request = request + 1;   /* numbers go to commands, not to status or help */
@@ -385,6 +385,11 @@ static void console_poll(PlcRuntime *rt, int64_t t_ns, void *user)
         if (c->fd < 0)
             continue;
         watch(c);
+        if (c->quitting && !c->closing && c->watching == 0 &&
+            command_queue_unanswered(console.queue, c->client) == 0) {
+            say(c, "bye\n");
+            c->closing = 1;
+        }
         flush(c);
         if (c->closing && (c->nout == 0 || c->fd == STDIN_FILENO))
             close_conn(c);

@@ -9,9 +9,12 @@
 #define CONSOLE_LINE_MAX 256
 #define CONSOLE_OUT_MAX 4096     /* answers not yet read by a client: more closes it */
 #define CONSOLE_SOCKET_ENV "PLC_CONSOLE_SOCKET"   /* overrides the socket option */
+#define CONSOLE_SOCKET_DEFAULT "/tmp/plc-console.sock" /* the shipped table's: plc console */
 
 /* Registers the service "console" (plc_service.h). Options: socket = PATH (a Unix stream
  * socket, made 0660; $PLC_CONSOLE_SOCKET overrides it), stdin = yes|no (default no). */
 int console_register(void);
+/* `plc console [--socket PATH]`: stdin to a running console, its answers to stdout. */
+int console_client_main(int argc, char **argv);
 
 #endif

@@ -71,6 +71,8 @@ static int lock_ext(PlcRuntime *rt)
     return 1;
 }
 
+int plc_client_lock(PlcRuntime *rt) { return lock_ext(rt); }
+
 int plc_client_read_ref(PlcRuntime *rt, const PlcPvRef *ref, void *out)
 {
     if (!rt || !ref || !out || !ref->type)
@@ -87,6 +89,7 @@ int plc_client_read_ref(PlcRuntime *rt, const PlcPvRef *ref, void *out)
     /* Before the start, a class's variable holds its declared initial value. */
     const PlcArena *src = rt->started || v->owner == PLC_EXTERNAL ? &rt->ext.image : &rt->pv.initial;
     memcpy(out, src->b + v->offset + ref->offset, size);
+    plc_force_overlay_read(rt, v->offset + ref->offset, size, out);
     if (taken)
         pthread_mutex_unlock(&rt->ext_lock);
     return PLC_OK;
@@ -269,13 +272,16 @@ void plc_runtime_print_vars(PlcRuntime *rt, FILE *f)
         else
             snprintf(owner, sizeof owner, "#%d", in.owner_class);
         /* flags: an I/O output is class #1's, handed to the driver (io-out:NAME) */
-        char flags[PLC_IO_DRIVER_NAME_MAX + 16];
-        snprintf(flags, sizeof flags, "%s%s%s", in.flags & PLC_PV_RETAIN ? "RETAIN" : "",
+        char flags[PLC_IO_DRIVER_NAME_MAX + 32], force[16];
+        plc_force_flags(rt, i, force, sizeof force);
+        snprintf(flags, sizeof flags, "%s%s%s%s%s", in.flags & PLC_PV_RETAIN ? "RETAIN" : "",
                  io == PLC_IO_OUT ? "io-out:" : io == PLC_IO_IN ? "io-in" : "",
-                 io == PLC_IO_OUT ? rt->io->drv.name : "");
+                 io == PLC_IO_OUT ? rt->io->drv.name : "",
+                 force[0] && (io || (in.flags & PLC_PV_RETAIN)) ? "," : "", force);
         fprintf(f, "%-32s %-28s %7zu %-8s %-10s %s\n", in.name, in.type_name, in.size, owner,
                 in.unit[0] ? in.unit : "-", flags[0] ? flags : "-");
     }
     if (rt->pv.count == 0)
         fprintf(f, "(no process variables declared)\n");
+    plc_force_print(rt, f);
 }

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "plc_runtime/plc_api.h"
+#include "plc_runtime/plc_value.h"
 
 typedef struct PlcRuntime PlcRuntime;   /* opaque to clients */
 
@@ -66,5 +67,45 @@ int plc_client_service_reset(PlcRuntime *rt);
 
 /* --- failures raised by the programs, newest first --- */
 int plc_client_failures(PlcRuntime *rt, PlcFailure *out, int max);
+
+/* --- forces (plc_force.c), as an engineer forces a variable in Automation Studio: the forced
+ * value replaces what the producer wrote in every consumer's copy (every other task class's
+ * input image, the I/O driver's outputs, every client read), from each consumer's next
+ * cycle on, until released. Only what the task table's [force] allow patterns match (a whole
+ * variable allows its parts); off without [force]. path is a variable or a part of it as
+ * plc_client_ref reads it ("Main1.status.state", "gAxis01.status.statusword", "q[2]").
+ * who (1..PLC_FORCE_WHO_MAX-1 printable characters) is logged with every force, release and
+ * refusal. Not RETAIN: a new runtime starts with none. Non-cyclic callers only. --- */
+#define PLC_FORCE_PATH_MAX 96
+#define PLC_FORCE_WHO_MAX 48
+typedef struct PlcForceInfo {
+    char path[PLC_FORCE_PATH_MAX];        /* as the force named it */
+    char type_name[PLC_TYPE_NAME_MAX];
+    char value[PLC_VALUE_TEXT_MAX];       /* plc_value_format */
+    char who[PLC_FORCE_WHO_MAX];
+    int64_t since_ns;                     /* runtime time of the force */
+} PlcForceInfo;
+/* Force path to *value, a value of type (the part's own type). Forcing a forced part again
+ * replaces its value. PLC_OK; else the refusal, with why filled (why may be NULL) and
+ * nothing changed: PLC_ERR_STATE (not started; or the part overlaps another forced part),
+ * PLC_ERR_DENIED (no [force] section, or no pattern allows path), PLC_ERR_NOT_FOUND (no
+ * such variable or part), PLC_ERR_TYPE (type is not the part's), PLC_ERR_RANGE (a value the
+ * type does not have: plc_value_check), PLC_ERR_FULL (PLC_FORCE_MAX parts or
+ * PLC_FORCE_BYTES bytes forced), PLC_ERR_ARG. */
+int plc_client_force(PlcRuntime *rt, const char *path, const PlcType *type, const void *value,
+                     const char *who, char *why, size_t whylen);
+/* The same from text (plc_value_parse: the command console's and the DDS bridge's way);
+ * also PLC_ERR_ARG for a malformed text and PLC_ERR_TYPE for an ARRAY or STRUCT part. */
+int plc_client_force_text(PlcRuntime *rt, const char *path, const char *text, const char *who,
+                          char *why, size_t whylen);
+/* Release the force of path: the producer's value from each consumer's next cycle on.
+ * PLC_OK, PLC_ERR_NOT_FOUND (path is not forced), PLC_ERR_ARG. */
+int plc_client_release(PlcRuntime *rt, const char *path, const char *who);
+/* Release every force: their number (>= 0), or PLC_ERR_ARG. */
+int plc_client_release_all(PlcRuntime *rt, const char *who);
+/* The forces, oldest first, at most max: their number (>= 0), or PLC_ERR_ARG. */
+int plc_client_forced(PlcRuntime *rt, PlcForceInfo *out, int max);
+/* 1 if [force] allows path (nothing checked of the variable), else 0. */
+int plc_client_force_allowed(PlcRuntime *rt, const char *path);
 
 #endif

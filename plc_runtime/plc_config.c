@@ -150,6 +150,34 @@ int plc_valid_program_name(const char *s)
     return 1;
 }
 
+/* '*' backtracks to its last position only: linear in practice, at most |p| x |s| steps. */
+int plc_glob_match(const char *p, const char *s, int prefix)
+{
+    const char *star = NULL, *resume = NULL;
+    for (;;) {
+        if (*s == '\0') {
+            if (prefix)
+                return 1; /* what is left of the pattern matches some continuation */
+            while (*p == '*')
+                p++;
+            if (*p == '\0')
+                return 1;
+        } else if (*p == '*') {
+            star = ++p;
+            resume = s;
+            continue;
+        } else if (*p != '\0' && (*p == '?' || *p == *s)) {
+            p++;
+            s++;
+            continue;
+        }
+        if (!star || *resume == '\0')
+            return 0;
+        p = star;
+        s = ++resume;
+    }
+}
+
 int plc_parse_cycles(const char *val, uint64_t *first, uint64_t *last)
 {
     char *end;
@@ -347,6 +375,12 @@ void plc_config_write(FILE *f, const PlcConfig *cfg)
             const char *o = cfg->io.option[i], *eq = strchr(o, '=');
             fprintf(f, "%.*s = %s\n", (int)(eq - o), o, eq + 1);
         }
+    }
+    if (cfg->force.defined) {
+        fprintf(f, "\n[force]\nallow =");
+        for (int i = 0; i < cfg->force.npatterns; i++)
+            fprintf(f, "%s %s", i ? "," : "", cfg->force.pattern[i]);
+        fprintf(f, "\n");
     }
     for (int i = 0; i < cfg->nprograms; i++)
         write_program(f, &cfg->program[i]);

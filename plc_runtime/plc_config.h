@@ -75,6 +75,18 @@ typedef struct PlcIoCfg {
     char option[PLC_IO_OPTIONS_MAX][PLC_IO_OPTION_MAX]; /* the other keys, "key=value", in order */
 } PlcIoCfg;
 
+/* The [force] section: which variables (or parts) a client may force (plc_client_force).
+ * No section: forcing is off. A pattern is a glob of '*' (any characters, '.' too) and '?'
+ * (one), every other character literal ('[' and ']' too, for array elements). */
+#define PLC_FORCE_PATTERNS_MAX 32
+#define PLC_FORCE_PATTERN_MAX 96
+typedef struct PlcForceCfg {
+    int defined;
+    int line;
+    int npatterns;
+    char pattern[PLC_FORCE_PATTERNS_MAX][PLC_FORCE_PATTERN_MAX]; /* `allow`, in order */
+} PlcForceCfg;
+
 typedef struct PlcConfig {
     char source[256];            /* the file it was read from */
     int64_t tick_ns;             /* system tick: every cycle time is a multiple of it */
@@ -93,6 +105,7 @@ typedef struct PlcConfig {
     PlcFault fault[PLC_MAX_FAULTS];
     int nfaults;
     PlcIoCfg io;                 /* no [io] section: no driver */
+    PlcForceCfg force;           /* no [force] section: no force allowed */
 } PlcConfig;
 
 /* Fill cfg with an empty table (no class defined) and the [system] defaults. */
@@ -109,6 +122,9 @@ int plc_config_add_fault(PlcConfig *cfg, const char *spec, char *err, size_t err
 void plc_config_write(FILE *f, const PlcConfig *cfg);
 /* 1 if s is a valid program name: 1..PLC_PROGRAM_NAME_MAX-1 chars of [A-Za-z0-9_]. */
 int plc_valid_program_name(const char *s);
+/* 1 if the glob pattern (PlcForceCfg) matches the whole of s; with prefix, 1 if it
+ * matches some text that starts with s. */
+int plc_glob_match(const char *pattern, const char *s, int prefix);
 /* Index of a program instance by name, or -1. */
 int plc_config_find_program(const PlcConfig *cfg, const char *name);
 /* Index of the program instance NAME, added (in no class yet) if new; -1 if the table is full. */

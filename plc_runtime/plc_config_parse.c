@@ -19,7 +19,7 @@
 
 #define PLC_CONFIG_MAX_KEYS 32 /* distinct keys remembered per section (duplicate check) */
 
-typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT, SEC_IO } SectionKind;
+typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT, SEC_IO, SEC_FORCE } SectionKind;
 
 typedef struct Parser {
     PlcConfig *cfg;
@@ -140,6 +140,63 @@ static int section_io(Parser *p)
     return 0;
 }
 
+/* [force]: which variables a client may force; once (plc_config.h, PlcForceCfg). */
+static int section_force(Parser *p)
+{
+    PlcForceCfg *fc = &p->cfg->force;
+    if (fc->defined)
+        return FAIL(p, PARSE_ERR_DUPLICATE, NULL, "duplicate section [force] (first on line %d)",
+                    fc->line);
+    fc->defined = 1;
+    fc->line = p->line;
+    p->sec = SEC_FORCE;
+    return 0;
+}
+
+/* A pattern's characters: those of variable names and paths, and the wildcards. */
+static int valid_force_pattern(const char *s)
+{
+    if (!*s || strlen(s) >= PLC_FORCE_PATTERN_MAX)
+        return 0;
+    for (; *s; s++)
+        if (!isalnum((unsigned char)*s) && !strchr("_.[]*?", *s))
+            return 0;
+    return 1;
+}
+
+/* [force]: allow = PATTERN[, PATTERN...]; nothing else. */
+static int force_key(Parser *p, const char *key, const char *value)
+{
+    PlcForceCfg *fc = &p->cfg->force;
+    if (strcmp(key, "allow") != 0)
+        return FAIL(p, PARSE_ERR_UNKNOWN, key, "unknown key '%s' in [force] (allow)", key);
+    char val[PLC_CONFIG_LINE_MAX + 1];
+    snprintf(val, sizeof val, "%s", value);
+    for (char *tok = strtok(val, ", \t"); tok; tok = strtok(NULL, ", \t")) {
+        if (!valid_force_pattern(tok))
+            return FAIL(p, PARSE_ERR_VALUE, key, "bad pattern '%s' in [force] allow (1..%d "
+                        "characters of A-Z a-z 0-9 _ . [ ] and the wildcards * ?)", tok,
+                        PLC_FORCE_PATTERN_MAX - 1);
+        if (fc->npatterns >= PLC_FORCE_PATTERNS_MAX)
+            return FAIL(p, PARSE_ERR_LIMIT, key, "too many patterns in [force] allow (at most %d)",
+                        PLC_FORCE_PATTERNS_MAX);
+        snprintf(fc->pattern[fc->npatterns++], PLC_FORCE_PATTERN_MAX, "%s", tok);
+    }
+    if (fc->npatterns == 0)
+        return FAIL(p, PARSE_ERR_VALUE, key, "no pattern in [force] allow");
+    return 0;
+}
+
+/* [force] without allow would allow nothing: a mistake, said. */
+static int check_force(Parser *p)
+{
+    const PlcForceCfg *fc = &p->cfg->force;
+    if (fc->defined && fc->npatterns == 0)
+        return fail(p, PARSE_ERR_MISSING, fc->line, "force", "allow",
+                    "missing field 'allow' in [force]");
+    return 0;
+}
+
 /* A line that starts with '[' (comment already cut, trimmed). */
 static int parse_section(Parser *p, char *head)
 {
@@ -168,8 +225,11 @@ static int parse_section(Parser *p, char *head)
         return section_fault(p);
     if (strcmp(name, "io") == 0)
         return section_io(p);
+    if (strcmp(name, "force") == 0)
+        return section_force(p);
     return FAIL(p, PARSE_ERR_UNKNOWN, NULL,
-                "unknown section [%s] (expected system, class N, program NAME, fault, io)", name);
+                "unknown section [%s] (expected system, class N, program NAME, fault, io, force)",
+                name);
 }
 
 /* --- the line reader inih calls ------------------------------------------------------------ */
@@ -485,6 +545,7 @@ static int on_key(void *user, const char *section, const char *key, const char *
     case SEC_PROGRAM: rc = program_key(p, key, val); break;
     case SEC_FAULT: rc = fault_key(p, key, val); break;
     case SEC_IO: rc = io_key(p, key, val); break;
+    case SEC_FORCE: rc = force_key(p, key, val); break;
     case SEC_NONE: break;
     }
     return rc == 0;
@@ -699,7 +760,7 @@ static int run_parser(Parser *p)
     p->section[0] = '\0';
     if (check_classes(p) != 0 || check_programs_and_faults(p) != 0)
         return -1;
-    if (check_io(p) != 0)
+    if (check_io(p) != 0 || check_force(p) != 0)
         return -1;
     return load_cost_table(p);
 }

@@ -166,6 +166,44 @@ void plc_pv_latch(PlcPvTable *t, int self, PlcArena *image, PlcArena *scratch)
     }
 }
 
+void plc_pv_force_publish(PlcPvTable *t, const PlcForceSet *s)
+{
+    uint64_t g = __atomic_load_n(&t->force_gen, __ATOMIC_RELAXED);
+    __atomic_thread_fence(__ATOMIC_RELEASE); /* as in plc_pv_publish */
+    publish_words((uint8_t *)&t->force[(g + 1) & 1], (const uint8_t *)s, sizeof *s);
+    __atomic_store_n(&t->force_gen, g + 1, __ATOMIC_RELEASE);
+}
+
+/* A new state is copied whole (4.6 kB) once per change of the forces, not per cycle. */
+static void force_sync(PlcPvTable *t, PlcForceSet *local, PlcArena *scratch)
+{
+    PlcForceSet *tmp = (PlcForceSet *)(void *)scratch->b;
+    for (int attempt = 0; attempt < PLC_COPY_RETRIES; attempt++) {
+        uint64_t g1 = __atomic_load_n(&t->force_gen, __ATOMIC_ACQUIRE);
+        if (g1 == local->gen)
+            return;
+        copy_words(scratch->b, (const uint8_t *)&t->force[g1 & 1], sizeof *tmp);
+        __atomic_thread_fence(__ATOMIC_ACQUIRE);
+        if (__atomic_load_n(&t->force_gen, __ATOMIC_RELAXED) == g1) {
+            memcpy(local, tmp, sizeof *local);
+            local->gen = g1;
+            return;
+        }
+    }
+    __atomic_add_fetch(&t->stale_copies, 1, __ATOMIC_RELAXED);
+}
+
+void plc_pv_force_apply(PlcPvTable *t, PlcForceSet *local, int self, PlcArena *image,
+                        PlcArena *scratch)
+{
+    if (__atomic_load_n(&t->force_gen, __ATOMIC_ACQUIRE) != local->gen)
+        force_sync(t, local, scratch);
+    /* The state was checked when written (plc_force.c): n, at and size stay in bounds. */
+    for (uint32_t i = 0; i < local->n && i < PLC_FORCE_MAX; i++)
+        if (local->owner[i] != self)
+            memcpy(image->b + local->offset[i], local->value + local->at[i], local->size[i]);
+}
+
 int plc_pv_fill_info(const PlcPvTable *t, int pv, PlcPvInfo *out)
 {
     const PlcPvVar *v = plc_pv_table_var(t, pv);

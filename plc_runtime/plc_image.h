@@ -45,6 +45,22 @@ typedef struct PlcProducer {
     PlcArena buf[2];             /* indexed by arena offset, like every image */
 } PlcProducer;
 
+/* Forces (plc_force.c): parts of variables whose forced bytes replace their producer's in
+ * every consumer's copy. A state is a list of byte runs of the arena and their values. The
+ * non-cyclic world (under ext_lock) writes a new state into force[(gen+1)&1] and bumps
+ * force_gen, as a producer publishes; a consumer copies it only when force_gen moved, so
+ * with no force ever set its latch costs one load. */
+#define PLC_FORCE_MAX 32         /* forced parts at once */
+#define PLC_FORCE_BYTES 4096     /* their value bytes, all together */
+typedef struct PlcForceSet {
+    uint64_t gen;                /* a consumer's copy: the force_gen it was taken at */
+    uint32_t n, used;            /* forced parts; bytes of value used */
+    uint32_t offset[PLC_FORCE_MAX], size[PLC_FORCE_MAX]; /* the part in the arena */
+    int32_t owner[PLC_FORCE_MAX];                        /* its variable's producer */
+    uint32_t at[PLC_FORCE_MAX];                          /* its bytes in value */
+    uint8_t value[PLC_FORCE_BYTES];
+} PlcForceSet;
+
 typedef struct PlcPvTable {
     int count;
     uint32_t used;               /* arena bytes taken */
@@ -52,6 +68,8 @@ typedef struct PlcPvTable {
     PlcArena initial;            /* declared initial values (a cold start's values) */
     PlcProducer producer[PLC_PRODUCERS];
     uint64_t stale_copies;       /* copies overtaken PLC_COPY_RETRIES times: old copy kept */
+    volatile uint64_t force_gen;
+    PlcForceSet force[2];        /* the forces, published like a producer's values */
 } PlcPvTable;
 
 /* Declare (before seal); initial may be NULL (zeros). >= 0 handle, or PLC_ERR_*. */
@@ -72,5 +90,14 @@ int plc_pv_copy_producer(PlcPvTable *t, int p, PlcArena *image, PlcArena *scratc
 /* Refresh every variable not produced by `self` in image from the producers (stale copies
  * counted). */
 void plc_pv_latch(PlcPvTable *t, int self, PlcArena *image, PlcArena *scratch);
+
+/* Publish a new force state (non-cyclic, one writer at a time: the caller holds ext_lock). */
+void plc_pv_force_publish(PlcPvTable *t, const PlcForceSet *s);
+/* A consumer's side of the hand-over, after its latch: take the newest force state into
+ * *local when it moved (through scratch; lock free, bounded; when every retry is overtaken
+ * the old state is kept and counted as a stale copy), then write the forced bytes of every
+ * variable that `self` does not produce into image. Nothing forced: a load and a compare. */
+void plc_pv_force_apply(PlcPvTable *t, PlcForceSet *local, int self, PlcArena *image,
+                        PlcArena *scratch);
 
 #endif

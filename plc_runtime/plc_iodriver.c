@@ -186,6 +186,7 @@ void plc_io_bus_cycle(PlcRuntime *rt, int64_t t_ns)
      * driver keeps the outputs of the cycle before (counted like any stale copy). */
     if (bus->nout && plc_pv_copy_producer(&rt->pv, 0, &bus->image, &bus->scratch) != 0)
         __atomic_add_fetch(&rt->pv.stale_copies, 1, __ATOMIC_RELAXED);
+    plc_pv_force_apply(&rt->pv, &bus->force, PLC_IODRIVER, &bus->image, &bus->scratch);
     bus->drv.cycle(bus, t_ns, bus->drv.user);
     plc_pv_publish(&rt->pv, PLC_IODRIVER, &bus->image);
     __atomic_add_fetch(&bus->cycles, 1, __ATOMIC_RELEASE);

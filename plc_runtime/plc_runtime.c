@@ -222,6 +222,7 @@ void plc_class_begin(PlcRuntime *rt, int c, uint64_t cycle, int64_t release_ns)
     ctx->cycle = cycle;
     ctx->release_ns = release_ns;
     plc_pv_latch(&rt->pv, c, &ctx->image, &ctx->scratch);
+    plc_pv_force_apply(&rt->pv, &ctx->force, c, &ctx->image, &ctx->scratch);
 }
 
 void plc_class_end(PlcRuntime *rt, int c)

@@ -58,6 +58,7 @@ struct PlcContext {
     PlcArena scratch;           /* where a producer's publication is copied before it is taken */
     PlcLogRing log;
     PlcFailureRing failures;    /* raised by this class's programs */
+    PlcForceSet force;          /* the forces, as this class last took them (plc_image.h) */
 };
 
 typedef struct PlcViolation {
@@ -88,7 +89,23 @@ struct PlcIoBus {
     PlcStat run;                /* real time: host ns of a driver cycle (emulated: none, free) */
     PlcArena image;             /* the driver's copy: outputs latched from class #1, its inputs */
     PlcArena scratch;
+    PlcForceSet force;          /* the forces, as the bus last took them */
 };
+
+/* The forces of a run (plc_force.c), kept by the non-cyclic world under ext_lock: set is
+ * what is published to the consumers (plc_pv_force_publish), entry[i] says who forced its
+ * part i, when and by which path. */
+typedef struct PlcForceEntry {
+    char path[PLC_FORCE_PATH_MAX];
+    char who[PLC_FORCE_WHO_MAX];
+    int64_t since_ns;
+    int pv;
+    const PlcType *type;        /* the part's */
+} PlcForceEntry;
+typedef struct PlcForces {
+    PlcForceSet set;
+    PlcForceEntry entry[PLC_FORCE_MAX];
+} PlcForces;
 
 typedef struct PlcSafeStop { PlcSafeStopFn fn; void *user; } PlcSafeStop;
 typedef void (*PlcBetweenFn)(struct PlcRuntime *rt, int64_t t_ns, void *user);
@@ -128,6 +145,7 @@ struct PlcRuntime {
     PlcIoBus *io;                            /* the I/O driver, or NULL (no [io]) */
     PlcBetweenFn between;                    /* emulated: the non-cyclic world per bus instant */
     void *between_user;
+    PlcForces forces;                        /* none at create: forces are not RETAIN */
 };
 
 /* Create from a validated configuration. Resolves every program (registry or synthetic
@@ -187,7 +205,17 @@ void plc_io_bus_cycle(PlcRuntime *rt, int64_t t_ns);
 void plc_io_stop(PlcRuntime *rt);
 
 /* Non-cyclic access to process variables (HMI, bridges, drive simulation, tests):
- * plc_client.h. */
+ * plc_client.h. ext_lock as a client call takes it: not again in the thread of an open
+ * transaction. 1 if taken (then unlock it). */
+int plc_client_lock(PlcRuntime *rt);
+/* A client's copy of size bytes at arena offset lo: the forced bytes in it replace the
+ * producers' (plc_force.c; the caller holds ext_lock). */
+void plc_force_overlay_read(PlcRuntime *rt, size_t lo, size_t size, void *out);
+/* `plc vars`: the force mark of variable pv into buf ("" without [force]): FORCED (whole),
+ * FORCED:part, force (may be forced), force:part (parts of it may be). */
+void plc_force_flags(PlcRuntime *rt, int pv, char *buf, size_t len);
+/* `plc vars`: the [force] patterns and every force (path := value (type) by who since). */
+void plc_force_print(PlcRuntime *rt, FILE *f);
 
 /* Limits of a run: stop after `cycles` cycles of class #1 or `duration_ns`, whichever is
  * first (0: no limit); `stop` is polled (signal handler flag). */

@@ -73,7 +73,7 @@ int plc_client_failures(PlcRuntime *rt, PlcFailure *out, int max);
  * input image, the I/O driver's outputs, every client read), from each consumer's next
  * cycle on, until released. Only what the task table's [force] allow patterns match (a whole
  * variable allows its parts); off without [force]. path is a variable or a part of it as
- * plc_client_ref reads it ("Main1.status.state", "gAxis01.status.statusword", "q[2]").
+ * plc_client_ref reads it ("Robot.status.state", "drive1.status.statusword", "q[2]").
  * who (1..PLC_FORCE_WHO_MAX-1 printable characters) is logged with every force, release and
  * refusal. Not RETAIN: a new runtime starts with none. Non-cyclic callers only. --- */
 #define PLC_FORCE_PATH_MAX 96

@@ -49,8 +49,8 @@ static int valid_who(const char *who)
     return 1;
 }
 
-/* A pattern matches path, or the variable or a part that path lies in ("Main1.status"
- * allows "Main1.status.state"). */
+/* A pattern matches path, or the variable or a part that path lies in ("Robot.status"
+ * allows "Robot.status.state"). */
 static int allowed(const PlcForceCfg *fc, const char *path)
 {
     char head[PLC_FORCE_PATH_MAX];

@@ -5,6 +5,7 @@
  * refusals (no [force], not allowed, unknown, wrong type, out of range, overlap) change
  * nothing; the list, the log lines with who asked, `plc vars`; a new runtime has no force. */
 #include <math.h>
+#include <pthread.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -486,6 +487,66 @@ static void test_values_from_text(void **state)
     assert_string_equal(plc_value_format(&Q3, q, text, 8), "[1, ...");
 }
 
+/* The hand-over of the forces between threads: a writer publishes states as fast as it can
+ * (a part of 512 LREAL forced to v, all equal, or released), a reader on the other CPU applies
+ * them over its own value (-1) as a class does at its latch. A torn state would show two
+ * different numbers in the part. */
+#define HANDOFF_STATES 100000
+#define HANDOFF_WORDS (PLC_FORCE_BYTES / 8) /* the largest state: a copy takes longest */
+static PlcPvTable handoff;
+static volatile int handoff_done;
+
+static void *handoff_writer(void *arg)
+{
+    static PlcForceSet s;
+    (void)arg;
+    for (int v = 1; v <= HANDOFF_STATES; v++) {
+        s.n = v % 3 == 0 ? 0 : 1; /* every third state releases */
+        s.offset[0] = 64;
+        s.size[0] = HANDOFF_WORDS * sizeof(double);
+        s.owner[0] = 0;
+        s.at[0] = 0;
+        s.used = s.size[0];
+        for (int i = 0; i < HANDOFF_WORDS; i++) {
+            double x = v;
+            memcpy(s.value + 8 * i, &x, 8);
+        }
+        plc_pv_force_publish(&handoff, &s);
+    }
+    __atomic_store_n(&handoff_done, 1, __ATOMIC_RELEASE);
+    return NULL;
+}
+
+static void test_handoff_between_threads_is_never_torn(void **state)
+{
+    (void)state;
+    static PlcArena image, scratch;
+    static PlcForceSet local;
+    pthread_t w;
+    long torn = 0, taken = 0;
+    uint64_t last = 0;
+    assert_int_equal(pthread_create(&w, NULL, handoff_writer, NULL), 0);
+    while (!__atomic_load_n(&handoff_done, __ATOMIC_ACQUIRE)) {
+        double x[HANDOFF_WORDS];
+        for (int i = 0; i < HANDOFF_WORDS; i++)
+            x[i] = -1.0;
+        memcpy(image.b + 64, x, sizeof x);
+        plc_pv_force_apply(&handoff, &local, 1, &image, &scratch);
+        memcpy(x, image.b + 64, sizeof x);
+        for (int i = 1; i < HANDOFF_WORDS; i++)
+            torn += x[i] != x[0];
+        if (local.n == 0)
+            torn += x[0] != -1.0;
+        taken += local.gen != last;
+        last = local.gen;
+    }
+    pthread_join(w, NULL);
+    plc_pv_force_apply(&handoff, &local, 1, &image, &scratch);
+    assert_int_equal(torn, 0);
+    assert_true(local.gen == HANDOFF_STATES); /* the last state is taken once the writer stops */
+    assert_true(taken > 10);                   /* the reader did overlap the writer */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -495,6 +556,7 @@ int main(void)
         cmocka_unit_test(test_list_log_and_vars),
         cmocka_unit_test(test_a_new_runtime_starts_with_no_force),
         cmocka_unit_test(test_values_from_text),
+        cmocka_unit_test(test_handoff_between_threads_is_never_torn),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -98,8 +98,9 @@ int plc_client_force(PlcRuntime *rt, const char *path, const PlcType *type, cons
  * also PLC_ERR_ARG for a malformed text and PLC_ERR_TYPE for an ARRAY or STRUCT part. */
 int plc_client_force_text(PlcRuntime *rt, const char *path, const char *text, const char *who,
                           char *why, size_t whylen);
-/* Release the force of path: the producer's value from each consumer's next cycle on.
- * PLC_OK, PLC_ERR_NOT_FOUND (path is not forced), PLC_ERR_ARG. */
+/* Release the force of path, or every force of a part inside it ("P.status" releases its
+ * forced members): the producer's value from each consumer's next cycle on. PLC_OK,
+ * PLC_ERR_NOT_FOUND (neither path nor a part of it is forced), PLC_ERR_ARG. */
 int plc_client_release(PlcRuntime *rt, const char *path, const char *who);
 /* Release every force: their number (>= 0), or PLC_ERR_ARG. */
 int plc_client_release_all(PlcRuntime *rt, const char *who);

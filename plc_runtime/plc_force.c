@@ -273,20 +273,29 @@ int plc_client_release(PlcRuntime *rt, const char *path, const char *who)
     if (!rt || !path || !valid_who(who))
         return PLC_ERR_ARG;
     int taken = plc_client_lock(rt);
-    int i = -1;
-    if (plc_client_ref(rt, path, &ref) == PLC_OK)
-        i = find_part(&rt->forces, plc_pv_table_var(&rt->pv, ref.pv)->offset + (uint32_t)ref.offset,
-                      (uint32_t)plc_type_size(ref.type));
-    if (i >= 0) {
-        log_release(rt, i, who);
-        remove_part(&rt->forces, i);
-        plc_pv_force_publish(&rt->pv, &rt->forces.set);
-    } else {
-        log_line(rt, "FORCE RELEASE REFUSED %s by %s: not forced", path, who);
+    int released = 0;
+    if (plc_client_ref(rt, path, &ref) == PLC_OK) {
+        /* The part itself, or every forced part inside it ("P.status" releases its members). */
+        uint32_t lo = plc_pv_table_var(&rt->pv, ref.pv)->offset + (uint32_t)ref.offset;
+        uint32_t hi = lo + (uint32_t)plc_type_size(ref.type);
+        PlcForceSet *s = &rt->forces.set;
+        for (uint32_t i = 0; i < s->n;) {
+            if (s->offset[i] >= lo && s->offset[i] + s->size[i] <= hi) {
+                log_release(rt, (int)i, who);
+                remove_part(&rt->forces, (int)i);
+                released++;
+            } else {
+                i++;
+            }
+        }
     }
+    if (released)
+        plc_pv_force_publish(&rt->pv, &rt->forces.set);
+    else
+        log_line(rt, "FORCE RELEASE REFUSED %s by %s: not forced", path, who);
     if (taken)
         pthread_mutex_unlock(&rt->ext_lock);
-    return i >= 0 ? PLC_OK : PLC_ERR_NOT_FOUND;
+    return released ? PLC_OK : PLC_ERR_NOT_FOUND;
 }
 
 int plc_client_release_all(PlcRuntime *rt, const char *who)

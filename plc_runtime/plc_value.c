@@ -73,7 +73,7 @@ static int parse_integer(const char *s, int *neg, unsigned long long *mag)
     return 0;
 }
 
-static void store_int(PlcTypeKind k, long long sv, unsigned long long uv, int neg, void *out)
+static void store_int(PlcTypeKind k, long long sv, unsigned long long uv, void *out)
 {
     switch (k) {
     case PLC_T_SINT: { int8_t x = (int8_t)sv; memcpy(out, &x, 1); break; }
@@ -85,7 +85,6 @@ static void store_int(PlcTypeKind k, long long sv, unsigned long long uv, int ne
     case PLC_T_UDINT: { uint32_t x = (uint32_t)uv; memcpy(out, &x, 4); break; }
     default: { uint64_t x = (uint64_t)uv; memcpy(out, &x, 8); break; }
     }
-    (void)neg;
 }
 
 static int parse_int_kind(const PlcType *t, const char *text, void *out, char *why, size_t len)
@@ -105,7 +104,7 @@ static int parse_int_kind(const PlcType *t, const char *text, void *out, char *w
         return say(why, len, PLC_ERR_RANGE, "%s is out of the range of %s (%lld..%llu)", text, tn,
                    lo, hi);
     long long sv = neg ? (mag == neg_max ? lo : -(long long)mag) : (long long)mag;
-    store_int(t->kind, sv, mag, neg, out);
+    store_int(t->kind, sv, mag, out);
     return PLC_OK;
 }
 

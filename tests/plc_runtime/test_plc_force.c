@@ -51,6 +51,8 @@ static struct {
     uint16_t c1_io_word[N];       /* io.status.word as class #1 saw it, by cycle */
     int force_at, release_at;     /* bus instants (units of T), -1: none */
     int force_io;                 /* force the driver's output and input too */
+    int h_ext, ext_at;            /* a client's variable: forced at ext_at, written 5 T on */
+    double ext2[N], ext_client[N];
     int rc_state, rc_count, rc_release, rc_all, rc_cmd, rc_io;
     char why[PLC_ERR_MAX];
 } W;
@@ -99,7 +101,13 @@ static void watch(PlcContext *ctx, Seen *into)
     into[m].state = s.state;
     into[m].word = s.word;
 }
-static void watch2(PlcContext *ctx, void *user) { (void)user; watch(ctx, W.c2); }
+static void watch2(PlcContext *ctx, void *user)
+{
+    (void)user;
+    watch(ctx, W.c2);
+    if (W.h_ext >= 0 && plc_cycle_count(ctx) < N)
+        plc_pv_read(ctx, W.h_ext, &W.ext2[plc_cycle_count(ctx)]);
+}
 static void watch3(PlcContext *ctx, void *user) { (void)user; watch(ctx, W.c3); }
 
 /* The I/O driver: an output io.cmd (class #1's) and an input io.status whose word is the bus
@@ -142,6 +150,16 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
         W.rc_release = plc_client_release(rt, "P.status.state", "dave");
         W.rc_all = plc_client_release_all(rt, "dave");
     }
+    if (W.h_ext >= 0 && W.ext_at > 0) {
+        if (k == W.ext_at)
+            plc_client_force_text(rt, "ext.set", "9.5", "alice", NULL, 0);
+        if (k == W.ext_at + 5)
+            plc_client_write_lreal(rt, W.h_ext, 2.5); /* the producer writes on, unseen */
+        if (k == W.ext_at + 10)
+            plc_client_release(rt, "ext.set", "alice");
+        if (k < N)
+            plc_client_read_lreal(rt, W.h_ext, &W.ext_client[k]);
+    }
     if (k < N) {
         Status s;
         plc_client_read(rt, W.h_count, &plc_type_dint, &W.client[k].count);
@@ -157,12 +175,12 @@ static void between(PlcRuntime *rt, int64_t t, void *user)
     "[class 2]\ncycle = 0.8 ms\ntolerance = 0.8 ms\nprograms = Watch2\n" \
     "[class 3]\ncycle = 1.6 ms\ntolerance = 1.6 ms\nprograms = Watch3\n"
 #define ALLOW "[force]\nallow = P.status, P.count, P.level, P.small, P.mode, P.q[1], P.name, " \
-              "P.flag, io.*\n"
+              "P.flag, io.*, ext.*\n"
 
 static PlcConfig cfg;
 
 /* The runtime with the driver: the emulator calls the non-cyclic world at its bus instants. */
-static PlcRuntime *start(const char *force_section)
+static PlcRuntime *create(const char *force_section)
 {
     static const PlcProgram progs[] = {{"Drive", drive_init, drive_cyclic, NULL, NULL},
                                        {"Watch2", NULL, watch2, NULL, NULL},
@@ -174,10 +192,20 @@ static PlcRuntime *start(const char *force_section)
     W.force_at = W.release_at = -1;
     plc_registry_clear();
     plc_io_registry_clear();
+    W.h_ext = -1;
     for (int i = 0; i < 3; i++)
         assert_int_equal(plc_register_program(&progs[i]), PLC_OK);
     assert_int_equal(plc_io_register_driver(&drv), PLC_OK);
-    return plc_test_start(&cfg, table, 1, 0);
+    return plc_test_create(&cfg, table, 1, 0);
+}
+
+static PlcRuntime *start(const char *force_section)
+{
+    char err[PLC_ERR_MAX + 128];
+    PlcRuntime *rt = create(force_section);
+    if (plc_runtime_init(rt, err, sizeof err) != 0)
+        fail_msg("init: %s", err);
+    return rt;
 }
 
 static void finish(PlcRuntime *rt)
@@ -270,6 +298,29 @@ static void test_io_driver_and_its_input_are_consumers_too(void **state)
     finish(rt);
 }
 
+/* A variable of the non-cyclic world: its transactions go on while it is forced (the client
+ * reading it sees the force too), and its last written value is seen after the release. */
+static void test_a_client_variable_forced(void **state)
+{
+    (void)state;
+    char err[PLC_ERR_MAX + 128];
+    PlcRuntime *rt = create(ALLOW);
+    W.h_ext = plc_client_declare_lreal(rt, "ext.set", 1.5);
+    assert_true(W.h_ext >= 0);
+    if (plc_runtime_init(rt, err, sizeof err) != 0)
+        fail_msg("init: %s", err);
+    W.ext_at = 10;
+    run(rt, 30);
+    for (int m = 1; 2 * (m - 1) < 30; m++) {
+        int t = 2 * (m - 1); /* class #2's cycle m starts at bus instant t */
+        double expect = t < 10 ? 1.5 : t < 20 ? 9.5 : 2.5;
+        assert_true(W.ext2[m] == expect);
+    }
+    for (int k = 0; k < 30; k++)
+        assert_true(W.ext_client[k] == (k < 10 ? 1.5 : k < 20 ? 9.5 : 2.5));
+    finish(rt);
+}
+
 /* Every refusal: its code, its reason, and nothing changed (no force, nothing published). */
 static void refused(PlcRuntime *rt, int rc, const char *why, int expect_rc, const char *expect_why)
 {
@@ -348,6 +399,12 @@ static void test_refusals_change_nothing(void **state)
     assert_int_equal(plc_client_forced(rt, in, 4), 1);
     assert_string_equal(in[0].value, "32769");
     assert_int_equal(plc_client_force(rt, "P.level", &plc_type_lreal, &one, "bob", NULL, 0), PLC_OK);
+    /* Releasing the STRUCT releases its forced member; the other force stays. */
+    assert_int_equal(plc_client_force_text(rt, "P.status.state", "3", "alice", NULL, 0), PLC_OK);
+    assert_int_equal(plc_client_release(rt, "P.status.x", "bob"), PLC_ERR_NOT_FOUND);
+    assert_int_equal(plc_client_release(rt, "P.status", "bob"), PLC_OK);
+    assert_int_equal(plc_client_forced(rt, in, 4), 1);
+    assert_string_equal(in[0].path, "P.level");
     finish(rt);
 
     /* No [force] section: forcing is off, for every variable. */
@@ -495,12 +552,17 @@ static void test_values_from_text(void **state)
 #define HANDOFF_WORDS (PLC_FORCE_BYTES / 8) /* the largest state: a copy takes longest */
 static PlcPvTable handoff;
 static volatile int handoff_done;
+static volatile long handoff_taken;   /* states the reader took, for the writer to see */
+static long handoff_published;
 
+/* At least HANDOFF_STATES states, and on until the reader has taken 1000 of them (a loaded
+ * machine may run the writer alone for a while), at most 100 times as many. */
 static void *handoff_writer(void *arg)
 {
     static PlcForceSet s;
     (void)arg;
-    for (int v = 1; v <= HANDOFF_STATES; v++) {
+    long v;
+    for (v = 1; v <= 100L * HANDOFF_STATES; v++) {
         s.n = v % 3 == 0 ? 0 : 1; /* every third state releases */
         s.offset[0] = 64;
         s.size[0] = HANDOFF_WORDS * sizeof(double);
@@ -508,11 +570,14 @@ static void *handoff_writer(void *arg)
         s.at[0] = 0;
         s.used = s.size[0];
         for (int i = 0; i < HANDOFF_WORDS; i++) {
-            double x = v;
+            double x = (double)v;
             memcpy(s.value + 8 * i, &x, 8);
         }
         plc_pv_force_publish(&handoff, &s);
+        if (v >= HANDOFF_STATES && __atomic_load_n(&handoff_taken, __ATOMIC_RELAXED) >= 1000)
+            break;
     }
+    handoff_published = v > 100L * HANDOFF_STATES ? v - 1 : v;
     __atomic_store_n(&handoff_done, 1, __ATOMIC_RELEASE);
     return NULL;
 }
@@ -539,12 +604,13 @@ static void test_handoff_between_threads_is_never_torn(void **state)
             torn += x[0] != -1.0;
         taken += local.gen != last;
         last = local.gen;
+        __atomic_store_n(&handoff_taken, taken, __ATOMIC_RELAXED);
     }
     pthread_join(w, NULL);
     plc_pv_force_apply(&handoff, &local, 1, &image, &scratch);
     assert_int_equal(torn, 0);
-    assert_true(local.gen == HANDOFF_STATES); /* the last state is taken once the writer stops */
-    assert_true(taken > 10);                   /* the reader did overlap the writer */
+    assert_true(local.gen == (uint64_t)handoff_published); /* the last, once the writer stops */
+    assert_true(taken >= 1000);                            /* the reader overlapped the writer */
 }
 
 int main(void)
@@ -552,6 +618,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_consumers_see_the_force_the_cycle_after_and_the_producer_after_release),
         cmocka_unit_test(test_io_driver_and_its_input_are_consumers_too),
+        cmocka_unit_test(test_a_client_variable_forced),
         cmocka_unit_test(test_refusals_change_nothing),
         cmocka_unit_test(test_list_log_and_vars),
         cmocka_unit_test(test_a_new_runtime_starts_with_no_force),

@@ -19,7 +19,9 @@
 
 #define PLC_CONFIG_MAX_KEYS 32 /* distinct keys remembered per section (duplicate check) */
 
-typedef enum { SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT, SEC_IO, SEC_FORCE } SectionKind;
+typedef enum {
+    SEC_NONE, SEC_SYSTEM, SEC_CLASS, SEC_PROGRAM, SEC_FAULT, SEC_IO, SEC_FORCE
+} SectionKind;
 
 typedef struct Parser {
     PlcConfig *cfg;

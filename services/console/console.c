@@ -137,7 +137,48 @@ static void help(Conn *c)
         const CommandSpec *s = &command_table[i];
         say(c, "  %s %s   [%s] in %s\n", s->words, s->args, s->units, s->accepted_in);
     }
-    say(c, "  status   the state, the actual TCP, the latest message\n  quit\nend help\n");
+    say(c, "  status   the state, the actual TCP, the latest message\n"
+        "  force PATH VALUE, release PATH|all, forced   (what [force] allows)\n"
+        "  quit\nend help\n");
+}
+
+/* force PATH VALUE / release PATH|all / forced: the commissioning engineer's forces
+ * (plc_client.h; allowed by the table's [force] section), logged with this client as who.
+ * 1 when the line was one of them. */
+static int force_line(Conn *c, const char *p)
+{
+    char who[32], path[PLC_FORCE_PATH_MAX], why[256];
+    int n = 0;
+    snprintf(who, sizeof who, "console:%u", c->client);
+    if (strncmp(p, "force ", 6) == 0) {
+        if (sscanf(p + 6, "%95s %n", path, &n)   /* PLC_FORCE_PATH_MAX - 1 */ != 1 || p[6 + n] == '\0') {
+            say(c, "force refused: force PATH VALUE\n");
+        } else if (plc_client_force_text(console.rt, path, p + 6 + n, who, why, sizeof why) != PLC_OK) {
+            say(c, "force refused: %s\n", why);
+        } else {
+            say(c, "forced %s\n", path);
+        }
+        return 1;
+    }
+    if (strncmp(p, "release ", 8) == 0) {
+        int rc = strcmp(p + 8, "all") == 0 ? plc_client_release_all(console.rt, who)
+                                           : plc_client_release(console.rt, p + 8, who);
+        if (rc < 0)
+            say(c, "release refused: %s is not forced\n", p + 8);
+        else
+            say(c, "released %s\n", p + 8);
+        return 1;
+    }
+    if (strcmp(p, "forced") == 0) {
+        PlcForceInfo f[CONSOLE_FORCES_LISTED];
+        int k = plc_client_forced(console.rt, f, CONSOLE_FORCES_LISTED);
+        for (int i = 0; i < k; i++)
+            say(c, "forced %s := %s (%s) by %s since %.6f s\n", f[i].path, f[i].value,
+                f[i].type_name, f[i].who, f[i].since_ns / 1e9);
+        say(c, "end forced %d\n", k < 0 ? 0 : k);
+        return 1;
+    }
+    return 0;
 }
 
 /* One line: "[N] command ..." */
@@ -166,6 +207,8 @@ static void take_line(Conn *c, char *line)
         help(c);
         return;
     }
+    if (force_line(c, p))
+        return;
     if (strcmp(p, "quit") == 0) {
         c->quitting = 1;   /* its commands still queued are answered first */
         return;

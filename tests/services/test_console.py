@@ -145,3 +145,40 @@ def test_second_plc_on_the_same_socket_refused(paced):
     c = Client(paced.sock)
     assert c.answer("stop")["accepted"]
     c.close()
+
+
+def test_force_from_the_console(tmp_path):
+    # the shipped table has no [force]: refused; a copy with one allows Main1.status members
+    shipped = Plc(tmp_path / "a.sock", "--emulate", "x20cp1486", "--pace", "2")
+    try:
+        c = Client(shipped.sock)
+        c.send("force Main1.status.at_home 0")
+        assert c.line().startswith("force refused:")
+        assert c.status()["at_home"] == "1"
+        c.close()
+    finally:
+        shipped.close()
+    table = (REPO / "tasks" / "tasks.cfg").read_text().replace(
+        "cost_table = costs.cfg", f"cost_table = {REPO / 'tasks' / 'costs.cfg'}")
+    cfg = tmp_path / "force.cfg"
+    cfg.write_text(table + "\n[force]\nallow = Main1.status.*\n")
+    plc = Plc(tmp_path / "b.sock", "--config", str(cfg), "--emulate", "x20cp1486", "--pace", "2")
+    try:
+        c = Client(plc.sock)
+        c.send("force Main1.status.at_home 0")
+        assert c.line() == "forced Main1.status.at_home"
+        assert c.status()["at_home"] == "0"   # what every consumer reads now
+        c.send("forced")
+        listed = c.line()
+        assert listed.startswith("forced Main1.status.at_home := FALSE (BOOL) by console:"), listed
+        assert c.line() == "end forced 1"
+        c.send("force Main1.reply.code 3")   # not allowed by the pattern
+        assert "not allowed to be forced" in c.line()
+        c.send("release Main1.status.at_home")
+        assert c.line() == "released Main1.status.at_home"
+        c.wait_status(lambda s: s["at_home"] == "1", 5, "the producer's value back")
+        c.close()
+    finally:
+        out = plc.close()
+    assert "FORCE Main1.status.at_home := FALSE (BOOL) by console:" in out
+    assert "FORCE RELEASED Main1.status.at_home" in out

@@ -48,7 +48,8 @@ enum {
     PLC_ERR_STATE = -5,     /* call not allowed now (e.g. declare after start) */
     PLC_ERR_OWNER = -6,     /* write to a variable another task class produces */
     PLC_ERR_TYPE = -7,      /* the type given is not the variable's, or an invalid descriptor */
-    PLC_ERR_HANDLE = -8     /* no variable has this handle */
+    PLC_ERR_HANDLE = -8,    /* no variable has this handle */
+    PLC_ERR_BUSY = -9       /* a consistent copy was overtaken by hand-overs every time */
 };
 
 /* --- program registry (call before the runtime starts; the registry copies *prog) --- */

@@ -1,6 +1,7 @@
 /* plc_client.c -- the non-cyclic clients' access (plc_client.h). Their variables form one
  * producer, PLC_EXTERNAL, whose staging image is rt->ext.image: a transaction writes there
- * under ext_lock and commit publishes it in one hand-over, so a class latches all or none. */
+ * under ext_lock and commit publishes it in one hand-over, so a class latches all or none.
+ * Reads copy the producers' publications lock free, as one snapshot. */
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -62,34 +63,104 @@ int plc_client_declare_lreal(PlcRuntime *rt, const char *name, double initial)
     return plc_client_declare(rt, name, &plc_type_lreal, "", 0, &initial);
 }
 
+/* 1 when this thread holds the open transaction (then ext.image holds its writes). */
+static int own_tx(PlcRuntime *rt)
+{
+    return __atomic_load_n(&rt->tx_open, __ATOMIC_ACQUIRE) &&
+           pthread_equal(rt->tx_thread, pthread_self());
+}
+
 /* ext_lock, unless this thread holds it already for its open transaction. 1 if taken. */
 static int lock_ext(PlcRuntime *rt)
 {
-    if (__atomic_load_n(&rt->tx_open, __ATOMIC_ACQUIRE) && pthread_equal(rt->tx_thread, pthread_self()))
+    if (own_tx(rt))
         return 0;
     pthread_mutex_lock(&rt->ext_lock);
     return 1;
 }
 
-int plc_client_read_ref(PlcRuntime *rt, const PlcPvRef *ref, void *out)
+#define SNAPSHOT_RETRIES 1000   /* overtaken copies before PLC_ERR_BUSY: each takes ~1 us */
+
+/* The refs' values as the initial ones (before the start: nothing was handed over). */
+static void read_initial(PlcRuntime *rt, const PlcPvRef *refs, void *const *outs, int n)
 {
-    if (!rt || !ref || !out || !ref->type)
-        return PLC_ERR_ARG;
-    const PlcPvVar *v = plc_pv_table_var(&rt->pv, ref->pv);
-    if (!v)
-        return PLC_ERR_HANDLE;
-    size_t size = plc_type_size(ref->type);
-    if (ref->offset > v->size || size > v->size - ref->offset)
-        return PLC_ERR_TYPE;
     int taken = lock_ext(rt);
-    if (rt->started)
-        plc_pv_latch(&rt->pv, PLC_EXTERNAL, &rt->ext.image, &rt->ext.scratch);
-    /* Before the start, a class's variable holds its declared initial value. */
-    const PlcArena *src = rt->started || v->owner == PLC_EXTERNAL ? &rt->ext.image : &rt->pv.initial;
-    memcpy(out, src->b + v->offset + ref->offset, size);
+    for (int i = 0; i < n; i++) {
+        const PlcPvVar *v = &rt->pv.var[refs[i].pv];
+        const PlcArena *src = v->owner == PLC_EXTERNAL ? &rt->ext.image : &rt->pv.initial;
+        memcpy(outs[i], src->b + v->offset + refs[i].offset, plc_type_size(refs[i].type));
+    }
     if (taken)
         pthread_mutex_unlock(&rt->ext_lock);
-    return PLC_OK;
+}
+
+/* The generation of every producer first, then every copy, then every generation again:
+ * each producer kept its generation over an interval that holds the whole of [last first
+ * look, first second look], so all values are of one instant. */
+int plc_client_read_many(PlcRuntime *rt, const PlcPvRef *refs, void *const *outs, int n,
+                         uint64_t *gens)
+{
+    if (!rt || !refs || !outs || n < 0)
+        return PLC_ERR_ARG;
+    for (int i = 0; i < n; i++) {
+        const PlcPvVar *v = plc_pv_table_var(&rt->pv, refs[i].pv);
+        if (!outs[i] || !refs[i].type)
+            return PLC_ERR_ARG;
+        if (!v)
+            return PLC_ERR_HANDLE;
+        size_t size = plc_type_size(refs[i].type);
+        if (refs[i].offset > v->size || size > v->size - refs[i].offset)
+            return PLC_ERR_TYPE;
+    }
+    if (!rt->started) {
+        read_initial(rt, refs, outs, n);
+        for (int i = 0; gens && i < n; i++)
+            gens[i] = 0;
+        return PLC_OK;
+    }
+    int mine = own_tx(rt); /* then nobody else publishes PLC_EXTERNAL meanwhile */
+    for (int attempt = 0; attempt < SNAPSHOT_RETRIES; attempt++) {
+        uint64_t gen[PLC_PRODUCERS];
+        unsigned used = 0;
+        for (int i = 0; i < n; i++)
+            used |= 1u << rt->pv.var[refs[i].pv].owner;
+        for (int p = 0; p < PLC_PRODUCERS; p++)
+            if (used & (1u << p))
+                gen[p] = plc_pv_generation(&rt->pv, p);
+        for (int i = 0; i < n; i++) {
+            const PlcPvVar *v = &rt->pv.var[refs[i].pv];
+            uint32_t off = v->offset + (uint32_t)refs[i].offset;
+            uint32_t size = (uint32_t)plc_type_size(refs[i].type);
+            if (mine && v->owner == PLC_EXTERNAL)
+                memcpy(outs[i], rt->ext.image.b + off, size);
+            else
+                plc_pv_copy_part(&rt->pv, v->owner, gen[v->owner], off, size, outs[i]);
+        }
+        int whole = 1;
+        for (int p = 0; p < PLC_PRODUCERS && whole; p++)
+            if (used & (1u << p))
+                whole = plc_pv_unchanged(&rt->pv, p, gen[p]);
+        if (whole) {
+            for (int i = 0; gens && i < n; i++)
+                gens[i] = gen[rt->pv.var[refs[i].pv].owner];
+            return PLC_OK;
+        }
+    }
+    return PLC_ERR_BUSY;
+}
+
+int plc_client_read_ref(PlcRuntime *rt, const PlcPvRef *ref, void *out)
+{
+    if (!ref || !out)
+        return PLC_ERR_ARG;
+    void *const outs[1] = {out};
+    return plc_client_read_many(rt, ref, outs, 1, NULL);
+}
+
+uint64_t plc_client_generation(PlcRuntime *rt, int pv)
+{
+    const PlcPvVar *v = rt ? plc_pv_table_var(&rt->pv, pv) : NULL;
+    return v && rt->started ? plc_pv_generation(&rt->pv, v->owner) : 0;
 }
 
 /* A whole variable as a reference, its type checked. */

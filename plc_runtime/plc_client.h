@@ -32,6 +32,62 @@ int plc_client_declare_lreal(PlcRuntime *rt, const char *name, double initial);
 int plc_client_read(PlcRuntime *rt, int pv, const PlcType *type, void *out);
 int plc_client_read_ref(PlcRuntime *rt, const PlcPvRef *ref, void *out);
 int plc_client_read_lreal(PlcRuntime *rt, int pv, double *out);
+/* One snapshot of n variables or parts: refs[i] into outs[i] (plc_type_size(refs[i].type)
+ * bytes), every value from the same hand-over state -- no producer handed over between the
+ * first value and the last, whichever classes produce them -- and, when gens is not NULL,
+ * gens[i] the generation of refs[i]'s producer in it (plc_client_generation). Lock free: the
+ * copy is retried when a hand-over overtook it. A variable of the non-cyclic world reads as
+ * its last commit, or as this thread's open transaction wrote it. Every ref is checked
+ * before anything is copied. PLC_OK; PLC_ERR_ARG, PLC_ERR_HANDLE, PLC_ERR_TYPE (a ref outside
+ * its variable) with the outs untouched; PLC_ERR_BUSY when 1000 copies in a row were
+ * overtaken (the outs then undefined). Before the start: the declared initial values, gens 0. */
+int plc_client_read_many(PlcRuntime *rt, const PlcPvRef *refs, void *const *outs, int n,
+                         uint64_t *gens);
+/* The generation of variable pv: its producer's publications so far (1 once the start has
+ * handed the initial values over, then one more at each of the producer's hand-overs: a
+ * class's cycle end, a commit with writes, an I/O bus cycle). A client that kept the
+ * generation of its last read knows the variable was handed over again (not whether the
+ * value differs) when this one is larger. 0 before the start or for a bad handle. */
+uint64_t plc_client_generation(PlcRuntime *rt, int pv);
+
+/* --- class #1's hand-over: waiting for the next cycle instead of polling ---
+ * plc_client_handovers: class #1's hand-overs (cycle ends) since the runtime was created.
+ * plc_client_wait_handover: 1 as soon as that count is larger than after (*count, when not
+ * NULL, set to it), 0 when timeout_ns (>= 0) passed first, PLC_ERR_ARG. Real time: the
+ * caller sleeps on a futex that class #1 wakes lock free at its hand-over (a system call in
+ * class #1 only while some client waits; class #1 never waits on a client). Emulated: the
+ * clients run between cycles on the emulator's thread and a wait would stop the timeline,
+ * so it returns at once as if timeout_ns were 0 (1 when a hand-over came after `after`,
+ * else 0), with the current count. */
+uint64_t plc_client_handovers(PlcRuntime *rt);
+int plc_client_wait_handover(PlcRuntime *rt, uint64_t after, int64_t timeout_ns,
+                             uint64_t *count);
+
+/* --- the per-cycle record: every class-#1 cycle, or a counted gap ---
+ * open: a ring of capacity records that class #1 fills at each of its hand-overs with the
+ * values of names[0..n-1] (variables or parts, as plc_client_ref takes them) as class #1
+ * had them at its cycle end: what it handed over and the inputs it latched at its start.
+ * After plc_runtime_init (the variables are declared then), before or while the cycles
+ * run; allocated here, never in a cycle; lives until plc_runtime_destroy. The handle
+ * (>= 0), or PLC_ERR_* with why filled (a name not found, n or capacity out of range, too
+ * many records, out of memory). One consumer per record. Class #1 never waits for it:
+ * when the ring is full the cycle's record is dropped and counted. */
+#define PLC_RECORDS_MAX 4
+#define PLC_RECORD_VARS_MAX 1024
+#define PLC_RECORD_CAPACITY_MAX (1 << 20)
+#define PLC_RECORD_BYTES_MAX (256u << 20)   /* the ring's memory */
+typedef struct PlcCycleRecord {
+    uint64_t cycle;             /* class #1's cycle number (1-based) */
+    int64_t t_ns;               /* its release, runtime time [ns] */
+    uint64_t gap_before;        /* records dropped (ring full) just before this one */
+} PlcCycleRecord;
+int plc_client_record_open(PlcRuntime *rt, const char *const *names, int n, int capacity,
+                           char *why, size_t whylen);
+/* The oldest record not yet read: *rec and its values into outs[i] (the size of names[i]'s
+ * type), then 1; 0 when none is waiting; PLC_ERR_ARG / PLC_ERR_HANDLE. */
+int plc_client_record_read(PlcRuntime *rt, int rec, PlcCycleRecord *out, void *const *outs);
+/* Records of rec dropped so far (those not yet told by a gap_before included). */
+uint64_t plc_client_record_lost(PlcRuntime *rt, int rec);
 
 /* --- transactions: begin, write many, commit (or abort). Only variables the non-cyclic
  * world produces can be written. Non-cyclic writers take turns on a mutex between begin and

@@ -166,6 +166,33 @@ void plc_pv_latch(PlcPvTable *t, int self, PlcArena *image, PlcArena *scratch)
     }
 }
 
+uint64_t plc_pv_generation(const PlcPvTable *t, int p)
+{
+    return __atomic_load_n(&t->producer[p].gen, __ATOMIC_ACQUIRE);
+}
+
+/* Word by word like copy_words, the partial words at either end cut to the part. */
+void plc_pv_copy_part(const PlcPvTable *t, int p, uint64_t gen, uint32_t off, uint32_t size,
+                      void *out)
+{
+    const uint64_t *src = (const uint64_t *)(const void *)t->producer[p].buf[gen & 1].b;
+    uint8_t *dst = out;
+    uint32_t done = 0;
+    for (uint32_t k = off / 8; done < size; k++) {
+        uint64_t w = __atomic_load_n(&src[k], __ATOMIC_RELAXED);
+        uint32_t lo = done == 0 ? off % 8 : 0;
+        uint32_t n = 8 - lo < size - done ? 8 - lo : size - done;
+        memcpy(dst + done, (const uint8_t *)&w + lo, n);
+        done += n;
+    }
+}
+
+int plc_pv_unchanged(const PlcPvTable *t, int p, uint64_t gen)
+{
+    __atomic_thread_fence(__ATOMIC_ACQUIRE); /* the copies before the look at gen */
+    return __atomic_load_n(&t->producer[p].gen, __ATOMIC_RELAXED) == gen;
+}
+
 int plc_pv_fill_info(const PlcPvTable *t, int pv, PlcPvInfo *out)
 {
     const PlcPvVar *v = plc_pv_table_var(t, pv);

@@ -72,5 +72,14 @@ int plc_pv_copy_producer(PlcPvTable *t, int p, PlcArena *image, PlcArena *scratc
 /* Refresh every variable not produced by `self` in image from the producers (stale copies
  * counted). */
 void plc_pv_latch(PlcPvTable *t, int self, PlcArena *image, PlcArena *scratch);
+/* A snapshot across producers (plc_client_read_many) in three steps: the generation of
+ * producer p (its publications so far), size bytes at arena offset off of that
+ * publication copied into out (byte-exact, the offset need not be aligned), and whether
+ * p still has that generation (then the copy is the publication, else it may be torn).
+ * Lock free; the caller retries, bounded. */
+uint64_t plc_pv_generation(const PlcPvTable *t, int p);
+void plc_pv_copy_part(const PlcPvTable *t, int p, uint64_t gen, uint32_t off, uint32_t size,
+                      void *out);
+int plc_pv_unchanged(const PlcPvTable *t, int p, uint64_t gen);
 
 #endif

@@ -114,6 +114,7 @@ void plc_runtime_destroy(PlcRuntime *rt)
         return;
     pthread_mutex_destroy(&rt->ext_lock);
     pthread_mutex_destroy(&rt->retain.lock);
+    plc_record_free_all(rt);
     free(rt->io);
     free(rt);
 }
@@ -227,6 +228,8 @@ void plc_class_begin(PlcRuntime *rt, int c, uint64_t cycle, int64_t release_ns)
 void plc_class_end(PlcRuntime *rt, int c)
 {
     plc_pv_publish(&rt->pv, c, &rt->ctx[c].image);
+    if (c == 0)
+        plc_handover_class1(rt); /* after the classes' hand-over: theirs is not delayed */
 }
 
 static int64_t fault_extra_ns(const PlcRuntime *rt, int prog, uint64_t cycle)

@@ -18,6 +18,7 @@
 #include "plc_runtime/plc_load.h"
 #include "plc_runtime/plc_log.h"
 #include "plc_runtime/plc_profile.h"
+#include "plc_runtime/plc_record.h"
 #include "plc_runtime/plc_retain.h"
 
 #define PLC_MAX_VIOLATION_RECORDS 256
@@ -128,6 +129,12 @@ struct PlcRuntime {
     PlcIoBus *io;                            /* the I/O driver, or NULL (no [io]) */
     PlcBetweenFn between;                    /* emulated: the non-cyclic world per bus instant */
     void *between_user;
+    /* class #1's hand-over as clients see it (plc_handover.c) */
+    volatile uint64_t handovers;             /* class-#1 cycle ends so far */
+    volatile uint32_t handover_word;         /* futex: the count's low 32 bits */
+    volatile int handover_waiters;           /* clients in plc_client_wait_handover */
+    PlcRecordRing *record[PLC_RECORDS_MAX];  /* per-cycle records (plc_record.c) ... */
+    volatile int nrecords;                   /* ... open: class #1 fills these */
 };
 
 /* Create from a validated configuration. Resolves every program (registry or synthetic
@@ -151,8 +158,15 @@ void plc_class_begin(PlcRuntime *rt, int c, uint64_t cycle, int64_t release_ns);
 /* Run the program in slot; returns its cost: target ns when emulated (cost model), host
  * ns in real time (measured, fault extra burnt). */
 int64_t plc_class_run_program(PlcRuntime *rt, int c, int slot);
-/* end: hand the outputs over to the other classes. */
+/* end: hand the outputs over to the other classes (class #1: and to the clients,
+ * plc_handover_class1). */
 void plc_class_end(PlcRuntime *rt, int c);
+/* Class #1's hand-over to the clients: its records filled, its count, the waiting clients
+ * woken. Lock free, no heap, no wait; with no record open and no client waiting it costs a
+ * few loads and stores. */
+void plc_handover_class1(PlcRuntime *rt);
+/* The records' memory, at destroy. */
+void plc_record_free_all(PlcRuntime *rt);
 
 /* Record a cycle-time violation (thread safe, lock free: called from class threads);
  * sets the service-mode flag when configured (the supervisor then calls the hooks). */

@@ -164,9 +164,12 @@ static void hmi(PlcRuntime *rt, int64_t t_ns)
 {
     ModelParamSet S;
     MainReply rp;
-    if (plc_client_read(rt, C.pv_param, &model_type_param_set, &S) != 0 ||
-        plc_client_read(rt, C.pv_reply, &main_reply_type, &rp) != 0) {
-        say("FAIL cannot read Main1.param / Main1.reply");
+    /* One snapshot: the set in force and the reply from the same hand-over of Main1. */
+    const PlcPvRef refs[2] = {{C.pv_param, 0, &model_type_param_set},
+                              {C.pv_reply, 0, &main_reply_type}};
+    void *const outs[2] = {&S, &rp};
+    if (plc_client_read_many(rt, refs, outs, 2, NULL) != PLC_OK) {
+        say("FAIL cannot read Main1.param and Main1.reply");
         _exit(3);
     }
     if (S.generation != C.seen_gen) {
@@ -189,14 +192,16 @@ static void hmi(PlcRuntime *rt, int64_t t_ns)
             say("FAIL PARAM_SET refused: %s", rp.reason);
             _exit(3);
         }
+        /* Main1 applies the set and answers in one cycle: in one snapshot the accepted
+         * reply comes with the set it put in force, in real time too. */
+        if (S.generation != C.committed) {
+            say("FAIL PARAM_SET %u answered with generation %u in force", C.committed,
+                S.generation);
+            _exit(3);
+        }
         C.waiting = 0;
     }
-    /* The reply and the set in force are two variables read one after the other: in real time
-     * a class-#1 cycle end can fall between the two reads (the new set's reply seen, the set
-     * read still the old one), and a next set built on that old generation would repeat the
-     * one just sent under a new generation. So the next set waits until the one answered is
-     * in force (in emulation the same instant: the reply and the set come in one cycle). */
-    if (!C.waiting && S.generation >= C.committed) {   /* a new request counter, PARAM_SET */
+    if (!C.waiting) {   /* a new request counter, PARAM_SET */
         AppParamRequest rq = {.counter = ++C.prq_counter};
         set_for(S.generation + 1, &rq.P);
         MainCommand cmd = {.counter = ++C.cmd_counter, .code = CMD_PARAM_SET};

@@ -21,8 +21,8 @@ void plc_record_fill(PlcRecordRing *r, const uint8_t *image, uint64_t cycle, int
     memcpy(slot, &cycle, 8);
     memcpy(slot + 8, &t_ns, 8);
     memcpy(slot + 16, &r->gap, 8);
-    for (int i = 0; i < r->nfields; i++)
-        memcpy(slot + r->field[i].slot_off, image + r->field[i].arena_off, r->field[i].size);
+    for (int i = 0; i < r->nruns; i++)
+        memcpy(slot + r->run[i].slot_off, image + r->run[i].arena_off, r->run[i].size);
     r->gap = 0;
     r->head_slot = r->head_slot + 1 == r->capacity ? 0 : r->head_slot + 1;
     __atomic_store_n(&r->head, head + 1, __ATOMIC_RELEASE); /* the slot is the consumer's */
@@ -33,6 +33,46 @@ static int refuse(char *why, size_t len, int rc, const char *fmt, const char *wh
     if (why && len)
         snprintf(why, len, fmt, what);
     return rc;
+}
+
+static void free_ring(PlcRecordRing *r)
+{
+    if (!r)
+        return;
+    free(r->slots);
+    free(r->field);
+    free(r->run);
+    free(r);
+}
+
+/* The fields of names (and the copy runs) into r; the slot's bytes, or 0 with why. */
+static uint64_t layout(PlcRuntime *rt, PlcRecordRing *r, const char *const *names, int n,
+                       char *why, size_t whylen)
+{
+    uint64_t bytes = HEADER_BYTES;
+    for (int i = 0; i < n; i++) {
+        PlcPvRef ref;
+        if (!names[i] || plc_client_ref(rt, names[i], &ref) != PLC_OK) {
+            refuse(why, whylen, 0, "record: no process variable '%s'",
+                   names[i] ? names[i] : "(null)");
+            return 0;
+        }
+        PlcRecordField *f = &r->field[i];
+        f->arena_off = rt->pv.var[ref.pv].offset + (uint32_t)ref.offset;
+        f->slot_off = (uint32_t)bytes;
+        f->size = (uint32_t)plc_type_size(ref.type);
+        bytes += (f->size + 7u) / 8u * 8u;
+        /* A field that follows the last one in the image and in the slot extends its copy:
+         * a block of declarations is one memcpy in the cycle. */
+        PlcRecordField *last = r->nruns ? &r->run[r->nruns - 1] : NULL;
+        if (last && last->arena_off + last->size == f->arena_off &&
+            last->slot_off + last->size == f->slot_off)
+            last->size += f->size;
+        else
+            r->run[r->nruns++] = *f;
+    }
+    r->nfields = n;
+    return bytes;
 }
 
 int plc_client_record_open(PlcRuntime *rt, const char *const *names, int n, int capacity,
@@ -55,43 +95,33 @@ int plc_client_record_open(PlcRuntime *rt, const char *const *names, int n, int 
                       "PLC_RECORD_CAPACITY_MAX = 1048576 records)", num);
     }
     PlcRecordRing *r = calloc(1, sizeof *r);
-    PlcRecordField *field = calloc((size_t)n, sizeof *field);
-    if (!r || !field) {
-        free(r);
-        free(field);
+    if (r) {
+        r->field = calloc((size_t)n, sizeof *r->field);
+        r->run = calloc((size_t)n, sizeof *r->run);
+    }
+    if (!r || !r->field || !r->run) {
+        free_ring(r);
         return refuse(why, whylen, PLC_ERR_FULL, "record: %s", "out of memory");
     }
-    uint64_t bytes = HEADER_BYTES;
-    for (int i = 0; i < n; i++) {
-        PlcPvRef ref;
-        if (!names[i] || plc_client_ref(rt, names[i], &ref) != PLC_OK) {
-            free(r);
-            free(field);
-            return refuse(why, whylen, PLC_ERR_NOT_FOUND, "record: no process variable '%s'",
-                          names[i] ? names[i] : "(null)");
-        }
-        field[i].arena_off = rt->pv.var[ref.pv].offset + (uint32_t)ref.offset;
-        field[i].slot_off = (uint32_t)bytes;
-        field[i].size = (uint32_t)plc_type_size(ref.type);
-        bytes += (field[i].size + 7u) / 8u * 8u;
+    uint64_t bytes = layout(rt, r, names, n, why, whylen);
+    if (bytes == 0) {
+        free_ring(r);
+        return PLC_ERR_NOT_FOUND;
     }
-    if (bytes * (uint64_t)capacity > PLC_RECORD_BYTES_MAX) {
-        free(r);
-        free(field);
-        snprintf(num, sizeof num, "%llu", (unsigned long long)(bytes * (uint64_t)capacity));
+    uint64_t total = bytes * (uint64_t)capacity;
+    if (total > PLC_RECORD_BYTES_MAX) {
+        free_ring(r);
+        snprintf(num, sizeof num, "%llu", (unsigned long long)total);
         return refuse(why, whylen, PLC_ERR_FULL, "record: %s bytes, more than "
                       "PLC_RECORD_BYTES_MAX (256 MiB): fewer records or variables", num);
     }
     /* Touched now: class #1 must not take the page faults (mlockall keeps them). */
-    r->slots = malloc((size_t)(bytes * (uint64_t)capacity));
+    r->slots = malloc((size_t)total);
     if (!r->slots) {
-        free(r);
-        free(field);
+        free_ring(r);
         return refuse(why, whylen, PLC_ERR_FULL, "record: %s", "out of memory");
     }
-    memset(r->slots, 0, (size_t)(bytes * (uint64_t)capacity));
-    r->nfields = n;
-    r->field = field;
+    memset(r->slots, 0, (size_t)total);
     r->capacity = (uint32_t)capacity;
     r->slot_bytes = (uint32_t)bytes;
     /* Openers take turns on the clients' mutex (class #1 never takes it); class #1 sees the
@@ -104,9 +134,7 @@ int plc_client_record_open(PlcRuntime *rt, const char *const *names, int n, int 
     }
     pthread_mutex_unlock(&rt->ext_lock);
     if (id >= PLC_RECORDS_MAX) {
-        free(r->slots);
-        free(field);
-        free(r);
+        free_ring(r);
         return refuse(why, whylen, PLC_ERR_FULL, "record: %s", "PLC_RECORDS_MAX (4) records "
                       "are open already");
     }
@@ -153,9 +181,7 @@ uint64_t plc_client_record_lost(PlcRuntime *rt, int rec)
 void plc_record_free_all(PlcRuntime *rt)
 {
     for (int i = 0; i < rt->nrecords; i++) {
-        free(rt->record[i]->slots);
-        free(rt->record[i]->field);
-        free(rt->record[i]);
+        free_ring(rt->record[i]);
         rt->record[i] = NULL;
     }
     rt->nrecords = 0;

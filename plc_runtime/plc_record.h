@@ -14,7 +14,9 @@ typedef struct PlcRecordField {
 
 typedef struct PlcRecordRing {
     int nfields;
-    PlcRecordField *field;       /* nfields, in declared order */
+    PlcRecordField *field;       /* nfields, in declared order (the consumer's outs) */
+    int nruns;
+    PlcRecordField *run;         /* what class #1 copies: adjacent fields merged */
     uint32_t capacity;           /* slots */
     uint32_t slot_bytes;         /* header and values, whole words */
     uint8_t *slots;              /* capacity x slot_bytes */
@@ -30,7 +32,7 @@ typedef struct PlcRecordRing {
 } PlcRecordRing;
 
 /* Class #1, at its hand-over: one record of image (class #1's), or a counted drop. No
- * heap, no lock, no wait; nfields copies. */
+ * heap, no lock, no wait; nruns copies. */
 void plc_record_fill(PlcRecordRing *r, const uint8_t *image, uint64_t cycle, int64_t t_ns);
 
 #endif

@@ -64,6 +64,20 @@ BENCH_TARGETS += bench-app-rt
 bench-app-rt: $(PLC_BIN) $(APP_RT_BENCH)
 	plc_runtime/bench/bench_app.sh $(PLC_BIN) $(APP_RT_BENCH) $(PLC_APP_BENCH_SECONDS)
 
+# make bench: what the per-cycle record (plc_client_record_open) costs class #1: real-time
+# runs without and with it, alternating (RECORD_BENCH_SECONDS each, RECORD_BENCH_ROUNDS
+# pairs), and callgrind's instructions per hand-over; the figures are in docs/ring.md.
+RECORD_BENCH_SECONDS ?= 5
+RECORD_BENCH_ROUNDS ?= 4
+RECORD_BENCH := $(BUILD)/bench/bench_record
+$(RECORD_BENCH): tests/plc_runtime/bench_record.c $(PLC_LIB) | $(SETUP_DEB)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(PLC_LIB) $(PLC_LDLIBS)
+BENCH_TARGETS += bench-record
+.PHONY: bench-record
+bench-record: $(RECORD_BENCH)
+	plc_runtime/bench/bench_record.sh $(RECORD_BENCH) $(RECORD_BENCH_SECONDS) $(RECORD_BENCH_ROUNDS)
+
 # make install PREFIX=... [DESTDIR=...]: the binary, the application's task table
 # (PLC_APP_CONFIG as $(SYSCONFDIR)/plc/plc.cfg, an existing one kept), the twin's drive table
 # and plant file ($(SYSCONFDIR)/plc/acopos.params, plant.params, existing ones kept), the

@@ -227,6 +227,43 @@ static void test_open_refuses_too_much_memory(void **state)
     plc_runtime_destroy(rt);
 }
 
+/* Fields in any order and parts of variables: each value where its out says, whether
+ * class #1 copies it alone or with its neighbours in one block. */
+static void test_fields_in_declared_order(void **state)
+{
+    (void)state;
+    char why[256], err[PLC_ERR_MAX + 128];
+    PlcRuntime *rt = plc_test_create(&cfg, TABLE, 1, 0);
+    static const PlcType three = PLC_ARRAY_TYPE(&plc_type_dint, 3);
+    const int32_t v3[3] = {7, 8, 9};
+    assert_true(plc_client_declare_lreal(rt, "Hmi.x", 2.5) >= 0);
+    assert_true(plc_client_declare_lreal(rt, "Hmi.y", -4.0) >= 0);
+    assert_true(plc_client_declare(rt, "Hmi.v", &three, "", 0, v3) >= 0);
+    assert_int_equal(plc_runtime_init(rt, err, sizeof err), 0);
+    const char *const names[] = {"Hmi.x", "Hmi.y", "Hmi.v", "Hmi.v[2]", "Hmi.x", "Count.k"};
+    int rec = plc_client_record_open(rt, names, 6, 4, why, sizeof why);
+    assert_int_equal(rec, 0);
+    for (uint64_t k = 1; k <= 3; k++) {
+        plc_class_begin(rt, 0, k, (int64_t)(k - 1) * MS);
+        plc_class_run_program(rt, 0, 0);
+        plc_class_end(rt, 0);
+    }
+    PlcCycleRecord r;
+    double x, y, x2, kv;
+    int32_t v[3], v2;
+    void *outs[6] = {&x, &y, v, &v2, &x2, &kv};
+    for (uint64_t k = 1; k <= 3; k++) {
+        assert_int_equal(plc_client_record_read(rt, rec, &r, outs), 1);
+        assert_int_equal(r.cycle, k);
+        assert_int_equal(r.t_ns, (int64_t)(k - 1) * MS);
+        assert_int_equal(r.gap_before, 0);
+        assert_true(x == 2.5 && y == -4.0 && x2 == 2.5 && kv == (double)k);
+        assert_true(v[0] == 7 && v[1] == 8 && v[2] == 9 && v2 == 9);
+    }
+    assert_int_equal(plc_client_record_read(rt, rec, &r, outs), 0);
+    plc_runtime_destroy(rt);
+}
+
 /* --- real time: the consumer on its own thread sleeps 1 s in the middle of the run --- */
 static volatile int stop;
 
@@ -293,6 +330,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_every_cycle_of_60s_in_order, setup, teardown),
         cmocka_unit_test_setup_teardown(test_a_pause_of_1s_is_a_counted_gap, setup, teardown),
         cmocka_unit_test_setup_teardown(test_open_refusals, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_fields_in_declared_order, setup, teardown),
         cmocka_unit_test_setup_teardown(test_open_refuses_too_much_memory, setup, teardown),
         cmocka_unit_test_setup_teardown(test_realtime_consumer_asleep_for_1s, setup, teardown),
     };

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# bench_record.sh -- what the per-cycle record costs class #1 (not a timed test; prints
+# figures, docs/ring.md): 1. real time, class #1 at 0.4 ms without and with a record of 32
+# LREAL, alternating runs in one invocation, start latency and cycle time and their ratio;
+# 2. instructions per class-#1 hand-over without and with the record (valgrind callgrind).
+# usage: bench_record.sh BENCH_BIN [SECONDS_PER_RUN] [ROUNDS]
+set -euo pipefail
+bin=${1:?usage: bench_record.sh BENCH_BIN [SECONDS] [ROUNDS]}
+secs=${2:-5}
+rounds=${3:-4}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+"$bin" "$secs" "$rounds"
+
+if ! command -v valgrind >/dev/null; then
+    echo "bench_record: valgrind not found: no instruction counts" >&2
+    exit 0
+fi
+k=20000
+echo "== instructions per class-#1 hand-over (valgrind --tool=callgrind, $k hand-overs)"
+# Inclusive instructions of one function over the run, per hand-over.
+per() {   # per FUNCTION VARIANT
+    valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" --toggle-collect="$1" \
+        "$bin" --count "$k" $2 > /dev/null 2>&1
+    awk -v k="$k" '/^totals:/ { printf "%.1f", $2 / k; exit }' "$tmp/cg.out"
+}
+end0=$(per plc_class_end "")
+end1=$(per plc_class_end ring)
+ho0=$(per plc_handover_class1 "")
+fill=$(per plc_record_fill ring)
+echo "plc_class_end (publish + hand-over to the clients): ${end0} without the record, ${end1} with it"
+echo "plc_handover_class1 without a record (count and futex word): ${ho0}"
+echo "plc_record_fill, one record of 32 LREAL (256 bytes): ${fill}"

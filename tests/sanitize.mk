@@ -11,10 +11,12 @@ SAN_ASAN_CFLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined,fl
 SAN_TSAN_CFLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=thread -fno-sanitize-recover=all \
                   -Wno-error=tsan
 # The programs whose threads share memory: the process image, the API, the real-time
-# scheduler (the emulated scheduler is single-threaded) and the plc executable's real-time
-# runs and stop signals (test_plc_cli runs $(SAN_BUILD_TSAN)/bin/plc).
+# scheduler (the emulated scheduler is single-threaded), the clients' snapshot, hand-over
+# wait and per-cycle record, and the plc executable's real-time runs and stop signals
+# (test_plc_cli runs $(SAN_BUILD_TSAN)/bin/plc).
 SAN_TSAN_TESTS = tests/plc_runtime/test_plc_image tests/plc_runtime/test_plc_api \
-                 tests/plc_runtime/test_plc_rt tests/plc_runtime/test_plc_cli
+                 tests/plc_runtime/test_plc_rt tests/plc_runtime/test_plc_cli \
+                 tests/plc_runtime/test_plc_client_read tests/plc_runtime/test_plc_record
 SAN_ENV = ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
           UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
           TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$(CURDIR)/tests/tsan.supp

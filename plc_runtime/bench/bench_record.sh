@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # bench_record.sh -- what the per-cycle record costs class #1 (not a timed test; prints
-# figures, docs/ring.md): 1. real time, class #1 at 0.4 ms without and with a record of 32
-# LREAL, alternating runs in one invocation, start latency and cycle time and their ratio;
-# 2. instructions per class-#1 hand-over without and with the record (valgrind callgrind).
+# figures, docs/ring.md): 1. real time, class #1 at 0.4 ms without a record of 32 LREAL,
+# with one polled and with a consumer woken each cycle, alternating runs in one invocation,
+# start latency and cycle time and their ratios; 2. host ns of a class-#1 cycle in a loop,
+# and instructions per class-#1 hand-over without and with the record (valgrind callgrind).
 # usage: bench_record.sh BENCH_BIN [SECONDS_PER_RUN] [ROUNDS]
 set -euo pipefail
 bin=${1:?usage: bench_record.sh BENCH_BIN [SECONDS] [ROUNDS]}
@@ -12,6 +13,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 "$bin" "$secs" "$rounds"
+echo "== host ns of one class-#1 cycle in a loop (latch, program, hand-over; the consumer's"
+echo "   reads in the same thread every 1000 cycles), 10^6 cycles"
+"$bin" --count 1000000
+"$bin" --count 1000000 ring
 
 if ! command -v valgrind >/dev/null; then
     echo "bench_record: valgrind not found: no instruction counts" >&2

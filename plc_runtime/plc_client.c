@@ -119,11 +119,11 @@ int plc_client_read_many(PlcRuntime *rt, const PlcPvRef *refs, void *const *outs
         return PLC_OK;
     }
     int mine = own_tx(rt); /* then nobody else publishes PLC_EXTERNAL meanwhile */
+    unsigned used = 0;     /* the producers involved */
+    for (int i = 0; i < n; i++)
+        used |= 1u << rt->pv.var[refs[i].pv].owner;
     for (int attempt = 0; attempt < SNAPSHOT_RETRIES; attempt++) {
         uint64_t gen[PLC_PRODUCERS];
-        unsigned used = 0;
-        for (int i = 0; i < n; i++)
-            used |= 1u << rt->pv.var[refs[i].pv].owner;
         for (int p = 0; p < PLC_PRODUCERS; p++)
             if (used & (1u << p))
                 gen[p] = plc_pv_generation(&rt->pv, p);

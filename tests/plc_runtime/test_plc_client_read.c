@@ -225,8 +225,12 @@ static void *pair_class(void *arg)
     return NULL;
 }
 
-typedef struct ThreadSeen { long snapshots, differ, backwards, pairs_read_apart, apart_differ; } ThreadSeen;
+typedef struct ThreadSeen {
+    long snapshots, differ, backwards, busy, errors, pairs_read_apart, apart_differ;
+} ThreadSeen;
 
+/* No cmocka assertion off the main thread: what the reader saw is counted and asserted by
+ * the test. */
 static void *reader(void *arg)
 {
     PlcRuntime *rt = arg;
@@ -234,20 +238,32 @@ static void *reader(void *arg)
     PlcPvRef refs[2];
     refs_of_pair(rt, refs);
     double last = 0;
+    memset(&s, 0, sizeof s);
     while (!__atomic_load_n(&stop, __ATOMIC_ACQUIRE)) {
         double a, b;
         void *outs[2] = {&a, &b};
         uint64_t gens[2];
-        assert_int_equal(plc_client_read_many(rt, refs, outs, 2, gens), PLC_OK);
+        int rc = plc_client_read_many(rt, refs, outs, 2, gens);
+        if (rc == PLC_ERR_BUSY) {
+            /* 1000 copies in a row overtaken: this writer hands over every ~0.1 us, a class
+             * at most once a cycle (>= 100 us), so only this test gets here. */
+            s.busy++;
+            continue;
+        }
+        if (rc != PLC_OK) {
+            s.errors++;
+            continue;
+        }
         s.snapshots++;
         s.differ += a != b || (double)(gens[0] - 1) != a;
         s.backwards += a < last;
         last = a;
         /* The defect the snapshot removes: the same two variables in two reads. */
-        assert_int_equal(plc_client_read(rt, pv_a, &plc_type_lreal, &a), PLC_OK);
-        assert_int_equal(plc_client_read(rt, pv_b, &plc_type_lreal, &b), PLC_OK);
-        s.pairs_read_apart++;
-        s.apart_differ += a != b;
+        if (plc_client_read(rt, pv_a, &plc_type_lreal, &a) == PLC_OK &&
+            plc_client_read(rt, pv_b, &plc_type_lreal, &b) == PLC_OK) {
+            s.pairs_read_apart++;
+            s.apart_differ += a != b;
+        }
     }
     return &s;
 }
@@ -268,9 +284,10 @@ static void test_snapshot_never_torn_on_two_cpus(void **state)
     pthread_join(wt, NULL);
     pthread_join(rd, &res);
     const ThreadSeen *s = res;
-    print_message("%llu hand-overs, %ld snapshots: %ld torn; the pair in two reads: %ld of "
-                  "%ld differ\n", (unsigned long long)writes, s->snapshots, s->differ,
-                  s->apart_differ, s->pairs_read_apart);
+    print_message("%llu hand-overs, %ld snapshots: %ld torn (%ld overtaken 1000 times); the "
+                  "pair in two reads: %ld of %ld differ\n", (unsigned long long)writes,
+                  s->snapshots, s->differ, s->busy, s->apart_differ, s->pairs_read_apart);
+    assert_int_equal(s->errors, 0);
     assert_true(writes > 1000 && s->snapshots > 1000); /* they overlapped for long */
     assert_int_equal(s->differ, 0);
     assert_int_equal(s->backwards, 0);

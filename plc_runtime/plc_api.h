@@ -50,7 +50,8 @@ enum {
     PLC_ERR_TYPE = -7,      /* the type given is not the variable's, or an invalid descriptor */
     PLC_ERR_HANDLE = -8,    /* no variable has this handle */
     PLC_ERR_RANGE = -9,     /* a value outside its type's range (non-finite REAL, ...) */
-    PLC_ERR_DENIED = -10    /* the task table does not allow it (a force outside [force]) */
+    PLC_ERR_DENIED = -10,   /* the task table does not allow it (a force outside [force]) */
+    PLC_ERR_BUSY = -11      /* a consistent copy was overtaken by hand-overs every time */
 };
 
 /* --- program registry (call before the runtime starts; the registry copies *prog) --- */

@@ -40,6 +40,7 @@ all: $(SETUP) binaries
 include generated/generated.mk
 include robot/robot.mk
 include params/params.mk
+include drive/drive.mk
 include tasks/tasks.mk
 include plc_runtime/plc_runtime.mk
 include twin/drive.mk

@@ -3,7 +3,7 @@
 #    matrix mk/boundaries.txt, and nm -u of the cyclic robot library with the generated
 #    code: no SUNDIALS, libinih, stdio, heap or blocking call (mk/check_boundaries.sh);
 #  - tasks/*.c (the PLC programs) compile with an include root that holds only the PLC's
-#    application headers, robot/, generated/, common/ (the drive frame) and tasks/ itself
+#    application headers, robot/, generated/, common/, drive/ (the drive frame) and tasks/ itself
 #    (the motion library): $(TASKS_INCLUDE_ROOT), symlinks staged under $(BUILD), and no
 #    -I. (a program that includes anything else does not compile). tasks/motion/*.c too.
 TASKS_INCLUDE_ROOT := $(BUILD)/include/tasks
@@ -20,6 +20,7 @@ $(TASKS_INCLUDE_STAMP): $(TASKS_API_HEADERS) mk/boundaries.mk
 	ln -s "$(CURDIR)/robot" $(TASKS_INCLUDE_ROOT)/robot
 	ln -s "$(CURDIR)/generated" $(TASKS_INCLUDE_ROOT)/generated
 	ln -s "$(CURDIR)/common" $(TASKS_INCLUDE_ROOT)/common
+	ln -s "$(CURDIR)/drive" $(TASKS_INCLUDE_ROOT)/drive
 	ln -s "$(CURDIR)/tasks" $(TASKS_INCLUDE_ROOT)/tasks
 	@touch $@
 

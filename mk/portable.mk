@@ -1,5 +1,6 @@
 # portable.mk -- `make check-portable` (a prerequisite of `make test`): every C file of the
-# PLC application (tasks/) and of the generated model code (generated/) compiles as strict
+# PLC application (tasks/, with the drive frame's descriptors of drive/) and of the generated
+# model code (generated/) compiles as strict
 # ISO C99 with the host compiler (-std=c99 -pedantic -Werror) and with Debian's ARM
 # cross-compiler (arm-linux-gnueabihf-gcc, installed by mk/setup.sh from
 # mk/debian-packages.txt): a soft-PLC port to a 32-bit ARM target needs no change. Both
@@ -7,7 +8,7 @@
 # so a changed header recompiles) under $(BUILD)/portable/; nothing links them.
 PORTABLE_CC_ARM ?= arm-linux-gnueabihf-gcc
 PORTABLE_FLAGS = -std=c99 -pedantic -Wall -Wextra -Werror -O2 -MMD -MP
-PORTABLE_SRC := $(wildcard tasks/*.c tasks/motion/*.c tasks/main/*.c generated/*.c)
+PORTABLE_SRC := $(wildcard tasks/*.c tasks/motion/*.c tasks/main/*.c drive/*.c generated/*.c)
 PORTABLE_HOST_OBJ := $(PORTABLE_SRC:%.c=$(BUILD)/portable/host/%.o)
 PORTABLE_ARM_OBJ := $(PORTABLE_SRC:%.c=$(BUILD)/portable/arm/%.o)
 
@@ -23,5 +24,5 @@ $(BUILD)/portable/arm/%.o: %.c | $(TASKS_INCLUDE_STAMP) $(SETUP_DEB)
 
 .PHONY: check-portable
 check-portable: $(PORTABLE_HOST_OBJ) $(PORTABLE_ARM_OBJ)
-	@echo "check-portable: $(words $(PORTABLE_SRC)) files of tasks/ and generated/ compile with" \
+	@echo "check-portable: $(words $(PORTABLE_SRC)) files of tasks/, drive/ and generated/ compile with" \
 	    "$(CC) and $(PORTABLE_CC_ARM), -std=c99 -pedantic -Werror"

@@ -6,6 +6,7 @@
 
 #include "tasks/Axis.h"
 
+#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_api.h"
 #include "tasks/AxisConfig.h"
 #include "tasks/axis_ff.h"
@@ -13,7 +14,6 @@
 #include "tasks/axis_quickstop.h"
 #include "tasks/axis_start.h"
 #include "tasks/motion/mc_blocks.h"
-#include "tasks/motion/mc_drive_types.h"
 
 typedef struct AxisProgram {
     int index;
@@ -67,13 +67,13 @@ static int axis_init(PlcContext *ctx, void *user)
         const void *sp = NULL;
         p->bus[j] = NULL;
         p->par[j] = bj->par;
-        if (bj->bound && plc_pv_view(ctx, bj->pv_status, &mc_drive_status_type, &sp) == 0)
+        if (bj->bound && plc_pv_view(ctx, bj->pv_status, &drive_status_type, &sp) == 0)
             p->bus[j] = sp;
     }
     if (b->bound) {
         void *cmd;
-        if (plc_pv_edit(ctx, b->pv_command, &mc_drive_command_type, &cmd) != 0) {
-            plc_log(ctx, PLC_LOG_ERROR, "Axis_0%d: cannot write gAxis0%d.command", i, i + 1);
+        if (plc_pv_edit(ctx, b->pv_command, &drive_command_type, &cmd) != 0) {
+            plc_log(ctx, PLC_LOG_ERROR, "Axis_0%d: cannot write %s", i, drive_command_pv[i]);
             return -1;
         }
         const DriveStatus *master = b->brake_master >= 0 ? p->bus[b->brake_master] : NULL;

@@ -1,14 +1,14 @@
 /* AxisConfig.c -- the configuration task of Figure 8.1: in its init part it binds each of
  * the four axes to its drive's bus variables (gAxis01..04.command / .status, declared by the
- * I/O driver), declares the axis interface (Axis_0i.request / .state / .config) and converts
+ * I/O driver; drive/drive_frame_types.h names them), declares the axis interface (Axis_0i.request / .state / .config) and converts
  * the parameter set (robot_param_default until issue 9) to each axis' motor-side limits. */
 #include "tasks/AxisConfig.h"
 
 #include <math.h>
 #include <string.h>
 
+#include "drive/drive_frame_types.h"
 #include "robot/robot_param.h"
-#include "tasks/motion/mc_drive_types.h"
 
 static AxisBinding binding[AXIS_COUNT];
 
@@ -74,20 +74,19 @@ static int axis_config_init(PlcContext *ctx, void *user)
         memset(b, 0, sizeof *b);
         axis_params(&rp, i, cycle_s, &b->par, &cfg);
         b->brake_master = cfg.brake_master;
-        axis_name(name, "gAxis0", i + 1, ".command");
-        b->pv_command = plc_pv_find(ctx, name);
-        axis_name(name, "gAxis0", i + 1, ".status");
-        b->pv_status = plc_pv_find(ctx, name);
+        b->pv_command = plc_pv_find(ctx, drive_command_pv[i]);
+        b->pv_status = plc_pv_find(ctx, drive_status_pv[i]);
         const void *probe;
         PlcPvInfo info;
         b->bound = b->pv_command >= 0 && b->pv_status >= 0 &&
-                   plc_pv_view(ctx, b->pv_command, &mc_drive_command_type, &probe) == 0 &&
-                   plc_pv_view(ctx, b->pv_status, &mc_drive_status_type, &probe) == 0 &&
+                   plc_pv_view(ctx, b->pv_command, &drive_command_type, &probe) == 0 &&
+                   plc_pv_view(ctx, b->pv_status, &drive_status_type, &probe) == 0 &&
                    plc_pv_info(ctx, b->pv_command, &info) == 0 && info.owner_class == 1;
         if (!b->bound)
-            plc_log(ctx, PLC_LOG_WARN, "AxisConfig: axis %d has no drive: gAxis0%d.command "
-                    "(DriveCommand, class #1) / .status (DriveStatus) not declared by an I/O "
-                    "driver; its blocks report ErrorID %d", i + 1, i + 1, MC_ERR_AXIS_INVALID);
+            plc_log(ctx, PLC_LOG_WARN, "AxisConfig: axis %d has no drive: %s (DriveCommand, "
+                    "class #1) / %s (DriveStatus) not declared by an I/O driver; its blocks "
+                    "report ErrorID %d", i + 1, drive_command_pv[i], drive_status_pv[i],
+                    MC_ERR_AXIS_INVALID);
         cfg.bound = (uint8_t)b->bound;
         AxisRequest req = {0};
         AxisState st = {0};

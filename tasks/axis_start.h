@@ -5,7 +5,7 @@
 
 #include <stdint.h>
 
-#include "common/drive_frame.h"
+#include "drive/drive_frame.h"
 #include "tasks/motion/mc_axis.h"
 
 /* May axis i (0..3) be switched on now? st[j]: the bus status of axis j, NULL for an axis

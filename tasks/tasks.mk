@@ -10,11 +10,11 @@ TASKS_OBJ := $(TASKS_SRC:%.c=$(BUILD)/obj/%.o)
 TASKS_LIB := $(BUILD)/lib/libtasks.a
 LIBS += $(TASKS_LIB)
 PLC_APP_OBJS += $(TASKS_OBJ)
-# Link needs: the programs call the PLC API (libplc.a, linked after), the validator
-# (params/: ParamCheck), robot/ and the generated code (AxisConfig reads
-# robot_param_default), and libm.
+# Link needs: the programs call the PLC API (libplc.a, linked after), the drive frame's
+# descriptors (libdrive.a), the validator (params/: ParamCheck), robot/ and the generated
+# code (AxisConfig reads robot_param_default), and libm.
 TASKS_LDLIBS = -lm
-PLC_APP_LIBS += $(PARAMS_LIB) $(ROBOT_LIB) $(GENERATED_LIB)
+PLC_APP_LIBS += $(DRIVE_LIB) $(PARAMS_LIB) $(ROBOT_LIB) $(GENERATED_LIB)
 PLC_APP_LDLIBS += $(TASKS_LDLIBS) $(PARAMS_LDLIBS) $(ROBOT_LDLIBS) $(GENERATED_LDLIBS)
 
 $(TASKS_LIB): $(TASKS_OBJ)
@@ -31,7 +31,7 @@ PLC_DEFAULT_CONFIG := $(CURDIR)/$(PLC_APP_CONFIG)
 # under the runtime against fake drives; callgrind). The libraries by path: their
 # fragments are read after this one.
 AXIS_BENCH := $(BUILD)/bench/bench_axis
-AXIS_BENCH_LIBS = $(TASKS_LIB) $(PARAMS_LIB) $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a $(BUILD)/lib/libplc.a
+AXIS_BENCH_LIBS = $(TASKS_LIB) $(DRIVE_LIB) $(PARAMS_LIB) $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a $(BUILD)/lib/libplc.a
 $(AXIS_BENCH): tests/motion/bench_axis.c $(AXIS_BENCH_LIBS) | $(SETUP_DEB)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(AXIS_BENCH_LIBS) \
@@ -46,9 +46,9 @@ BENCH_TARGETS += bench-axis
 # links is a prerequisite, or a changed robot/ would leave it stale for make bench-costs).
 MAIN1_TWIN_TEST := $(BUILD)/tests/main1/test_main1_twin $(BUILD)/tests/main1/test_main1_safestop \
                    $(BUILD)/tests/main1/test_main1_rt_reset $(BUILD)/tests/main1/test_main1_syncstop \
-                   $(BUILD)/tests/main1/test_main1_restore $(BUILD)/tests/main1/test_main1_stopmargin \
-                   $(BUILD)/tests/main1/test_pv_types
+                   $(BUILD)/tests/main1/test_main1_restore $(BUILD)/tests/main1/test_main1_stopmargin
 $(MAIN1_TWIN_TEST): $(BUILD)/tests/main1/%: tests/main1/%.c $(TASKS_LIB) $(BUILD)/lib/libtwin.a \
+                    $(DRIVE_LIB) \
                     $(BUILD)/lib/libtwin_drive.a $(BUILD)/lib/libtwin_plant.a \
                     $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a \
                     $(BUILD)/lib/libplc.a | $(SETUP_DEB)

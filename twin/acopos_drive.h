@@ -66,7 +66,7 @@
  *   controller switched off, in position mode whatever the commanded mode. The speed and lag
  *   monitoring stay. Afterwards DRIVE_ST_QUICKSTOP stays set, and a new switch-on needs QUICKSTOP low
  *   and an ENABLE rising edge (as after a fault). A QUICKSTOP while disabled keeps the drive off.
- * Parameter channel (common/drive_frame.h, the ParID service of MC_BR_WriteParID): a new par_seq
+ * Parameter channel (drive/drive_frame.h, the ParID service of MC_BR_WriteParID): a new par_seq
  * in the frame writes par_value to one of the Fig. 6.4 parameters ff_kv_torque, ff_inertia,
  * ff_torque_pos, ff_torque_neg (p.ff_*) in the sample the frame arrives, in any drive state, if
  * it is finite and inside the drive table's range of that field (drive_params.c); the answer
@@ -80,7 +80,7 @@
 #define ACOPOS_DRIVE_H
 
 #include <stdint.h>
-#include "common/drive_frame.h"
+#include "drive/drive_frame.h"
 
 typedef struct AcoposParams {         /* one axis: the ACOPOS parameter table (thesis 2.3.2), SI, motor side */
     double torque_constant;           /* N m/A the drive assumes (motor data) */

@@ -4,7 +4,7 @@
 #ifndef DRIVE_PARAMS_H
 #define DRIVE_PARAMS_H
 
-#include "common/drive_frame.h"
+#include "drive/drive_frame.h"
 #include "common/parse_error.h"
 #include "twin/acopos_drive.h"
 

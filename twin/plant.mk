@@ -61,7 +61,7 @@ BENCH_TARGETS += bench-closed-loop
 # by file, as twin.mk and support.mk are read after this fragment).
 $(BUILD)/tests/twin/test_twin_plant_convergence: tests/twin/test_twin_plant_convergence.c \
         $(BUILD)/lib/libtestsupport.a $(BUILD)/lib/libtwin.a $(BUILD)/lib/libtwin_drive.a \
-        $(TWIN_PLANT_LIB) $(PLC_LIB) $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a \
+        $(TWIN_PLANT_LIB) $(BUILD)/lib/libdrive.a $(PLC_LIB) $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a \
         $(BUILD)/lib/libgenerated.a | $(SETUP_DEB)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TEST_SUPPORT_LIB) $(TWIN_TEST_LIBS) \

@@ -26,7 +26,7 @@
 
 #include <stdint.h>
 
-#include "common/drive_frame.h"
+#include "drive/drive_frame.h"
 
 /* Bus cycles a latest fresh frame may be old for a plan (a class-#1 overrun leaves one or two
  * stale frames before service mode: 4 is 1.6 ms; older, the PLC was not moving the axes). */

@@ -6,45 +6,16 @@
 #include <errno.h>
 #include <math.h>
 #include <stddef.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_iodriver.h"
 
 /* The source tree's drive table: twin.mk passes its absolute path (make install: the installed one). */
 #ifndef TWIN_DEFAULT_DRIVE_PARAMS
 #define TWIN_DEFAULT_DRIVE_PARAMS "twin/acopos.params"
 #endif
-
-/* --- the frame's STRUCT descriptors ----------------------------------------------------- */
-
-static const PlcMember COMMAND_MEMBERS[] = {
-    PLC_MEMBER(DriveCommand, control, &plc_type_udint, ""),
-    PLC_MEMBER(DriveCommand, mode, &plc_type_dint, ""),
-    PLC_MEMBER(DriveCommand, s_set, &plc_type_lreal, "rad"),
-    PLC_MEMBER(DriveCommand, torque_load, &plc_type_lreal, "N m"),
-    PLC_MEMBER(DriveCommand, home_position, &plc_type_lreal, "rad"),
-    PLC_MEMBER(DriveCommand, home_mode, &plc_type_dint, ""),
-    PLC_MEMBER(DriveCommand, par_seq, &plc_type_udint, ""),
-    PLC_MEMBER(DriveCommand, par_id, &plc_type_dint, ""),
-    PLC_MEMBER(DriveCommand, par_value, &plc_type_lreal, ""),
-};
-const PlcType twin_type_drive_command = PLC_STRUCT_TYPE(DriveCommand, COMMAND_MEMBERS, 9);
-
-static const PlcMember STATUS_MEMBERS[] = {
-    PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),
-    PLC_MEMBER(DriveStatus, error_id, &plc_type_dint, ""),
-    PLC_MEMBER(DriveStatus, s_act, &plc_type_lreal, "rad"),
-    PLC_MEMBER(DriveStatus, v_act, &plc_type_lreal, "rad/s"),
-    PLC_MEMBER(DriveStatus, torque_act, &plc_type_lreal, "N m"),
-    PLC_MEMBER(DriveStatus, lag_error, &plc_type_lreal, "rad"),
-    PLC_MEMBER(DriveStatus, torque_feed, &plc_type_lreal, "N m"),
-    PLC_MEMBER(DriveStatus, par_ack, &plc_type_udint, ""),
-    PLC_MEMBER(DriveStatus, par_result, &plc_type_dint, ""),
-    PLC_MEMBER(DriveStatus, par_value, &plc_type_lreal, ""),
-};
-const PlcType twin_type_drive_status = PLC_STRUCT_TYPE(DriveStatus, STATUS_MEMBERS, 10);
 
 /* --- the composition -------------------------------------------------------------------- */
 
@@ -125,8 +96,6 @@ void twin_free(Twin *tw)
 }
 
 /* --- the I/O driver "twin" ------------------------------------------------------------------ */
-
-static const char *const AXIS_NAME[DRIVE_AXES] = {"gAxis01", "gAxis02", "gAxis03", "gAxis04"};
 
 /* "A, B, C, D" -> four finite numbers; 0 or -1. */
 static int parse_theta0(const char *s, double th[4])
@@ -210,15 +179,12 @@ static int twin_driver_init(PlcIoSetup *io, const char *const *options, void *us
     }
     tw->safe_stop = stop;
     *slot = tw;
-    char name[64];
     for (int i = 0; i < DRIVE_AXES; i++) {
-        snprintf(name, sizeof name, "%s.command", AXIS_NAME[i]);
-        tw->h_cmd[i] = plc_io_declare_output(io, name, &twin_type_drive_command, NULL);
-        snprintf(name, sizeof name, "%s.status", AXIS_NAME[i]);
-        tw->h_st[i] = plc_io_declare_input(io, name, &twin_type_drive_status, NULL);
+        tw->h_cmd[i] = plc_io_declare_output(io, drive_command_pv[i], &drive_command_type, NULL);
+        tw->h_st[i] = plc_io_declare_input(io, drive_status_pv[i], &drive_status_type, NULL);
         if (tw->h_cmd[i] < 0 || tw->h_st[i] < 0) {
-            plc_io_fail(io, "cannot declare %s.command / .status (status %d / %d)", AXIS_NAME[i],
-                        tw->h_cmd[i], tw->h_st[i]);
+            plc_io_fail(io, "cannot declare %s / %s (status %d / %d)", drive_command_pv[i],
+                        drive_status_pv[i], tw->h_cmd[i], tw->h_st[i]);
             return -1; /* exit frees */
         }
     }

@@ -26,9 +26,8 @@
 
 #include <stdint.h>
 
-#include "common/drive_frame.h"
+#include "drive/drive_frame.h"
 #include "common/parse_error.h"
-#include "plc_runtime/plc_types.h"
 #include "twin/acopos_drive.h"
 #include "twin/drive_params.h"
 #include "twin/robot_plant.h"
@@ -96,13 +95,11 @@ void twin_set_encoder_fault(Twin *tw, int axis, int on);
  * safe_stop = path | drive (service mode: the master's common ramp, sync_stop.h, with each
  * drive's own quick stop as the fallback; or that quick stop always; default path). It
  * declares gAxis01..04.command (outputs, DriveCommand) and gAxis01..04.status (inputs,
- * DriveStatus) and needs class #1 at 400 us. */
+ * DriveStatus): drive/drive_frame_types.h's names and descriptors; it needs class #1 at 400 us. */
 int twin_register(void);
 /* The driver's twin while a runtime with [io] driver = twin is initialised (between the
  * driver's init and exit), else NULL: for a tool on the emulator's thread (the soak) that
  * reads the plant's truth and injects the twin's faults between bus cycles. */
 Twin *twin_driver_instance(void);
-/* The STRUCT descriptors of the frame (common/drive_frame.h). */
-extern const PlcType twin_type_drive_command, twin_type_drive_status;
 
 #endif

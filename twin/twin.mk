@@ -7,10 +7,10 @@ TWIN_OBJ := $(TWIN_SRC:%.c=$(BUILD)/obj/%.o)
 TWIN_LIB := $(BUILD)/lib/libtwin.a
 LIBS += $(TWIN_LIB)
 # Link needs: libtwin.a calls the drive and the plant (and through the plant params/,
-# robot/, generated/: SUNDIALS CVODE, libinih, libm) and libplc.a's driver interface
-# (plc_io_*), linked after it.
-TWIN_LIBS = $(TWIN_LIB) $(TWIN_DRIVE_LIB) $(TWIN_PLANT_LIB) $(PARAMS_LIB) $(ROBOT_LIB) \
-            $(GENERATED_LIB)
+# robot/, generated/: SUNDIALS CVODE, libinih, libm), the drive frame's descriptors and bus
+# variable names (libdrive.a) and libplc.a's driver interface (plc_io_*), linked after it.
+TWIN_LIBS = $(TWIN_LIB) $(TWIN_DRIVE_LIB) $(TWIN_PLANT_LIB) $(DRIVE_LIB) $(PARAMS_LIB) \
+            $(ROBOT_LIB) $(GENERATED_LIB)
 TWIN_LDLIBS = $(TWIN_DRIVE_LDLIBS) $(TWIN_PLANT_LDLIBS) $(PARAMS_LDLIBS) $(ROBOT_LDLIBS) \
               $(GENERATED_LDLIBS)
 

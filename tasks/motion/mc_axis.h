@@ -6,7 +6,7 @@
 
 #include <stdint.h>
 
-#include "common/drive_frame.h"
+#include "drive/drive_frame.h"
 #include "tasks/motion/mc_error.h"
 
 /* The PLCopen axis states (Part 1, state diagram). DiscreteMotion and ContinuousMotion

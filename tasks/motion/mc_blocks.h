@@ -27,7 +27,7 @@ void MC_Power(MC_Power_typ *fb);
 #define mcHOME_DIRECT 0      /* the position counter is set: s_act = Position (B&R's direct mode) */
 #define mcHOME_RESTORE_POS 1 /* B&R's ncRESTORE_POS: after a lost reference (a resolver fault) the
                               * drive restores its count from the last valid one and the resolver's
-                              * single-turn angle (common/drive_frame.h); Position is not used */
+                              * single-turn angle (drive/drive_frame.h); Position is not used */
 #define mcHOME_DEFAULT 2     /* RESTORE_POS when the axis had its reference (the drive reported
                               * homed since mc_axis_bind) and lost it, DIRECT otherwise */
 /* Homing: Standstill -> Homing -> Standstill, the drive's counter set to Position (direct) or
@@ -99,7 +99,7 @@ typedef struct MC_BR_CyclicWrite_typ {
 } MC_BR_CyclicWrite_typ;
 void MC_BR_CyclicWrite(MC_BR_CyclicWrite_typ *fb);
 
-/* B&R: writes one drive parameter over the parameter channel (common/drive_frame.h), here the
+/* B&R: writes one drive parameter over the parameter channel (drive/drive_frame.h), here the
  * Fig. 6.4 feed-forward parameters (DriveParId). On the rising edge of Execute the request
  * goes out with this cycle's frame; Done when the drive answers OK (ValueRead: its read-back),
  * Error with MC_ERR_PARID_REFUSED (DriveResult says why; the old value stays in force),

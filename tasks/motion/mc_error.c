@@ -2,7 +2,7 @@
  * constant strings, so cyclic code can hand them out without formatting. */
 #include "tasks/motion/mc_error.h"
 
-#include "common/drive_frame.h"
+#include "drive/drive_frame.h"
 
 const char *mc_error_text(uint16_t id)
 {

@@ -38,7 +38,7 @@ typedef enum MC_ErrorID {
 
 /* Fixed text of an ErrorID ("unknown error" for a number not above). */
 const char *mc_error_text(uint16_t id);
-/* Fixed text of a drive's DriveError (common/drive_frame.h). */
+/* Fixed text of a drive's DriveError (drive/drive_frame.h). */
 const char *mc_drive_error_text(int32_t drive_error);
 
 #endif

@@ -23,7 +23,7 @@
 #include "tasks/main/main1_interface.h"
 #include "tasks/model_interface.h"
 #include "tasks/motion/mc_axis.h"
-#include "tasks/motion/mc_drive_types.h"
+#include "drive/drive_frame_types.h"
 #include "tests/motion/fake_drive.h"
 #include "plc_runtime/plc_retain.h"
 #include "plc_runtime/plc_iodriver.h"
@@ -85,10 +85,8 @@ static const PlcProgram *h_extra;
 static inline int h_fakebus_init(PlcContext *ctx, void *user)
 {
     (void)user;
-    char name[PLC_PV_NAME_MAX];
     for (int i = 0; i < AXIS_COUNT; i++) {
-        snprintf(name, sizeof name, "gAxis0%d.command", i + 1);
-        H.pv_cmd[i] = plc_pv_declare_typed(ctx, name, &mc_drive_command_type, "", 0, NULL);
+        H.pv_cmd[i] = plc_pv_declare_typed(ctx, drive_command_pv[i], &drive_command_type, "", 0, NULL);
         if (H.pv_cmd[i] < 0)
             return -1;
     }
@@ -158,8 +156,7 @@ static inline void h_start_retain(const char *table, const char *retain)
     for (int i = 0; i < AXIS_COUNT && !H.twin; i++) {
         fake_drive_init(&H.drv[i], 0.0);   /* at home: every theta = 0 */
         H.drv[i].tau = H_DRIVE_TAU;
-        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
-        H.pv_bus[i] = plc_client_declare(H.rt, name, &mc_drive_status_type, "", 0, &H.drv[i].out);
+        H.pv_bus[i] = plc_client_declare(H.rt, drive_status_pv[i], &drive_status_type, "", 0, &H.drv[i].out);
         assert_true(H.pv_bus[i] >= 0);
     }
     H.pv_command = plc_client_declare(H.rt, MAIN1_COMMAND_PV, &main_command_type, "", 0, NULL);
@@ -230,9 +227,9 @@ static inline void h_cycle(void)
     for (int i = 0; i < AXIS_COUNT; i++) {
         DriveCommand c;
         DriveStatus s;
-        assert_int_equal(plc_client_read(H.rt, H.pv_cmd[i], &mc_drive_command_type, &c), 0);
+        assert_int_equal(plc_client_read(H.rt, H.pv_cmd[i], &drive_command_type, &c), 0);
         fake_drive_step(&H.drv[i], &c, &s, H_T);
-        assert_int_equal(plc_client_tx_write(&tx, H.pv_bus[i], &mc_drive_status_type, &s), 0);
+        assert_int_equal(plc_client_tx_write(&tx, H.pv_bus[i], &drive_status_type, &s), 0);
     }
     assert_int_equal(plc_client_commit(&tx), PLC_OK);
     H.cycle++;

@@ -22,6 +22,7 @@
 
 #include <cmocka.h>
 
+#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_app.h"
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_iodriver.h"
@@ -131,7 +132,7 @@ static int drives_off(Client *c)
     for (int i = 0; i < 4; i++) {
         DriveStatus st;
         memset(&st, 0, sizeof st);
-        plc_client_read(c->rt, c->pv_st[i], &twin_type_drive_status, &st);
+        plc_client_read(c->rt, c->pv_st[i], &drive_status_type, &st);
         off &= !(st.status & DRIVE_ST_ENABLED) && (st.status & DRIVE_ST_QUICKSTOP) != 0;
     }
     return off;
@@ -208,7 +209,7 @@ static void *client_main(void *arg)
 static PlcRuntime *run_once(PlcConfig *cfg, Client *c)
 {
     static const PlcProgram stall = {"Stall", NULL, stall_cyclic, NULL, NULL};
-    char err[PLC_ERR_MAX + 128], name[PLC_PV_NAME_MAX];
+    char err[PLC_ERR_MAX + 128];
     plc_registry_clear();
     plc_io_registry_clear();
     assert_int_equal(twin_register(), PLC_OK);
@@ -228,8 +229,7 @@ static PlcRuntime *run_once(PlcConfig *cfg, Client *c)
     c->pv_errors = plc_client_find(rt, ERROR_LIST_PV);
     assert_true(c->pv_reply >= 0 && c->pv_status >= 0 && c->pv_errors >= 0);
     for (int i = 0; i < 4; i++) {
-        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
-        c->pv_st[i] = plc_client_find(rt, name);
+        c->pv_st[i] = plc_client_find(rt, drive_status_pv[i]);
         assert_true(c->pv_st[i] >= 0);
     }
     pthread_t th;

@@ -16,6 +16,7 @@
 
 #include <cmocka.h>
 
+#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_emulate.h"
 #include "twin/twin.h"
 #include "tests/main1/main1_harness.h"
@@ -70,7 +71,7 @@ static DriveStatus drive_status(int i)
 {
     DriveStatus st;
     memset(&st, 0, sizeof st);
-    if (plc_client_read(H.rt, S.pv_st[i], &twin_type_drive_status, &st) == PLC_OK)
+    if (plc_client_read(H.rt, S.pv_st[i], &drive_status_type, &st) == PLC_OK)
         S.reads_ok++;
     return st;
 }
@@ -211,10 +212,8 @@ static void run(uint64_t fault_cycle, double seconds)
     QS_DECEL = dp.axis[0].quickstop_decel;
     h_register_io = twin_register;
     h_start(table);
-    char name[PLC_PV_NAME_MAX];
     for (int i = 0; i < AXIS_COUNT; i++) {
-        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
-        S.pv_st[i] = plc_client_find(H.rt, name);
+        S.pv_st[i] = plc_client_find(H.rt, drive_status_pv[i]);
         assert_true(S.pv_st[i] >= 0);
         S.t_still[i] = -1;
     }

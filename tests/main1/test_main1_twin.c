@@ -75,22 +75,9 @@ static void test_move_closed_loop(void **state)
         assert_true(5.0 * ex.max_lag[i] <= no.max_lag[i]);
 }
 
-/* The two sides of the bus describe the drive frame (common/drive_frame.h) each with a
- * descriptor of their own: the twin's and the axis layer's must be the same layout, or
- * AxisConfig would refuse to bind (and a silent mismatch would garble every frame). */
-static void test_bus_descriptors_agree(void **state)
-{
-    (void)state;
-    assert_true(plc_type_equal(&twin_type_drive_command, &mc_drive_command_type));
-    assert_true(plc_type_equal(&twin_type_drive_status, &mc_drive_status_type));
-    assert_true(plc_type_signature(&twin_type_drive_status) ==
-                plc_type_signature(&mc_drive_status_type));
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bus_descriptors_agree),
         cmocka_unit_test(test_move_closed_loop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

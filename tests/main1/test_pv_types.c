@@ -1,7 +1,6 @@
-/* test_pv_types.c -- the process-variable descriptors of the application and the twin: every
- * STRUCT type describes its whole C struct (no member left out: a hole or a tail larger than
- * alignment padding fails), and the drive frame's two descriptors (the axis layer's and the
- * twin's, one each side of the bus) are the same member by member. */
+/* test_pv_types.c -- the process-variable descriptors of the application and of the drive
+ * frame: every STRUCT type describes its whole C struct (no member left out: a hole or a tail
+ * larger than alignment padding fails). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -11,14 +10,13 @@
 
 #include <cmocka.h>
 
+#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_types.h"
-#include "twin/twin.h"
 #include "tasks/app_params.h"
 #include "tasks/axis_interface.h"
 #include "tasks/main/error_interface.h"
 #include "tasks/main/main1_interface.h"
 #include "tasks/model_interface.h"
-#include "tasks/motion/mc_drive_types.h"
 
 /* Bytes of t's C struct no member covers, beyond the padding alignment needs: each member
  * starts at the first offset its alignment allows after the one before (members in
@@ -50,8 +48,7 @@ static void test_structs_are_described_whole(void **state)
                               &model_type_jacobian_output, &model_type_initial_request,
                               &model_type_initial_output, &model_type_output, &error_list_type,
                               &error_status_type, &main_command_type, &main_reply_type,
-                              &main_status_type, &mc_drive_command_type, &mc_drive_status_type,
-                              &twin_type_drive_command, &twin_type_drive_status};
+                              &main_status_type, &drive_command_type, &drive_status_type};
     for (size_t k = 0; k < sizeof types / sizeof types[0]; k++) {
         size_t gap = uncovered(types[k]);
         if (gap)
@@ -59,30 +56,10 @@ static void test_structs_are_described_whole(void **state)
     }
 }
 
-static void expect_same(const PlcType *a, const PlcType *b)
-{
-    assert_int_equal(a->size, b->size);
-    assert_int_equal(a->nmembers, b->nmembers);
-    for (uint32_t i = 0; i < a->nmembers; i++) {
-        assert_string_equal(a->members[i].name, b->members[i].name);
-        assert_int_equal(a->members[i].offset, b->members[i].offset);
-        assert_ptr_equal(a->members[i].type, b->members[i].type);
-        assert_string_equal(a->members[i].unit, b->members[i].unit);
-    }
-}
-
-static void test_both_sides_of_the_bus_agree(void **state)
-{
-    (void)state;
-    expect_same(&mc_drive_command_type, &twin_type_drive_command);
-    expect_same(&mc_drive_status_type, &twin_type_drive_status);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_structs_are_described_whole),
-        cmocka_unit_test(test_both_sides_of_the_bus_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

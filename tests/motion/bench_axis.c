@@ -11,7 +11,7 @@
 #include "plc_runtime/plc_app.h"
 #include "plc_runtime/plc_runtime.h"
 #include "tasks/axis_interface.h"
-#include "tasks/motion/mc_drive_types.h"
+#include "drive/drive_frame_types.h"
 #include "tests/motion/fake_drive.h"
 
 #define T 0.0004
@@ -26,10 +26,8 @@ static uint64_t cycle;
 static int fakebus_init(PlcContext *ctx, void *user)
 {
     (void)user;
-    char name[PLC_PV_NAME_MAX];
     for (int i = 0; i < AXIS_COUNT; i++) {
-        snprintf(name, sizeof name, "gAxis0%d.command", i + 1);
-        if ((pv_cmd[i] = plc_pv_declare_typed(ctx, name, &mc_drive_command_type, "", 0, NULL)) < 0)
+        if ((pv_cmd[i] = plc_pv_declare_typed(ctx, drive_command_pv[i], &drive_command_type, "", 0, NULL)) < 0)
             return -1;
     }
     return 0;
@@ -65,9 +63,9 @@ static void run_cycles(int n)
         for (int i = 0; i < AXIS_COUNT; i++) {
             DriveCommand c;
             DriveStatus s;
-            plc_client_read(rt, pv_cmd[i], &mc_drive_command_type, &c);
+            plc_client_read(rt, pv_cmd[i], &drive_command_type, &c);
             fake_drive_step(&drv[i], &c, &s, T);
-            plc_client_tx_write(&tx, pv_status[i], &mc_drive_status_type, &s);
+            plc_client_tx_write(&tx, pv_status[i], &drive_status_type, &s);
         }
         plc_client_commit(&tx);
         cycle++;
@@ -97,8 +95,7 @@ int main(int argc, char **argv)
     rt->log_file = NULL;
     for (int i = 0; i < AXIS_COUNT; i++) {
         fake_drive_init(&drv[i], 0.0);
-        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
-        pv_status[i] = plc_client_declare(rt, name, &mc_drive_status_type, "", 0, &drv[i].out);
+        pv_status[i] = plc_client_declare(rt, drive_status_pv[i], &drive_status_type, "", 0, &drv[i].out);
     }
     if (plc_runtime_init(rt, err, sizeof err) != 0)
         return fprintf(stderr, "bench_axis: %s\n", err), 2;

@@ -10,7 +10,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "common/drive_frame.h"
+#include "drive/drive_frame.h"
 
 typedef struct FakeDrive {
     DriveCommand rx;        /* the command as the drive has it (handed over one cycle ago) */

@@ -17,7 +17,7 @@
 #include "plc_runtime/plc_app.h"
 #include "tasks/axis_interface.h"
 #include "tasks/motion/mc_axis.h"
-#include "tasks/motion/mc_drive_types.h"
+#include "drive/drive_frame_types.h"
 #include "tests/motion/fake_drive.h"
 #include "tests/plc_runtime/plc_test.h"
 
@@ -47,10 +47,8 @@ static void name_of(char *buf, size_t n, const char *fmt, int i) { snprintf(buf,
 static int fakebus_init(PlcContext *ctx, void *user)
 {
     (void)user;
-    char name[PLC_PV_NAME_MAX];
     for (int i = 0; i < AXIS_COUNT; i++) {
-        name_of(name, sizeof name, "gAxis0%d.command", i + 1);
-        pv_cmd[i] = plc_pv_declare_typed(ctx, name, &mc_drive_command_type, "", 0, NULL);
+        pv_cmd[i] = plc_pv_declare_typed(ctx, drive_command_pv[i], &drive_command_type, "", 0, NULL);
         if (pv_cmd[i] < 0)
             return -1;
     }
@@ -96,8 +94,7 @@ static void start(const char *text, int with_bus, const double pos[AXIS_COUNT])
     for (int i = 0; i < AXIS_COUNT; i++) {
         fake_drive_init(&drv[i], pos ? pos[i] : 0.002);
         if (with_bus) {
-            name_of(name, sizeof name, "gAxis0%d.status", i + 1);
-            pv_status[i] = plc_client_declare(rt, name, &mc_drive_status_type, "", 0, &drv[i].out);
+            pv_status[i] = plc_client_declare(rt, drive_status_pv[i], &drive_status_type, "", 0, &drv[i].out);
             assert_true(pv_status[i] >= 0);
         }
     }
@@ -121,10 +118,10 @@ static void run_cycles(int n, int with_bus)
             for (int i = 0; i < AXIS_COUNT; i++) {
                 DriveCommand c;
                 DriveStatus s;
-                assert_int_equal(plc_client_read(rt, pv_cmd[i], &mc_drive_command_type, &c), 0);
+                assert_int_equal(plc_client_read(rt, pv_cmd[i], &drive_command_type, &c), 0);
                 max_enable_seen[i] |= c.control;
                 fake_drive_step(&drv[i], &c, &s, T);
-                assert_int_equal(plc_client_tx_write(&tx, pv_status[i], &mc_drive_status_type, &s), 0);
+                assert_int_equal(plc_client_tx_write(&tx, pv_status[i], &drive_status_type, &s), 0);
             }
             assert_int_equal(plc_client_commit(&tx), PLC_OK);
         }
@@ -408,7 +405,7 @@ static void test_axis_without_a_drive(void **state)
 static void test_interface_types(void **state)
 {
     (void)state;
-    const PlcType *types[] = {&mc_drive_command_type, &mc_drive_status_type, &axis_request_type,
+    const PlcType *types[] = {&drive_command_type, &drive_status_type, &axis_request_type,
                               &axis_state_type, &axis_config_type};
     const size_t sizes[] = {sizeof(DriveCommand), sizeof(DriveStatus), sizeof(AxisRequest),
                             sizeof(AxisState), sizeof(AxisConfigData)};

@@ -4,6 +4,7 @@
  * time through Main1's handshake, parameter sets as transactions, faults injected (drive
  * encoder faults in the twin, cycle-time violations through the table's [fault] entries, armed
  * one cycle ahead), service mode reset as an operator would (plc_client_service_reset). */
+#include "drive/drive_frame_types.h"
 #include "tests/soak/soak.h"
 
 #include <math.h>
@@ -467,7 +468,7 @@ static void check_plant(const MainStatus *ms, const ErrorStatus *es, int64_t t)
     if (S.dbg_to > 0 && (double)t * 1e-9 >= S.dbg_from && (double)t * 1e-9 <= S.dbg_to) {
         DriveStatus d[4];
         for (int i = 0; i < 4; i++)
-            plc_client_read(S.rt, S.pv_dst[i], &twin_type_drive_status, &d[i]);
+            plc_client_read(S.rt, S.pv_dst[i], &drive_status_type, &d[i]);
         fprintf(stderr, "%.4f %s p_set %.4f %.4f %.4f v_set %.3f %.3f %.3f ", (double)t * 1e-9,
                 main_state_name(ms->state), ms->p_set[0], ms->p_set[1], ms->p_set[2], ms->v_set[0],
                 ms->v_set[1], ms->v_set[2]);
@@ -529,7 +530,7 @@ static int drives_off(void)
 {
     for (int i = 0; i < 3; i++) {
         DriveStatus d;
-        if (plc_client_read(S.rt, S.pv_dst[i], &twin_type_drive_status, &d) != PLC_OK ||
+        if (plc_client_read(S.rt, S.pv_dst[i], &drive_status_type, &d) != PLC_OK ||
             (d.status & DRIVE_ST_ENABLED))
             return 0;
     }
@@ -797,11 +798,9 @@ static int setup(const SoakOptions *o, PlcConfig *cfg, SoakStats *st)
     S.pv_status = plc_client_find(S.rt, MAIN1_STATUS_PV);
     S.pv_estatus = plc_client_find(S.rt, ERROR_STATUS_PV);
     S.pv_param = plc_client_find(S.rt, MODEL_PV_PARAM);
-    char name[PLC_PV_NAME_MAX];
     int ok = S.pv_reply >= 0 && S.pv_status >= 0 && S.pv_estatus >= 0 && S.pv_param >= 0;
     for (int i = 0; i < DRIVE_AXES; i++) {
-        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
-        S.pv_dst[i] = plc_client_find(S.rt, name);
+        S.pv_dst[i] = plc_client_find(S.rt, drive_status_pv[i]);
         ok &= S.pv_dst[i] >= 0;
     }
     S.tw = twin_driver_instance();

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_rt.h"
 #include "plc_runtime/plc_runtime.h"
 #include "twin/twin.h"
@@ -26,12 +27,9 @@ static uint32_t not_enabled; /* axes not enabled at the end (bits) */
 static int hold_init(PlcContext *ctx, void *u)
 {
     (void)u;
-    char name[32];
     for (int i = 0; i < 4; i++) {
-        snprintf(name, sizeof name, "gAxis0%d.command", i + 1);
-        h_cmd[i] = plc_pv_find(ctx, name);
-        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
-        h_st[i] = plc_pv_find(ctx, name);
+        h_cmd[i] = plc_pv_find(ctx, drive_command_pv[i]);
+        h_st[i] = plc_pv_find(ctx, drive_status_pv[i]);
         if (h_cmd[i] < 0 || h_st[i] < 0)
             return -1;
     }
@@ -46,8 +44,8 @@ static void hold_cyclic(PlcContext *ctx, void *u)
     for (int i = 0; i < 4; i++) {
         const DriveStatus *st;
         DriveCommand *cmd;
-        if (plc_pv_view(ctx, h_st[i], &twin_type_drive_status, (const void **)&st) != 0 ||
-            plc_pv_edit(ctx, h_cmd[i], &twin_type_drive_command, (void **)&cmd) != 0)
+        if (plc_pv_view(ctx, h_st[i], &drive_status_type, (const void **)&st) != 0 ||
+            plc_pv_edit(ctx, h_cmd[i], &drive_command_type, (void **)&cmd) != 0)
             return;
         if (k == 2) { /* the first measured status is there from cycle 1 */
             s0[i] = st->s_act;

@@ -15,6 +15,7 @@
 
 #include <cmocka.h>
 
+#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_runtime.h"
 #include "twin/twin.h"
@@ -35,12 +36,9 @@ static double hold_speed[4];
 static int hold_init(PlcContext *ctx, void *u)
 {
     (void)u;
-    char name[32];
     for (int i = 0; i < 4; i++) {
-        snprintf(name, sizeof name, "gAxis0%d.command", i + 1);
-        h_cmd[i] = plc_pv_find(ctx, name);
-        snprintf(name, sizeof name, "gAxis0%d.status", i + 1);
-        h_st[i] = plc_pv_find(ctx, name);
+        h_cmd[i] = plc_pv_find(ctx, drive_command_pv[i]);
+        h_st[i] = plc_pv_find(ctx, drive_status_pv[i]);
         if (h_cmd[i] < 0 || h_st[i] < 0)
             return -1;
     }
@@ -54,8 +52,8 @@ static void hold_cyclic(PlcContext *ctx, void *u)
     for (int i = 0; i < 4; i++) {
         const DriveStatus *st;
         DriveCommand *cmd;
-        assert_int_equal(plc_pv_view(ctx, h_st[i], &twin_type_drive_status, (const void **)&st), 0);
-        assert_int_equal(plc_pv_edit(ctx, h_cmd[i], &twin_type_drive_command, (void **)&cmd), 0);
+        assert_int_equal(plc_pv_view(ctx, h_st[i], &drive_status_type, (const void **)&st), 0);
+        assert_int_equal(plc_pv_edit(ctx, h_cmd[i], &drive_command_type, (void **)&cmd), 0);
         if (nseen < MAXC)
             seen[nseen][i] = *st;
         if (k == ENABLE_CYCLE) {

@@ -26,6 +26,7 @@
 #define DEMO_TOGGLE_COLLECT() ((void)0)
 #endif
 
+#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_runtime.h"
@@ -407,7 +408,7 @@ static void hmi(void)
 static int demo_driver_init(PlcIoSetup *io, const char *const *options, void *user)
 {
     (void)user;
-    char text[PARSE_ERROR_TEXT_MAX], name[64];
+    char text[PARSE_ERROR_TEXT_MAX];
     ParseError perr;
     DriveParamSet dp;
     PlantParams pp;
@@ -437,14 +438,11 @@ static int demo_driver_init(PlcIoSetup *io, const char *const *options, void *us
         plc_io_fail(io, "plant: %s", parse_error_text(&perr, text, sizeof text));
         return -1;
     }
-    static const char *const AX[DRIVE_AXES] = {"gAxis01", "gAxis02", "gAxis03", "gAxis04"};
     for (int i = 0; i < DRIVE_AXES; i++) {
-        snprintf(name, sizeof name, "%s.command", AX[i]);
-        D.tw.h_cmd[i] = plc_io_declare_output(io, name, &twin_type_drive_command, NULL);
-        snprintf(name, sizeof name, "%s.status", AX[i]);
-        D.tw.h_st[i] = plc_io_declare_input(io, name, &twin_type_drive_status, NULL);
+        D.tw.h_cmd[i] = plc_io_declare_output(io, drive_command_pv[i], &drive_command_type, NULL);
+        D.tw.h_st[i] = plc_io_declare_input(io, drive_status_pv[i], &drive_status_type, NULL);
         if (D.tw.h_cmd[i] < 0 || D.tw.h_st[i] < 0) {
-            plc_io_fail(io, "cannot declare %s.command / .status", AX[i]);
+            plc_io_fail(io, "cannot declare %s / %s", drive_command_pv[i], drive_status_pv[i]);
             return -1;
         }
     }

@@ -1,5 +1,5 @@
 /* exper.h -- the chapter-9 commissioning experiments on the digital twin (thesis 9.1-9.5):
- * each commands axis 1's drive over the bus frame (common/drive_frame.h) as the thesis' NC
+ * each commands axis 1's drive over the bus frame (drive/drive_frame.h) as the thesis' NC
  * Test did, measures only through the drive (s_act, v_act, torque_act, lag_error) and reports
  * what it found beside the plant's own value. Commissioning code, not cyclic PLC code. */
 #ifndef EXPER_H

@@ -1,10 +1,9 @@
-/* mc_drive_types.c -- STRUCT descriptors of DriveCommand and DriveStatus, member by member
- * in declaration order with their SI units. */
-#include "tasks/motion/mc_drive_types.h"
+/* drive_frame_types.c -- the STRUCT descriptors of DriveCommand and DriveStatus, member by
+ * member in declaration order with their SI units, and the bus variable names of the axes
+ * (drive_frame_types.h). */
+#include "drive/drive_frame_types.h"
 
 #include <stddef.h>
-
-#include "common/drive_frame.h"
 
 static const PlcMember command_members[] = {
     PLC_MEMBER(DriveCommand, control, &plc_type_udint, ""),
@@ -17,7 +16,7 @@ static const PlcMember command_members[] = {
     PLC_MEMBER(DriveCommand, par_id, &plc_type_dint, ""),
     PLC_MEMBER(DriveCommand, par_value, &plc_type_lreal, ""),
 };
-const PlcType mc_drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, PLC_COUNT(command_members));
+const PlcType drive_command_type = PLC_STRUCT_TYPE(DriveCommand, command_members, PLC_COUNT(command_members));
 
 static const PlcMember status_members[] = {
     PLC_MEMBER(DriveStatus, status, &plc_type_udint, ""),
@@ -31,4 +30,9 @@ static const PlcMember status_members[] = {
     PLC_MEMBER(DriveStatus, par_result, &plc_type_dint, ""),
     PLC_MEMBER(DriveStatus, par_value, &plc_type_lreal, ""),
 };
-const PlcType mc_drive_status_type = PLC_STRUCT_TYPE(DriveStatus, status_members, PLC_COUNT(status_members));
+const PlcType drive_status_type = PLC_STRUCT_TYPE(DriveStatus, status_members, PLC_COUNT(status_members));
+
+const char *const drive_command_pv[DRIVE_AXES] = {"gAxis01.command", "gAxis02.command",
+                                                  "gAxis03.command", "gAxis04.command"};
+const char *const drive_status_pv[DRIVE_AXES] = {"gAxis01.status", "gAxis02.status",
+                                                 "gAxis03.status", "gAxis04.status"};

@@ -3,7 +3,8 @@
  * target inside the workspace and under MotorTorqueMax, within the position-error bound
  * measured for it (README.md, `plc demo`); the exact model at 100 m/s^2 at least 5x better
  * than no feed-forward; with a 0.25 kg payload the controller does not know the moves still
- * arrive; the run is deterministic; bad input exits 1 naming what was wrong. */
+ * arrive; the run is deterministic; its bus is the twin's own I/O driver, as `plc run`'s;
+ * bad input exits 1 naming what was wrong. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -140,6 +141,16 @@ static void test_deterministic(void **state)
     assert_string_equal(first, out);
 }
 
+/* The demo runs the table's I/O driver itself, "twin" (the bus master `plc run` runs, with its
+ * service-mode safe stop), not a copy of it: the profile names the driver of the run. */
+static void test_runs_the_twin_driver(void **state)
+{
+    (void)state;
+    assert_int_equal(run("thesis-80 --profile"), 0);
+    if (!strstr(out, "I/O driver twin: "))
+        fail_msg("plc demo thesis-80 --profile: no line of the I/O driver twin:\n%s", out);
+}
+
 static void expect_refused(const char *args, const char *text)
 {
     assert_int_equal(run(args), 1);
@@ -157,6 +168,23 @@ static void test_bad_input(void **state)
     expect_refused("thesis-80 --config /nonexistent/tasks.cfg", "/nonexistent/tasks.cfg");
     expect_refused("thesis-80 --ff", "--ff needs a value");
     expect_refused("", "usage: plc demo MOVE");
+    /* the script homes the axes where it starts: a table that starts the plant elsewhere */
+    char table[] = "/tmp/test_demo_theta0_XXXXXX", args[128];
+    int fd = mkstemp(table);
+    assert_true(fd >= 0);
+    static const char text[] = "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\nprograms = Main1\n"
+                               "[io]\ndriver = twin\ntheta0 = 0.1, 0, 0, 0\n";
+    assert_int_equal(write(fd, text, sizeof text - 1), (int)(sizeof text - 1));
+    close(fd);
+    snprintf(args, sizeof args, "thesis-80 --config %s", table);
+    expect_refused(args, "[io] theta0: the demo starts at home");
+    unlink(table);
+    static char longpath[400];
+    memset(longpath, 'p', sizeof longpath - 1);
+    longpath[0] = '/';
+    static char longargs[512];
+    snprintf(longargs, sizeof longargs, "thesis-80 --plant %s", longpath);
+    expect_refused(longargs, "--plant: the path is longer than");
     assert_int_equal(run("--help"), 0);
     assert_non_null(strstr(out, "emulated X20CP1486"));
 }
@@ -176,6 +204,7 @@ int main(void)
         cmocka_unit_test(test_thesis_circle),
         cmocka_unit_test(test_payload_unknown),
         cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_runs_the_twin_driver),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

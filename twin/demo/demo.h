@@ -1,7 +1,8 @@
 /* demo.h -- `plc demo`: the reference moves of MODEL.md (thesis 9.6) run headless with the
- * whole application (the task table's programs) on the twin, commanded through Main1's
- * handshake as an HMI would (plc_client.h transactions), on the emulated X20CP1486 timeline.
- * A tool acting from outside the PLC, beside the twin's commissioning experiments. */
+ * whole application (the task table's programs) on the twin (its I/O driver "twin", as `plc
+ * run` runs it), commanded through Main1's handshake as an HMI would (plc_client.h
+ * transactions), on the emulated X20CP1486 timeline. A tool acting from outside the PLC,
+ * beside the twin's commissioning experiments. */
 #ifndef TWIN_DEMO_H
 #define TWIN_DEMO_H
 

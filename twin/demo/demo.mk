@@ -6,8 +6,8 @@ DEMO_OBJ := $(DEMO_SRC:%.c=$(BUILD)/obj/%.o)
 DEMO_LIB := $(BUILD)/lib/libtwin_demo.a
 LIBS += $(DEMO_LIB)
 
+# The table it runs without --config: the source tree's (the twin's own defaults are twin.mk's).
 $(BUILD)/obj/twin/demo/demo_run.o: CPPFLAGS += \
-    -DDEMO_DEFAULT_DRIVE_PARAMS='"$(CURDIR)/twin/acopos.params"' \
     -DDEMO_DEFAULT_CONFIG='"$(CURDIR)/tasks/tasks.cfg"'
 
 $(DEMO_LIB): $(DEMO_OBJ)

@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
 /* With --speed under callgrind (--collect-atstart=no) only the motion windows are counted:
  * the bench's instructions per bus cycle during the moves (make bench-closed-loop). Without
  * --speed nothing is toggled, so other callgrind measurements of the demo (make bench-costs
@@ -26,7 +27,6 @@
 #define DEMO_TOGGLE_COLLECT() ((void)0)
 #endif
 
-#include "drive/drive_frame_types.h"
 #include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_emulate.h"

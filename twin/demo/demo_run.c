@@ -27,7 +27,6 @@
 #define DEMO_TOGGLE_COLLECT() ((void)0)
 #endif
 
-#include "drive/drive_frame_types.h"
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_iodriver.h"
@@ -81,7 +80,6 @@ typedef struct Demo {
     Twin *tw;                /* the twin driver's instance (twin_driver_instance) */
     PlcRuntime *rt;
     int pv_cmd, pv_reply, pv_status;
-    int pv_drive[DEMO_AXES]; /* gAxis0N.command: what the bus takes at this instant */
     uint32_t counter;
     Step step[STEPS_MAX];
     int nstep, cur, k;       /* the step running and the cycles it has run */
@@ -104,6 +102,9 @@ typedef struct Demo {
     int need_ok;
     double s_hist[3][DEMO_AXES]; /* the set positions of the last three commands taken */
     long ncmd;
+    uint64_t bus_cycles;     /* the twin's bus cycles the observer has seen */
+    double snap_s[DEMO_AXES], snap_w[DEMO_AXES], snap_tau[DEMO_AXES]; /* the plant at the last
+                                bus instant (motor side: rad, rad/s, N m), while measuring */
     double wall0, cpu0;      /* host wall and CPU time at the segment's begin [s] */
     int toggle_windows;      /* --speed: callgrind collects the motion windows only */
 } Demo;
@@ -230,28 +231,28 @@ static int tcp(const Demo *d, const double s_m[DEMO_AXES], double p[3])
     return kin_forward(P, th, p, NULL) == KIN_OK ? 0 : -1;
 }
 
-/* --- the observer: at bus instant t_n, before the twin simulates [t_n, t_n+1) ------------ */
+/* --- the observer: bus instant t_n, once the twin has simulated [t_n, t_n+1) ------------- */
 
-/* cmd: the commands the bus takes at t_n; the twin's plant is at t_n, its cmd_bus the
- * commands it took at t_{n-1}, which its drives take now. */
-static void observe(Demo *d, const DriveCommand cmd[DRIVE_AXES])
+/* Bus instant t_n, seen at t_{n+1}: the plant as it was at t_n (the snapshot), the commands
+ * the bus took at t_n (the twin's cmd_bus now) and the ones its drives' position loops took at
+ * t_n, sent at t_{n-1} (the twin's cmd_drive now). */
+static void observe(Demo *d)
 {
     const RobotParameter *P = &d->tw->pp.robot;
     /* the commands taken by the bus */
     memmove(d->s_hist[0], d->s_hist[1], 2 * sizeof d->s_hist[0]);
     for (int i = 0; i < DEMO_AXES; i++) {
-        d->s_hist[2][i] = cmd[i].s_set;
+        d->s_hist[2][i] = d->tw->cmd_bus[i].s_set;
     }
     d->ncmd++;
     d->need_ok = 0;
     if (d->measuring < 0)
         return;
     DemoFigures *f = &d->res->seg[d->measuring];
-    double s_m[DEMO_AXES], w_m[DEMO_AXES], tau[DEMO_AXES], s_set[DEMO_AXES], p_act[3], p_set[3];
-    plant_motor_state(d->tw->plant, s_m, w_m);
-    plant_motor_torque(d->tw->plant, tau);
+    const double *s_m = d->snap_s, *w_m = d->snap_w, *tau = d->snap_tau;
+    double s_set[DEMO_AXES], p_act[3], p_set[3];
     for (int i = 0; i < DEMO_AXES; i++) {
-        s_set[i] = d->tw->cmd_bus[i].s_set;   /* what the position loops take at t_n */
+        s_set[i] = d->tw->cmd_drive[i].s_set;   /* what the position loops took at t_n */
         f->peak_torque_nm[i] = fmax(f->peak_torque_nm[i], fabs(tau[i]));
         f->peak_speed_rad_s[i] = fmax(f->peak_speed_rad_s[i], fabs(w_m[i]));
     }
@@ -295,10 +296,10 @@ static void observe(Demo *d, const DriveCommand cmd[DRIVE_AXES])
     }
 }
 
-/* At the next bus instant, the bus cycle done: the feed-forward torque each drive used for
- * that command (Fig. 6.4's torque_feed, in the status measured at the cycle's end: the
- * torque_load it carried, plus the drive's own parameter terms when they are set) against
- * the torque needed. */
+/* Bus cycle n, seen at t_{n+1}: the feed-forward torque each drive used for the command it
+ * took (Fig. 6.4's torque_feed, in the status measured at the cycle's end: the torque_load it
+ * carried, plus the drive's own parameter terms when they are set) against the torque
+ * needed. */
 static void observe_feed(Demo *d)
 {
     if (!d->need_ok || d->measuring < 0)
@@ -342,15 +343,19 @@ static void end_segment(Demo *d, int seg, const MainStatus *st)
     d->measuring = -1;
 }
 
-/* The observer at bus instant t_ns (a poll of plc_service.h's shape): it closes the bus cycle
- * before (its feed-forward, then the operator's marks of the last instant, in their order)
- * and opens this one on the commands the bus takes now (class #1's last gAxis0N.command). */
+/* The observer at bus instant t_ns (a poll of plc_service.h's shape), reading the twin only:
+ * it measures the instant before and its bus cycle (once the twin has run it), takes the
+ * operator's marks of the instant before in their order, then keeps the plant as it is now
+ * for the next poll. */
 static void demo_observer_poll(PlcRuntime *rt, int64_t t_ns, void *user)
 {
-    (void)t_ns;
+    (void)rt, (void)t_ns;
     Demo *d = user;
-    DriveCommand cmd[DRIVE_AXES];
-    observe_feed(d);
+    if (d->tw->stats.bus_cycles != d->bus_cycles) {
+        d->bus_cycles = d->tw->stats.bus_cycles;
+        observe(d);
+        observe_feed(d);
+    }
     for (int i = 0; i < d->nmark; i++) {
         const Mark *m = &d->mark[i];
         if (m->kind == MARK_BEGIN)
@@ -361,10 +366,10 @@ static void demo_observer_poll(PlcRuntime *rt, int64_t t_ns, void *user)
             end_segment(d, m->seg, &m->st);
     }
     d->nmark = 0;
-    for (int i = 0; i < DRIVE_AXES; i++)
-        if (plc_client_read(rt, d->pv_drive[i], &drive_command_type, &cmd[i]) != PLC_OK)
-            memset(&cmd[i], 0, sizeof cmd[i]); /* not reached: the twin declares it so */
-    observe(d, cmd);
+    if (d->measuring >= 0) {
+        plant_motor_state(d->tw->plant, d->snap_s, d->snap_w);
+        plant_motor_torque(d->tw->plant, d->snap_tau);
+    }
 }
 
 /* --- the operator: one step of the script per bus instant -------------------------------- */
@@ -560,13 +565,8 @@ int demo_run(const DemoOptions *o, DemoResult *r)
     d->tw = twin_driver_instance();
     d->pv_reply = plc_client_find(d->rt, MAIN1_REPLY_PV);
     d->pv_status = plc_client_find(d->rt, MAIN1_STATUS_PV);
-    int bus = d->tw != NULL;
-    for (int i = 0; i < DRIVE_AXES; i++) {
-        d->pv_drive[i] = plc_client_find(d->rt, drive_command_pv[i]);
-        bus &= d->pv_drive[i] >= 0;
-    }
-    if (!bus) {
-        snprintf(r->error, sizeof r->error, "the twin's bus is not there (no %s)", drive_command_pv[0]);
+    if (!d->tw) {
+        snprintf(r->error, sizeof r->error, "the I/O driver %s has no instance", DEMO_DRIVER);
         d->done = 1;
     } else if (d->pv_reply < 0 || d->pv_status < 0) {
         snprintf(r->error, sizeof r->error, "the table runs no Main1 (no %s)", MAIN1_STATUS_PV);

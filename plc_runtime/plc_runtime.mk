@@ -53,7 +53,7 @@ plc-bench: $(PLC_BIN)
 PLC_APP_BENCH_SECONDS ?= 60
 APP_RT_BENCH := $(BUILD)/bench/bench_app_rt
 APP_RT_BENCH_LIBS = $(BUILD)/lib/libtasks.a $(BUILD)/lib/libtwin.a $(BUILD)/lib/libtwin_drive.a \
-                    $(BUILD)/lib/libtwin_plant.a $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a \
+                    $(BUILD)/lib/libtwin_plant.a $(BUILD)/lib/libdrive.a $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a \
                     $(BUILD)/lib/libgenerated.a $(PLC_LIB)
 $(APP_RT_BENCH): tests/twin/bench_app_rt.c $(APP_RT_BENCH_LIBS) | $(SETUP_DEB)
 	@mkdir -p $(@D)
@@ -99,9 +99,7 @@ $(PLC_INSTALL_DIR)/plc_main.o: plc_runtime/plc_main.c $(PLC_INSTALL_DIR)/plc_mai
 PLC_INSTALL_DRIVE_PARAMS = $(SYSCONFDIR)/plc/acopos.params
 PLC_INSTALL_PLANT = $(SYSCONFDIR)/plc/plant.params
 PLC_INSTALL_DEFAULTS = -DTWIN_DEFAULT_DRIVE_PARAMS='"$(PLC_INSTALL_DRIVE_PARAMS)"' \
-    -DTWIN_DEFAULT_PLANT='"$(PLC_INSTALL_PLANT)"' \
-    -DDEMO_DEFAULT_DRIVE_PARAMS='"$(PLC_INSTALL_DRIVE_PARAMS)"' \
-    -DDEMO_DEFAULT_PLANT='"$(PLC_INSTALL_PLANT)"' -DDEMO_DEFAULT_CONFIG='"$(PLC_INSTALL_CONFIG)"' \
+    -DTWIN_DEFAULT_PLANT='"$(PLC_INSTALL_PLANT)"' -DDEMO_DEFAULT_CONFIG='"$(PLC_INSTALL_CONFIG)"' \
     -DEXPER_DEFAULT_DRIVE_PARAMS='"$(PLC_INSTALL_DRIVE_PARAMS)"'
 PLC_INSTALL_OBJS = $(PLC_INSTALL_DIR)/twin.o $(PLC_INSTALL_DIR)/demo_run.o \
                    $(PLC_INSTALL_DIR)/exper_cli.o

@@ -48,12 +48,12 @@ include twin/plant.mk
 include twin/twin.mk
 include twin/experiments/experiments.mk
 include twin/demo/demo.mk
+include services/services.mk
 include tests/killsave/killsave.mk
 include tests/support/support.mk
 include cli/cli.mk
 include codegen/codegen.mk
 include tests/tests.mk
-include services/services.mk
 include tests/soak/soak.mk
 include tests/bench/dynmodel.mk
 include mk/boundaries.mk

@@ -74,7 +74,8 @@ static void pace(Emu *e, int64_t t)
         ;
 }
 
-/* The non-cyclic world once per bus instant: the pace, the services, the between hook. */
+/* The non-cyclic world once per bus instant: the pace, the between hook (an observer of
+ * the instant before: a test's, plc demo's), then the services. */
 static void between(Emu *e, int64_t t)
 {
     PlcRuntime *rt = e->rt;
@@ -84,9 +85,9 @@ static void between(Emu *e, int64_t t)
     rt->elapsed_ns = t;
     if (rt->pace > 0)
         pace(e, t);
-    plc_services_poll(rt, t);
     if (rt->between)
         rt->between(rt, t, rt->between_user);
+    plc_services_poll(rt, t);
 }
 
 /* 1 when a paced run was asked to stop (checked at every instant: a paced timeline is slow). */

@@ -52,7 +52,8 @@ plc-bench: $(PLC_BIN)
 # fragments are read after this one.
 PLC_APP_BENCH_SECONDS ?= 60
 APP_RT_BENCH := $(BUILD)/bench/bench_app_rt
-APP_RT_BENCH_LIBS = $(BUILD)/lib/libtasks.a $(BUILD)/lib/libtwin.a $(BUILD)/lib/libtwin_drive.a \
+APP_RT_BENCH_LIBS = $(BUILD)/lib/libservices.a $(BUILD)/lib/libtasks.a $(BUILD)/lib/libtwin.a \
+                    $(BUILD)/lib/libtwin_drive.a \
                     $(BUILD)/lib/libtwin_plant.a $(BUILD)/lib/libdrive.a $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a \
                     $(BUILD)/lib/libgenerated.a $(PLC_LIB)
 $(APP_RT_BENCH): tests/twin/bench_app_rt.c $(APP_RT_BENCH_LIBS) | $(SETUP_DEB)

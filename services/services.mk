@@ -11,11 +11,7 @@ $(SERVICES_LIB): $(SERVICES_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-# Before the twin's and the runtime's archives: it calls libplc (plc_client.h).
-PLC_APP_LIBS := $(SERVICES_LIB) $(PLC_APP_LIBS)
+# After the demo's archive (plc demo's operator is a client of main1_client.c), before the
+# runtime's: it calls libplc (plc_client.h) and the tasks' descriptors (objects of plc).
+PLC_APP_LIBS += $(SERVICES_LIB)
 $(PLC_BIN) $(PLC_INSTALL_DIR)/plc: $(SERVICES_LIB)
-
-# Its tests (tests/services/test_*.c) link it before the common test libraries.
-$(BUILD)/tests/services/test_%: tests/services/test_%.c $(SERVICES_LIB) $(TEST_LIBS) | $(SETUP_DEB)
-	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(SERVICES_LIB) $(TEST_LIBS) $(TEST_LDLIBS)

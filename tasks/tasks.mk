@@ -47,11 +47,12 @@ BENCH_TARGETS += bench-axis
 MAIN1_TWIN_TEST := $(BUILD)/tests/main1/test_main1_twin $(BUILD)/tests/main1/test_main1_safestop \
                    $(BUILD)/tests/main1/test_main1_rt_reset $(BUILD)/tests/main1/test_main1_syncstop \
                    $(BUILD)/tests/main1/test_main1_restore $(BUILD)/tests/main1/test_main1_stopmargin
-$(MAIN1_TWIN_TEST): $(BUILD)/tests/main1/%: tests/main1/%.c $(TASKS_LIB) $(BUILD)/lib/libtwin.a \
+$(MAIN1_TWIN_TEST): $(BUILD)/tests/main1/%: tests/main1/%.c $(BUILD)/lib/libservices.a \
+                    $(TASKS_LIB) $(BUILD)/lib/libtwin.a \
                     $(DRIVE_LIB) \
                     $(BUILD)/lib/libtwin_drive.a $(BUILD)/lib/libtwin_plant.a \
                     $(BUILD)/lib/libparams.a $(BUILD)/lib/librobot.a $(BUILD)/lib/libgenerated.a \
                     $(BUILD)/lib/libplc.a | $(SETUP_DEB)
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TEST_SUPPORT_LIB) $(TASKS_LIB) \
-	    $(TWIN_TEST_LIBS) $(TEST_LDLIBS) $(TWIN_TEST_LDLIBS)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $< $(TEST_SUPPORT_LIB) \
+	    $(BUILD)/lib/libservices.a $(TASKS_LIB) $(TWIN_TEST_LIBS) $(TEST_LDLIBS) $(TWIN_TEST_LDLIBS)

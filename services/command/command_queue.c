@@ -1,6 +1,7 @@
 /* command_queue.c -- the one writer of Main1.command (command_queue.h): a FIFO of the
  * clients' commands, one in flight at a time, each answer routed back by client number. */
 #include "services/command/command_queue.h"
+#include "services/command/main1_client.h"
 
 #include <pthread.h>
 #include <stdio.h>
@@ -16,14 +17,12 @@ struct CommandQueue {
     PlcRuntime *rt;
     int users;                        /* services attached */
     pthread_mutex_t lock;             /* services poll from threads of their own */
-    int pv_cmd, pv_reply;             /* Main1.command (ours), Main1.reply (-1 until found) */
+    Main1Client main1;                /* Main1.command is ours; bound once Main1.reply exists */
+    int bound;
     Client client[COMMAND_CLIENTS_MAX + 1];   /* by number, 0 unused */
     Waiting wait[COMMAND_QUEUE_MAX];  /* ring: head .. head + n */
     int head, n;
-    int in_flight;                    /* a command sent, its answer not yet seen */
-    Waiting sent;
-    uint32_t counter;                 /* of the last command sent */
-    int64_t sent_ns;
+    Waiting sent;                     /* the one Main1 has (main1.waiting) */
 };
 
 static CommandQueue *queues[QUEUES_MAX];
@@ -46,11 +45,10 @@ CommandQueue *command_queue_attach(PlcRuntime *rt, char *why, size_t whylen)
         snprintf(why, whylen, "out of memory");
     else if (q->users == 0) {
         q->rt = rt;
-        q->pv_reply = -1;
-        q->pv_cmd = plc_client_declare(rt, MAIN1_COMMAND_PV, &main_command_type, "", 0, NULL);
-        if (q->pv_cmd < 0) {
+        int rc = main1_client_declare(&q->main1, rt);
+        if (rc != PLC_OK) {
             snprintf(why, whylen, "cannot declare %s (status %d: another client declares it?)",
-                     MAIN1_COMMAND_PV, q->pv_cmd);
+                     MAIN1_COMMAND_PV, rc);
             free(q);
             q = NULL;
         } else {
@@ -134,7 +132,7 @@ int command_queue_waiting(CommandQueue *q)
 int command_queue_unanswered(CommandQueue *q, uint32_t client)
 {
     pthread_mutex_lock(&q->lock);
-    int n = q->in_flight && q->sent.client == client;
+    int n = q->main1.waiting && q->sent.client == client;
     for (int k = 0; k < q->n; k++)
         n += q->wait[(q->head + k) % COMMAND_QUEUE_MAX].client == client;
     pthread_mutex_unlock(&q->lock);
@@ -148,64 +146,52 @@ static void deliver(CommandQueue *q, const CommandAnswer *a)
         c->fn(a, c->user);
 }
 
-/* The command in flight answered (Main1.reply acknowledges its counter), or timed out. */
+/* The command Main1 has: answered (Main1.reply acknowledges its counter), or timed out. */
 static void collect(CommandQueue *q, int64_t t_ns)
 {
     MainReply r;
-    if (plc_client_read(q->rt, q->pv_reply, &main_reply_type, &r) != PLC_OK)
+    int rc = main1_client_poll(&q->main1, t_ns, COMMAND_ANSWER_TIMEOUT_NS, &r);
+    if (rc == MAIN1_WAITING || rc == MAIN1_IDLE)
         return;
     CommandAnswer a = {q->sent.client, q->sent.request, 0, REASON_NO_ANSWER, ""};
-    if (r.ack_counter == q->counter) {
+    if (rc == MAIN1_ANSWERED) {
         a.accepted = r.accepted;
         a.code = r.code;
         memcpy(a.text, r.reason, sizeof a.text);
         a.text[sizeof a.text - 1] = '\0';
-    } else if (t_ns - q->sent_ns > COMMAND_ANSWER_TIMEOUT_NS) {
+    } else {
         snprintf(a.text, sizeof a.text, "Main1 did not answer within %.0f s (not cycling?)",
                  COMMAND_ANSWER_TIMEOUT_NS / 1e9);
-    } else {
-        return;
     }
-    q->in_flight = 0;
     deliver(q, &a);
 }
 
-/* The next waiting command to Main1, as one transaction with a new counter. */
+/* The next waiting command to Main1 (one transaction with a new counter). */
 static void send_next(CommandQueue *q, int64_t t_ns)
 {
     Waiting w = q->wait[q->head];
     q->head = (q->head + 1) % COMMAND_QUEUE_MAX;
     q->n--;
-    w.cmd.counter = q->counter + 1;
     w.cmd.client = w.client;
     w.cmd.request = w.request;
-    PlcTx tx;
-    int rc = plc_client_begin(q->rt, &tx);
-    if (rc == PLC_OK && (rc = plc_client_tx_write(&tx, q->pv_cmd, &main_command_type, &w.cmd)) == PLC_OK)
-        rc = plc_client_commit(&tx);
-    else if (rc == PLC_OK)
-        plc_client_abort(&tx);
+    int rc = main1_client_post(&q->main1, &w.cmd, t_ns);
     if (rc != PLC_OK) {
         CommandAnswer a = {w.client, w.request, 0, REASON_NO_ANSWER, ""};
         snprintf(a.text, sizeof a.text, "cannot write %s (status %d)", MAIN1_COMMAND_PV, rc);
         deliver(q, &a);
         return;
     }
-    q->counter = w.cmd.counter;
     q->sent = w;
-    q->sent_ns = t_ns;
-    q->in_flight = 1;
 }
 
 void command_queue_poll(CommandQueue *q, int64_t t_ns)
 {
     pthread_mutex_lock(&q->lock);
-    if (q->pv_reply < 0)
-        q->pv_reply = plc_client_find(q->rt, MAIN1_REPLY_PV);
-    if (q->pv_reply >= 0) {
-        if (q->in_flight)
-            collect(q, t_ns);
-        if (!q->in_flight && q->n > 0)
+    if (!q->bound)
+        q->bound = main1_client_bind(&q->main1) == PLC_OK;
+    if (q->bound) {
+        collect(q, t_ns);
+        if (!q->main1.waiting && q->n > 0)
             send_next(q, t_ns);
     }
     pthread_mutex_unlock(&q->lock);

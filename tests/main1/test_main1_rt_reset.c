@@ -27,6 +27,7 @@
 #include "plc_runtime/plc_client.h"
 #include "plc_runtime/plc_iodriver.h"
 #include "plc_runtime/plc_rt.h"
+#include "services/command/main1_client.h"
 #include "twin/twin.h"
 #include "tasks/main/error_interface.h"
 #include "tasks/main/main1_interface.h"
@@ -61,8 +62,8 @@ static void stall_cyclic(PlcContext *ctx, void *u)
 
 typedef struct Client {
     PlcRuntime *rt;
-    int pv_cmd, pv_reply, pv_status, pv_errors, pv_st[4];
-    uint32_t counter;
+    Main1Client main1;
+    int pv_status, pv_errors, pv_st[4];
     volatile int stop;          /* ends plc_rt_run */
     const char *failed;         /* the step that did not happen, or NULL */
     int all_off;                /* every drive off with QUICKSTOP in service mode */
@@ -89,27 +90,12 @@ static MainStatus status(Client *c)
 /* Sends a command and waits (at most 1 s) for its answer: 1 accepted, 0 not. */
 static int command(Client *c, MainCommand m)
 {
-    PlcTx tx;
-    m.counter = ++c->counter;
-    if (plc_client_begin(c->rt, &tx) != PLC_OK)
+    MainReply r;
+    if (main1_client_send(&c->main1, &m, 1000000000LL, &r) != MAIN1_ANSWERED)
         return 0;
-    if (plc_client_tx_write(&tx, c->pv_cmd, &main_command_type, &m) != PLC_OK) {
-        plc_client_abort(&tx);
-        return 0;
-    }
-    if (plc_client_commit(&tx) != PLC_OK)
-        return 0;
-    for (int k = 0; k < 1000; k++) {
-        MainReply r;
-        if (plc_client_read(c->rt, c->pv_reply, &main_reply_type, &r) == PLC_OK &&
-            r.ack_counter == m.counter) {
-            if (!r.accepted)
-                print_message("command %d refused: %s\n", m.code, r.reason);
-            return r.accepted;
-        }
-        sleep_ms(1);
-    }
-    return 0;
+    if (!r.accepted)
+        print_message("command %d refused: %s\n", m.code, r.reason);
+    return r.accepted;
 }
 
 /* Motors on, waited for (the 8.3 sequence: at most 5 s). */
@@ -220,14 +206,12 @@ static PlcRuntime *run_once(PlcConfig *cfg, Client *c)
     PlcRuntime *rt = plc_test_create(cfg, TABLE, 0, 0);
     memset(c, 0, sizeof *c);
     c->rt = rt;
-    c->pv_cmd = plc_client_declare(rt, MAIN1_COMMAND_PV, &main_command_type, "", 0, NULL);
-    assert_true(c->pv_cmd >= 0);
+    assert_int_equal(main1_client_declare(&c->main1, rt), PLC_OK);
     if (plc_runtime_init(rt, err, sizeof err) != 0)
         fail_msg("init: %s", err);
-    c->pv_reply = plc_client_find(rt, MAIN1_REPLY_PV);
     c->pv_status = plc_client_find(rt, MAIN1_STATUS_PV);
     c->pv_errors = plc_client_find(rt, ERROR_LIST_PV);
-    assert_true(c->pv_reply >= 0 && c->pv_status >= 0 && c->pv_errors >= 0);
+    assert_true(main1_client_bind(&c->main1) == PLC_OK && c->pv_status >= 0 && c->pv_errors >= 0);
     for (int i = 0; i < 4; i++) {
         c->pv_st[i] = plc_client_find(rt, drive_status_pv[i]);
         assert_true(c->pv_st[i] >= 0);

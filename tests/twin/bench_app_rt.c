@@ -23,14 +23,15 @@
 #include "twin/twin.h"
 #include "tasks/main/main1_interface.h"
 #include "tasks/model_interface.h"
+#include "services/command/main1_client.h"
 
 #define REACH_TOL_M 1e-4 /* as tests/main1/test_main1_twin.c: resolver + settling */
 static const double TARGET[3] = {-0.1, -0.75, 0.3}; /* MODEL.md / thesis 9.6.1's target */
 
 typedef struct Client {
     PlcRuntime *rt;
-    int pv_cmd, pv_reply, pv_status;
-    uint32_t counter;
+    Main1Client main1;
+    int pv_status;
     volatile int stop;            /* the run's end (main) */
     int motions, reached, errors, refused;
     double max_final_error_m;     /* |p_set - p_act| after settling, over the reached ones */
@@ -56,24 +57,9 @@ static MainStatus status(Client *c)
 /* Sends a command and waits (at most 1 s) for its answer: 1 accepted, 0 not. */
 static int command(Client *c, MainCommand m)
 {
-    PlcTx tx;
-    m.counter = ++c->counter;
-    if (plc_client_begin(c->rt, &tx) != PLC_OK)
-        return 0;
-    if (plc_client_tx_write(&tx, c->pv_cmd, &main_command_type, &m) != PLC_OK) {
-        plc_client_abort(&tx);
-        return 0;
-    }
-    if (plc_client_commit(&tx) != PLC_OK)
-        return 0;
-    for (int k = 0; k < 1000 && !stopping(c); k++) {
-        MainReply r;
-        if (plc_client_read(c->rt, c->pv_reply, &main_reply_type, &r) == PLC_OK &&
-            r.ack_counter == m.counter)
-            return r.accepted;
-        sleep_ms(1);
-    }
-    return 0;
+    MainReply r;
+    return !stopping(c) && main1_client_send(&c->main1, &m, 1000000000LL, &r) == MAIN1_ANSWERED &&
+           r.accepted;
 }
 
 static int motors_on(Client *c)
@@ -109,7 +95,7 @@ static void motion(Client *c, MainCommand m)
         /* Refused (an axis error or motors off after one, say): reset and power on again. */
         MainReply r;
         memset(&r, 0, sizeof r);
-        plc_client_read(c->rt, c->pv_reply, &main_reply_type, &r);
+        plc_client_read(c->rt, c->main1.pv_reply, &main_reply_type, &r);
         if (!c->refused++)
             snprintf(c->first_refusal, sizeof c->first_refusal, "%s", r.reason);
         MainStatus s = status(c);
@@ -187,14 +173,13 @@ int main(int argc, char **argv)
     }
     rt->quiet = 1;
     c.rt = rt;
-    c.pv_cmd = plc_client_declare(rt, MAIN1_COMMAND_PV, &main_command_type, "", 0, NULL);
-    if (c.pv_cmd < 0 || plc_runtime_init(rt, err, sizeof err) != 0) {
-        fprintf(stderr, "bench_app_rt: %s\n", c.pv_cmd < 0 ? "cannot declare Main1.command" : err);
+    int declared = main1_client_declare(&c.main1, rt);
+    if (declared != PLC_OK || plc_runtime_init(rt, err, sizeof err) != 0) {
+        fprintf(stderr, "bench_app_rt: %s\n", declared != PLC_OK ? "cannot declare Main1.command" : err);
         return 1;
     }
-    c.pv_reply = plc_client_find(rt, MAIN1_REPLY_PV);
     c.pv_status = plc_client_find(rt, MAIN1_STATUS_PV);
-    if (c.pv_reply < 0 || c.pv_status < 0) {
+    if (main1_client_bind(&c.main1) != PLC_OK || c.pv_status < 0) {
         fprintf(stderr, "bench_app_rt: %s runs no Main1\n", table);
         return 1;
     }

@@ -1,8 +1,9 @@
 /* demo_run.c -- one `plc demo` run: the task table's application on the emulated X20CP1486
  * timeline with the twin as its I/O driver (the real one, "twin", as `plc run` runs it), a
- * scripted operator that commands Main1 through its handshake (Main1.command / .reply /
- * .status, plc_client.h transactions), and an observer that measures each motion against the
- * twin's plant (the only place truth is read). Both are polled at every bus instant. */
+ * scripted operator, a runtime service that commands Main1 through its handshake
+ * (main1_client.h), and an observer that measures each motion against the twin's plant (the
+ * only place truth is read), the emulator's between hook. Both run at every bus instant: the
+ * observer first, then the operator. */
 #include "twin/demo/demo.h"
 
 #include <math.h>
@@ -31,6 +32,8 @@
 #include "plc_runtime/plc_emulate.h"
 #include "plc_runtime/plc_iodriver.h"
 #include "plc_runtime/plc_runtime.h"
+#include "plc_runtime/plc_service.h"
+#include "services/command/main1_client.h"
 #include "twin/twin.h"
 #include "robot/dynamics.h"
 #include "robot/kinematics.h"
@@ -43,7 +46,9 @@
 #endif
 
 #define DEMO_DRIVER "twin"           /* the table's I/O driver, the one `plc run` runs */
+#define DEMO_OPERATOR "demo_operator" /* the operator's service */
 #define T_BUS 4e-4                   /* s */
+#define T_BUS_NS 400000LL            /* the same in ns: the bus instants are its multiples */
 #define SETTLE_CYCLES 250            /* 0.1 s at rest after a motion before "reached" */
 #define REACH_TOL_M 1e-4             /* as tests/main1/test_main1_twin.c: resolver + settling */
 #define SWITCHSPEED 0.5              /* m/s or rad/s: 7.2's switch between the models */
@@ -79,8 +84,8 @@ typedef struct Mark {
 typedef struct Demo {
     Twin *tw;                /* the twin driver's instance (twin_driver_instance) */
     PlcRuntime *rt;
-    int pv_cmd, pv_reply, pv_status;
-    uint32_t counter;
+    Main1Client main1;       /* Main1.command is the operator's */
+    int pv_reply, pv_status;
     Step step[STEPS_MAX];
     int nstep, cur, k;       /* the step running and the cycles it has run */
     int done;
@@ -380,26 +385,11 @@ static void post(Demo *d, int kind, int seg, const MainStatus *st)
         d->mark[d->nmark++] = (Mark){kind, seg, *st};
 }
 
-static int send(Demo *d, const MainCommand *c)
-{
-    PlcTx tx;
-    MainCommand m = *c;
-    m.counter = ++d->counter;
-    if (plc_client_begin(d->rt, &tx) != PLC_OK)
-        return -1;
-    if (plc_client_tx_write(&tx, d->pv_cmd, &main_command_type, &m) != PLC_OK) {
-        plc_client_abort(&tx);
-        return -1;
-    }
-    return plc_client_commit(&tx) == PLC_OK ? 0 : -1;
-}
-
-static void operator_step(Demo *d)
+static void operator_step(Demo *d, int64_t t_ns)
 {
     MainStatus st;
     MainReply rp;
-    if (d->done || plc_client_read(d->rt, d->pv_status, &main_status_type, &st) != 0 ||
-        plc_client_read(d->rt, d->pv_reply, &main_reply_type, &rp) != 0)
+    if (d->done || plc_client_read(d->rt, d->pv_status, &main_status_type, &st) != 0)
         return;
     if (d->cur >= d->nstep) {
         d->done = d->stop = 1;
@@ -409,16 +399,20 @@ static void operator_step(Demo *d)
     int next = 0, k = d->k++;
     char what[32];
     snprintf(what, sizeof what, "%d", s->cmd.code);
+    int answer;
     switch (s->kind) {
-    case K_CMD:
-        if (k == 0 && send(d, &s->cmd) != 0)
-            fail(d, "command %s: the transaction failed%s", what, "");
-        else if (k > 0 && rp.ack_counter == d->counter) {
+    case K_CMD:   /* answered within its n bus instants */
+        if (k == 0) {
+            if (main1_client_post(&d->main1, &s->cmd, t_ns) != PLC_OK)
+                fail(d, "command %s: the transaction failed%s", what, "");
+        } else if ((answer = main1_client_poll(&d->main1, t_ns, (int64_t)s->n * T_BUS_NS,
+                                               &rp)) == MAIN1_ANSWERED) {
             if (!rp.accepted)
                 fail(d, "command %s refused: %s", what, rp.reason);
             next = 1;
-        } else if (k > s->n)
+        } else if (answer != MAIN1_WAITING) {
             fail(d, "command %s not answered%s", what, "");
+        }
         break;
     case K_MOTORS:
         if (st.motors_on)
@@ -451,25 +445,54 @@ static void operator_step(Demo *d)
         d->cur++;
         d->k = 0;
         if (d->cur < d->nstep && (d->step[d->cur].kind == K_BEGIN || d->step[d->cur].kind == K_END))
-            operator_step(d);   /* bookkeeping steps take no cycle */
+            operator_step(d, t_ns);   /* bookkeeping steps take no cycle */
     }
 }
 
-/* The scripted operator at bus instant t_ns (a poll of plc_service.h's shape): what an HMI
- * does between the PLC's cycles, through plc_client.h only (Main1's handshake), and the marks
- * it leaves the observer. */
-static void demo_operator_poll(PlcRuntime *rt, int64_t t_ns, void *user)
+/* --- the operator as a service (plc_service.h) ------------------------------------------- */
+
+/* Before every init: Main1.command is the operator's. */
+static int operator_declare(PlcRuntime *rt, const char *const *options, char *why, size_t len,
+                            void *user)
 {
-    (void)rt, (void)t_ns;
-    operator_step(user);
+    Demo *d = user;
+    (void)options;
+    int rc = main1_client_declare(&d->main1, rt);
+    if (rc != PLC_OK)
+        snprintf(why, len, "cannot declare %s (status %d)", MAIN1_COMMAND_PV, rc);
+    return rc != PLC_OK;
 }
 
-/* The non-cyclic world of the run at each bus instant, before the bus cycle (the runtime's
- * between hook): the observer, then the operator. */
-static void demo_between(PlcRuntime *rt, int64_t t_ns, void *user)
+static int operator_start(PlcRuntime *rt, char *why, size_t len, void *user)
 {
-    demo_observer_poll(rt, t_ns, user);
-    demo_operator_poll(rt, t_ns, user);
+    (void)rt;
+    if (main1_client_bind(&((Demo *)user)->main1) != PLC_OK) {
+        snprintf(why, len, "the table runs no Main1 (no %s)", MAIN1_REPLY_PV);
+        return -1;
+    }
+    return 0;
+}
+
+/* What an HMI does between the PLC's cycles, at bus instant t_ns: through plc_client.h only
+ * (Main1's handshake), and the marks it leaves the observer. */
+static void operator_poll(PlcRuntime *rt, int64_t t_ns, void *user)
+{
+    (void)rt;
+    operator_step(user, t_ns);
+}
+
+/* The table's services are the operator alone: registered once per process. */
+static int add_operator(PlcConfig *cfg, Demo *d, DemoResult *r)
+{
+    PlcService s = {DEMO_OPERATOR, operator_declare, operator_start, operator_poll, NULL, 0, d};
+    if (!plc_service_find(DEMO_OPERATOR) && plc_service_register(&s) != PLC_OK) {
+        snprintf(r->error, sizeof r->error, "cannot register the service %s", DEMO_OPERATOR);
+        return -1;
+    }
+    memset(&cfg->service[0], 0, sizeof cfg->service[0]);
+    snprintf(cfg->service[0].name, sizeof cfg->service[0].name, "%s", DEMO_OPERATOR);
+    cfg->nservices = 1;
+    return 0;
 }
 
 /* The emulated time the script needs at most: its timeouts and settle times. */
@@ -496,7 +519,7 @@ static int setup_config(const DemoOptions *o, PlcConfig *cfg, DemoResult *r)
         snprintf(r->error, sizeof r->error, "%.700s: the demo needs [io] driver = twin", cfg->source);
         return -1;
     }
-    cfg->nservices = 0; /* the demo is the operator: not the table's command console */
+    cfg->nservices = 0; /* the demo's operator (add_operator), not the table's console */
     int plant = -1;
     for (int i = 0; i < io->noptions; i++) {
         if (strncmp(io->option[i], "theta0=", 7) == 0) {
@@ -545,6 +568,8 @@ int demo_run(const DemoOptions *o, DemoResult *r)
     d->measuring = -1;
     d->toggle_windows = o->speed;
     build_script(d, o);
+    if (add_operator(&cfg, d, r) != 0)
+        return -1;
     /* The binary registers the twin (twin_app.c); a program that links the demo without it
      * registers it here. */
     if (!plc_io_find_driver(DEMO_DRIVER) && twin_register() != PLC_OK) {
@@ -557,9 +582,8 @@ int demo_run(const DemoOptions *o, DemoResult *r)
         return -1;
     }
     d->rt->log_file = NULL;   /* stdout is the JSON; program logs are not the demo's output */
-    d->pv_cmd = plc_client_declare(d->rt, MAIN1_COMMAND_PV, &main_command_type, "", 0, NULL);
-    if (d->pv_cmd < 0 || plc_runtime_init(d->rt, err, sizeof err) != 0) {
-        snprintf(r->error, sizeof r->error, "%s", d->pv_cmd < 0 ? "cannot declare Main1.command" : err);
+    if (plc_runtime_init(d->rt, err, sizeof err) != 0) {
+        snprintf(r->error, sizeof r->error, "%s", err);
         plc_runtime_destroy(d->rt);
         return -1;
     }
@@ -576,7 +600,7 @@ int demo_run(const DemoOptions *o, DemoResult *r)
     PlcRunLimits lim = {0, script_bound_ns(d), &d->stop};
     double w0 = host_s();
     if (!d->done) {
-        plc_runtime_set_between(d->rt, demo_between, d);
+        plc_runtime_set_between(d->rt, demo_observer_poll, d);
         plc_emulate_run(d->rt, &lim, NULL);
     }
     r->wall_s = host_s() - w0;

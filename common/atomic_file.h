@@ -3,7 +3,7 @@
  * own folder, fsync, rename over the target, fsync of the folder. Shared by the parameter file
  * (params/) and the RETAIN file (plc_runtime/); header-only and C-library/POSIX-only.
  *
- * Behaviour, documented in README.md (Hardening):
+ * Behaviour, documented in docs/hardening.md:
  * - the temporary is DIR/.NAME.tmp.PID.XXXXXX (PID of the saver, XXXXXX unique per attempt),
  *   opened O_CREAT | O_EXCL | O_CLOEXEC, so two threads or processes never share one;
  * - an existing target keeps its mode and (where permitted) its owner; a new file gets

@@ -1,7 +1,7 @@
 /* AxisConfig.c -- the configuration task of Figure 8.1: in its init part it binds each of
  * the four axes to its drive's bus variables (gAxis01..04.command / .status, declared by the
  * I/O driver; drive/drive_frame_types.h names them), declares the axis interface (Axis_0i.request / .state / .config) and converts
- * the parameter set (robot_param_default until issue 9) to each axis' motor-side limits. */
+ * the parameter set (robot_param_default) to each axis' motor-side limits. */
 #include "tasks/AxisConfig.h"
 
 #include <math.h>

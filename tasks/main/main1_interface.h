@@ -39,7 +39,7 @@ typedef enum MainCommandCode {
     CMD_STOP = 6,        /* stop the move or jog (controlled) */
     CMD_RESET = 7,       /* acknowledge a refusal or an error */
     CMD_FF_SOURCE = 8,   /* ff (ModelFfSource), switchspeed */
-    CMD_PARAM_SET = 9,   /* apply Robot.param_request (app_params.h) */
+    CMD_PARAM_SET = 9,   /* apply Main1.param_request (app_params.h) */
     CMD_MOTORS_ON = 10,  /* thesis 8.3: axis 1 first, then 2-4, each homed */
     CMD_MOTORS_OFF = 11,
     CMD_AXIS_POWER = 12  /* axis (1..4): power and home that axis alone, the Start motors

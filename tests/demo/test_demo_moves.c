@@ -1,7 +1,7 @@
 /* test_demo_moves.c -- the 9.6 reference moves as `plc demo` runs them (the shipped task
  * table on the twin, emulated, commanded through Main1's handshake): each reaches its
  * target inside the workspace and under MotorTorqueMax, within the position-error bound
- * measured for it (README.md, `plc demo`); the exact model at 100 m/s^2 at least 5x better
+ * measured for it (docs/demo.md); the exact model at 100 m/s^2 at least 5x better
  * than no feed-forward; with a 0.25 kg payload the controller does not know the moves still
  * arrive; the run is deterministic; its bus is the twin's own I/O driver, as `plc run`'s;
  * bad input exits 1 naming what was wrong. */
@@ -78,7 +78,7 @@ static double check_move(const char *args, double bound_m)
     return e;
 }
 
-/* The bounds: each move's measured max position error (README.md) x 1.5, rounded up. The
+/* The bounds: each move's measured max position error (docs/demo.md) x 1.5, rounded up. The
  * run is deterministic, so the margin is not for noise: it lets a change that keeps the
  * behaviour (another libm or compiler, a retuning within one grid step of 9.5) pass, while
  * losing the feed-forward (3-18x the error, the table in README.md) fails. */

@@ -1,4 +1,4 @@
-/* soak_print.c -- a soak run's figures as text (README.md, Hardening): virtual time,
+/* soak_print.c -- a soak run's figures as text (docs/hardening.md): virtual time,
  * commands by kind, faults, extremes against the bounds, heap, invariant violations and the
  * first one with the seed that replays it. */
 #include <inttypes.h>

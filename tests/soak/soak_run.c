@@ -43,7 +43,7 @@
                                         * (4.6 resolver counts, 65536 a motor turn, gear 22,
                                         * ~7e-6 m at the TCP); the restart restores the count
                                         * wherever the arm stands, this keeps the faults where
-                                        * the stop ramps have ended (finding 9, README.md) */
+                                        * the stop ramps have ended (docs/history.md, the soak, item 9) */
 
 /* Bounds in bus instants (tests/soak/README.md derives each). */
 #define ANSWER_BOUND 1                 /* the class-#1 cycle released at the write answers it,
@@ -320,7 +320,7 @@ static void inject(int64_t t)
  * while the robot moves; a resolver fault at rest in the home pose (robot_at_home): it loses
  * the drive's reference, which the restart restores (restore position, acopos_drive.h) only
  * if the motor turned less than a quarter turn unseen; during a move it turns more, and only
- * an operator's hand could bring the robot home (README.md, finding 9: relaxed to Main1's
+ * an operator's hand could bring the robot home (docs/history.md, the soak, item 9: relaxed to Main1's
  * at_home the runs showed two further findings, so the rule stays). */
 static void schedule_fault(void)
 {

@@ -13,6 +13,7 @@
 #include "tasks/app_params.h"
 #include "tasks/axis_interface.h"
 #include "tasks/delay_align.h"
+#include "tasks/main/command_table.h"
 #include "tasks/main/error_interface.h"
 #include "tasks/main/main1_interface.h"
 #include "tasks/main/model_choice.h"
@@ -494,7 +495,7 @@ static int starts_motion(int32_t code)
 static const char *command(Main1 *m, const MainCommand *c, int *later)
 {
     *later = 0;
-    if (c->code <= CMD_NONE || c->code >= MAIN1_COMMAND_CODES)
+    if (!command_spec(c->code))   /* the command table is the list Main1 takes */
         return refuse(m, REASON_UNKNOWN_COMMAND, "unknown command");
     switch (c->code) {
     case CMD_RESET:

@@ -23,13 +23,16 @@ typedef struct Conn {
     int fd;                         /* -1: free; STDIN_FILENO for stdin (answers on stdout) */
     uint32_t client;                /* in the command queue */
     uint32_t next_request;          /* a line without its own number gets this one */
-    char in[CONSOLE_LINE_MAX];
+    char in[CONSOLE_IN_MAX];        /* bytes read, lines not yet taken */
     size_t nin;
     int overlong;                   /* the line being read is too long: dropped at its end */
+    int wait_cond;                  /* a `wait` holds the next lines back: WAIT_* */
+    int64_t wait_from_ns, wait_for_ns;
     char out[CONSOLE_OUT_MAX];
     size_t nout;
     int closing;                    /* the peer went away, or it said quit and has its answers */
-    int quitting;                   /* quit: closed once its commands are answered */
+    int quitting;                   /* quit or the peer's end: closed once all is answered */
+    int eof;                        /* the peer sent its last byte */
     uint32_t watch_request;         /* an accepted motion: its workspace check reported */
     int watching;
 } Conn;
@@ -45,6 +48,12 @@ typedef struct Console {
 } Console;
 
 static Console console;
+
+/* `wait COND [S]`: the client's commands answered (and their workspace checks reported),
+ * then COND, within S seconds of runtime time. */
+enum { WAIT_NONE, WAIT_ANSWERED, WAIT_MOTORS_ON, WAIT_AT_HOME, WAIT_IDLE };
+static const char *const WAIT_NAMES[] = {"", "answered", "motors_on", "at_home", "idle"};
+static int64_t now_ns;   /* the poll's runtime time (a wait's clock) */
 
 /* --- output ------------------------------------------------------------------------------ */
 
@@ -181,6 +190,55 @@ static int force_line(Conn *c, const char *p)
     return 0;
 }
 
+/* wait COND [S]: 1 when the line was one. */
+static int wait_line(Conn *c, const char *p)
+{
+    if (strncmp(p, "wait ", 5) != 0)
+        return 0;
+    char cond[16] = "";
+    double s = CONSOLE_WAIT_DEFAULT_S;
+    char extra;
+    int n = sscanf(p + 5, "%15s %lf %c", cond, &s, &extra);
+    int which = WAIT_NONE;
+    for (int i = WAIT_ANSWERED; i <= WAIT_IDLE; i++)
+        if (strcmp(cond, WAIT_NAMES[i]) == 0)
+            which = i;
+    if (which == WAIT_NONE || n < 1 || n > 2 || !(s > 0 && s <= 3600)) {
+        say(c, "wait refused: wait answered|motors_on|at_home|idle [SECONDS, 0..3600]\n");
+        return 1;
+    }
+    c->wait_cond = which;
+    c->wait_from_ns = now_ns;
+    c->wait_for_ns = (int64_t)(s * 1e9);
+    return 1;
+}
+
+/* A running wait: done, timed out, or on. */
+static void wait_step(Conn *c)
+{
+    MainStatus st;
+    if (!c->wait_cond ||
+        plc_client_read(console.rt, console.pv_status, &main_status_type, &st) != PLC_OK)
+        return;
+    int answered = c->watching == 0 && command_queue_unanswered(console.queue, c->client) == 0;
+    int met = answered && (c->wait_cond == WAIT_ANSWERED ||
+                           (c->wait_cond == WAIT_MOTORS_ON && st.motors_on) ||
+                           (c->wait_cond == WAIT_AT_HOME && st.at_home) ||
+                           (c->wait_cond == WAIT_IDLE && st.state == STATE_WAIT));
+    double s = (double)(now_ns - c->wait_from_ns) / 1e9;
+    if (met) {
+        say(c, "wait %s ok after %.3f s\n", WAIT_NAMES[c->wait_cond], s);
+    } else if (now_ns - c->wait_from_ns > c->wait_for_ns) {
+        st.message[sizeof st.message - 1] = '\0';
+        say(c, "wait %s timed out after %.3f s: state=%s error=%d code=%s message=%s\n",
+            WAIT_NAMES[c->wait_cond], s, main_state_name(st.state), st.error,
+            main_reason_name(st.message_code), st.message);
+    } else {
+        return;
+    }
+    c->wait_cond = WAIT_NONE;
+}
+
 /* One line: "[N] command ..." */
 static void take_line(Conn *c, char *line)
 {
@@ -207,7 +265,7 @@ static void take_line(Conn *c, char *line)
         help(c);
         return;
     }
-    if (force_line(c, p))
+    if (force_line(c, p) || wait_line(c, p))
         return;
     if (strcmp(p, "quit") == 0) {
         c->quitting = 1;   /* its commands still queued are answered first */
@@ -249,45 +307,59 @@ static void watch(Conn *c)
     c->watching = 0;
 }
 
+/* The lines read so far, one by one, until a wait holds the rest back. */
+static void take_lines(Conn *c)
+{
+    size_t at = 0;
+    while (!c->wait_cond && !c->closing) {
+        char *nl = memchr(c->in + at, '\n', c->nin - at);
+        if (!nl)
+            break;
+        *nl = '\0';
+        if (nl > c->in + at && nl[-1] == '\r')
+            nl[-1] = '\0';
+        if (nl - (c->in + at) >= CONSOLE_LINE_MAX || c->overlong) {
+            say(c, "answer client=%u request=%u refused %s: line longer than %d characters\n",
+                c->client, c->next_request++, main_reason_name(REASON_BAD_ARGUMENT),
+                CONSOLE_LINE_MAX - 1);
+            c->overlong = 0;
+        } else {
+            take_line(c, c->in + at);
+        }
+        at = (size_t)(nl - c->in) + 1;
+    }
+    memmove(c->in, c->in + at, c->nin - at);
+    c->nin -= at;
+    if (c->nin == sizeof c->in) {   /* a line that fills the buffer: dropped to its end */
+        c->overlong = 1;
+        c->nin = 0;
+    }
+}
+
 static void read_lines(Conn *c)
 {
-    char buf[512];
-    for (int rounds = 0; rounds < 4 && !c->closing; rounds++) {   /* bounded per poll */
-        ssize_t n;
+    for (int rounds = 0; rounds < 4 && !c->closing && !c->eof && c->nin < sizeof c->in; rounds++) {
+        ssize_t n;   /* bounded per poll; a full buffer waits for its lines to be taken */
         if (c->fd == STDIN_FILENO) {
             struct pollfd pf = {STDIN_FILENO, POLLIN, 0};
             if (poll(&pf, 1, 0) != 1)
-                return;
-            n = read(STDIN_FILENO, buf, sizeof buf);
+                break;
+            n = read(STDIN_FILENO, c->in + c->nin, sizeof c->in - c->nin);
         } else {
-            n = recv(c->fd, buf, sizeof buf, MSG_DONTWAIT);
+            n = recv(c->fd, c->in + c->nin, sizeof c->in - c->nin, MSG_DONTWAIT);
         }
         if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR))
-            return;
-        if (n <= 0) {
-            c->closing = 1;
-            return;
+            break;
+        if (n <= 0) {   /* the peer's end: what it sent still runs, then the connection ends */
+            c->eof = c->quitting = 1;
+            if (c->nin > 0 && c->nin < sizeof c->in && c->in[c->nin - 1] != '\n')
+                c->in[c->nin++] = '\n';   /* its last line without a line end */
+            break;
         }
-        for (ssize_t i = 0; i < n; i++) {
-            if (buf[i] == '\n') {
-                c->in[c->nin] = '\0';
-                if (c->nin > 0 && c->in[c->nin - 1] == '\r')
-                    c->in[c->nin - 1] = '\0';
-                if (c->overlong)
-                    say(c, "answer client=%u request=%u refused %s: line longer than %d "
-                        "characters\n", c->client, c->next_request++,
-                        main_reason_name(REASON_BAD_ARGUMENT), CONSOLE_LINE_MAX - 1);
-                else
-                    take_line(c, c->in);
-                c->nin = 0;
-                c->overlong = 0;
-            } else if (c->nin + 1 < sizeof c->in) {
-                c->in[c->nin++] = buf[i];
-            } else {
-                c->overlong = 1;
-            }
-        }
+        c->nin += (size_t)n;
+        take_lines(c);
     }
+    take_lines(c);
 }
 
 /* --- connections ----------------------------------------------------------------------- */
@@ -418,6 +490,7 @@ static void console_poll(PlcRuntime *rt, int64_t t_ns, void *user)
 {
     (void)rt;
     (void)user;
+    now_ns = t_ns;
     accept_all();
     for (int i = 0; i < CONSOLE_CONNECTIONS_MAX; i++)
         if (console.conn[i].fd >= 0)
@@ -428,7 +501,8 @@ static void console_poll(PlcRuntime *rt, int64_t t_ns, void *user)
         if (c->fd < 0)
             continue;
         watch(c);
-        if (c->quitting && !c->closing && c->watching == 0 &&
+        wait_step(c);
+        if (c->quitting && !c->closing && !c->wait_cond && c->nin == 0 && c->watching == 0 &&
             command_queue_unanswered(console.queue, c->client) == 0) {
             say(c, "bye\n");
             c->closing = 1;

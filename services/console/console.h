@@ -7,6 +7,8 @@
 
 #define CONSOLE_CONNECTIONS_MAX 8
 #define CONSOLE_LINE_MAX 256
+#define CONSOLE_IN_MAX 4096      /* lines read but not yet taken (held while a wait runs) */
+#define CONSOLE_WAIT_DEFAULT_S 10.0 /* s of runtime time: a wait without its own time-out */
 #define CONSOLE_FORCES_LISTED 32   /* `forced` lists at most these (the runtime's limit) */
 #define CONSOLE_OUT_MAX 4096     /* answers not yet read by a client: more closes it */
 #define CONSOLE_SOCKET_ENV "PLC_CONSOLE_SOCKET"   /* overrides the socket option */

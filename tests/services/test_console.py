@@ -182,3 +182,33 @@ def test_force_from_the_console(tmp_path):
         out = plc.close()
     assert "FORCE Main1.status.at_home := FALSE (BOOL) by console:" in out
     assert "FORCE RELEASED Main1.status.at_home" in out
+
+
+def test_plc_console_runs_a_script(paced):
+    # `plc console` as a script's tool: each `wait` holds the lines after it back until the
+    # client's commands are answered and its condition holds (runtime time, paced)
+    script = ("axis on 1\nwait answered\nmotors on\nwait motors_on 10\nhome\nwait at_home 10\n"
+              "move %g %g %g 80\nwait idle 10\nstatus\nwait nothing\n" % TARGET)
+    env = dict(os.environ, PLC_CONSOLE_SOCKET=paced.sock)
+    r = subprocess.run([str(PLC), "console"], input=script, cwd=REPO, env=env,
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[0].startswith("plc console: client ")
+    answers = [parse_answer(x) for x in lines if x.startswith("answer ")]
+    assert [a["request"] for a in answers] == [1, 2, 3, 4]
+    assert all(a["accepted"] for a in answers), answers
+    for cond in ("answered", "motors_on", "at_home", "idle"):
+        assert any(x.startswith(f"wait {cond} ok after ") for x in lines), (cond, lines)
+    status = [x for x in lines if x.startswith("status ")][-1]
+    p = tuple(float(v) for v in status.split("p_act=")[1].split()[0].split(","))
+    assert math.dist(p, TARGET) < AT_TARGET_M, status
+    assert any(x.startswith("wait refused:") for x in lines)   # `wait nothing`
+    assert lines[-1] == "bye"
+
+
+def test_plc_console_without_a_plc(tmp_path):
+    r = subprocess.run([str(PLC), "console", "--socket", str(tmp_path / "none.sock")],
+                       input="status\n", capture_output=True, text=True, timeout=30)
+    assert r.returncode == 1
+    assert "none.sock" in r.stderr and "is `plc run` with [service console] running?" in r.stderr

@@ -212,3 +212,24 @@ def test_plc_console_without_a_plc(tmp_path):
                        input="status\n", capture_output=True, text=True, timeout=30)
     assert r.returncode == 1
     assert "none.sock" in r.stderr and "is `plc run` with [service console] running?" in r.stderr
+
+
+def test_stdin_is_a_client_when_asked(tmp_path):
+    table = (REPO / "tasks" / "tasks.cfg").read_text().replace(
+        "cost_table = costs.cfg", f"cost_table = {REPO / 'tasks' / 'costs.cfg'}")
+    assert "[service console]\n" in table
+    cfg = tmp_path / "stdin.cfg"
+    cfg.write_text(table.replace("[service console]\n", "[service console]\nstdin = yes\n"))
+    env = dict(os.environ, PLC_CONSOLE_SOCKET=str(tmp_path / "s.sock"))
+    r = subprocess.run([str(PLC), "run", "--config", str(cfg), "--emulate", "x20cp1486",
+                        "--pace", "4", "--duration", "2"], input="status\nmotors on\n",
+                       cwd=REPO, env=env, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert "status state=STATE_WAIT motors_on=0" in r.stdout
+    assert "answer client=1 request=1 accepted" in r.stdout
+    bad = cfg.read_text().replace("stdin = yes", "stdin = maybe")
+    cfg.write_text(bad)
+    r = subprocess.run([str(PLC), "run", "--config", str(cfg), "--emulate", "x20cp1486",
+                        "--duration", "1"], cwd=REPO, env=env, capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 1 and "stdin = 'maybe': yes or no" in r.stderr, r.stderr

@@ -92,6 +92,32 @@ static void report_restored(Motors *m, const AxisState *const st[AXIS_COUNT])
     }
 }
 
+/* Power and home the bound axes of mask: 1 all of them ready, 0 not yet, -1 one failed (its
+ * message set, MOTORS_FAILED). */
+static int start_axes(Motors *m, unsigned mask, AxisRequest *const req[AXIS_COUNT],
+                      const AxisState *const st[AXIS_COUNT])
+{
+    int done = 1;
+    for (int i = 0; i < AXIS_COUNT; i++) {
+        if (!((mask >> i) & 1u) || !st[i]->bound || start_axis(m, i, req[i], st[i]))
+            continue;
+        done = 0;
+        if (st[i]->error || m->t_step > MOTORS_STEP_TIMEOUT_S) {
+            fail(m, i, st[i]);
+            return -1;
+        }
+    }
+    return done;
+}
+
+/* Every axis powered and homed: the cyclic set values next (from the actual positions). */
+static void to_cyclic(Motors *m, const AxisState *const st[AXIS_COUNT])
+{
+    m->phase = MOTORS_CYCLIC;
+    m->t_step = 0.0;
+    report_restored(m, st);
+}
+
 int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *const st[AXIS_COUNT],
                 double T)
 {
@@ -135,46 +161,29 @@ int motors_step(Motors *m, AxisRequest *const req[AXIS_COUNT], const AxisState *
         }
         break;
     case MOTORS_OTHERS:
-        for (int i = 1; i < AXIS_COUNT; i++) {
-            if (!st[i]->bound)
-                continue;
-            if (!start_axis(m, i, req[i], st[i])) {
-                done = 0;
-                if (st[i]->error || m->t_step > MOTORS_STEP_TIMEOUT_S) {
-                    fail(m, i, st[i]);
-                    return 0;
-                }
-            }
-        }
+        done = start_axes(m, 0xeu, req, st);   /* axes 2-4 */
+        if (done < 0)
+            return 0;
         if (done) {
-            m->phase = MOTORS_CYCLIC;
-            m->t_step = 0.0;
+            to_cyclic(m, st);
             cyclic_now = 1;
-            report_restored(m, st);
         }
         break;
     case MOTORS_BY_AXIS:
         for (int i = 0; i < AXIS_COUNT; i++) {
             req[i]->cyclic = 0;
-            if (!((m->wanted >> i) & 1u)) {
+            if (!((m->wanted >> i) & 1u)) {   /* not switched on (yet) */
                 req[i]->home = 0;
                 req[i]->power = 0;
                 done &= !st[i]->bound;
-                continue;
-            }
-            if (!st[i]->bound || start_axis(m, i, req[i], st[i]))
-                continue;
-            done = 0;
-            if (st[i]->error || m->t_step > MOTORS_STEP_TIMEOUT_S) {
-                fail(m, i, st[i]);
-                return 0;
             }
         }
-        if (done) {
-            m->phase = MOTORS_CYCLIC;
-            m->t_step = 0.0;
+        int started = start_axes(m, m->wanted, req, st);
+        if (started < 0)
+            return 0;
+        if (done && started) {
+            to_cyclic(m, st);
             cyclic_now = 1;
-            report_restored(m, st);
         }
         break;
     case MOTORS_CYCLIC:

@@ -200,7 +200,7 @@ static void publish(AxisProgram *p)
     s->state = ax->state;
     s->bound = (uint8_t)ax->bound;
     s->power_on = p->power.Status;
-    s->homed = ax->bound && (ax->st->status & DRIVE_ST_HOMED);
+    s->homed = ax->bound && mc_axis_homed(ax);
     if (p->home.Busy)
         s->restored = 0;
     else if (p->home.Done)

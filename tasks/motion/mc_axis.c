@@ -104,6 +104,7 @@ void mc_axis_error(MC_Axis *ax, uint16_t id, int32_t drive_error)
               id == MC_ERR_DRIVE_FAULT ? mc_drive_error_text(drive_error) : NULL);
     ax->motion_id++;   /* every motion block is aborted */
     ax->stop_hold = 0;
+    ax->end_ramp = 0;
     if (ax->power)
         mc_axis_start_ramp(ax, ax->par.stop_decel);
 }
@@ -149,6 +150,7 @@ void mc_axis_power_off(MC_Axis *ax)
     drive_off(ax);
     ax->motion_id++;
     ax->stop_hold = 0;
+    ax->end_ramp = 0;
     ax->cmd->control &= ~(DRIVE_CTRL_SET_HOME | DRIVE_CTRL_FAULT_RESET);
     ax->cmd->torque_load = 0.0;
     if (ax->state != MC_STATE_ERRORSTOP)
@@ -179,6 +181,7 @@ int mc_axis_stopping(const MC_Axis *ax)
 uint32_t mc_axis_take_motion(MC_Axis *ax)
 {
     ax->stop_hold = 0;
+    ax->end_ramp = 0;
     return ++ax->motion_id;
 }
 
@@ -196,8 +199,10 @@ static void ramp_step(MC_Axis *ax)
     ax->cmd->s_set = s;
     if (v == 0.0) {
         ax->ramp_decel = 0.0;
-        if (ax->state == MC_STATE_STOPPING && !ax->stop_hold)
+        if (ax->state == MC_STATE_STOPPING && !ax->stop_hold) {
             ax->state = MC_STATE_STANDSTILL;
+            ax->end_ramp = 0;
+        }
     }
 }
 

@@ -60,7 +60,9 @@ typedef struct MC_Axis {
     int powered;                /* ... and the drive reports enabled with open brake */
     int off_pending;            /* ENABLE went low: no new ENABLE until the drive reports off */
     uint32_t off_cycles;        /* cycles since ENABLE went low (the status is that old) */
-    int homed;                  /* MC_Home completed since the last power-up of the drive */
+    int home_aborted;           /* a homing was aborted (CommandAborted): its SET_HOME may have
+                                 * reached the drive, which may report homed; the axis is not
+                                 * homed until an MC_Home is Done (PLCopen: only Done homes) */
     int referenced;             /* the drive reported homed since bind and no restore was refused
                                  * since: unhomed now, it lost its reference (restore position) */
     double s_cmd;               /* rad: the set position handed to the drive */
@@ -68,6 +70,7 @@ typedef struct MC_Axis {
     double v_cmd;               /* rad/s: the set speed of the last cycle */
     double ramp_decel;          /* rad/s^2: > 0 while a stop ramp runs */
     int stop_hold;              /* MC_Stop holds the axis in Stopping (its Execute is high) */
+    int end_ramp;               /* Stopping is the cyclic move's end ramp, no MC_Stop's */
     uint32_t motion_id;         /* incremented when a block takes the motion: older ones abort */
     uint32_t par_seq;           /* the parameter channel's last request (MC_BR_WriteParID) */
     int par_busy;               /* ... and it waits for its answer */
@@ -105,7 +108,19 @@ int mc_axis_brake_permitted(const MC_Axis *ax);
 int mc_axis_stopping(const MC_Axis *ax);
 /* Take the motion: returns the new motion id; a block holding an older one is aborted. */
 uint32_t mc_axis_take_motion(MC_Axis *ax);
-/* The state a command issued now would find (refusal checks); the actual position. */
+/* The actual position. */
 static inline double mc_axis_actual(const MC_Axis *ax) { return ax->st->s_act; }
+/* 1 if the axis is homed: the drive reports homed and no homing was aborted since the last
+ * MC_Home Done (an aborted one may have set the drive's counter). */
+static inline int mc_axis_homed(const MC_Axis *ax)
+{
+    return (ax->st->status & DRIVE_ST_HOMED) && !ax->home_aborted;
+}
+/* The refusal of a motion command in Stopping, naming its cause: an MC_Stop (1005) or the
+ * cyclic move's end ramp (1019). */
+static inline uint16_t mc_axis_stopping_error(const MC_Axis *ax)
+{
+    return ax->end_ramp ? MC_ERR_END_RAMP : MC_ERR_STOPPING;
+}
 
 #endif

@@ -11,7 +11,10 @@
 
 #include "tasks/motion/mc_axis.h"
 
-/* Switches the drive's controller on and opens the brake (own, or the brake master's). */
+/* Switches the drive's controller on and opens the brake (own, or the brake master's).
+ * Edge-triggered after an error (a documented choice, docs/plcopen.md): an Error (the drive
+ * dropped out, a fault, a time-out, Enable raised in ErrorStop) is kept while Enable stays
+ * high, and the drive is powered again only on a new rising edge of Enable after MC_Reset. */
 typedef struct MC_Power_typ {
     MC_Axis *Axis;
     uint8_t Enable;
@@ -34,22 +37,41 @@ void MC_Power(MC_Power_typ *fb);
  * restored. A restore the drive refuses (the motor may have turned half a revolution while
  * the reference was lost) is Error MC_ERR_RESTORE_REFUSED: the axis stays unhomed, and the next
  * mcHOME_DEFAULT is direct (the robot brought home, thesis 8.3). */
+/* PLCopen's buffer modes (MC_BufferMode). Only mcABORTING is implemented: MC_Home starts
+ * only in Standstill (nothing to abort or to queue behind), and the cyclic move is an Enable
+ * block with no end to blend into; any other is refused with MC_ERR_BUFFER_MODE. */
+#define mcABORTING 0
+#define mcBUFFERED 1
+#define mcBLENDING_LOW 2
+#define mcBLENDING_PREVIOUS 3
+#define mcBLENDING_NEXT 4
+#define mcBLENDING_HIGH 5
+/* Position, HomingMode and BufferMode are taken at the rising edge of Execute (PLCopen
+ * Part 1: an Execute block's inputs are latched at its edge); changing them while Busy has
+ * no effect. An aborted homing (CommandAborted: MC_Stop, an error, MC_Power off) leaves the
+ * axis unhomed (mc_axis_homed) even if the drive took the request, until an MC_Home is Done. */
 typedef struct MC_Home_typ {
     MC_Axis *Axis;
     uint8_t Execute;
     double Position;        /* rad, motor side (direct mode) */
     int32_t HomingMode;     /* mcHOME_DIRECT, mcHOME_RESTORE_POS, mcHOME_DEFAULT */
+    int32_t BufferMode;     /* mcABORTING (0) only */
     uint8_t Done, Busy, Active, CommandAborted, Error;
     uint8_t Restored;       /* with Done: the position was restored, not set */
     uint16_t ErrorID;
     uint8_t execute_old;
     int32_t mode;           /* the mode in use: mcHOME_DIRECT or mcHOME_RESTORE_POS */
+    double position;        /* rad: Position latched at the edge */
     uint32_t motion, cycles;
 } MC_Home_typ;
 void MC_Home(MC_Home_typ *fb);
 
-/* Stops the axis with Deceleration (0: the axis' stop_decel): Stopping while Execute is
- * high, Standstill after it falls; moves are refused meanwhile. Aborts homing and cyclic moves. */
+/* Stops the axis with Deceleration (0: the axis' stop_decel, taken at the edge): Stopping
+ * while Execute is high, Standstill after it falls; moves are refused meanwhile (1005).
+ * Aborts homing, cyclic moves and the cyclic move's end ramp. A second MC_Stop while one has
+ * the axis is refused with 1005 (CODESYS's reading: the running one is not aborted). Done is
+ * kept until Execute falls even if an error or MC_Power off ends the hold afterwards; an error
+ * while Busy is CommandAborted. */
 typedef struct MC_Stop_typ {
     MC_Axis *Axis;
     uint8_t Execute;
@@ -62,7 +84,9 @@ typedef struct MC_Stop_typ {
 void MC_Stop(MC_Stop_typ *fb);
 
 /* ErrorStop -> Standstill (drive still on) or Disabled: clears the axis error and, for a
- * drive fault, pulses FAULT_RESET; the set position restarts from the actual position. */
+ * drive fault, pulses FAULT_RESET; the set position restarts from the actual position. Busy
+ * while the ErrorStop ramp runs (bounded: the set speed over stop_decel), then Done, or Error
+ * 1014 if the drive still reports its fault power_timeout_s after the axis came to rest. */
 typedef struct MC_Reset_typ {
     MC_Axis *Axis;
     uint8_t Execute;

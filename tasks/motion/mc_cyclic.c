@@ -15,11 +15,11 @@ static uint16_t cyclic_refusal(const MC_BR_MoveCyclicPosition_typ *fb)
     switch (ax->state) {
     case MC_STATE_DISABLED: return MC_ERR_NOT_POWERED;
     case MC_STATE_ERRORSTOP: return MC_ERR_ERRORSTOP;
-    case MC_STATE_STOPPING: return MC_ERR_STOPPING;
+    case MC_STATE_STOPPING: return mc_axis_stopping_error(ax);
     case MC_STATE_HOMING: return MC_ERR_STATE;
     default: break;
     }
-    if (!(ax->st->status & DRIVE_ST_HOMED))
+    if (!mc_axis_homed(ax))
         return MC_ERR_NOT_HOMED;
     if (!(fabs(fb->CyclicPosition - ax->st->s_act) <= ax->par.jump_max))
         return MC_ERR_JUMP;
@@ -32,7 +32,11 @@ void MC_BR_MoveCyclicPosition(MC_BR_MoveCyclicPosition_typ *fb)
     if (!fb->Enable) {
         if (fb->Active && ax->motion_id == fb->motion &&
             ax->state == MC_STATE_SYNCHRONIZED_MOTION) {
-            ax->state = MC_STATE_STOPPING;     /* to rest with the stop ramp, then Standstill */
+            /* To rest with the stop ramp, then Standstill. Stopping (not PLCopen's: there only
+             * MC_Stop stops) because this application reads Stopping as "not at rest"; a move
+             * in it is refused with 1019, naming the ramp (docs/plcopen.md). */
+            ax->state = MC_STATE_STOPPING;
+            ax->end_ramp = 1;
             mc_axis_start_ramp(ax, ax->par.stop_decel);
         }
         fb->Busy = fb->Active = fb->CommandAborted = fb->Error = 0;

@@ -26,6 +26,8 @@ const char *mc_error_text(uint16_t id)
     case MC_ERR_PARID_TIMEOUT: return "drive did not answer the parameter write in time";
     case MC_ERR_RESTORE_REFUSED: return "lost reference not restorable: home by hand";
     case MC_ERR_NO_REFERENCE: return "no reference to restore: home directly";
+    case MC_ERR_END_RAMP: return "axis ramping to rest after its cyclic move: wait for Standstill";
+    case MC_ERR_BUFFER_MODE: return "buffer mode not supported: only mcABORTING";
     case MC_ERR_DRIVE_FAULT: return "drive fault";
     case MC_ERR_DRIVE_DISABLED: return "drive switched off without command";
     case MC_ERR_SET_STEP: return "set position step over the speed limit";

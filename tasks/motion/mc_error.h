@@ -13,7 +13,8 @@ typedef enum MC_ErrorID {
     MC_ERR_NOT_POWERED = 1002,   /* the axis is Disabled: the command needs MC_Power first */
     MC_ERR_ERRORSTOP = 1003,     /* the axis is in ErrorStop: MC_Reset first */
     MC_ERR_STATE = 1004,         /* not allowed in the axis' current state (e.g. Home while moving) */
-    MC_ERR_STOPPING = 1005,      /* the axis is Stopping: a move waits until MC_Stop is released */
+    MC_ERR_STOPPING = 1005,      /* an MC_Stop has the axis (Stopping): a move or a second MC_Stop
+                                  * waits until it is released (Execute low after Done) */
     MC_ERR_NOT_HOMED = 1006,     /* a cyclic move needs a homed axis (MC_Home) */
     MC_ERR_BAD_INPUT = 1007,     /* an input is not finite or out of its range */
     MC_ERR_JUMP = 1008,          /* cyclic set position too far from the actual one: would jump */
@@ -28,6 +29,9 @@ typedef enum MC_ErrorID {
     MC_ERR_RESTORE_REFUSED = 1017, /* MC_Home: the drive refused to restore its position (the motor
                                     * may have turned half a revolution while the reference was lost) */
     MC_ERR_NO_REFERENCE = 1018,  /* MC_Home restore: the axis had no reference to restore */
+    MC_ERR_END_RAMP = 1019,      /* the axis is Stopping on the end ramp of its cyclic move (its
+                                  * Enable fell): a move waits for Standstill */
+    MC_ERR_BUFFER_MODE = 1020,   /* a BufferMode other than mcABORTING (not implemented) */
     /* axis errors: the axis goes to ErrorStop */
     MC_ERR_DRIVE_FAULT = 1101,   /* the drive latched a fault; drive_error says which */
     MC_ERR_DRIVE_DISABLED = 1102, /* the drive switched its controller off without being told */

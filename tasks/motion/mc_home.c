@@ -42,6 +42,8 @@ static uint16_t home_refusal(const MC_Home_typ *fb, int32_t mode)
         return MC_ERR_AXIS_INVALID;
     if (mode != mcHOME_DIRECT && mode != mcHOME_RESTORE_POS)
         return MC_ERR_BAD_INPUT;
+    if (fb->BufferMode != mcABORTING)
+        return MC_ERR_BUFFER_MODE;
     if (mode == mcHOME_DIRECT && (!isfinite(fb->Position) || fb->Position < ax->par.s_min ||
                                   fb->Position > ax->par.s_max))
         return MC_ERR_BAD_INPUT;
@@ -49,7 +51,7 @@ static uint16_t home_refusal(const MC_Home_typ *fb, int32_t mode)
     case MC_STATE_STANDSTILL: break;
     case MC_STATE_DISABLED: return MC_ERR_NOT_POWERED;
     case MC_STATE_ERRORSTOP: return MC_ERR_ERRORSTOP;
-    case MC_STATE_STOPPING: return MC_ERR_STOPPING;
+    case MC_STATE_STOPPING: return mc_axis_stopping_error(ax);
     default: return MC_ERR_STATE;
     }
     if (mode == mcHOME_RESTORE_POS && !ax->referenced)
@@ -61,12 +63,13 @@ static void home_start(MC_Home_typ *fb, int32_t mode)
 {
     MC_Axis *ax = fb->Axis;
     fb->mode = mode;
+    fb->position = fb->Position;                 /* latched: later edits do not count */
     fb->motion = mc_axis_take_motion(ax);
     ax->state = MC_STATE_HOMING;
     if (mode == mcHOME_DIRECT) {
-        ax->s_cmd = ax->s_last = fb->Position;   /* with the counter: no step in the loop */
-        ax->cmd->s_set = fb->Position;
-        ax->cmd->home_position = fb->Position;
+        ax->s_cmd = ax->s_last = fb->position;   /* with the counter: no step in the loop */
+        ax->cmd->s_set = fb->position;
+        ax->cmd->home_position = fb->position;
         ax->cmd->home_mode = DRIVE_HOME_DIRECT;
     } else {
         ax->cmd->home_mode = DRIVE_HOME_RESTORE; /* the count stays where it is: so does s_set */
@@ -83,9 +86,10 @@ static void home_progress(MC_Home_typ *fb)
     uint32_t s = ax->st->status;
     int restore = fb->mode == mcHOME_RESTORE_POS, seen = ++fb->cycles >= MC_ROUND_TRIP_CYCLES;
     if (seen && (s & DRIVE_ST_HOMED) &&
-        (restore || fabs(ax->st->s_act - fb->Position) <= ax->par.home_tolerance)) {
+        (restore || fabs(ax->st->s_act - fb->position) <= ax->par.home_tolerance)) {
         ax->state = MC_STATE_STANDSTILL;
         ax->referenced = 1;
+        ax->home_aborted = 0;
         home_finish(fb);
         fb->Done = 1;
         fb->Restored = (uint8_t)restore;
@@ -96,6 +100,7 @@ static void home_progress(MC_Home_typ *fb)
         home_refuse(fb, MC_ERR_RESTORE_REFUSED);
     } else if ((double)fb->cycles * ax->par.cycle_s > ax->par.home_timeout_s) {
         home_finish(fb);
+        ax->home_aborted = 1;   /* a late report of the drive homes nothing */
         mc_axis_error(ax, MC_ERR_HOME_TIMEOUT, DRIVE_ERR_NONE);
         home_refuse(fb, MC_ERR_HOME_TIMEOUT);
     }
@@ -127,6 +132,7 @@ void MC_Home(MC_Home_typ *fb)
     if (ax->motion_id != fb->motion || ax->state != MC_STATE_HOMING) {
         home_finish(fb);
         fb->CommandAborted = 1;
+        ax->home_aborted = 1;   /* the drive may have set its counter: not homed by us */
         return;
     }
     home_progress(fb);

@@ -1,7 +1,8 @@
-/* mc_reset.c -- MC_Reset: leaves ErrorStop once the axis is at rest and the drive's fault
- * is gone (a FAULT_RESET edge is sent while the drive reports one), to Standstill if the
- * drive is still on, else Disabled. The set position restarts from the actual position, so
- * nothing leaps towards a stale set value. Outside ErrorStop it is Done at once. */
+/* mc_reset.c -- MC_Reset: leaves ErrorStop once the axis is at rest (Busy while the ErrorStop
+ * ramp runs) and the drive's fault is gone (a FAULT_RESET edge is sent while the drive reports
+ * one), to Standstill if the drive is still on, else Disabled. The set position restarts from
+ * the actual position, so nothing leaps towards a stale set value. Outside ErrorStop it is
+ * Done at once. */
 #include "tasks/motion/mc_blocks.h"
 
 #include <math.h>
@@ -37,6 +38,10 @@ void MC_Reset(MC_Reset_typ *fb)
         fb->cycles = 0;
     }
     if (!fb->Busy)
+        return;
+    /* The ErrorStop ramp (an axis error with the drive on) first: PLCopen resets at rest. It
+     * ends within |v| / stop_decel, so the wait is bounded; the fault time-out starts after. */
+    if (ax->ramp_decel > 0.0)
         return;
     const DriveStatus *st = ax->st;
     if (st->status & DRIVE_ST_FAULT) {

@@ -1,6 +1,7 @@
 /* mc_stop.c -- MC_Stop: ramps the set speed to zero with Deceleration (Stopping), Done at
  * rest; the axis stays Stopping while Execute is high (moves refused) and returns to
- * Standstill when it falls. Refused on a Disabled axis and in ErrorStop. */
+ * Standstill when it falls. Refused on a Disabled axis, in ErrorStop, and while another
+ * MC_Stop has the axis (CODESYS's reading of Part 1: the running stop is not aborted). */
 #include "tasks/motion/mc_blocks.h"
 
 #include <math.h>
@@ -16,6 +17,8 @@ static uint16_t stop_refusal(const MC_Stop_typ *fb)
         return MC_ERR_NOT_POWERED;
     if (ax->state == MC_STATE_ERRORSTOP)
         return MC_ERR_ERRORSTOP;
+    if (ax->state == MC_STATE_STOPPING && !ax->end_ramp)
+        return MC_ERR_STOPPING;   /* another MC_Stop holds the axis */
     return MC_ERR_NONE;
 }
 
@@ -50,17 +53,18 @@ void MC_Stop(MC_Stop_typ *fb)
     }
     if (!fb->Busy && !fb->Done)
         return;
-    if (ax->motion_id != fb->motion || ax->state != MC_STATE_STOPPING) {
-        fb->Busy = fb->Done = 0;
-        fb->CommandAborted = 1;   /* ErrorStop or power off */
-        return;
+    if (ax->motion_id != fb->motion) {   /* ErrorStop or power off */
+        if (fb->Busy) {
+            fb->Busy = 0;
+            fb->CommandAborted = 1;
+        }
+        return;   /* a Done stop stays Done until Execute falls: it had completed */
     }
     ax->stop_hold = fb->Execute;
     if (fb->Busy && ax->ramp_decel == 0.0) {
         fb->Busy = 0;
         fb->Done = 1;
-        if (!fb->Execute) {
+        if (!fb->Execute)
             ax->state = MC_STATE_STANDSTILL;
-        }
     }
 }

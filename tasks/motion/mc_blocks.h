@@ -98,9 +98,10 @@ typedef struct MC_Reset_typ {
 void MC_Reset(MC_Reset_typ *fb);
 
 /* B&R: the cyclic set position s_set, every cycle while Enable (SynchronizedMotion).
- * Starts only on a homed axis at rest whose actual position is within jump_max of
- * CyclicPosition; a step over the speed limit or out of the arm limits -> ErrorStop.
- * Enable falling stops the axis with stop_decel (Stopping -> Standstill). */
+ * Starts only on a homed axis (mc_axis_homed) at rest whose actual position is within
+ * jump_max of CyclicPosition; a step over the speed limit or out of the arm limits ->
+ * ErrorStop. Enable falling stops the axis with stop_decel (Stopping -> Standstill, no
+ * MC_Stop: a move or MC_Home on that end ramp is refused with MC_ERR_END_RAMP). */
 typedef struct MC_BR_MoveCyclicPosition_typ {
     MC_Axis *Axis;
     uint8_t Enable;

@@ -40,8 +40,9 @@ void MC_Reset(MC_Reset_typ *fb)
     if (!fb->Busy)
         return;
     /* The ErrorStop ramp (an axis error with the drive on) first: PLCopen resets at rest. It
-     * ends within |v| / stop_decel, so the wait is bounded; the fault time-out starts after. */
-    if (ax->ramp_decel > 0.0)
+     * ends within |v| / stop_decel, so the wait is bounded (a ramp runs only while the drive
+     * holds the axis: switched off, it has none); the fault time-out starts after. */
+    if (ax->ramp_decel > 0.0 && ax->powered)
         return;
     const DriveStatus *st = ax->st;
     if (st->status & DRIVE_ST_FAULT) {

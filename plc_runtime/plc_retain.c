@@ -9,6 +9,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -187,8 +188,7 @@ static int validate(const PlcPvTable *t, const char *path, const uint8_t *buf, s
     uint64_t payload, want_payload, sig, sum;
     uint32_t bom, nvars, want_n = retained(t, &want_payload);
     if (n < HEADER_BYTES + 8 || memcmp(buf, MAGIC, 8) != 0) {
-        snprintf(err, len, "%s is not a retain file: refused, RETAIN variables start from their "
-                 "initial values", path);
+        snprintf(err, len, "%s is not a retain file", path);
         return -1;
     }
     memcpy(&bom, buf + 8, 4);
@@ -196,20 +196,18 @@ static int validate(const PlcPvTable *t, const char *path, const uint8_t *buf, s
     memcpy(&sig, buf + 16, 8);
     memcpy(&payload, buf + 24, 8);
     if (bom != BOM || payload != n - HEADER_BYTES - 8) {
-        snprintf(err, len, "%s is truncated or from a host of another byte order: refused, "
-                 "RETAIN variables start from their initial values", path);
+        snprintf(err, len, "%s is truncated or from a host of another byte order", path);
         return -1;
     }
     memcpy(&sum, buf + n - 8, 8);
     if (sum != fnv(14695981039346656037ULL, buf, n - 8)) {
-        snprintf(err, len, "%s is corrupt (checksum): refused, RETAIN variables start from their "
-                 "initial values", path);
+        snprintf(err, len, "%s is corrupt (checksum)", path);
         return -1;
     }
     if (sig != plc_retain_signature(t) || nvars != want_n || payload != want_payload) {
         snprintf(err, len, "%s was saved for another layout of the RETAIN variables (%lu "
                  "variables, %llu bytes, signature %016llx; declared now: %lu, %llu bytes, "
-                 "%016llx): refused, RETAIN variables start from their initial values", path,
+                 "%016llx)", path,
                  (unsigned long)nvars, (unsigned long long)payload, (unsigned long long)sig,
                  (unsigned long)want_n, (unsigned long long)want_payload,
                  (unsigned long long)plc_retain_signature(t));
@@ -218,30 +216,48 @@ static int validate(const PlcPvTable *t, const char *path, const uint8_t *buf, s
     return 0;
 }
 
-int plc_retain_restore(PlcRuntime *rt, const char *path, char *err, size_t len)
+/* The file at path, read and validated whole into *buf (caller frees): 1, 0 no such file, or
+ * a refusal (plc_retain.h) with err. */
+static int read_valid(PlcRuntime *rt, const char *path, uint8_t **buf, char *err, size_t len)
 {
     size_t n = 0;
     const char *kind = NULL;
-    uint8_t *buf = slurp(path, &n, &kind);
-    if (!buf && kind) {
-        snprintf(err, len, "%s: not a regular file (%s): refused, RETAIN variables start from "
-                 "their initial values", path, kind);
-        return -1;
+    *buf = slurp(path, &n, &kind);
+    if (!*buf && kind) {
+        snprintf(err, len, "%s: not a regular file (%s)", path, kind);
+        return PLC_RETAIN_NOT_REGULAR;
     }
-    if (!buf) {
+    if (!*buf) {
         if (errno == ENOENT)
             return 0;
-        snprintf(err, len, "%s: cannot read: %s: RETAIN variables start from their initial values",
-                 path, strerror(errno));
-        return -1;
+        snprintf(err, len, "%s: cannot read: %s", path, strerror(errno));
+        return PLC_RETAIN_UNREADABLE;
     }
-    PlcPvTable *t = &rt->pv;
-    if (validate(t, path, buf, n, err, len) != 0) {
-        free(buf);
-        return -1;
+    if (validate(&rt->pv, path, *buf, n, err, len) != 0) {
+        free(*buf);
+        *buf = NULL;
+        return PLC_RETAIN_REFUSED;
     }
+    return 1;
+}
+
+int plc_retain_check(PlcRuntime *rt, const char *path, char *err, size_t len)
+{
+    uint8_t *buf;
+    int rc = read_valid(rt, path, &buf, err, len);
+    free(buf);
+    return rc;
+}
+
+int plc_retain_restore(PlcRuntime *rt, const char *path, char *err, size_t len)
+{
+    uint8_t *buf;
+    int rc = read_valid(rt, path, &buf, err, len);
+    if (rc != 1)
+        return rc;
     /* Valid as a whole: now apply, into the initial values and the producer's own image
      * (its init may have written the variable after declaring it). */
+    PlcPvTable *t = &rt->pv;
     const uint8_t *p = buf + HEADER_BYTES;
     for (int i = 0; i < t->count; i++) {
         const PlcPvVar *v = &t->var[i];
@@ -254,6 +270,82 @@ int plc_retain_restore(PlcRuntime *rt, const char *path, char *err, size_t len)
     }
     free(buf);
     return 1;
+}
+
+int plc_retain_set_aside(const char *path, char *aside, size_t n, char *err, size_t len)
+{
+    char target[ATOMIC_FILE_PATH_MAX];
+    if (atomic_file_resolve(path, target, sizeof target) != 0) {
+        snprintf(err, len, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    /* link, not rename: an aside name already there (an earlier refused file) is never
+     * replaced; the next number is tried instead. */
+    for (int k = 1; k <= PLC_RETAIN_ASIDE_MAX; k++) {
+        int w = k == 1 ? snprintf(aside, n, "%s.refused", target)
+                       : snprintf(aside, n, "%s.refused.%d", target, k);
+        if (w < 0 || (size_t)w >= n) {
+            snprintf(err, len, "%s: the name to keep it aside is too long", path);
+            return -1;
+        }
+        if (link(target, aside) == 0) {
+            if (unlink(target) != 0) {
+                int e = errno;
+                unlink(aside);
+                snprintf(err, len, "%s: cannot move it aside: %s", path, strerror(e));
+                return -1;
+            }
+            return 0;
+        }
+        if (errno != EEXIST) {
+            snprintf(err, len, "%s: cannot keep it aside as %s: %s", path, aside, strerror(errno));
+            return -1;
+        }
+    }
+    snprintf(err, len, "%s: %d refused files are kept aside already (%s.refused...): remove "
+             "some", path, PLC_RETAIN_ASIDE_MAX, target);
+    return -1;
+}
+
+int plc_retain_lock(PlcRetain *r, char *err, size_t len)
+{
+    char target[ATOMIC_FILE_PATH_MAX], dir[ATOMIC_FILE_PATH_MAX], lock[2 * ATOMIC_FILE_PATH_MAX + 8];
+    const char *base;
+    if (r->lock_fd >= 0)
+        return 0;
+    if (atomic_file_resolve(r->path, target, sizeof target) != 0) {
+        snprintf(err, len, "%s: %s", r->path, strerror(errno));
+        return -1;
+    }
+    atomic_file_split(target, dir, sizeof dir, &base);
+    if (snprintf(lock, sizeof lock, "%s/.%s.lock", dir, base) >= ATOMIC_FILE_PATH_MAX) {
+        snprintf(err, len, "%s: the name of its lock file is too long", r->path);
+        return -1;
+    }
+    int fd = open(lock, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        snprintf(err, len, "%s: cannot create its lock %s: %s", r->path, lock, strerror(errno));
+        return -1;
+    }
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        int e = errno;
+        close(fd);
+        if (e == EWOULDBLOCK)
+            snprintf(err, len, "%s is in use by another PLC (its lock %s is held): refused",
+                     r->path, lock);
+        else
+            snprintf(err, len, "%s: cannot lock %s: %s", r->path, lock, strerror(e));
+        return -1;
+    }
+    r->lock_fd = fd;
+    return 0;
+}
+
+void plc_retain_unlock(PlcRetain *r)
+{
+    if (r->lock_fd >= 0)
+        close(r->lock_fd); /* the kernel drops the flock; the lock file stays (see the header) */
+    r->lock_fd = -1;
 }
 
 static void say(PlcRuntime *rt, int64_t now_ns, const char *what)

@@ -75,6 +75,7 @@ PlcRuntime *plc_runtime_create_ex(const PlcConfig *cfg, int emulated, int stub_m
     rt->log_file = stderr;
     pthread_mutex_init(&rt->ext_lock, NULL);
     pthread_mutex_init(&rt->retain.lock, NULL);
+    rt->retain.lock_fd = -1;
     for (int i = 0; i < rt->cfg.nprograms; i++) {
         if (rt->cfg.program[i].class_index < 0)
             continue; /* named only by a removed fault: never runs */
@@ -114,6 +115,7 @@ void plc_runtime_destroy(PlcRuntime *rt)
         return;
     pthread_mutex_destroy(&rt->ext_lock);
     pthread_mutex_destroy(&rt->retain.lock);
+    plc_retain_unlock(&rt->retain);
     plc_record_free_all(rt);
     free(rt->io);
     free(rt);
@@ -134,27 +136,51 @@ int plc_runtime_set_retain(PlcRuntime *rt, const char *path, int cold, int64_t p
     return PLC_OK;
 }
 
-/* Warm start: the saved RETAIN values replace the initial ones (all of them or none). */
-static void restore_retain(PlcRuntime *rt)
+/* Warm start: the saved RETAIN values replace the initial ones (all of them or none). A file
+ * the reader refuses is never replaced by the first save (it may be the operator's parameter
+ * file given by mistake, or a machine's only copy for another table): a warm start is refused
+ * naming it and why; a cold start keeps it aside as FILE.refused. 0, or -1 with err. */
+static int restore_retain(PlcRuntime *rt, char *err, size_t errlen)
 {
-    char err[PLC_ERR_MAX + PLC_RETAIN_PATH_MAX];
-    if (!rt->retain.path[0])
-        return;
-    const char *what;
+    char why[PLC_ERR_MAX + PLC_RETAIN_PATH_MAX], aside[PLC_RETAIN_PATH_MAX + 64];
+    char said[sizeof why + sizeof aside + 160];
+    const char *what = said;
+    const char *path = rt->retain.path;
+    if (!path[0])
+        return 0;
     if (rt->retain.cold) {
-        what = "cold reset: RETAIN variables start from their initial values";
+        int rc = plc_retain_check(rt, path, why, sizeof why);
+        if (rc == PLC_RETAIN_REFUSED || rc == PLC_RETAIN_UNREADABLE) {
+            if (plc_retain_set_aside(path, aside, sizeof aside, err, errlen) != 0)
+                return -1; /* err: why it could not be kept; nothing is replaced then */
+            snprintf(said, sizeof said, "cold reset: RETAIN variables start from their initial "
+                     "values; the file was refused (%s) and is kept as %s", why, aside);
+        } else if (rc == PLC_RETAIN_NOT_REGULAR) {
+            snprintf(err, errlen, "--retain %s: refused: no RETAIN file can be written there", why);
+            return -1;
+        } else {
+            what = "cold reset: RETAIN variables start from their initial values";
+        }
     } else {
-        int rc = plc_retain_restore(rt, rt->retain.path, err, sizeof err);
+        int rc = plc_retain_restore(rt, path, why, sizeof why);
+        if (rc < 0) {
+            snprintf(err, errlen, "--retain %s: the start is refused and the file left as it is "
+                     "(--cold starts from the initial values and keeps it aside as %s.refused)",
+                     why, path);
+            return -1;
+        }
         what = rc > 0 ? "warm restart: RETAIN variables restored"
-               : rc == 0 ? "no retain file yet: RETAIN variables start from their initial values"
-                         : err;
+                      : "no retain file yet: RETAIN variables start from their initial values";
     }
     if (rt->log_file)
-        fprintf(rt->log_file, "plc: %s: %s\n", rt->retain.path, what);
+        fprintf(rt->log_file, "plc: %s: %s\n", path, what);
+    return 0;
 }
 
 int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
 {
+    if (rt->retain.path[0] && plc_retain_lock(&rt->retain, err, errlen) != 0)
+        return -1; /* before anything starts: a second PLC on the file drives nothing */
     if (plc_services_declare(rt, err, errlen) != 0 || plc_io_start(rt, err, errlen) != 0)
         return -1;
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
@@ -178,7 +204,11 @@ int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
         }
         ctx->in_init = 0;
     }
-    restore_retain(rt);
+    if (restore_retain(rt, err, errlen) != 0) {
+        plc_runtime_drain_logs(rt);
+        plc_runtime_exit(rt);
+        return -1;
+    }
     /* Hand the initial values over, then give every class its first consistent copy. */
     plc_pv_table_seal(&rt->pv);
     for (int c = 0; c < PLC_CLASS_COUNT; c++)

@@ -1,8 +1,9 @@
 /* test_plc_retain.c -- RETAIN variables: a warm restart restores them (the parameter set in
  * force, a RobotParameter STRUCT, and a counter of a cyclic program), a cold reset starts from
- * the initial values, a file for another layout or a damaged one is refused whole, a process
- * killed while saving leaves the old or the new file complete, and the real-time supervisor
- * saves periodically. */
+ * the initial values, a file for another layout or a damaged one is refused whole (the start
+ * refused, the file kept; a cold start keeps it aside), a second runtime on the file is
+ * refused, a process killed while saving leaves the old or the new file complete, and the
+ * real-time supervisor saves periodically. */
 #define _GNU_SOURCE /* flock (plc_rt_lock.h), pthread_setaffinity_np */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -53,9 +54,8 @@ static void main_cyclic(PlcContext *ctx, void *u)
 
 /* A runtime with the parameter set (version 0, RETAIN, of type ptype) and Main1, warm or
  * cold on path; log: where the restore is said (or NULL). */
-static PlcRuntime *start(const PlcType *ptype, int cold, FILE *log)
+static PlcRuntime *prepare(const PlcType *ptype, int cold, FILE *log)
 {
-    char err[PLC_ERR_MAX + 128];
     plc_registry_clear();
     PlcProgram m = {"Main1", main_init, main_cyclic, NULL, NULL};
     assert_int_equal(plc_register_program(&m), PLC_OK);
@@ -68,9 +68,44 @@ static PlcRuntime *start(const PlcType *ptype, int cold, FILE *log)
     pv_param = plc_client_declare(rt, "robot.parameter", ptype, "", PLC_PV_RETAIN, &p);
     assert_true(pv_param >= 0);
     assert_int_equal(plc_runtime_set_retain(rt, path, cold, 0), PLC_OK);
+    return rt;
+}
+
+static PlcRuntime *start(const PlcType *ptype, int cold, FILE *log)
+{
+    char err[PLC_ERR_MAX + 128];
+    PlcRuntime *rt = prepare(ptype, cold, log);
     if (plc_runtime_init(rt, err, sizeof err) != 0)
         fail_msg("init: %s", err);
     return rt;
+}
+
+/* A start that must be refused: err must say why (text) and name the file. */
+static void start_refused(const PlcType *ptype, int cold, const char *why)
+{
+    char err[PLC_ERR_MAX + 1024];
+    PlcRuntime *rt = prepare(ptype, cold, NULL);
+    alarm(10); /* a FIFO used to block the start for ever: a regression fails, not hangs */
+    int rc = plc_runtime_init(rt, err, sizeof err);
+    alarm(0);
+    if (rc == 0)
+        fail_msg("the start with %s was not refused", path);
+    if (!strstr(err, why) || !strstr(err, path))
+        fail_msg("the refusal does not say '%s' and name %s: %s", why, path, err);
+    assert_int_equal(rt->started, 0);
+    plc_runtime_destroy(rt);
+}
+
+/* The whole of a file (at most n - 1 bytes) into buf; its length, -1 when it cannot be read. */
+static long file_bytes(const char *name, char *buf, size_t n)
+{
+    FILE *f = fopen(name, "rb");
+    if (!f)
+        return -1;
+    size_t k = fread(buf, 1, n - 1, f);
+    buf[k] = '\0';
+    fclose(f);
+    return (long)k;
 }
 
 static void set_version(PlcRuntime *rt, uint64_t k)
@@ -127,7 +162,12 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
+    char lock[300];
     unlink(path);
+    snprintf(lock, sizeof lock, "/tmp/.%s.lock", strrchr(path, '/') + 1);
+    unlink(lock);
+    snprintf(lock, sizeof lock, "/tmp/.%s.real.lock", strrchr(path, '/') + 1);
+    unlink(lock); /* test_save_through_symlink's target */
     plc_registry_clear();
     return 0;
 }
@@ -167,19 +207,38 @@ static void test_cold_reset_clears(void **state)
     plc_runtime_destroy(rt);
 }
 
+/* A file the reader refuses is never replaced: the warm start is refused, naming the file and
+ * why, the file keeps its bytes; a cold start then starts from the initial values and keeps
+ * the file aside as PATH.refused with the same bytes, and saves a new one at PATH. */
 static void expect_refused(const PlcType *ptype, const char *why)
 {
+    static char before[1 << 16], after[1 << 16];
+    char aside[300];
+    long n = file_bytes(path, before, sizeof before);
+    assert_true(n >= 0);
+    start_refused(ptype, 0, why);
+    assert_int_equal(file_bytes(path, after, sizeof after), n);
+    assert_memory_equal(before, after, (size_t)n);
+    /* Cold: refused file aside, initial values, a save of our own at PATH. */
     FILE *log = tmpfile();
     char text[4096];
-    PlcRuntime *rt = start(ptype, 0, log);
-    /* Refused whole: neither the parameter set nor the counter (which would match) is applied. */
+    PlcRuntime *rt = start(ptype, 1, log);
     assert_int_equal(version_in(rt), 0);
     assert_int_equal(count_in(rt), 0);
+    snprintf(aside, sizeof aside, "%s.refused", path);
+    assert_int_equal(file_bytes(aside, after, sizeof after), n);
+    assert_memory_equal(before, after, (size_t)n);
+    assert_int_equal(access(path, F_OK), -1); /* moved, not copied: nothing is at PATH */
+    assert_int_equal(plc_retain_final(rt), 0);
     plc_test_read_log(log, text, sizeof text);
-    if (!strstr(text, why) || !strstr(text, "refused, RETAIN variables start from their initial values"))
-        fail_msg("log does not say '%s': %s", why, text);
+    if (!strstr(text, why) || !strstr(text, "is kept as") || !strstr(text, aside))
+        fail_msg("the cold start's log does not say '%s' and where the file is kept: %s", why,
+                 text);
     rt->log_file = NULL;
     plc_runtime_destroy(rt);
+    rt = start(ptype, 0, NULL); /* the file the cold start saved is ours */
+    plc_runtime_destroy(rt);
+    unlink(aside);
 }
 
 static void test_another_layout_is_refused(void **state)
@@ -421,39 +480,66 @@ static void test_save_refuses_non_regular(void **state)
     assert_int_equal(temps_of(0, 1), 0);
 }
 
-/* A FIFO or a folder given as the RETAIN file at a warm start: refused with its kind at once
- * (a FIFO used to block the start for ever: alarm makes a regression fail, not hang), the
- * initial values used, the FIFO left as it was. */
+/* A FIFO or a folder given as the RETAIN file: the start is refused with its kind at once,
+ * warm or cold (no RETAIN file can ever be saved there; a FIFO used to block the start for
+ * ever), the FIFO or folder left as it was. */
 static void test_restore_refuses_non_regular(void **state)
 {
     (void)state;
-    char text[2048];
     struct stat st;
     assert_int_equal(mkfifo(path, 0600), 0);
-    FILE *log = tmpfile();
-    alarm(10);
-    PlcRuntime *rt = start(robot_param_type(), 0, log);
-    alarm(0);
-    assert_int_equal(version_in(rt), 0);
-    plc_test_read_log(log, text, sizeof text);
-    rt->log_file = NULL;
-    plc_runtime_destroy(rt);
+    start_refused(robot_param_type(), 0, "not a regular file (a FIFO)");
+    start_refused(robot_param_type(), 1, "not a regular file (a FIFO)");
     int still_fifo = lstat(path, &st) == 0 && S_ISFIFO(st.st_mode);
     unlink(path);
-    if (!strstr(text, "not a regular file (a FIFO): refused, RETAIN variables start from their "
-                      "initial values"))
-        fail_msg("the log does not name the FIFO: %s", text);
     assert_true(still_fifo);
     assert_int_equal(mkdir(path, 0700), 0);
-    log = tmpfile();
-    rt = start(robot_param_type(), 0, log);
-    assert_int_equal(version_in(rt), 0);
-    plc_test_read_log(log, text, sizeof text);
-    rt->log_file = NULL;
-    plc_runtime_destroy(rt);
+    start_refused(robot_param_type(), 0, "not a regular file (a directory)");
+    start_refused(robot_param_type(), 1, "not a regular file (a directory)");
+    int still_dir = lstat(path, &st) == 0 && S_ISDIR(st.st_mode);
     rmdir(path);
-    if (!strstr(text, "not a regular file (a directory): refused"))
-        fail_msg("the log does not name the directory: %s", text);
+    assert_true(still_dir);
+}
+
+/* The RETAIN file is locked while a runtime uses it: a second one on the same file (here
+ * through a symbolic link to it) is refused before any init, and starts once the first is
+ * gone. A refused file kept aside twice gets a second name, never replacing the first. */
+static void test_second_runtime_refused(void **state)
+{
+    (void)state;
+    char err[PLC_ERR_MAX + 1024], link_path[300], aside[300];
+    first_run();
+    PlcRuntime *a = start(robot_param_type(), 0, NULL);
+    snprintf(link_path, sizeof link_path, "%s.link", path);
+    unlink(link_path);
+    assert_int_equal(symlink(path, link_path), 0);
+    PlcRuntime *b = prepare(robot_param_type(), 0, NULL);
+    assert_int_equal(plc_runtime_set_retain(b, link_path, 0, 0), PLC_OK);
+    assert_int_not_equal(plc_runtime_init(b, err, sizeof err), 0);
+    if (!strstr(err, "in use by another PLC"))
+        fail_msg("the second runtime's refusal: %s", err);
+    plc_runtime_destroy(b);
+    plc_runtime_destroy(a);
+    b = start(robot_param_type(), 0, NULL);
+    plc_runtime_destroy(b);
+    unlink(link_path);
+    /* Two refused files kept aside: .refused, then .refused.2. */
+    for (int k = 0; k < 2; k++) {
+        FILE *f = fopen(path, "w");
+        fprintf(f, "operator's file %d\n", k);
+        fclose(f);
+        b = start(robot_param_type(), 1, NULL);
+        plc_runtime_destroy(b);
+    }
+    char text[64];
+    snprintf(aside, sizeof aside, "%s.refused", path);
+    assert_true(file_bytes(aside, text, sizeof text) > 0);
+    assert_string_equal(text, "operator's file 0\n");
+    unlink(aside);
+    snprintf(aside, sizeof aside, "%s.refused.2", path);
+    assert_true(file_bytes(aside, text, sizeof text) > 0);
+    assert_string_equal(text, "operator's file 1\n");
+    unlink(aside);
 }
 
 /* A temporary in /tmp named for path's saver pid, its modification time age_s ago. */
@@ -551,6 +637,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_stale_temporary_removed, setup, teardown),
         cmocka_unit_test_setup_teardown(test_save_refuses_non_regular, setup, teardown),
         cmocka_unit_test_setup_teardown(test_restore_refuses_non_regular, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_second_runtime_refused, setup, teardown),
         cmocka_unit_test_setup_teardown(test_stale_temporary_of_reused_pid_removed, setup, teardown),
         cmocka_unit_test_setup_teardown(test_real_time_saves_periodically, setup, teardown),
     };

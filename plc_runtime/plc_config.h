@@ -99,6 +99,7 @@ typedef struct PlcForceCfg {
 
 typedef struct PlcConfig {
     char source[256];            /* the file it was read from */
+    char cost_table_file[1024];  /* the cost table as opened ("" none): an input in use */
     int64_t tick_ns;             /* system tick: every cycle time is a multiple of it */
     PlcReaction reaction;
     PlcReaction failure_reaction; /* to a program's PLC_FAIL_ERROR (plc_fail); default log */

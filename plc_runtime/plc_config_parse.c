@@ -771,6 +771,7 @@ static int load_cost_table(Parser *p)
         return fail(p, PARSE_ERR_IO, p->cost_table_line, "system", "cost_table",
                     "cost_table %s: cannot open: %s", path, strerror(e));
     }
+    snprintf(p->cfg->cost_table_file, sizeof p->cfg->cost_table_file, "%s", path);
     CostTable t = {p, path, f, 0, 0};
     int rc = ini_parse_stream(cost_table_line, &t, cost_table_key, &t);
     fclose(f);

@@ -11,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "common/same_file.h"
 #include "plc_runtime/plc_app.h"
 #include "plc_runtime/plc_command.h"
 #include "plc_runtime/plc_doctor.h"
@@ -362,6 +363,63 @@ static int cmd_vars(const Options *o)
     return 0;
 }
 
+/* Every output option against every input in use (the task table, its cost table, the files
+ * the [io] and [service] options name) and against the other outputs, by device and inode
+ * after links (common/same_file.h), before anything is written: `--trace tasks.cfg` used to
+ * turn the table into trace JSON. 0, or 1 after the message naming both. */
+static int check_outputs(const Options *o, const PlcConfig *cfg)
+{
+    struct { const char *what, *path; } in[2 + PLC_IO_OPTIONS_MAX +
+                                           PLC_MAX_SERVICES * PLC_SERVICE_OPTIONS_MAX];
+    const struct { const char *what, *path; } out[3] = {
+        {"--trace", o->trace}, {"--profile", o->profile}, {"--retain", o->retain}};
+    int nin = 0;
+    in[nin].what = "the task table";
+    in[nin++].path = cfg->source;
+    if (cfg->cost_table_file[0]) {
+        in[nin].what = "the cost table";
+        in[nin++].path = cfg->cost_table_file;
+    }
+    for (int i = 0; i < cfg->io.noptions; i++) {
+        const char *eq = strchr(cfg->io.option[i], '=');
+        if (eq && eq[1]) {
+            in[nin].what = "a file an [io] option names";
+            in[nin++].path = eq + 1;
+        }
+    }
+    for (int s = 0; s < cfg->nservices; s++)
+        for (int i = 0; i < cfg->service[s].noptions; i++) {
+            const char *eq = strchr(cfg->service[s].option[i], '=');
+            if (eq && eq[1]) {
+                in[nin].what = "a file a [service] option names";
+                in[nin++].path = eq + 1;
+            }
+        }
+    for (int a = 0; a < 3; a++) {
+        if (!out[a].path)
+            continue;
+        SameFileId ida = same_file_id(out[a].path);
+        for (int i = 0; i < nin; i++) {
+            SameFileId idi = same_file_id(in[i].path);
+            if (idi.exists && same_file(&ida, &idi)) {
+                fprintf(stderr, "plc: %s %s is %s (%s): an output never replaces an input; "
+                        "refused, nothing written\n", out[a].what, out[a].path, in[i].what,
+                        in[i].path);
+                return 1;
+            }
+        }
+        for (int b = a + 1; b < 3; b++) {
+            SameFileId idb = same_file_id(out[b].path);
+            if (out[b].path && same_file(&ida, &idb)) {
+                fprintf(stderr, "plc: %s %s and %s %s are the same file: refused, nothing "
+                        "written\n", out[a].what, out[a].path, out[b].what, out[b].path);
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
 /* The output files, opened (or tried) before the run so that a bad path stops it at once,
  * not after hours. *tp: the trace or NULL. 0, or 1 after the message. */
 static int open_outputs(const Options *o, const PlcConfig *cfg, PlcTrace *trace, PlcTrace **tp)
@@ -438,7 +496,7 @@ static int cmd_run(const Options *o)
     rt->quiet = o->quiet;
     PlcTrace trace, *tp;
     char err[PLC_ERR_MAX + 64];
-    if (open_outputs(o, &cfg, &trace, &tp) != 0) {
+    if (check_outputs(o, &cfg) != 0) {
         plc_runtime_destroy(rt);
         return 1;
     }
@@ -447,8 +505,13 @@ static int cmd_run(const Options *o)
                 "timeline is NOT deterministic\n", cfg.cpu_factor);
     if (plc_runtime_init(rt, err, sizeof err) != 0) {
         fprintf(stderr, "plc: %s\n", err);
-        if (tp)
-            plc_trace_close(tp);
+        plc_runtime_destroy(rt);
+        return 1;
+    }
+    /* After the init: a start refused there (a RETAIN file, a driver) leaves the outputs as
+     * they were; a bad output path still stops the run before its first cycle. */
+    if (open_outputs(o, &cfg, &trace, &tp) != 0) {
+        plc_runtime_exit(rt);
         plc_runtime_destroy(rt);
         return 1;
     }

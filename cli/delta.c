@@ -1,5 +1,6 @@
 /* delta.c -- build/bin/delta, the engineers' command-line tool: kinematics, paths and
  * dynamics of the Delta robot on the same C code the PLC tasks run. */
+#include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
@@ -30,6 +31,19 @@ static void usage(void)
         fprintf(stderr, "  delta %s\n", commands[i].synopsis);
 }
 
+/* Every command's standard output, checked once at its end: a full disk, a closed pipe or an
+ * I/O error is a message and exit 2, never a cut output with status 0 (a command that
+ * reported its own failure is not reported twice). */
+static int checked_output(const char *name, int rc)
+{
+    int e = fflush(stdout) != 0 ? errno : 0;
+    if (!ferror(stdout) || rc != CLI_EXIT_OK)
+        return rc;
+    fprintf(stderr, "delta: %s: writing the output failed: %s\n", name,
+            e ? strerror(e) : "a write error");
+    return CLI_EXIT_FAILED;
+}
+
 int main(int argc, char **argv)
 {
     size_t i;
@@ -42,7 +56,7 @@ int main(int argc, char **argv)
     }
     for (i = 0; i < sizeof(commands) / sizeof(commands[0]); i++)
         if (strcmp(argv[1], commands[i].name) == 0)
-            return commands[i].run(argc - 2, argv + 2);
+            return checked_output(commands[i].name, commands[i].run(argc - 2, argv + 2));
     fprintf(stderr, "delta: unknown command '%s'\n", argv[1]);
     usage();
     return CLI_EXIT_USAGE;

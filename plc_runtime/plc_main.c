@@ -37,8 +37,13 @@ static const char *default_config(void)
 /* Longest --fault PROGRAM:EXTRA_US:K..L that plc_config_add_fault reads whole. */
 #define PLC_FAULT_SPEC_MAX 127
 
-static volatile sig_atomic_t stop_requested;
-static void on_signal(int sig) { (void)sig; stop_requested = 1; }
+static volatile sig_atomic_t stop_requested, pipe_closed;
+static void on_signal(int sig)
+{
+    if (sig == SIGPIPE)
+        pipe_closed = 1;
+    stop_requested = 1;
+}
 /* SIGUSR1, real time: the operator's reset of service mode, done by the supervisor (plc_rt.c;
  * a lock-free store: async-signal-safe). */
 static PlcRuntime *reset_rt;
@@ -61,13 +66,15 @@ typedef struct Options {
     PlcCostModel cost_model;
     PlcReaction reaction;
     double cpu_factor;    /* 0: from the configuration */
+    int64_t trace_max;    /* --trace-max bytes; 0: PLC_TRACE_BYTES_DEFAULT */
 } Options;
 
 static void usage(FILE *f)
 {
     fputs("usage: plc run [--config FILE] [--emulate x20cp1486 [--pace [FACTOR]]] [--cycles N]\n"
           "               [--duration S]\n"
-          "               [--profile FILE.json] [--trace FILE.json|FILE.vcd] [--fault P:US:K..L]\n"
+          "               [--profile FILE.json] [--trace FILE.json|FILE.vcd [--trace-max BYTES]]\n"
+          "               [--fault P:US:K..L]\n"
           "               [--reaction log|service] [--cost-model fixed|reported|measured]\n"
           "               [--cpu-factor F] [--stub-missing] [--quiet] [--retain FILE [--cold]]\n"
           "       plc check [--config FILE] [--stub-missing]\n"
@@ -160,6 +167,19 @@ static int parse_valued(Options *o, const char *a, const char *v)
         o->trace = v;
     } else if (strcmp(a, "--retain") == 0) {
         o->retain = v;
+    } else if (strcmp(a, "--trace-max") == 0) {
+        char *end;
+        errno = 0;
+        unsigned long long n = strtoull(v, &end, 10);
+        unsigned long long unit = *end == 'k' ? 1ULL << 10 : *end == 'M' ? 1ULL << 20
+                                : *end == 'G' ? 1ULL << 30 : 1;
+        if (unit > 1)
+            end++;
+        if (*v == '-' || end == v + (unit > 1) || *end || errno || n > (1ULL << 50) / unit ||
+            (long long)(n * unit) < PLC_TRACE_BYTES_MIN)
+            return bad("--trace-max: '%s' is not a size of at least 4096 bytes (a number, k, M "
+                       "or G after it: 1024, 1024^2, 1024^3 bytes)", v);
+        o->trace_max = (int64_t)(n * unit);
     } else if (strcmp(a, "--fault") == 0) {
         if (o->nfaults >= PLC_MAX_FAULTS)
             return bad("too many --fault options%s", "");
@@ -187,7 +207,8 @@ static int parse_options(int argc, char **argv, Options *o)
 {
     static const char *const valued[] = {"--config", "--emulate", "--cycles", "--duration",
                                          "--profile", "--trace", "--fault", "--reaction",
-                                         "--cost-model", "--cpu-factor", "--retain"};
+                                         "--cost-model", "--cpu-factor", "--retain",
+                                         "--trace-max"};
     memset(o, 0, sizeof *o);
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -436,7 +457,7 @@ static int open_outputs(const Options *o, const PlcConfig *cfg, PlcTrace *trace,
     }
     if (o->trace) {
         if (plc_trace_open(trace, o->trace, cfg, o->emulate ? "emulated x20cp1486" : "real time",
-                           err, sizeof err) != 0) {
+                           o->trace_max, err, sizeof err) != 0) {
             fprintf(stderr, "plc: %s\n", err);
             return 1;
         }
@@ -520,8 +541,13 @@ static int cmd_run(const Options *o)
     if (plc_retain_final(rt) != 0)
         rc = -1;
     plc_runtime_exit(rt);
-    if (tp)
-        plc_trace_close(tp);
+    if (tp) {
+        int cut = plc_trace_close(tp, err, sizeof err);
+        if (cut != 0)
+            fprintf(stderr, "plc: %s%s\n", cut > 0 ? "warning: " : "", err);
+        if (cut < 0)
+            rc = -1;
+    }
     plc_profile_print(stdout, rt);
     if (o->emulate)
         printf("emulation speed: %.3f s virtual in %.3f s wall = %.*f x real time\n",
@@ -592,7 +618,26 @@ static int register_parts(void)
     return what != NULL;
 }
 
+/* The standard output of every command, checked at its end: a full disk or an I/O error is
+ * a message and a non-zero status, never a cut listing with status 0. A reader that went
+ * away (EPIPE, `plc run | head -1`) ends the output as documented for SIGPIPE, not an error. */
+static int checked_stdout(int status)
+{
+    int e = fflush(stdout) != 0 ? errno : 0;
+    if (!ferror(stdout) || e == EPIPE || pipe_closed)
+        return status;
+    fprintf(stderr, "plc: standard output: cannot write: %s\n", e ? strerror(e) : "a write error");
+    return status ? status : 1;
+}
+
+static int dispatch(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    return checked_stdout(dispatch(argc, argv));
+}
+
+static int dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         usage(stderr);
@@ -641,6 +686,8 @@ int main(int argc, char **argv)
         return 1;
     if (o.cold && !o.retain)
         return bad("--cold needs --retain FILE%s", "");
+    if (o.trace_max && !o.trace)
+        return bad("--trace-max needs --trace FILE%s", "");
     if (o.pace > 0 && !o.emulate)
         return bad("--pace needs --emulate x20cp1486 (real time is paced by the clock itself)%s", "");
     if (strcmp(cmd, "vars") == 0)

@@ -59,3 +59,21 @@ def test_implausible_parameter_refused(delta, tmp_path, line, field):
     assert r.returncode == 1
     assert "inf" not in r.stdout
     assert field in r.stderr and "plausible range" in r.stderr
+
+
+@pytest.mark.parametrize("args", [
+    ("fk", 0.1, 0.2, 0.3),
+    ("ik", 0, -0.6545, 0),
+    ("jac", 0, -0.6545, 0, 0.1, 0.2, 0.3, 1, 2, 3),
+    ("id", 0.1, 0.2, 0.3, 0, 1, 1, 1, 0, 2, 2, 2, 0),
+    ("demo",),
+])
+def test_full_output_is_an_error(args):
+    """A standard output that cannot be written (/dev/full: ENOSPC at the flush) is a message
+    and exit 2, as for `delta path`; every command used to exit 0 having written nothing."""
+    exe = os.environ.get("DELTA_BIN", "build/bin/delta")
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([exe, *map(str, args)], stdout=full, stderr=subprocess.PIPE,
+                           text=True, timeout=60)
+    assert r.returncode == 2, r.stderr
+    assert f"delta: {args[0]}: writing the output failed: No space left on device" in r.stderr

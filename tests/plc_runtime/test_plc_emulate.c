@@ -463,10 +463,10 @@ static size_t run_to_trace(const char *path, char *buf, size_t len)
     rt->log_file = NULL;
     assert_int_equal(plc_runtime_init(rt, err, sizeof err), 0);
     PlcTrace t;
-    assert_int_equal(plc_trace_open(&t, path, &c, "emulated x20cp1486", err, sizeof err), 0);
+    assert_int_equal(plc_trace_open(&t, path, &c, "emulated x20cp1486", 0, err, sizeof err), 0);
     PlcRunLimits lim = {0, 200 * MS, NULL};
     plc_emulate_run(rt, &lim, &t);
-    plc_trace_close(&t);
+    assert_int_equal(plc_trace_close(&t, err, sizeof err), 0);
     assert_true(rt->violations >= 1);
     plc_runtime_destroy(rt);
     FILE *f = fopen(path, "rb");

@@ -242,10 +242,10 @@ static char *run_to_files(const char *dir, int i, size_t *len)
     setup(NULL);
     PlcRuntime *rt = plc_test_start(&cfg, SYSTEM CLASS1 CLASS2 IO, 1, 0);
     PlcTrace tr;
-    assert_int_equal(plc_trace_open(&tr, tpath, &cfg, "emulated x20cp1486", err, sizeof err), 0);
+    assert_int_equal(plc_trace_open(&tr, tpath, &cfg, "emulated x20cp1486", 0, err, sizeof err), 0);
     PlcRunLimits lim = {200, 0, NULL};
     assert_int_equal(plc_emulate_run(rt, &lim, &tr), 0);
-    plc_trace_close(&tr);
+    assert_int_equal(plc_trace_close(&tr, err, sizeof err), 0);
     assert_int_equal(plc_profile_write_json(ppath, rt), 0);
     plc_runtime_destroy(rt);
     char *buf = NULL;

@@ -31,6 +31,23 @@ static int run(const char *fmt, ...)
     return cli_run(plc, args, out, sizeof out);
 }
 
+/* "plc ARGS" with stderr captured and stdout sent to target (/dev/null, /dev/full). */
+static int run_to(const char *target, const char *fmt, ...)
+{
+    char args[1536], cmd[2300];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(args, sizeof args, fmt, ap);
+    va_end(ap);
+    snprintf(cmd, sizeof cmd, "%s %s 2>&1 >%s", plc, args, target);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t k = fread(out, 1, sizeof out - 1, p);
+    out[k] = '\0';
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
 static void expect_out(const char *text)
 {
     cli_expect(out, text);
@@ -136,10 +153,84 @@ static void test_outputs_never_name_inputs(void **state)
     expect_unchanged(cfg, "tasks/tasks.cfg");
 }
 
+/* A full target (/dev/full: every flush fails with ENOSPC) for the trace (JSON and VCD), the
+ * profile and the standard output of every command that prints: a message naming it and a
+ * non-zero exit status (each used to exit 0, the trace silently cut). */
+static void test_full_targets_are_errors(void **state)
+{
+    (void)state;
+    const char *L = "--config plc_runtime/examples/load.cfg --emulate x20cp1486 --duration 0.2 "
+                    "--quiet";
+    assert_int_equal(run_to("/dev/null", "run %s --trace /dev/full", L), 1);
+    expect_out("--trace /dev/full: cannot write: No space left on device: the file is incomplete");
+    assert_int_equal(run_to("/dev/null", "run %s --profile /dev/full", L), 1);
+    expect_out("--profile /dev/full: cannot write: No space left on device");
+    const char *cmd[] = {"config", "vars --config plc_runtime/examples/load.cfg", "programs",
+                         "drivers", "services", "help", "check --config plc_runtime/examples/load.cfg",
+                         "run --config plc_runtime/examples/load.cfg --emulate x20cp1486 "
+                         "--cycles 5 --quiet", "demo tour", "experiment step"};
+    for (size_t k = 0; k < sizeof cmd / sizeof cmd[0]; k++) {
+        int rc = run_to("/dev/full", "%s", cmd[k]);
+        if (rc == 0 || !strstr(out, "plc: standard output: cannot write: No space left on device"))
+            fail_msg("plc %s > /dev/full: status %d, said: %s", cmd[k], rc, out);
+    }
+}
+
+/* A read-only target: a message with the reason (at the start, or for root, whose open
+ * succeeds, at the write), exit 1, the file unchanged. */
+static void test_read_only_targets_refused(void **state)
+{
+    (void)state;
+    char ro[300];
+    snprintf(ro, sizeof ro, "%s/ro.json", dir);
+    copy("plc_runtime/examples/load.cfg", ro);
+    assert_int_equal(chmod(ro, 0444), 0);
+    /* root writes a read-only file all the same: then /proc/version, read-only for root too */
+    const char *target = access(ro, W_OK) == 0 ? "/proc/version" : ro;
+    const char *opt[] = {"--trace", "--profile"};
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(run("run --config plc_runtime/examples/load.cfg --emulate x20cp1486 "
+                             "--cycles 5 --quiet %s %s", opt[k], target), 1);
+        expect_out(opt[k]);
+        expect_out(target == ro ? "Permission denied" : "cannot write"); /* root: EIO */
+        expect_unchanged(ro, "plc_runtime/examples/load.cfg");
+    }
+}
+
+/* The trace's size limit: at --trace-max the events stop, the file stays well-formed JSON
+ * whose last event says where it was cut, within the limit, and a warning names the file and
+ * the option (the run's status stays that of the run). */
+static void test_trace_size_limit(void **state)
+{
+    (void)state;
+    static char buf[1 << 18];
+    char tr[300];
+    snprintf(tr, sizeof tr, "%s/cut.json", dir);
+    assert_int_equal(run_to("/dev/null", "run --config plc_runtime/examples/load.cfg --emulate "
+                            "x20cp1486 --duration 10 --quiet --trace %s --trace-max 64k", tr), 0);
+    expect_out("the size limit was reached");
+    expect_out("--trace-max");
+    long n = slurp(tr, buf, sizeof buf);
+    assert_true(n > 0 && n <= 65536);
+    assert_true(n > 65536 - 1024); /* filled to the limit, less the end's reserve */
+    const char *end = "\"args\":{\"limit_bytes\":65536}}\n]}\n";
+    assert_string_equal(buf + n - strlen(end), end);
+    assert_non_null(strstr(buf, "trace size limit reached"));
+    assert_int_equal(run("run --config plc_runtime/examples/load.cfg --emulate x20cp1486 "
+                         "--cycles 5 --trace %s --trace-max 100", tr), 1);
+    expect_out("--trace-max: '100' is not a size of at least 4096 bytes");
+    assert_int_equal(run("run --config plc_runtime/examples/load.cfg --emulate x20cp1486 "
+                         "--cycles 5 --trace-max 1M"), 1);
+    expect_out("--trace-max needs --trace FILE");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_outputs_never_name_inputs),
+        cmocka_unit_test(test_full_targets_are_errors),
+        cmocka_unit_test(test_read_only_targets_refused),
+        cmocka_unit_test(test_trace_size_limit),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -215,10 +215,10 @@ static void trace_of(const char *text, char *buf, size_t len)
     char err[256];
     const char *path = "/tmp/test_plc_service_trace.json";
     PlcRuntime *rt = plc_test_start(&cfg, text, 1, 0);
-    assert_int_equal(plc_trace_open(&tr, path, &cfg, "emulated x20cp1486", err, sizeof err), 0);
+    assert_int_equal(plc_trace_open(&tr, path, &cfg, "emulated x20cp1486", 0, err, sizeof err), 0);
     PlcRunLimits lim = {0, 500 * 400 * US, NULL};
     assert_int_equal(plc_emulate_run(rt, &lim, &tr), 0);
-    plc_trace_close(&tr);
+    assert_int_equal(plc_trace_close(&tr, err, sizeof err), 0);
     plc_runtime_exit(rt);
     plc_runtime_destroy(rt);
     FILE *f = fopen(path, "r");

@@ -63,6 +63,11 @@ static int check_fields(const RobotParameter *P, ParseError *err)
         if (nonnegative && v < 0.0)
             return fail_value(err, f->name, "must be >= 0 %s (got %.17g)", f->unit, v);
     }
+    /* The limits whose zero makes the robot unusable: a torque limit of 0 N m moves no axis
+     * (every other limit is a speed, a length or an angle pair, checked > 0 or ordered). */
+    if (!(P->MotorTorqueMax > 0.0))
+        return fail_value(err, "MotorTorqueMax", "must be > 0 N m: a zero torque limit moves no "
+                          "axis (got %.17g)", P->MotorTorqueMax);
     return 0;
 }
 

@@ -71,6 +71,14 @@ int plc_register_program(const PlcProgram *prog);
  * at most n characters), else a value of type; unit may be NULL. >= 0 handle, or PLC_ERR_*. */
 int plc_pv_declare_typed(PlcContext *ctx, const char *name, const PlcType *type, const char *unit,
                          unsigned flags, const void *initial);
+/* A RETAIN variable's restore is a load: fn checks the value a warm restart would restore
+ * (its bytes, aligned, before anything is applied; called once, in plc_runtime_init, after
+ * every init: non-cyclic, it may take milliseconds). 0 accepts; else why (len bytes) says
+ * why, and the file is not applied (every RETAIN variable keeps its initial value, the file
+ * is kept aside as FILE.refused, the runtime's log says so). Init only, on a RETAIN variable
+ * of the caller's class; PLC_OK or PLC_ERR_*. */
+typedef int (*PlcRestoreCheckFn)(const void *value, char *why, size_t len, void *user);
+int plc_pv_restore_check(PlcContext *ctx, int pv, PlcRestoreCheckFn fn, void *user);
 int plc_pv_find(PlcContext *ctx, const char *name);                    /* >=0 handle or error */
 /* In place: a pointer into this class's own image, valid while the runtime lives (cache it
  * in init). view: read only, any class. edit: writable, the producer class only (handed

@@ -30,6 +30,8 @@ typedef struct PlcPvVar {
     uint32_t offset, size;       /* bytes in the arena */
     int owner;                   /* producer index: class 0..7, PLC_EXTERNAL or PLC_IODRIVER */
     unsigned flags;              /* PLC_PV_RETAIN ... */
+    PlcRestoreCheckFn restore_check; /* RETAIN: the check of a restored value, or NULL */
+    void *restore_user;
 } PlcPvVar;
 
 /* A run of bytes one producer hands over (adjacent variables merged at seal). */

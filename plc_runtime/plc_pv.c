@@ -49,6 +49,25 @@ int plc_pv_declare_typed(PlcContext *ctx, const char *name, const PlcType *type,
     return id;
 }
 
+int plc_pv_restore_check(PlcContext *ctx, int pv, PlcRestoreCheckFn fn, void *user)
+{
+    if (!ctx || !fn)
+        return PLC_ERR_ARG;
+    if (!ctx->in_init || ctx->rt->started)
+        return PLC_ERR_STATE;
+    PlcPvTable *t = &ctx->rt->pv;
+    if (pv < 0 || pv >= t->count)
+        return PLC_ERR_HANDLE;
+    PlcPvVar *v = &t->var[pv];
+    if (v->owner != ctx->class_index)
+        return PLC_ERR_OWNER;
+    if (!(v->flags & PLC_PV_RETAIN))
+        return PLC_ERR_ARG;
+    v->restore_check = fn;
+    v->restore_user = user;
+    return PLC_OK;
+}
+
 int plc_pv_declare(PlcContext *ctx, const char *name, double initial)
 {
     return plc_pv_declare_typed(ctx, name, &plc_type_lreal, "", 0, &initial);

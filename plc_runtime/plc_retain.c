@@ -255,10 +255,37 @@ int plc_retain_restore(PlcRuntime *rt, const char *path, char *err, size_t len)
     int rc = read_valid(rt, path, &buf, err, len);
     if (rc != 1)
         return rc;
-    /* Valid as a whole: now apply, into the initial values and the producer's own image
-     * (its init may have written the variable after declaring it). */
+    /* Valid as a whole: each value its declarer checks must pass (a restore is a load), or
+     * nothing is applied. */
     PlcPvTable *t = &rt->pv;
     const uint8_t *p = buf + HEADER_BYTES;
+    for (int i = 0; i < t->count; i++) {
+        const PlcPvVar *v = &t->var[i];
+        if (!(v->flags & PLC_PV_RETAIN))
+            continue;
+        if (v->restore_check) {
+            char why[256] = "";
+            void *value = malloc(v->size ? v->size : 1); /* aligned for the check */
+            if (!value) {
+                free(buf);
+                snprintf(err, len, "%s: out of memory", path);
+                return PLC_RETAIN_UNREADABLE;
+            }
+            memcpy(value, p, v->size);
+            int bad = v->restore_check(value, why, sizeof why, v->restore_user) != 0;
+            free(value);
+            if (bad) {
+                free(buf);
+                snprintf(err, len, "%s: the saved %s is refused by its check: %s", path, v->name,
+                         why[0] ? why : "no reason given");
+                return PLC_RETAIN_VALUE_REFUSED;
+            }
+        }
+        p += v->size;
+    }
+    /* Now apply, into the initial values and the producer's own image (its init may have
+     * written the variable after declaring it). */
+    p = buf + HEADER_BYTES;
     for (int i = 0; i < t->count; i++) {
         const PlcPvVar *v = &t->var[i];
         if (!(v->flags & PLC_PV_RETAIN))

@@ -37,6 +37,8 @@ int plc_retain_save(struct PlcRuntime *rt, const char *path, char *err, size_t l
                                      * another layout) */
 #define PLC_RETAIN_UNREADABLE (-2)  /* it cannot be read (permissions, I/O error) */
 #define PLC_RETAIN_NOT_REGULAR (-3) /* a FIFO, folder, device (never opened for a read) */
+#define PLC_RETAIN_VALUE_REFUSED (-4) /* a value its declarer's check refuses
+                                       * (plc_pv_restore_check): not applied */
 #define PLC_RETAIN_ASIDE_MAX 100    /* FILE.refused, FILE.refused.2 .. this */
 
 /* Apply path to the declared variables (after the inits, before they are handed over):

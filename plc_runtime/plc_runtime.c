@@ -163,6 +163,18 @@ static int restore_retain(PlcRuntime *rt, char *err, size_t errlen)
         }
     } else {
         int rc = plc_retain_restore(rt, path, why, sizeof why);
+        if (rc == PLC_RETAIN_VALUE_REFUSED) {
+            /* A file of ours for this layout whose value fails its check (a set a laxer
+             * release accepted, a bit the checksum missed): refused as a loaded file would
+             * be, the initial values used, the file kept aside for whoever needs its bytes. */
+            if (plc_retain_set_aside(path, aside, sizeof aside, err, errlen) != 0)
+                return -1;
+            snprintf(said, sizeof said, "%s: RETAIN variables start from their initial values; "
+                     "the file is kept as %s", why, aside);
+            if (rt->log_file)
+                fprintf(rt->log_file, "plc: %s\n", said);
+            return 0;
+        }
         if (rc < 0) {
             snprintf(err, errlen, "--retain %s: the start is refused and the file left as it is "
                      "(--cold starts from the initial values and keeps it aside as %s.refused)",
@@ -243,6 +255,7 @@ void plc_runtime_exit(PlcRuntime *rt)
     }
     plc_io_stop(rt);
     plc_runtime_drain_logs(rt);
+    plc_runtime_flush_repeats(rt); /* the count of the last repeated message's copies */
 }
 
 /* --- one cycle ---------------------------------------------------------------------------- */
@@ -432,6 +445,67 @@ static const char *failure_reaction(const PlcRuntime *rt, PlcSeverity s)
     return "log";
 }
 
+static uint64_t repeat_key(int program, int level, int status, const char *msg)
+{
+    uint64_t h = 14695981039346656037ULL;
+    int v[3] = {program, level, status};
+    const unsigned char *b = (const unsigned char *)v;
+    for (size_t i = 0; i < sizeof v; i++)
+        h = (h ^ b[i]) * 1099511628211ULL;
+    for (const unsigned char *p = (const unsigned char *)msg; *p; p++)
+        h = (h ^ *p) * 1099511628211ULL;
+    return h;
+}
+
+/* The line about the copies of class c's last message not printed, if any. */
+static void repeat_flush(PlcRuntime *rt, int c, PlcRepeat *r, const char *what)
+{
+    if (!r->hidden)
+        return;
+    if (rt->log_file) {
+        plc_log_time(rt->log_file, r->last_ns);
+        fprintf(rt->log_file, " #%d the %s above %llu more time(s) since ", c + 1, what,
+                (unsigned long long)r->hidden);
+        print_ms(rt->log_file, r->said_ns);
+        fprintf(rt->log_file, ", not printed (%llu in a row so far)\n",
+                (unsigned long long)r->same);
+    }
+    r->hidden = 0;
+}
+
+/* Whether to print a message of class c with this key at t_ns (see PlcRepeat). */
+static int repeat_print(PlcRuntime *rt, int c, PlcRepeat *r, uint64_t key, int64_t t_ns,
+                        const char *what)
+{
+    if (key != r->key || r->same == 0) {
+        repeat_flush(rt, c, r, what);
+        r->key = key;
+        r->same = 0;
+    }
+    r->same++;
+    r->last_ns = t_ns;
+    if (r->same <= PLC_REPEAT_SHOWN) {
+        r->said_ns = t_ns;
+        return 1;
+    }
+    r->hidden++;
+    if (t_ns - r->said_ns >= PLC_REPEAT_PERIOD_NS) {
+        repeat_flush(rt, c, r, what);
+        r->said_ns = t_ns;
+    }
+    return 0;
+}
+
+void plc_runtime_flush_repeats(PlcRuntime *rt)
+{
+    for (int c = 0; c < PLC_CLASS_COUNT; c++) {
+        repeat_flush(rt, c, &rt->ctx[c].log_repeat, "message");
+        repeat_flush(rt, c, &rt->ctx[c].fail_repeat, "failure");
+    }
+    if (rt->log_file)
+        fflush(rt->log_file);
+}
+
 /* Failures raised since the last drain, oldest first, per class; those overwritten before
  * this look are counted and said. */
 static void drain_failures(PlcRuntime *rt)
@@ -450,6 +524,10 @@ static void drain_failures(PlcRuntime *rt)
         for (PlcFailure f; r->printed < head; r->printed++) {
             if (plc_failure_get(r, r->printed, &f) != 0 || !rt->log_file)
                 continue;
+            if (!repeat_print(rt, c, &rt->ctx[c].fail_repeat,
+                              repeat_key(0, (int)f.severity, f.status, f.msg) ^
+                              repeat_key(1, 0, 0, f.program), f.t_ns, "failure"))
+                continue;
             plc_log_time(rt->log_file, f.t_ns);
             fprintf(rt->log_file, " #%d %s FAILURE %s, status %d: %s; reaction: %s\n", f.task_class,
                     f.program, plc_severity_name(f.severity), f.status, f.msg,
@@ -464,7 +542,9 @@ void plc_runtime_drain_logs(PlcRuntime *rt)
         PlcLogRing *r = &rt->ctx[c].log;
         const PlcLogEntry *e;
         while ((e = plc_log_ring_peek(r)) != NULL) {
-            if (rt->log_file && (!rt->quiet || e->level <= PLC_LOG_WARN)) {
+            if (rt->log_file && (!rt->quiet || e->level <= PLC_LOG_WARN) &&
+                repeat_print(rt, c, &rt->ctx[c].log_repeat,
+                             repeat_key(e->program, e->level, 0, e->msg), e->t_ns, "message")) {
                 plc_log_time(rt->log_file, e->t_ns);
                 fprintf(rt->log_file, " #%d %s %s: %s\n", c + 1, plc_runtime_program_name(rt, e->program),
                         LEVEL_NAME[e->level & 3], e->msg);

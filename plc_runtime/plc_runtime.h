@@ -47,6 +47,20 @@ typedef struct PlcProgInst {
     PlcLoadState load;          /* synthetic load programs only */
 } PlcProgInst;
 
+/* The printer's memory of one class's last message (non-cyclic side only): a message raised
+ * every cycle is printed PLC_REPEAT_SHOWN times, then once a second of run time with the
+ * count of the copies not printed, and the rest's count when another message comes or the
+ * run ends (as cycle-time violations stop being logged after PLC_MAX_VIOLATION_RECORDS). */
+#define PLC_REPEAT_SHOWN 3
+#define PLC_REPEAT_PERIOD_NS 1000000000LL
+typedef struct PlcRepeat {
+    uint64_t key;               /* hash of program, level or severity, status and text */
+    uint64_t same;              /* consecutive copies of it */
+    uint64_t hidden;            /* not printed since the last line about it */
+    int64_t said_ns;            /* run time of the last line about it */
+    int64_t last_ns;
+} PlcRepeat;
+
 struct PlcContext {
     struct PlcRuntime *rt;
     int class_index;            /* 0..7, or PLC_EXTERNAL for non-cyclic threads */
@@ -61,6 +75,7 @@ struct PlcContext {
     PlcLogRing log;
     PlcFailureRing failures;    /* raised by this class's programs */
     PlcForceSet force;          /* the forces, as this class last took them (plc_image.h) */
+    PlcRepeat log_repeat, fail_repeat;
 };
 
 typedef struct PlcViolation {
@@ -215,6 +230,8 @@ int plc_runtime_service_reset(PlcRuntime *rt, int64_t now_ns);
 const char *plc_runtime_program_name(const PlcRuntime *rt, int program);
 /* Print pending program logs, failures and new violation records (non-cyclic context). */
 void plc_runtime_drain_logs(PlcRuntime *rt);
+/* The lines about repeated messages not printed yet (PlcRepeat): at the end of a run. */
+void plc_runtime_flush_repeats(PlcRuntime *rt);
 /* Use a RETAIN file: restored by plc_runtime_init (warm) or not (cold), saved every
  * period_ns (0: PLC_RETAIN_PERIOD_NS) while running and at the end. 0, PLC_ERR_ARG, or
  * PLC_ERR_STATE after the start. */

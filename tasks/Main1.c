@@ -50,6 +50,8 @@ typedef struct Main1 {
     Motors motors;
     double T;
     int first;                     /* first cycle: the late look-ups */
+    int restored;                  /* a RETAIN restore of Main1.param passed its check: the
+                                    * first cycle takes the set whatever its generation */
     /* process variables */
     int pv_command, pv_request;
     const MainCommand *cmd;
@@ -156,6 +158,24 @@ missing:
     return -1;
 }
 
+/* The RETAIN restore of Main1.param is a load: the set passes the validator every loaded or
+ * edited set passes (non-cyclic: called once at the start), and a generation 0 is no set.
+ * Accepted, Main1 takes it on its first cycle whatever its generation (its init computed the
+ * defaults' core under generation 1, which a restored set may carry too). */
+static int check_restored(const void *value, char *why, size_t len, void *user)
+{
+    const ModelParamSet *S = value;
+    Main1 *m = user;
+    if (S->generation == 0) {
+        snprintf(why, len, "generation 0 (no parameter set)");
+        return -1;
+    }
+    if (app_params_validate(&S->P, why, len) != 0)
+        return -1;
+    m->restored = 1;
+    return 0;
+}
+
 static int main1_init(PlcContext *ctx, void *user)
 {
     Main1 *m = user;
@@ -178,6 +198,10 @@ static int main1_init(PlcContext *ctx, void *user)
     if (declare(ctx, MODEL_PV_PARAM, &model_type_param_set, PLC_PV_RETAIN, &init_set, &w) != 0)
         return -1;
     m->param = w;
+    if (plc_pv_restore_check(ctx, plc_pv_find(ctx, MODEL_PV_PARAM), check_restored, m) != 0) {
+        plc_log(ctx, PLC_LOG_ERROR, "Main1: cannot check the restore of %s", MODEL_PV_PARAM);
+        return -1;
+    }
     if (declare(ctx, MODEL_PV_SETPOINT, &model_type_setpoint, 0, NULL, &w) != 0)
         return -1;
     m->sp = w;
@@ -958,6 +982,10 @@ static void publish_status(Main1 *m)
 static void main1_cyclic(PlcContext *ctx, void *user)
 {
     Main1 *m = user;
+    if (m->first && m->restored) {
+        m->generation = 0;       /* not followed yet: follow_params takes the restored set */
+        m->pff_generation = 0;   /* and follow_pff its Fig. 6.4 values, the next cycle */
+    }
     if (m->first)
         late_lookups(ctx, m);
     follow_pff(m);   /* before follow_params: a cycle after the set it belongs to */

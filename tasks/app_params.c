@@ -79,6 +79,11 @@ void app_params_set_validator(AppParamValidator fn)
     validator = fn ? fn : validate_default;
 }
 
+int app_params_validate(const RobotParameter *P, char *why, size_t len)
+{
+    return validator(P, why, len);
+}
+
 /* --- ParamCheck: class #8 ---------------------------------------------------------- */
 
 typedef struct ParamCheck {

@@ -41,6 +41,9 @@ extern const PlcType app_param_request_type, app_param_verdict_type;
  * NULL restores the default). 0 accepts; else why names the field. */
 typedef int (*AppParamValidator)(const RobotParameter *P, char *why, size_t len);
 void app_params_set_validator(AppParamValidator fn);
+/* The validator in force (the one ParamCheck runs), for a set that came another way: the
+ * RETAIN restore of Main1.param. 0 accepts; else why names the field. */
+int app_params_validate(const RobotParameter *P, char *why, size_t len);
 extern const PlcProgram param_check_program;   /* "ParamCheck" */
 
 /* Main1's part, class #1: where a PARAM_SET command stands. */

@@ -81,6 +81,8 @@ static Harness H;
 static int (*h_register_io)(void);
 /* One more program a test's table names (registered by h_start), or NULL. */
 static const PlcProgram *h_extra;
+/* Where the runtime's own lines go (the RETAIN restore's), or NULL for none. */
+static FILE *h_log;
 
 static inline int h_fakebus_init(PlcContext *ctx, void *user)
 {
@@ -153,6 +155,7 @@ static inline void h_start_retain(const char *table, const char *retain)
         assert_int_equal(plc_register_program(h_extra), 0);
     app_params_set_validator(NULL); /* the application's own: robot_param_validate */
     H.rt = plc_test_create(&H.cfg, table, 1, 0);
+    H.rt->log_file = h_log;
     for (int i = 0; i < AXIS_COUNT && !H.twin; i++) {
         fake_drive_init(&H.drv[i], 0.0);   /* at home: every theta = 0 */
         H.drv[i].tau = H_DRIVE_TAU;

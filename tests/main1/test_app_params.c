@@ -3,7 +3,9 @@
  * robot_param_validate in ParamCheck (class #8, never in class #1), applied whole by Main1
  * at rest on PARAM_SET (Initial asked again when a dynamic model may use it, the cycle after
  * the set came into force, not in it); a refused set changes nothing and its reason
- * is answered; Main1.param is RETAIN and comes back on a warm restart. */
+ * is answered; Main1.param is RETAIN and comes back on a warm restart, where the restore is
+ * a load: a set the validator refuses is not applied (the defaults, the file kept aside), and
+ * a set it accepts is the one Main1 and every consumer use, whatever its generation. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -13,7 +15,12 @@
 
 #include <cmocka.h>
 
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
 #include "robot/dynmodel.h"
+#include "robot/kinematics.h"
 #include "tests/main1/main1_harness.h"
 
 /* ParamCheck runs every 1250 class-#1 cycles (500 ms): the answer comes within two. */
@@ -179,6 +186,14 @@ static void test_only_at_rest_and_unchanged(void **state)
     h_finish();
 }
 
+/* The RETAIN file's lock (plc_retain.h: .NAME.lock beside it). */
+static void unlink_lock(const char *dir)
+{
+    char lock[96];
+    snprintf(lock, sizeof lock, "%s/.plc.retain.lock", dir);
+    unlink(lock);
+}
+
 /* Main1.param is RETAIN: saved atomically by the runtime, back on a warm restart, and Main1
  * works with it (its home pose from the restored set). */
 static void test_retained(void **state)
@@ -208,7 +223,169 @@ static void test_retained(void **state)
     assert_true(h_status().at_home);
     h_finish();
     unlink(path);
-    rmdir(dir);
+    unlink_lock(dir);
+    assert_int_equal(rmdir(dir), 0);
+}
+
+/* A RETAIN image as an older build (or a damaged disk the checksum missed) could leave it:
+ * the file saved now with edit() applied to the saved Main1.param, its checksum recomputed
+ * as the format says (plc_retain.c's header: FNV-1a of everything before the last 8 bytes),
+ * so only the restore's own checks can refuse it. */
+static void save_edited(const char *path, void (*edit)(ModelParamSet *S, int k), int k)
+{
+    static unsigned char buf[1 << 16];
+    char err[256];
+    ModelParamSet S = param_in_force();
+    assert_int_equal(plc_retain_save(H.rt, path, err, sizeof err), 0);
+    FILE *f = fopen(path, "r+b");
+    assert_non_null(f);
+    size_t n = fread(buf, 1, sizeof buf, f);
+    if (n < sizeof S + 40)
+        fail_msg("%s: %zu bytes, a set is %zu", path, n, sizeof S);
+    size_t at = 0;
+    while (at + sizeof S <= n - 8 && memcmp(buf + at, &S, sizeof S) != 0)
+        at++;
+    assert_true(at + sizeof S <= n - 8);   /* the saved set, byte for byte */
+    edit(&S, k);
+    memcpy(buf + at, &S, sizeof S);
+    uint64_t h = 14695981039346656037ULL;
+    for (size_t i = 0; i < n - 8; i++)
+        h = (h ^ buf[i]) * 1099511628211ULL;
+    memcpy(buf + n - 8, &h, 8);
+    rewind(f);
+    assert_int_equal(fwrite(buf, 1, n, f), n);
+    fclose(f);
+}
+
+/* Every kind's bad values of the fields the issue found restored unchecked. */
+static void make_bad(ModelParamSet *S, int k)
+{
+    switch (k) {
+    case 0: S->P.MassLoad = NAN; break;
+    case 1: S->P.MassLoad = -5.0; break;
+    case 2: S->P.GearRatio = 0.0; break;
+    case 3: S->P.GearRatio = INFINITY; break;
+    case 4: S->P.l3 = 0.0; break;
+    case 5: S->P.MotorTorqueMax = 0.0; break;
+    default: S->generation = 0; break;    /* no set at all */
+    }
+}
+#define BAD_SETS 7
+
+/* A restored set that the validator refuses (MassLoad NaN or -5 kg, GearRatio 0 or inf, l3
+ * 0 m, MotorTorqueMax 0 N m, generation 0), in a file with a valid checksum: not applied, a
+ * message naming the field, the defaults in force, the file kept aside byte for byte as
+ * FILE.refused (the next save must not destroy it). Each used to be restored, no word. */
+static void test_restore_refused_by_the_validator(void **state)
+{
+    (void)state;
+    static unsigned char saved[1 << 16], aside_bytes[1 << 16];
+    static const char *const field[BAD_SETS] = {"MassLoad", "MassLoad", "GearRatio", "GearRatio",
+                                                 "l3", "MotorTorqueMax", "generation 0"};
+    char dir[] = "/tmp/main1_badretainXXXXXX", path[64], aside[80], text[4096];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/plc.retain", dir);
+    snprintf(aside, sizeof aside, "%s.refused", path);
+    RobotParameter defaults;
+    robot_param_default(&defaults);
+    for (int k = 0; k < BAD_SETS; k++) {
+        h_start_retain(h_table_no_dm, path);
+        h_cycle();
+        save_edited(path, make_bad, k);
+        h_finish();
+        FILE *f = fopen(path, "rb");
+        size_t n = fread(saved, 1, sizeof saved, f);
+        fclose(f);
+        h_log = tmpfile();
+        h_start_retain(h_table_no_dm, path);
+        h_cycles(3);
+        plc_test_read_log(h_log, text, sizeof text);
+        h_log = NULL;
+        if (!strstr(text, "Main1.param is refused by its check") || !strstr(text, field[k]) ||
+            !strstr(text, "is kept as"))
+            fail_msg("bad set %d (%s): the log says: %s", k, field[k], text);
+        ModelParamSet now = param_in_force();
+        assert_int_equal(now.generation, 1);               /* Main1's init: the defaults */
+        assert_memory_equal(&now.P, &defaults, sizeof defaults);
+        f = fopen(aside, "rb");
+        assert_non_null(f);
+        assert_int_equal(fread(aside_bytes, 1, sizeof aside_bytes, f), n);
+        fclose(f);
+        assert_memory_equal(saved, aside_bytes, n);
+        h_finish();
+        unlink(aside);
+        unlink(path);
+    }
+    unlink_lock(dir);
+    assert_int_equal(rmdir(dir), 0);
+}
+
+/* A default changed between two builds: the file holds generation 1 (what every start
+ * declares) with the older build's forearm length, l3 + 10 mm. Restored, it is the set of
+ * Main1 too, not only of the consumers that read Main1.param: the end of Main1's HOME move
+ * is the restored set's FK of the zero angles, to rounding (a path ends on its target:
+ * 1e-9 m), and the defaults' lies millimetres away (10 mm of forearm
+ * at theta = 0 moves the plate by several mm: > 1 mm). Main1 used to keep what its init
+ * derived from the defaults (the home pose, the workspace test, the Fig. 6.4 values),
+ * compare the generation only and run a mixed set. */
+static void lengthen_l3(ModelParamSet *S, int k)
+{
+    (void)k;
+    S->P.l3 += 0.010;
+    S->P.ThetaMin -= 0.05; /* rad: the longer forearm needs arm 1 at -0.701 rad in the workspace */
+}
+
+static void test_restored_set_is_main1s_whatever_its_generation(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/main1_genretainXXXXXX", path[64];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/plc.retain", dir);
+    h_start_retain(h_table_no_dm, path);
+    h_cycle();
+    assert_int_equal(param_in_force().generation, 1);
+    save_edited(path, lengthen_l3, 0);
+    h_finish();
+    char text[2048];
+    h_log = tmpfile();
+    h_start_retain(h_table_no_dm, path);
+    plc_test_read_log(h_log, text, sizeof text);
+    h_log = NULL;
+    if (!strstr(text, "warm restart: RETAIN variables restored"))
+        fail_msg("the edited set was not restored: %s", text);
+    h_cycles(3);
+    ModelParamSet now = param_in_force();
+    RobotParameter defaults;
+    robot_param_default(&defaults);
+    assert_int_equal(now.generation, 1);
+    if (!(fabs(now.P.l3 - (defaults.l3 + 0.010)) < 1e-15))
+        fail_msg("l3 in force %.17g, default %.17g", now.P.l3, defaults.l3);
+    double zero[3] = {0, 0, 0}, p_restored[3], p_default[3];
+    assert_int_equal(kin_forward(&now.P, zero, p_restored, NULL), KIN_OK);
+    assert_int_equal(kin_forward(&defaults, zero, p_default, NULL), KIN_OK);
+    /* Main1's home pose (FK of the zero angles) is the restored set's: a HOME move from away
+     * ends on it. Main1 used to keep its init's home, the defaults' FK, 10 mm off. */
+    h_motors_on(MODEL_FF_EXACT);
+    assert_true(h_move(0.0, -0.75, 0.1, 50.0).accepted);
+    h_until_state(STATE_MOVING, 1000);
+    h_until_state(STATE_WAIT, 20000);
+    assert_true(h_send((MainCommand){.code = CMD_HOME, .acc = 50.0}, 10).accepted);
+    h_until_state(STATE_MOVING, 1000);
+    h_until_state(STATE_WAIT, 20000);
+    MainStatus st = h_status();
+    double d_restored = 0, d_default = 0;
+    for (int i = 0; i < 3; i++) {
+        d_restored += (st.p_set[i] - p_restored[i]) * (st.p_set[i] - p_restored[i]);
+        d_default += (st.p_set[i] - p_default[i]) * (st.p_set[i] - p_default[i]);
+    }
+    if (!(sqrt(d_restored) < 1e-9 && sqrt(d_default) > 1e-3))
+        fail_msg("Main1's home p_set (%g, %g, %g) is %g m from the restored set's FK(0) and %g "
+                 "m from the defaults'", st.p_set[0], st.p_set[1], st.p_set[2],
+                 sqrt(d_restored), sqrt(d_default));
+    h_finish();
+    unlink(path);
+    unlink_lock(dir);
+    assert_int_equal(rmdir(dir), 0);
 }
 
 int main(void)
@@ -219,6 +396,8 @@ int main(void)
         cmocka_unit_test(test_invalid_set_refused),
         cmocka_unit_test(test_only_at_rest_and_unchanged),
         cmocka_unit_test(test_retained),
+        cmocka_unit_test(test_restore_refused_by_the_validator),
+        cmocka_unit_test(test_restored_set_is_main1s_whatever_its_generation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

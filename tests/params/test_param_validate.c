@@ -172,6 +172,14 @@ static void test_ratios_speeds_torques(void **state)
     robot_param_default(&P);
     P.FrictionCoulomb = 0.0; /* no Coulomb friction is a valid model */
     expect_accept(&P);
+    /* A torque limit of 0 N m is no valid limit: no axis could move (it used to pass, a
+     * torque being only >= 0). */
+    robot_param_default(&P);
+    P.MotorTorqueMax = 0.0;
+    expect_reject(&P, "limits.MotorTorqueMax", "> 0 N m");
+    robot_param_default(&P);
+    P.MotorTorqueMax = 1e-3; /* N m: tiny but a limit */
+    expect_accept(&P);
 }
 
 static void test_theta_order(void **state)

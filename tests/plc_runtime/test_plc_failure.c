@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -197,6 +198,76 @@ static void test_fatal_in_real_time_enters_service_mode(void **state)
     plc_runtime_destroy(rt);
 }
 
+/* Main1 without a home pose: the same failure and the same log line on every cycle. */
+static void every_cycle(PlcContext *ctx, void *u)
+{
+    (void)u;
+    plc_fail(ctx, PLC_FAIL_ERROR, 1, "Main1: the parameter set in force has no home pose");
+    plc_log(ctx, PLC_LOG_WARN, "no home pose");
+}
+
+/* Count of lines of text holding needle; *sum: the sum of the numbers after "above ". */
+static int lines_with(const char *text, const char *needle, unsigned long long *sum)
+{
+    int n = 0;
+    *sum = 0;
+    for (const char *l = text; l && *l;) {
+        const char *nl = strchr(l, '\n');
+        size_t len = nl ? (size_t)(nl - l) : strlen(l);
+        char line[512];
+        snprintf(line, sizeof line, "%.*s", (int)(len < sizeof line ? len : sizeof line - 1), l);
+        if (strstr(line, needle)) {
+            n++;
+            const char *a = strstr(line, " above ");
+            if (a)
+                *sum += strtoull(a + 7, NULL, 10);
+        }
+        l = nl ? nl + 1 : NULL;
+    }
+    return n;
+}
+
+/* A failure (and a log line) raised on every 0.4 ms cycle for 2 s, 5,000 times: printed 3
+ * times, then one line a second with the count of the copies not printed, and the rest's
+ * count at the end: 3 + 2 lines of each (5,000 lines used to come out). The counts add up:
+ * 3 printed + the hidden = 5,000 copies, none lost without a word. */
+static void test_message_every_cycle_is_rate_limited(void **state)
+{
+    (void)state;
+    char err[PLC_ERR_MAX + 128];
+    static char text[1 << 16];
+    plc_registry_clear();
+    PlcProgram m = {"Main1", NULL, every_cycle, NULL, NULL};
+    assert_int_equal(plc_register_program(&m), PLC_OK);
+    PlcRuntime *rt = plc_test_create(&cfg, "[system]\ncost_model = fixed\ncost = 50 us\n"
+                                          "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+                                          "programs = Main1\n", 1, 0);
+    rt->cfg.failure_reaction = PLC_REACT_LOG;
+    FILE *log = tmpfile();
+    rt->log_file = log;
+    if (plc_runtime_init(rt, err, sizeof err) != 0)
+        fail_msg("init: %s", err);
+    run(rt, 5000);
+    rt->log_file = log;
+    plc_runtime_exit(rt);
+    plc_test_read_log(log, text, sizeof text);
+    rt->log_file = NULL;
+    plc_runtime_destroy(rt);
+    unsigned long long hidden;
+    int printed = lines_with(text, "FAILURE error, status 1: Main1: the parameter set", &hidden);
+    int summaries = lines_with(text, "the failure above", &hidden);
+    if (printed != PLC_REPEAT_SHOWN || summaries < 2 || summaries > 3 ||
+        hidden + PLC_REPEAT_SHOWN != 5000)
+        fail_msg("failure lines %d, summaries %d, hidden %llu:\n%.3000s", printed, summaries,
+                 hidden, text);
+    printed = lines_with(text, "WARN: no home pose", &hidden);
+    summaries = lines_with(text, "the message above", &hidden);
+    if (printed != PLC_REPEAT_SHOWN || summaries < 2 || summaries > 3 ||
+        hidden + PLC_REPEAT_SHOWN != 5000)
+        fail_msg("log lines %d, summaries %d, hidden %llu:\n%.3000s", printed, summaries, hidden,
+                 text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -205,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_severity_decides_over_the_configuration),
         cmocka_unit_test(test_burst_keeps_the_newest),
         cmocka_unit_test(test_bad_arguments),
+        cmocka_unit_test(test_message_every_cycle_is_rate_limited),
         cmocka_unit_test(test_fatal_in_real_time_enters_service_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -37,12 +37,43 @@ static const char *default_config(void)
 /* Longest --fault PROGRAM:EXTRA_US:K..L that plc_config_add_fault reads whole. */
 #define PLC_FAULT_SPEC_MAX 127
 
-static volatile sig_atomic_t stop_requested, pipe_closed;
+static volatile sig_atomic_t pipe_closed;
 static void on_signal(int sig)
 {
     if (sig == SIGPIPE)
         pipe_closed = 1;
-    stop_requested = 1;
+    plc_signal_stop = 1;
+}
+/* SIGPIPE of a command that only prints: its writes fail with EPIPE (checked_stdout), the
+ * command ends as it would, never status 141. */
+static void on_pipe(int sig)
+{
+    (void)sig;
+    pipe_closed = 1;
+}
+
+/* The signal contract from the first instruction, before any init: a SIGTERM or SIGPIPE
+ * during the start of `plc run` or `plc demo` used to end plc with 143 or 141, no exit
+ * function run. run and demo: SIGINT, SIGTERM, SIGHUP stop the run (plc_signal_stop) as its
+ * limit would, SIGPIPE too for run (documented: `plc run | head -1` is 0 or 2); the demo,
+ * the experiments and the listing commands take SIGPIPE as EPIPE on their output. The
+ * console (a terminal's client) and the doctor keep the defaults. */
+static void install_signals(const char *cmd)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
+    int run = strcmp(cmd, "run") == 0, demo = strcmp(cmd, "demo") == 0;
+    if (strcmp(cmd, "console") == 0 || strcmp(cmd, "doctor") == 0)
+        return;
+    sa.sa_handler = on_signal;
+    if (run || demo) {
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+        sigaction(SIGHUP, &sa, NULL); /* the terminal or the session went away */
+    }
+    sa.sa_handler = run ? on_signal : on_pipe;
+    sigaction(SIGPIPE, &sa, NULL); /* the output pipe closed: writes fail with EPIPE instead */
 }
 /* SIGUSR1, real time: the operator's reset of service mode, done by the supervisor (plc_rt.c;
  * a lock-free store: async-signal-safe). */
@@ -470,14 +501,9 @@ static int open_outputs(const Options *o, const PlcConfig *cfg, PlcTrace *trace,
  * *wall_s: how long an emulated run took on the host. */
 static int run_timeline(const Options *o, PlcRuntime *rt, PlcTrace *tp, double *wall_s)
 {
-    struct sigaction sa;
+    struct sigaction sa; /* SIGINT, SIGTERM, SIGHUP, SIGPIPE: since main (install_signals) */
     memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);  /* the terminal or the session went away */
-    sigaction(SIGPIPE, &sa, NULL); /* the output pipe closed: writes fail with EPIPE instead */
-    PlcRunLimits lim = {o->cycles, o->duration_ns, &stop_requested};
+    PlcRunLimits lim = {o->cycles, o->duration_ns, &plc_signal_stop};
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
     *wall_s = 0;
@@ -634,6 +660,7 @@ static int dispatch(int argc, char **argv);
 
 int main(int argc, char **argv)
 {
+    install_signals(argc > 1 ? argv[1] : "");
     return checked_stdout(dispatch(argc, argv));
 }
 

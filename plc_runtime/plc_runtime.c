@@ -62,6 +62,8 @@ static int resolve_program(PlcRuntime *rt, int i, int stub_missing, char *err, s
     return -1;
 }
 
+volatile sig_atomic_t plc_signal_stop;
+
 PlcRuntime *plc_runtime_create_ex(const PlcConfig *cfg, int emulated, int stub_missing,
                                   char *err, size_t errlen)
 {

@@ -230,6 +230,10 @@ int plc_runtime_service_reset(PlcRuntime *rt, int64_t now_ns);
 const char *plc_runtime_program_name(const PlcRuntime *rt, int program);
 /* Print pending program logs, failures and new violation records (non-cyclic context). */
 void plc_runtime_drain_logs(PlcRuntime *rt);
+/* Set by the plc binary's handlers of SIGINT, SIGTERM, SIGHUP (and SIGPIPE for `plc run`),
+ * installed at its first instruction (plc_main.c): a run in progress stops as its limit
+ * would; the demo's observer polls it too. */
+extern volatile sig_atomic_t plc_signal_stop;
 /* The lines about repeated messages not printed yet (PlcRepeat): at the end of a run. */
 void plc_runtime_flush_repeats(PlcRuntime *rt);
 /* Use a RETAIN file: restored by plc_runtime_init (warm) or not (cold), saved every

@@ -356,6 +356,8 @@ static void demo_observer_poll(PlcRuntime *rt, int64_t t_ns, void *user)
 {
     (void)rt, (void)t_ns;
     Demo *d = user;
+    if (plc_signal_stop && !d->done) /* SIGINT, SIGTERM, SIGHUP: ended as a run would be */
+        fail(d, "stopped by a signal before the end of the sequence%s%s", "", "");
     if (d->tw->stats.bus_cycles != d->bus_cycles) {
         d->bus_cycles = d->tw->stats.bus_cycles;
         observe(d);

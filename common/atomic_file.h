@@ -190,6 +190,10 @@ static inline int atomic_file_replace(const char *path, const void *buf, size_t 
     struct stat st;
     int fd = -1, exists, e;
 
+    if (!path || !path[0]) {
+        atomic_file_say(why, wn, "no file name given (an empty path)");
+        return -1;
+    }
     if (atomic_file_resolve(path, target, sizeof target) != 0) {
         atomic_file_say(why, wn, "cannot save %s: %s", path, strerror(errno));
         return -1;

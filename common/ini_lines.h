@@ -22,6 +22,10 @@ static inline FILE *ini_open_regular(const char *path, ParseError *err)
 {
     const char *kind;
     FILE *f;
+    if (!path || !path[0]) {
+        parse_error_set(err, PARSE_ERR_IO, "", 0, NULL, NULL, "no file name given (an empty path)");
+        return NULL;
+    }
     int fd = regular_file_open(path, &kind);
     if (fd < 0) {
         if (kind)
@@ -45,12 +49,31 @@ static inline FILE *ini_open_regular(const char *path, ParseError *err)
  * byte by byte so that what fgets would hide is an error: a NUL byte (inih would end the line
  * there and drop the rest) and a carriage return not followed by a line feed (a file with old
  * Mac line ends would be one long line whose keys inih silently drops). CR LF reads as LF.
+ * A UTF-8 byte-order mark opening line 1 is refused too, in every file of the format alike
+ * (inih would take it into the first key's name, or skip it, depending on its build).
  * Returns the number of bytes, -1 at the end of the file, -2 on such an error (*err set). */
 static inline int ini_get_line(FILE *f, char *str, int num, const char *path, int line,
                                ParseError *err)
 {
     int n = 0, c = EOF;
     while (n < num - 1 && (c = getc(f)) != EOF) {
+        if (line == 1 && n == 0 && c == 0xEF) { /* EF BB BF: a UTF-8 byte-order mark */
+            int c2 = getc(f), c3 = c2 == 0xBB ? getc(f) : EOF;
+            if (c2 == 0xBB && c3 == 0xBF) {
+                parse_error_set(err, PARSE_ERR_SYNTAX, path, line, NULL, NULL,
+                                "a UTF-8 byte-order mark at the start of the file: save it "
+                                "without one (the format is plain ASCII)");
+                return -2;
+            }
+            if (c2 == 0xBB) { /* EF BB, no BF: both kept as text, the third read again */
+                str[n++] = (char)c;
+                c = c2;
+                if (c3 != EOF)
+                    ungetc(c3, f);
+            } else if (c2 != EOF) {
+                ungetc(c2, f);
+            }
+        }
         if (c == '\0') {
             parse_error_set(err, PARSE_ERR_SYNTAX, path, line, NULL, NULL,
                             "a NUL byte in the line (not a text file?)");

@@ -44,7 +44,32 @@ typedef struct ParseError {
     char reason[PARSE_ERROR_REASON_MAX];  /* one line without the location: "duplicate key ..." */
 } ParseError;
 
-/* Fills *e (if not NULL); file, section and key may be NULL for "none". */
+/* src into dst (n bytes with the NUL) with every control byte (below 0x20, and 0x7f) written
+ * as \xNN: a reason quotes the file's text, and an escape sequence in a file must not reach
+ * the operator's terminal as one. Cut at a whole character. */
+static inline void parse_error_escape(char *dst, size_t n, const char *src)
+{
+    static const char hex[] = "0123456789abcdef";
+    size_t k = 0;
+    for (const unsigned char *p = (const unsigned char *)src; *p; p++) {
+        int ctl = *p < 0x20 || *p == 0x7f;
+        if (k + (ctl ? 4 : 1) >= n)
+            break;
+        if (ctl) {
+            dst[k++] = '\\';
+            dst[k++] = 'x';
+            dst[k++] = hex[*p >> 4];
+            dst[k++] = hex[*p & 15];
+        } else {
+            dst[k++] = (char)*p;
+        }
+    }
+    if (n)
+        dst[k] = '\0';
+}
+
+/* Fills *e (if not NULL); file, section and key may be NULL for "none"; control bytes in
+ * section, key and reason are escaped (parse_error_escape). */
 static inline void parse_error_set(ParseError *e, ParseErrorCode code, const char *file,
                                    int line, const char *section, const char *key,
                                    const char *fmt, ...) PARSE_PRINTF(7, 8);
@@ -53,16 +78,18 @@ static inline void parse_error_set(ParseError *e, ParseErrorCode code, const cha
                                    const char *fmt, ...)
 {
     va_list ap;
+    char raw[PARSE_ERROR_REASON_MAX];
     if (!e)
         return;
     e->code = code;
     snprintf(e->file, sizeof e->file, "%s", file ? file : "");
     e->line = line;
-    snprintf(e->section, sizeof e->section, "%s", section ? section : "");
-    snprintf(e->key, sizeof e->key, "%s", key ? key : "");
+    parse_error_escape(e->section, sizeof e->section, section ? section : "");
+    parse_error_escape(e->key, sizeof e->key, key ? key : "");
     va_start(ap, fmt);
-    vsnprintf(e->reason, sizeof e->reason, fmt, ap);
+    vsnprintf(raw, sizeof raw, fmt, ap);
     va_end(ap);
+    parse_error_escape(e->reason, sizeof e->reason, raw);
 }
 
 /* The code's name ("syntax", "value", ...), for logs and tests. */

@@ -422,7 +422,8 @@ static int class_programs(Parser *p, const char *value)
     snprintf(val, sizeof val, "%s", value);
     for (char *tok = strtok(val, ", \t"); tok; tok = strtok(NULL, ", \t")) {
         if (!plc_valid_program_name(tok))
-            return FAIL(p, PARSE_ERR_VALUE, "programs", "bad program name '%s'", tok);
+            return FAIL(p, PARSE_ERR_VALUE, "programs", "bad program name '%s' (1..%d chars of "
+                        "A-Z a-z 0-9 _)", tok, PLC_PROGRAM_NAME_MAX - 1);
         int i = plc_config_add_program(p->cfg, tok);
         if (i < 0)
             return FAIL(p, PARSE_ERR_LIMIT, "programs", "too many programs (at most %d)",
@@ -504,7 +505,8 @@ static int fault_key(Parser *p, const char *key, const char *val)
     PlcFault *f = &p->cfg->fault[p->index];
     if (strcmp(key, "program") == 0) {
         if (!plc_valid_program_name(val))
-            return FAIL(p, PARSE_ERR_VALUE, key, "bad program name '%s'", val);
+            return FAIL(p, PARSE_ERR_VALUE, key, "bad program name '%s' (1..%d chars of "
+                        "A-Z a-z 0-9 _)", val, PLC_PROGRAM_NAME_MAX - 1);
         f->program = plc_config_add_program(p->cfg, val);
         if (f->program < 0)
             return FAIL(p, PARSE_ERR_LIMIT, key, "too many programs (at most %d)", PLC_MAX_PROGRAMS);
@@ -616,7 +618,11 @@ static int check_classes(Parser *p)
         if (k->tolerance_ns < 0)
             return fail(p, PARSE_ERR_MISSING, k->line, sec, "tolerance",
                         "missing field 'tolerance' in [class %d]", c + 1);
-        if (k->cycle_ns == 0 || k->cycle_ns % cfg->tick_ns != 0)
+        if (k->cycle_ns == 0)
+            return fail(p, PARSE_ERR_VALUE, k->line, sec, "cycle",
+                        "cycle of class %d must be > 0 (a multiple of the system tick %s)", c + 1,
+                        plc_format_duration(cfg->tick_ns, b, sizeof b));
+        if (k->cycle_ns % cfg->tick_ns != 0)
             return fail(p, PARSE_ERR_INVALID, k->line, sec, "cycle",
                         "cycle %s of class %d is not a multiple of the system tick %s",
                         plc_format_duration(k->cycle_ns, a, sizeof a), c + 1,
@@ -693,12 +699,18 @@ static int check_io(Parser *p)
  * (tasks/costs.cfg, written by `make bench-costs`). It may name programs the layout does
  * not run (one table serves several layouts); a program with its own cost or instructions
  * keeps them. */
+#define COST_TABLE_ENTRIES_MAX 256  /* programs one cost table names (several layouts') */
+
 typedef struct CostTable {
     Parser *p;
     const char *path;
     FILE *f;
     int lineno;             /* line last handed to inih (this inih gives the handler none) */
     int failed;
+    int nseen;              /* the entries so far: a second one for a program is refused,
+                             * as the task table and the parameter file refuse a key twice */
+    char seen[COST_TABLE_ENTRIES_MAX][PLC_PROGRAM_NAME_MAX];
+    int seen_line[COST_TABLE_ENTRIES_MAX];
 } CostTable;
 
 static char *cost_table_line(char *buf, int n, void *user)
@@ -740,6 +752,22 @@ static int cost_table_key(void *user, const char *section, const char *key, cons
         t->failed = 1;
         return 0;
     }
+    for (int k = 0; k < t->nseen; k++)
+        if (strcmp(t->seen[k], key) == 0) {
+            parse_error_set(t->p->err, PARSE_ERR_DUPLICATE, t->path, lineno, section, key,
+                            "duplicate entry '%s' in the cost table (first on line %d)", key,
+                            t->seen_line[k]);
+            t->failed = 1;
+            return 0;
+        }
+    if (t->nseen == COST_TABLE_ENTRIES_MAX) {
+        parse_error_set(t->p->err, PARSE_ERR_LIMIT, t->path, lineno, section, key,
+                        "more than %d entries in the cost table", COST_TABLE_ENTRIES_MAX);
+        t->failed = 1;
+        return 0;
+    }
+    snprintf(t->seen[t->nseen], sizeof t->seen[0], "%s", key);
+    t->seen_line[t->nseen++] = lineno;
     int i = plc_config_find_program(t->p->cfg, key);
     PlcProgramCfg *pc = i >= 0 ? &t->p->cfg->program[i] : NULL;
     if (pc && pc->cost_ns < 0 && pc->instructions < 0 && !pc->load.defined)
@@ -772,7 +800,11 @@ static int load_cost_table(Parser *p)
                     "cost_table %s: cannot open: %s", path, strerror(e));
     }
     snprintf(p->cfg->cost_table_file, sizeof p->cfg->cost_table_file, "%s", path);
-    CostTable t = {p, path, f, 0, 0};
+    CostTable t;
+    memset(&t, 0, sizeof t);
+    t.p = p;
+    t.path = path;
+    t.f = f;
     int rc = ini_parse_stream(cost_table_line, &t, cost_table_key, &t);
     fclose(f);
     if (t.failed) {

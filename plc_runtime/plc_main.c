@@ -385,9 +385,18 @@ static int check_load(const PlcConfig *cfg)
 static int cmd_check(const Options *o)
 {
     PlcConfig cfg;
+    char err[PLC_ERR_MAX + 64];
     PlcRuntime *rt = make_runtime(o, &cfg);
     if (!rt)
         return 1;
+    /* The I/O driver's options by the code `plc run` uses: its init (the files it names
+     * read and checked, its variables declared), then its exit; no bus cycle. */
+    if (plc_io_start(rt, err, sizeof err) != 0) {
+        fprintf(stderr, "plc: %s\n", err);
+        plc_runtime_destroy(rt);
+        return 1;
+    }
+    plc_io_stop(rt);
     print_table(&cfg);
     check_load(&cfg);
     printf("ok\n");
@@ -575,10 +584,20 @@ static int cmd_run(const Options *o)
             rc = -1;
     }
     plc_profile_print(stdout, rt);
-    if (o->emulate)
-        printf("emulation speed: %.3f s virtual in %.3f s wall = %.*f x real time\n",
-               (double)rt->elapsed_ns / 1e9, wall_s, o->pace > 0 ? 3 : 0,
-               wall_s > 0 ? (double)rt->elapsed_ns / 1e9 / wall_s : 0);
+    if (o->emulate) {
+        /* The ratio with enough digits to be non-zero (a run slower than real time used to
+         * print "= 0 x"), and none from a wall time too short to measure. */
+        double x = wall_s > 0 ? (double)rt->elapsed_ns / 1e9 / wall_s : 0;
+        if (wall_s > 0 && x > 0 && x < 1 && !(o->pace > 0))
+            printf("emulation speed: %.3f s virtual in %.3f s wall = %.3g x real time\n",
+                   (double)rt->elapsed_ns / 1e9, wall_s, x);
+        else if (wall_s > 0 && x > 0)
+            printf("emulation speed: %.3f s virtual in %.3f s wall = %.*f x real time\n",
+                   (double)rt->elapsed_ns / 1e9, wall_s, o->pace > 0 ? 3 : x < 10 ? 1 : 0, x);
+        else
+            printf("emulation speed: %.3f s virtual in %.3f s wall (too short to measure)\n",
+                   (double)rt->elapsed_ns / 1e9, wall_s);
+    }
     if (o->pace > 0)
         printf("paced at %g x real time: %llu slips behind the wall clock, %.3f s in all\n",
                o->pace, (unsigned long long)rt->pace_slips, (double)rt->pace_slip_ns / 1e9);

@@ -77,3 +77,25 @@ def test_full_output_is_an_error(args):
                            text=True, timeout=60)
     assert r.returncode == 2, r.stderr
     assert f"delta: {args[0]}: writing the output failed: No space left on device" in r.stderr
+
+
+@pytest.mark.parametrize("i", range(12))
+def test_id_inputs_bounded(delta, i):
+    """Every input of `delta id` beyond any motion of the robot is refused naming it, as
+    `delta jac` refuses input its kinematics cannot answer (accelerations of 1e300 rad/s^2
+    used to give torques of 8.5e297 N m, exit 0)."""
+    args = [0.1, 0.2, 0.3, 0, 1, 1, 1, 0, 2, 2, 2, 0]
+    args[i] = 1e300
+    r = delta("id", *args)
+    assert r.returncode == 2, r.stdout
+    assert r.stdout == ""
+    name = ("T", "W", "A")[i // 4] + str(i % 4 + 1)
+    assert f"{name} = 1e+300" in r.stderr and "outside the plausible range" in r.stderr
+
+
+def test_params_write_empty_name(delta):
+    """`delta params write ""` says that no file name was given (it said "cannot replace : ...")."""
+    r = delta("params", "write", "")
+    assert r.returncode != 0
+    assert "no file name given" in r.stderr
+    assert "cannot replace :" not in r.stderr

@@ -255,7 +255,7 @@ static void test_more_errors(void **state)
     expect_error(CLASS1 "[fault]\nwhen = 3\n", "bad.cfg:5:", "unknown key 'when' in [fault]");
     expect_error(CLASS1 "cycle = 0 ms\n", "bad.cfg:4:", "duplicate key 'cycle'");
     expect_error("[class 1]\ncycle = 0 ms\ntolerance = 0 ms\n", "bad.cfg:1:",
-                 "cycle 0 us of class 1 is not a multiple of the system tick");
+                 "cycle of class 1 must be > 0 (a multiple of the system tick");
 
     /* Table sizes: each limit is refused on the line that passes it. */
     static char text[1 << 14];

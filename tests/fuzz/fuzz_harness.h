@@ -24,6 +24,14 @@ int fuzz_task_config(const uint8_t *data, size_t size);
 int fuzz_cli_numbers(const uint8_t *data, size_t size);
 
 #define FUZZ_CHECK(cond) ((cond) ? (void)0 : fuzz_fail(#cond, __FILE__, __LINE__))
+/* 1 when s holds no control byte (below 0x20, or 0x7f): an error's text is escaped. */
+static inline int fuzz_printable(const char *s)
+{
+    for (; *s; s++)
+        if ((unsigned char)*s < 0x20 || *s == 0x7f)
+            return 0;
+    return 1;
+}
 void fuzz_fail(const char *what, const char *file, int line);
 /* Where fuzz_fail reports (stderr; the replay silences the parsers' own messages). */
 extern int fuzz_report_fd;

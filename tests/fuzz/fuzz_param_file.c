@@ -47,6 +47,9 @@ int fuzz_param_file(const uint8_t *data, size_t size)
         FUZZ_CHECK(memcmp(&P, &def, sizeof P) == 0); /* a refused file changes nothing */
         FUZZ_CHECK(memchr(err.reason, '\0', sizeof err.reason) != NULL);
         FUZZ_CHECK(err.reason[0] != '\0' && err.code != PARSE_OK);
+        /* What the error quotes of the input reaches a terminal: no control byte raw. */
+        FUZZ_CHECK(fuzz_printable(err.reason) && fuzz_printable(err.section) &&
+                   fuzz_printable(err.key));
         return 0;
     }
     for (int i = 0; i < robot_param_field_count; i++)

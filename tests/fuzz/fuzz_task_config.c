@@ -80,6 +80,9 @@ int fuzz_task_config(const uint8_t *data, size_t size)
     if (plc_config_parse_string(&cfg, text, "fuzz.cfg", &err) != 0) {
         FUZZ_CHECK(err.code != PARSE_OK && err.reason[0] != '\0' &&
                    memchr(err.reason, '\0', sizeof err.reason) != NULL);
+        /* What the error quotes of the input reaches a terminal: no control byte raw. */
+        FUZZ_CHECK(fuzz_printable(err.reason) && fuzz_printable(err.section) &&
+                   fuzz_printable(err.key));
         free(text);
         return 0;
     }

@@ -388,6 +388,81 @@ static void test_restored_set_is_main1s_whatever_its_generation(void **state)
     assert_int_equal(rmdir(dir), 0);
 }
 
+/* The abuse family: every field of the saved set, each set to its kind's bad values in turn
+ * (NaN and infinity for all; 0 for a kind that must be > 0, -1 for one that must be >= 0,
+ * 1e308 for offsets and angles), the checksum recomputed. The restore is a load: the set
+ * comes back exactly when the validator accepts it, never a NaN or an infinity, and a
+ * refused one leaves the defaults and its file aside. */
+static int bad_field = -1, bad_kind_value = 0;
+
+static double bad_value(RobotParamKind kind, int k)
+{
+    if (k == 0)
+        return NAN;
+    if (k == 1)
+        return INFINITY;
+    if (kind == PARAM_LENGTH || kind == PARAM_MASS || kind == PARAM_RATIO || kind == PARAM_SPEED)
+        return 0.0;
+    if (kind == PARAM_INERTIA || kind == PARAM_TORQUE)
+        return -1.0;
+    return 1e308;
+}
+
+static void set_bad_field(ModelParamSet *S, int k)
+{
+    const RobotParamField *f = &robot_param_fields[bad_field];
+    double v = bad_value(f->kind, k);
+    memcpy((char *)&S->P + f->offset, &v, sizeof v);
+}
+
+static void test_restore_every_field_bad(void **state)
+{
+    (void)state;
+    static unsigned char good[1 << 16];
+    char dir[] = "/tmp/main1_fieldsXXXXXX", path[64], aside[80];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/plc.retain", dir);
+    snprintf(aside, sizeof aside, "%s.refused", path);
+    RobotParameter defaults;
+    robot_param_default(&defaults);
+    int refused = 0, total = 0;
+    for (bad_field = 0; bad_field < robot_param_field_count; bad_field++)
+        for (bad_kind_value = 0; bad_kind_value < 3; bad_kind_value++) {
+            h_start_retain(h_table_no_dm, path);
+            ModelParamSet S = param_in_force();
+            save_edited(path, set_bad_field, bad_kind_value);
+            h_finish();
+            set_bad_field(&S, bad_kind_value);
+            char why[160];
+            int valid = app_params_validate(&S.P, why, sizeof why) == 0;
+            FILE *f = fopen(path, "rb");
+            assert_non_null(f);
+            (void)fread(good, 1, sizeof good, f);
+            fclose(f);
+            h_start_retain(h_table_no_dm, path);
+            ModelParamSet now = param_in_force();
+            const RobotParamField *fld = &robot_param_fields[bad_field];
+            if (valid) {
+                assert_memory_equal(&now.P, &S.P, sizeof S.P);
+                assert_int_equal(access(aside, F_OK), -1);
+            } else {
+                if (memcmp(&now.P, &defaults, sizeof defaults) != 0 || access(aside, F_OK) != 0)
+                    fail_msg("%s.%s = %g: refused by the validator (%s) but restored", fld->section,
+                             fld->name, bad_value(fld->kind, bad_kind_value), why);
+                refused++;
+            }
+            assert_true(bad_kind_value == 2 || !valid); /* NaN and inf: never a set */
+            total++;
+            h_finish();
+            unlink(aside);
+            unlink(path);
+        }
+    print_message("%d of %d bad RETAIN images refused (the others passed the validator)\n",
+                  refused, total);
+    unlink_lock(dir);
+    assert_int_equal(rmdir(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -398,6 +473,7 @@ int main(void)
         cmocka_unit_test(test_retained),
         cmocka_unit_test(test_restore_refused_by_the_validator),
         cmocka_unit_test(test_restored_set_is_main1s_whatever_its_generation),
+        cmocka_unit_test(test_restore_every_field_bad),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

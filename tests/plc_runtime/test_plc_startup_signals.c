@@ -73,20 +73,44 @@ static int status_of(pid_t pid)
     return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
-/* SIGTERM 3..40 ms after the start (the exec and the dynamic loader take about 1 ms, before
- * main's first instruction no handler can be: the instants begin after them), 12 times at
- * random: each run ends with status 0 and prints its profile (the exit path of a limit). */
+/* Wall time [us] of the least a start costs before main's first instruction and after it:
+ * `plc programs` (exec, the dynamic loader, a sanitizer's runtime, the registrations, exit),
+ * the fastest of 3. A signal before main cannot meet a handler; the instants begin here. */
+static long exec_us(void)
+{
+    char *args[] = {plc, "programs", NULL};
+    long best = -1;
+    for (int k = 0; k < 3; k++) {
+        struct timespec t0, t1;
+        int null = open("/dev/null", O_WRONLY);
+        clock_gettime(CLOCK_MONOTONIC, &t0);
+        pid_t pid = spawn(args, null, -1);
+        close(null);
+        assert_int_equal(status_of(pid), 0);
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        long us = (t1.tv_sec - t0.tv_sec) * 1000000L + (t1.tv_nsec - t0.tv_nsec) / 1000;
+        if (best < 0 || us < best)
+            best = us;
+    }
+    return best;
+}
+
+/* SIGTERM at random instants of the start-up: from the time a start costs before the table
+ * is read (exec_us) to 40 ms after it (the init of the shipped table: ~10 ms, where the
+ * handlers used to be missing), 12 times: each run ends with status 0 and prints its profile
+ * (the exit path of a limit). */
 static void test_sigterm_during_start_up(void **state)
 {
     (void)state;
     char *args[] = {plc, "run", "--emulate", "x20cp1486", "--duration", "30", "--quiet", NULL};
+    long t_exec = exec_us();
     srand((unsigned)time(NULL));
     for (int k = 0; k < 12; k++) {
         int fd = open(outfile, O_WRONLY | O_CREAT | O_TRUNC, 0600);
         assert_true(fd >= 0);
         pid_t pid = spawn(args, fd, -1);
         close(fd);
-        long us = 3000 + rand() % 37000; /* the init of the shipped table: ~10 ms */
+        long us = t_exec + rand() % 40000;
         nanosleep(&(struct timespec){0, us * 1000L}, NULL);
         kill(pid, SIGTERM);
         int rc = status_of(pid);

@@ -11,6 +11,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "common/same_file.h"
 #include "plc_runtime/plc_app.h"
 #include "plc_runtime/plc_command.h"
 #include "plc_runtime/plc_doctor.h"
@@ -36,8 +37,44 @@ static const char *default_config(void)
 /* Longest --fault PROGRAM:EXTRA_US:K..L that plc_config_add_fault reads whole. */
 #define PLC_FAULT_SPEC_MAX 127
 
-static volatile sig_atomic_t stop_requested;
-static void on_signal(int sig) { (void)sig; stop_requested = 1; }
+static volatile sig_atomic_t pipe_closed;
+static void on_signal(int sig)
+{
+    if (sig == SIGPIPE)
+        pipe_closed = 1;
+    plc_signal_stop = 1;
+}
+/* SIGPIPE of a command that only prints: its writes fail with EPIPE (checked_stdout), the
+ * command ends as it would, never status 141. */
+static void on_pipe(int sig)
+{
+    (void)sig;
+    pipe_closed = 1;
+}
+
+/* The signal contract from the first instruction, before any init: a SIGTERM or SIGPIPE
+ * during the start of `plc run` or `plc demo` used to end plc with 143 or 141, no exit
+ * function run. run and demo: SIGINT, SIGTERM, SIGHUP stop the run (plc_signal_stop) as its
+ * limit would, SIGPIPE too for run (documented: `plc run | head -1` is 0 or 2); the demo,
+ * the experiments and the listing commands take SIGPIPE as EPIPE on their output. The
+ * console (a terminal's client) and the doctor keep the defaults. */
+static void install_signals(const char *cmd)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
+    int run = strcmp(cmd, "run") == 0, demo = strcmp(cmd, "demo") == 0;
+    if (strcmp(cmd, "console") == 0 || strcmp(cmd, "doctor") == 0)
+        return;
+    sa.sa_handler = on_signal;
+    if (run || demo) {
+        sigaction(SIGINT, &sa, NULL);
+        sigaction(SIGTERM, &sa, NULL);
+        sigaction(SIGHUP, &sa, NULL); /* the terminal or the session went away */
+    }
+    sa.sa_handler = run ? on_signal : on_pipe;
+    sigaction(SIGPIPE, &sa, NULL); /* the output pipe closed: writes fail with EPIPE instead */
+}
 /* SIGUSR1, real time: the operator's reset of service mode, done by the supervisor (plc_rt.c;
  * a lock-free store: async-signal-safe). */
 static PlcRuntime *reset_rt;
@@ -60,13 +97,15 @@ typedef struct Options {
     PlcCostModel cost_model;
     PlcReaction reaction;
     double cpu_factor;    /* 0: from the configuration */
+    int64_t trace_max;    /* --trace-max bytes; 0: PLC_TRACE_BYTES_DEFAULT */
 } Options;
 
 static void usage(FILE *f)
 {
     fputs("usage: plc run [--config FILE] [--emulate x20cp1486 [--pace [FACTOR]]] [--cycles N]\n"
           "               [--duration S]\n"
-          "               [--profile FILE.json] [--trace FILE.json|FILE.vcd] [--fault P:US:K..L]\n"
+          "               [--profile FILE.json] [--trace FILE.json|FILE.vcd [--trace-max BYTES]]\n"
+          "               [--fault P:US:K..L]\n"
           "               [--reaction log|service] [--cost-model fixed|reported|measured]\n"
           "               [--cpu-factor F] [--stub-missing] [--quiet] [--retain FILE [--cold]]\n"
           "       plc check [--config FILE] [--stub-missing]\n"
@@ -159,6 +198,19 @@ static int parse_valued(Options *o, const char *a, const char *v)
         o->trace = v;
     } else if (strcmp(a, "--retain") == 0) {
         o->retain = v;
+    } else if (strcmp(a, "--trace-max") == 0) {
+        char *end;
+        errno = 0;
+        unsigned long long n = strtoull(v, &end, 10);
+        unsigned long long unit = *end == 'k' ? 1ULL << 10 : *end == 'M' ? 1ULL << 20
+                                : *end == 'G' ? 1ULL << 30 : 1;
+        if (unit > 1)
+            end++;
+        if (*v == '-' || end == v + (unit > 1) || *end || errno || n > (1ULL << 50) / unit ||
+            (long long)(n * unit) < PLC_TRACE_BYTES_MIN)
+            return bad("--trace-max: '%s' is not a size of at least 4096 bytes (a number, k, M "
+                       "or G after it: 1024, 1024^2, 1024^3 bytes)", v);
+        o->trace_max = (int64_t)(n * unit);
     } else if (strcmp(a, "--fault") == 0) {
         if (o->nfaults >= PLC_MAX_FAULTS)
             return bad("too many --fault options%s", "");
@@ -186,7 +238,8 @@ static int parse_options(int argc, char **argv, Options *o)
 {
     static const char *const valued[] = {"--config", "--emulate", "--cycles", "--duration",
                                          "--profile", "--trace", "--fault", "--reaction",
-                                         "--cost-model", "--cpu-factor", "--retain"};
+                                         "--cost-model", "--cpu-factor", "--retain",
+                                         "--trace-max"};
     memset(o, 0, sizeof *o);
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -332,9 +385,18 @@ static int check_load(const PlcConfig *cfg)
 static int cmd_check(const Options *o)
 {
     PlcConfig cfg;
+    char err[PLC_ERR_MAX + 64];
     PlcRuntime *rt = make_runtime(o, &cfg);
     if (!rt)
         return 1;
+    /* The I/O driver's options by the code `plc run` uses: its init (the files it names
+     * read and checked, its variables declared), then its exit; no bus cycle. */
+    if (plc_io_start(rt, err, sizeof err) != 0) {
+        fprintf(stderr, "plc: %s\n", err);
+        plc_runtime_destroy(rt);
+        return 1;
+    }
+    plc_io_stop(rt);
     print_table(&cfg);
     check_load(&cfg);
     printf("ok\n");
@@ -362,6 +424,63 @@ static int cmd_vars(const Options *o)
     return 0;
 }
 
+/* Every output option against every input in use (the task table, its cost table, the files
+ * the [io] and [service] options name) and against the other outputs, by device and inode
+ * after links (common/same_file.h), before anything is written: `--trace tasks.cfg` used to
+ * turn the table into trace JSON. 0, or 1 after the message naming both. */
+static int check_outputs(const Options *o, const PlcConfig *cfg)
+{
+    struct { const char *what, *path; } in[2 + PLC_IO_OPTIONS_MAX +
+                                           PLC_MAX_SERVICES * PLC_SERVICE_OPTIONS_MAX];
+    const struct { const char *what, *path; } out[3] = {
+        {"--trace", o->trace}, {"--profile", o->profile}, {"--retain", o->retain}};
+    int nin = 0;
+    in[nin].what = "the task table";
+    in[nin++].path = cfg->source;
+    if (cfg->cost_table_file[0]) {
+        in[nin].what = "the cost table";
+        in[nin++].path = cfg->cost_table_file;
+    }
+    for (int i = 0; i < cfg->io.noptions; i++) {
+        const char *eq = strchr(cfg->io.option[i], '=');
+        if (eq && eq[1]) {
+            in[nin].what = "a file an [io] option names";
+            in[nin++].path = eq + 1;
+        }
+    }
+    for (int s = 0; s < cfg->nservices; s++)
+        for (int i = 0; i < cfg->service[s].noptions; i++) {
+            const char *eq = strchr(cfg->service[s].option[i], '=');
+            if (eq && eq[1]) {
+                in[nin].what = "a file a [service] option names";
+                in[nin++].path = eq + 1;
+            }
+        }
+    for (int a = 0; a < 3; a++) {
+        if (!out[a].path)
+            continue;
+        SameFileId ida = same_file_id(out[a].path);
+        for (int i = 0; i < nin; i++) {
+            SameFileId idi = same_file_id(in[i].path);
+            if (idi.exists && same_file(&ida, &idi)) {
+                fprintf(stderr, "plc: %s %s is %s (%s): an output never replaces an input; "
+                        "refused, nothing written\n", out[a].what, out[a].path, in[i].what,
+                        in[i].path);
+                return 1;
+            }
+        }
+        for (int b = a + 1; b < 3; b++) {
+            SameFileId idb = same_file_id(out[b].path);
+            if (out[b].path && same_file(&ida, &idb)) {
+                fprintf(stderr, "plc: %s %s and %s %s are the same file: refused, nothing "
+                        "written\n", out[a].what, out[a].path, out[b].what, out[b].path);
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
 /* The output files, opened (or tried) before the run so that a bad path stops it at once,
  * not after hours. *tp: the trace or NULL. 0, or 1 after the message. */
 static int open_outputs(const Options *o, const PlcConfig *cfg, PlcTrace *trace, PlcTrace **tp)
@@ -378,7 +497,7 @@ static int open_outputs(const Options *o, const PlcConfig *cfg, PlcTrace *trace,
     }
     if (o->trace) {
         if (plc_trace_open(trace, o->trace, cfg, o->emulate ? "emulated x20cp1486" : "real time",
-                           err, sizeof err) != 0) {
+                           o->trace_max, err, sizeof err) != 0) {
             fprintf(stderr, "plc: %s\n", err);
             return 1;
         }
@@ -391,14 +510,9 @@ static int open_outputs(const Options *o, const PlcConfig *cfg, PlcTrace *trace,
  * *wall_s: how long an emulated run took on the host. */
 static int run_timeline(const Options *o, PlcRuntime *rt, PlcTrace *tp, double *wall_s)
 {
-    struct sigaction sa;
+    struct sigaction sa; /* SIGINT, SIGTERM, SIGHUP, SIGPIPE: since main (install_signals) */
     memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);  /* the terminal or the session went away */
-    sigaction(SIGPIPE, &sa, NULL); /* the output pipe closed: writes fail with EPIPE instead */
-    PlcRunLimits lim = {o->cycles, o->duration_ns, &stop_requested};
+    PlcRunLimits lim = {o->cycles, o->duration_ns, &plc_signal_stop};
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
     *wall_s = 0;
@@ -438,7 +552,7 @@ static int cmd_run(const Options *o)
     rt->quiet = o->quiet;
     PlcTrace trace, *tp;
     char err[PLC_ERR_MAX + 64];
-    if (open_outputs(o, &cfg, &trace, &tp) != 0) {
+    if (check_outputs(o, &cfg) != 0) {
         plc_runtime_destroy(rt);
         return 1;
     }
@@ -447,8 +561,13 @@ static int cmd_run(const Options *o)
                 "timeline is NOT deterministic\n", cfg.cpu_factor);
     if (plc_runtime_init(rt, err, sizeof err) != 0) {
         fprintf(stderr, "plc: %s\n", err);
-        if (tp)
-            plc_trace_close(tp);
+        plc_runtime_destroy(rt);
+        return 1;
+    }
+    /* After the init: a start refused there (a RETAIN file, a driver) leaves the outputs as
+     * they were; a bad output path still stops the run before its first cycle. */
+    if (open_outputs(o, &cfg, &trace, &tp) != 0) {
+        plc_runtime_exit(rt);
         plc_runtime_destroy(rt);
         return 1;
     }
@@ -457,13 +576,28 @@ static int cmd_run(const Options *o)
     if (plc_retain_final(rt) != 0)
         rc = -1;
     plc_runtime_exit(rt);
-    if (tp)
-        plc_trace_close(tp);
+    if (tp) {
+        int cut = plc_trace_close(tp, err, sizeof err);
+        if (cut != 0)
+            fprintf(stderr, "plc: %s%s\n", cut > 0 ? "warning: " : "", err);
+        if (cut < 0)
+            rc = -1;
+    }
     plc_profile_print(stdout, rt);
-    if (o->emulate)
-        printf("emulation speed: %.3f s virtual in %.3f s wall = %.*f x real time\n",
-               (double)rt->elapsed_ns / 1e9, wall_s, o->pace > 0 ? 3 : 0,
-               wall_s > 0 ? (double)rt->elapsed_ns / 1e9 / wall_s : 0);
+    if (o->emulate) {
+        /* The ratio with enough digits to be non-zero (a run slower than real time used to
+         * print "= 0 x"), and none from a wall time too short to measure. */
+        double x = wall_s > 0 ? (double)rt->elapsed_ns / 1e9 / wall_s : 0;
+        if (wall_s > 0 && x > 0 && x < 1 && !(o->pace > 0))
+            printf("emulation speed: %.3f s virtual in %.3f s wall = %.3g x real time\n",
+                   (double)rt->elapsed_ns / 1e9, wall_s, x);
+        else if (wall_s > 0 && x > 0)
+            printf("emulation speed: %.3f s virtual in %.3f s wall = %.*f x real time\n",
+                   (double)rt->elapsed_ns / 1e9, wall_s, o->pace > 0 ? 3 : x < 10 ? 1 : 0, x);
+        else
+            printf("emulation speed: %.3f s virtual in %.3f s wall (too short to measure)\n",
+                   (double)rt->elapsed_ns / 1e9, wall_s);
+    }
     if (o->pace > 0)
         printf("paced at %g x real time: %llu slips behind the wall clock, %.3f s in all\n",
                o->pace, (unsigned long long)rt->pace_slips, (double)rt->pace_slip_ns / 1e9);
@@ -529,7 +663,27 @@ static int register_parts(void)
     return what != NULL;
 }
 
+/* The standard output of every command, checked at its end: a full disk or an I/O error is
+ * a message and a non-zero status, never a cut listing with status 0. A reader that went
+ * away (EPIPE, `plc run | head -1`) ends the output as documented for SIGPIPE, not an error. */
+static int checked_stdout(int status)
+{
+    int e = fflush(stdout) != 0 ? errno : 0;
+    if (!ferror(stdout) || e == EPIPE || pipe_closed)
+        return status;
+    fprintf(stderr, "plc: standard output: cannot write: %s\n", e ? strerror(e) : "a write error");
+    return status ? status : 1;
+}
+
+static int dispatch(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    install_signals(argc > 1 ? argv[1] : "");
+    return checked_stdout(dispatch(argc, argv));
+}
+
+static int dispatch(int argc, char **argv)
 {
     if (argc < 2) {
         usage(stderr);
@@ -578,6 +732,8 @@ int main(int argc, char **argv)
         return 1;
     if (o.cold && !o.retain)
         return bad("--cold needs --retain FILE%s", "");
+    if (o.trace_max && !o.trace)
+        return bad("--trace-max needs --trace FILE%s", "");
     if (o.pace > 0 && !o.emulate)
         return bad("--pace needs --emulate x20cp1486 (real time is paced by the clock itself)%s", "");
     if (strcmp(cmd, "vars") == 0)

@@ -62,6 +62,8 @@ static int resolve_program(PlcRuntime *rt, int i, int stub_missing, char *err, s
     return -1;
 }
 
+volatile sig_atomic_t plc_signal_stop;
+
 PlcRuntime *plc_runtime_create_ex(const PlcConfig *cfg, int emulated, int stub_missing,
                                   char *err, size_t errlen)
 {
@@ -75,6 +77,7 @@ PlcRuntime *plc_runtime_create_ex(const PlcConfig *cfg, int emulated, int stub_m
     rt->log_file = stderr;
     pthread_mutex_init(&rt->ext_lock, NULL);
     pthread_mutex_init(&rt->retain.lock, NULL);
+    rt->retain.lock_fd = -1;
     for (int i = 0; i < rt->cfg.nprograms; i++) {
         if (rt->cfg.program[i].class_index < 0)
             continue; /* named only by a removed fault: never runs */
@@ -114,6 +117,7 @@ void plc_runtime_destroy(PlcRuntime *rt)
         return;
     pthread_mutex_destroy(&rt->ext_lock);
     pthread_mutex_destroy(&rt->retain.lock);
+    plc_retain_unlock(&rt->retain);
     plc_record_free_all(rt);
     free(rt->io);
     free(rt);
@@ -134,27 +138,63 @@ int plc_runtime_set_retain(PlcRuntime *rt, const char *path, int cold, int64_t p
     return PLC_OK;
 }
 
-/* Warm start: the saved RETAIN values replace the initial ones (all of them or none). */
-static void restore_retain(PlcRuntime *rt)
+/* Warm start: the saved RETAIN values replace the initial ones (all of them or none). A file
+ * the reader refuses is never replaced by the first save (it may be the operator's parameter
+ * file given by mistake, or a machine's only copy for another table): a warm start is refused
+ * naming it and why; a cold start keeps it aside as FILE.refused. 0, or -1 with err. */
+static int restore_retain(PlcRuntime *rt, char *err, size_t errlen)
 {
-    char err[PLC_ERR_MAX + PLC_RETAIN_PATH_MAX];
-    if (!rt->retain.path[0])
-        return;
-    const char *what;
+    char why[PLC_ERR_MAX + PLC_RETAIN_PATH_MAX], aside[PLC_RETAIN_PATH_MAX + 64];
+    char said[sizeof why + sizeof aside + 160];
+    const char *what = said;
+    const char *path = rt->retain.path;
+    if (!path[0])
+        return 0;
     if (rt->retain.cold) {
-        what = "cold reset: RETAIN variables start from their initial values";
+        int rc = plc_retain_check(rt, path, why, sizeof why);
+        if (rc == PLC_RETAIN_REFUSED || rc == PLC_RETAIN_UNREADABLE) {
+            if (plc_retain_set_aside(path, aside, sizeof aside, err, errlen) != 0)
+                return -1; /* err: why it could not be kept; nothing is replaced then */
+            snprintf(said, sizeof said, "cold reset: RETAIN variables start from their initial "
+                     "values; the file was refused (%s) and is kept as %s", why, aside);
+        } else if (rc == PLC_RETAIN_NOT_REGULAR) {
+            snprintf(err, errlen, "--retain %s: refused: no RETAIN file can be written there", why);
+            return -1;
+        } else {
+            what = "cold reset: RETAIN variables start from their initial values";
+        }
     } else {
-        int rc = plc_retain_restore(rt, rt->retain.path, err, sizeof err);
+        int rc = plc_retain_restore(rt, path, why, sizeof why);
+        if (rc == PLC_RETAIN_VALUE_REFUSED) {
+            /* A file of ours for this layout whose value fails its check (a set a laxer
+             * release accepted, a bit the checksum missed): refused as a loaded file would
+             * be, the initial values used, the file kept aside for whoever needs its bytes. */
+            if (plc_retain_set_aside(path, aside, sizeof aside, err, errlen) != 0)
+                return -1;
+            snprintf(said, sizeof said, "%s: RETAIN variables start from their initial values; "
+                     "the file is kept as %s", why, aside);
+            if (rt->log_file)
+                fprintf(rt->log_file, "plc: %s\n", said);
+            return 0;
+        }
+        if (rc < 0) {
+            snprintf(err, errlen, "--retain %s: the start is refused and the file left as it is "
+                     "(--cold starts from the initial values and keeps it aside as %s.refused)",
+                     why, path);
+            return -1;
+        }
         what = rc > 0 ? "warm restart: RETAIN variables restored"
-               : rc == 0 ? "no retain file yet: RETAIN variables start from their initial values"
-                         : err;
+                      : "no retain file yet: RETAIN variables start from their initial values";
     }
     if (rt->log_file)
-        fprintf(rt->log_file, "plc: %s: %s\n", rt->retain.path, what);
+        fprintf(rt->log_file, "plc: %s: %s\n", path, what);
+    return 0;
 }
 
 int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
 {
+    if (rt->retain.path[0] && plc_retain_lock(&rt->retain, err, errlen) != 0)
+        return -1; /* before anything starts: a second PLC on the file drives nothing */
     if (plc_services_declare(rt, err, errlen) != 0 || plc_io_start(rt, err, errlen) != 0)
         return -1;
     for (int c = 0; c < PLC_CLASS_COUNT; c++) {
@@ -178,7 +218,11 @@ int plc_runtime_init(PlcRuntime *rt, char *err, size_t errlen)
         }
         ctx->in_init = 0;
     }
-    restore_retain(rt);
+    if (restore_retain(rt, err, errlen) != 0) {
+        plc_runtime_drain_logs(rt);
+        plc_runtime_exit(rt);
+        return -1;
+    }
     /* Hand the initial values over, then give every class its first consistent copy. */
     plc_pv_table_seal(&rt->pv);
     for (int c = 0; c < PLC_CLASS_COUNT; c++)
@@ -213,6 +257,7 @@ void plc_runtime_exit(PlcRuntime *rt)
     }
     plc_io_stop(rt);
     plc_runtime_drain_logs(rt);
+    plc_runtime_flush_repeats(rt); /* the count of the last repeated message's copies */
 }
 
 /* --- one cycle ---------------------------------------------------------------------------- */
@@ -402,6 +447,67 @@ static const char *failure_reaction(const PlcRuntime *rt, PlcSeverity s)
     return "log";
 }
 
+static uint64_t repeat_key(int program, int level, int status, const char *msg)
+{
+    uint64_t h = 14695981039346656037ULL;
+    int v[3] = {program, level, status};
+    const unsigned char *b = (const unsigned char *)v;
+    for (size_t i = 0; i < sizeof v; i++)
+        h = (h ^ b[i]) * 1099511628211ULL;
+    for (const unsigned char *p = (const unsigned char *)msg; *p; p++)
+        h = (h ^ *p) * 1099511628211ULL;
+    return h;
+}
+
+/* The line about the copies of class c's last message not printed, if any. */
+static void repeat_flush(PlcRuntime *rt, int c, PlcRepeat *r, const char *what)
+{
+    if (!r->hidden)
+        return;
+    if (rt->log_file) {
+        plc_log_time(rt->log_file, r->last_ns);
+        fprintf(rt->log_file, " #%d the %s above %llu more time(s) since ", c + 1, what,
+                (unsigned long long)r->hidden);
+        print_ms(rt->log_file, r->said_ns);
+        fprintf(rt->log_file, ", not printed (%llu in a row so far)\n",
+                (unsigned long long)r->same);
+    }
+    r->hidden = 0;
+}
+
+/* Whether to print a message of class c with this key at t_ns (see PlcRepeat). */
+static int repeat_print(PlcRuntime *rt, int c, PlcRepeat *r, uint64_t key, int64_t t_ns,
+                        const char *what)
+{
+    if (key != r->key || r->same == 0) {
+        repeat_flush(rt, c, r, what);
+        r->key = key;
+        r->same = 0;
+    }
+    r->same++;
+    r->last_ns = t_ns;
+    if (r->same <= PLC_REPEAT_SHOWN) {
+        r->said_ns = t_ns;
+        return 1;
+    }
+    r->hidden++;
+    if (t_ns - r->said_ns >= PLC_REPEAT_PERIOD_NS) {
+        repeat_flush(rt, c, r, what);
+        r->said_ns = t_ns;
+    }
+    return 0;
+}
+
+void plc_runtime_flush_repeats(PlcRuntime *rt)
+{
+    for (int c = 0; c < PLC_CLASS_COUNT; c++) {
+        repeat_flush(rt, c, &rt->ctx[c].log_repeat, "message");
+        repeat_flush(rt, c, &rt->ctx[c].fail_repeat, "failure");
+    }
+    if (rt->log_file)
+        fflush(rt->log_file);
+}
+
 /* Failures raised since the last drain, oldest first, per class; those overwritten before
  * this look are counted and said. */
 static void drain_failures(PlcRuntime *rt)
@@ -420,6 +526,10 @@ static void drain_failures(PlcRuntime *rt)
         for (PlcFailure f; r->printed < head; r->printed++) {
             if (plc_failure_get(r, r->printed, &f) != 0 || !rt->log_file)
                 continue;
+            if (!repeat_print(rt, c, &rt->ctx[c].fail_repeat,
+                              repeat_key(0, (int)f.severity, f.status, f.msg) ^
+                              repeat_key(1, 0, 0, f.program), f.t_ns, "failure"))
+                continue;
             plc_log_time(rt->log_file, f.t_ns);
             fprintf(rt->log_file, " #%d %s FAILURE %s, status %d: %s; reaction: %s\n", f.task_class,
                     f.program, plc_severity_name(f.severity), f.status, f.msg,
@@ -434,7 +544,9 @@ void plc_runtime_drain_logs(PlcRuntime *rt)
         PlcLogRing *r = &rt->ctx[c].log;
         const PlcLogEntry *e;
         while ((e = plc_log_ring_peek(r)) != NULL) {
-            if (rt->log_file && (!rt->quiet || e->level <= PLC_LOG_WARN)) {
+            if (rt->log_file && (!rt->quiet || e->level <= PLC_LOG_WARN) &&
+                repeat_print(rt, c, &rt->ctx[c].log_repeat,
+                             repeat_key(e->program, e->level, 0, e->msg), e->t_ns, "message")) {
                 plc_log_time(rt->log_file, e->t_ns);
                 fprintf(rt->log_file, " #%d %s %s: %s\n", c + 1, plc_runtime_program_name(rt, e->program),
                         LEVEL_NAME[e->level & 3], e->msg);

@@ -59,3 +59,43 @@ def test_implausible_parameter_refused(delta, tmp_path, line, field):
     assert r.returncode == 1
     assert "inf" not in r.stdout
     assert field in r.stderr and "plausible range" in r.stderr
+
+
+@pytest.mark.parametrize("args", [
+    ("fk", 0.1, 0.2, 0.3),
+    ("ik", 0, -0.6545, 0),
+    ("jac", 0, -0.6545, 0, 0.1, 0.2, 0.3, 1, 2, 3),
+    ("id", 0.1, 0.2, 0.3, 0, 1, 1, 1, 0, 2, 2, 2, 0),
+    ("demo",),
+])
+def test_full_output_is_an_error(args):
+    """A standard output that cannot be written (/dev/full: ENOSPC at the flush) is a message
+    and exit 2, as for `delta path`; every command used to exit 0 having written nothing."""
+    exe = os.environ.get("DELTA_BIN", "build/bin/delta")
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([exe, *map(str, args)], stdout=full, stderr=subprocess.PIPE,
+                           text=True, timeout=60)
+    assert r.returncode == 2, r.stderr
+    assert f"delta: {args[0]}: writing the output failed: No space left on device" in r.stderr
+
+
+@pytest.mark.parametrize("i", range(12))
+def test_id_inputs_bounded(delta, i):
+    """Every input of `delta id` beyond any motion of the robot is refused naming it, as
+    `delta jac` refuses input its kinematics cannot answer (accelerations of 1e300 rad/s^2
+    used to give torques of 8.5e297 N m, exit 0)."""
+    args = [0.1, 0.2, 0.3, 0, 1, 1, 1, 0, 2, 2, 2, 0]
+    args[i] = 1e300
+    r = delta("id", *args)
+    assert r.returncode == 2, r.stdout
+    assert r.stdout == ""
+    name = ("T", "W", "A")[i // 4] + str(i % 4 + 1)
+    assert f"{name} = 1e+300" in r.stderr and "outside the plausible range" in r.stderr
+
+
+def test_params_write_empty_name(delta):
+    """`delta params write ""` says that no file name was given (it said "cannot replace : ...")."""
+    r = delta("params", "write", "")
+    assert r.returncode != 0
+    assert "no file name given" in r.stderr
+    assert "cannot replace :" not in r.stderr

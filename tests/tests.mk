@@ -5,7 +5,7 @@ TEST_SRC  := $(wildcard tests/*/test_*.c)
 TEST_BINS := $(TEST_SRC:%.c=$(BUILD)/%)
 TEST_LIBS = $(TEST_SUPPORT_LIB) $(SERVICES_LIB) $(TASKS_LIB) $(DRIVE_LIB) $(PARAMS_LIB) $(ROBOT_LIB) $(GENERATED_LIB) $(PLC_LIB)
 TEST_LDLIBS = -lcmocka $(TEST_SUPPORT_LDLIBS) $(TASKS_LDLIBS) $(PARAMS_LDLIBS) $(ROBOT_LDLIBS) \
-              $(GENERATED_LDLIBS) $(PLC_LDLIBS)
+              $(GENERATED_LDLIBS) $(SERVICES_LDLIBS) $(PLC_LDLIBS)
 
 $(BUILD)/tests/%: tests/%.c $(TEST_LIBS) | $(SETUP_DEB)
 	@mkdir -p $(@D)

@@ -41,6 +41,8 @@ typedef struct DemoOptions {
     const char *plant;             /* the true robot, or NULL (the table's, else MODEL.md's) */
     int profile;                   /* print the profile table (stdout, after the JSON) */
     int speed;                     /* add the host time and emulated / real speed to the JSON */
+    const char *record;            /* an LCM event log of every class-#1 cycle ([service lcm],
+                                    * services/lcm/README.md), or NULL */
 } DemoOptions;
 
 typedef struct DemoResult {

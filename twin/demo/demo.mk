@@ -10,6 +10,10 @@ LIBS += $(DEMO_LIB)
 $(BUILD)/obj/twin/demo/demo_run.o: CPPFLAGS += \
     -DDEMO_DEFAULT_CONFIG='"$(CURDIR)/tasks/tasks.cfg"'
 
+# --plot runs the source tree's figure tool with the LCM types generated in this build.
+$(BUILD)/obj/twin/demo/demo_cli.o: CPPFLAGS += -DPLC_SOURCE_DIR='"$(CURDIR)"' \
+    -DPLC_LCM_PY_DIR='"$(CURDIR)/$(BUILD)/gen/lcm/python"'
+
 $(DEMO_LIB): $(DEMO_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@

@@ -1,8 +1,14 @@
 /* demo_cli.c -- `plc demo MOVE [--ff ...] [--emulate x20cp1486] [--config FILE] [--plant FILE]
- * [--profile] [--speed]`: options, the run, one JSON object per measured motion on stdout. plc_main.c
- * dispatches here (as to plc_experiment_main); the runtime core never includes twin/. */
+ * [--profile] [--speed] [--record FILE] [--plot DIR]`: options, the run, one JSON object per
+ * measured motion on stdout. plc_main.c dispatches here (as to plc_experiment_main); the
+ * runtime core never includes twin/. */
+#include <errno.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "twin/demo/demo.h"
 #include "tasks/model_interface.h"
@@ -23,6 +29,9 @@ static void usage(FILE *f)
           "timeline: deterministic, the same output every run (there is no real-time mode).\n"
           "--plant: the true robot of the twin (e.g. twin/examples/plant-payload.params)\n"
           "--profile: the profile table of the run, printed before the JSON\n"
+          "--record: every class-#1 cycle into an LCM event log ([service lcm], services/lcm/)\n"
+          "--plot: records into DIR/MOVE.lcmlog and draws the chapter-10 figures into DIR\n"
+          "      (services/lcm/lcm_plots.py, the project's .venv)\n"
           "--speed: adds wall_s, cpu_s, emulated_per_real and emulated_per_cpu (the motion\n"
           "      window's emulated seconds per host second, wall and CPU) and the whole run's\n"
           "      to each object: host figures, not deterministic\n"
@@ -62,13 +71,46 @@ static void print_json(const DemoFigures *f, const DemoResult *r, int speed)
     printf("\"}\n");
 }
 
+/* --plot: the figures of the log into dir, by the project's Python tool. 0, or -1 said why. */
+static int draw(const char *log, const char *dir)
+{
+    const char *py = getenv("PLC_PYTHON");
+    static char py_buf[1024], tool[1024], types[1024];
+    if (!py) {
+        snprintf(py_buf, sizeof py_buf, "%s/.venv/bin/python", PLC_SOURCE_DIR);
+        py = py_buf;
+    }
+    snprintf(tool, sizeof tool, "%s/services/lcm/lcm_plots.py", PLC_SOURCE_DIR);
+    snprintf(types, sizeof types, "%s", PLC_LCM_PY_DIR);
+    pid_t pid = fork();
+    if (pid < 0) {
+        fprintf(stderr, "plc: demo: --plot: fork: %s\n", strerror(errno));
+        return -1;
+    }
+    if (pid == 0) {
+        char *args[] = {(char *)py, tool, "--types", types, "--out", (char *)dir, (char *)log, NULL};
+        execv(py, args);
+        fprintf(stderr, "plc: demo: --plot: cannot run %s: %s\n", py, strerror(errno));
+        _exit(127);
+    }
+    int st;
+    if (waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+        fprintf(stderr, "plc: demo: --plot: %s %s failed\n", py, tool);
+        return -1;
+    }
+    return 0;
+}
+
 int plc_demo_main(int argc, char **argv)
 {
-    DemoOptions o = {NULL, -1, NULL, NULL, 0, 0};
+    DemoOptions o = {NULL, -1, NULL, NULL, 0, 0, NULL};
+    const char *plot = NULL;
+    static char log_path[1024];
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         int valued = strcmp(a, "--ff") == 0 || strcmp(a, "--emulate") == 0 ||
-                     strcmp(a, "--config") == 0 || strcmp(a, "--plant") == 0;
+                     strcmp(a, "--config") == 0 || strcmp(a, "--plant") == 0 ||
+                     strcmp(a, "--record") == 0 || strcmp(a, "--plot") == 0;
         if (valued && i + 1 >= argc) {
             fprintf(stderr, "plc: demo: %s needs a value\n", a);
             return 1;
@@ -99,6 +141,10 @@ int plc_demo_main(int argc, char **argv)
             o.config = argv[++i];
         } else if (strcmp(a, "--plant") == 0) {
             o.plant = argv[++i];
+        } else if (strcmp(a, "--record") == 0) {
+            o.record = argv[++i];
+        } else if (strcmp(a, "--plot") == 0) {
+            plot = argv[++i];
         } else if (a[0] == '-' || o.move) {
             fprintf(stderr, "plc: demo: unexpected argument '%s'\n", a);
             usage(stderr);
@@ -110,6 +156,21 @@ int plc_demo_main(int argc, char **argv)
     if (!o.move) {
         usage(stderr);
         return 1;
+    }
+    if (plot) {
+        if (o.record) {
+            fprintf(stderr, "plc: demo: --plot records into DIR itself: not with --record\n");
+            return 1;
+        }
+        if (mkdir(plot, 0777) != 0 && errno != EEXIST) {
+            fprintf(stderr, "plc: demo: --plot %s: %s\n", plot, strerror(errno));
+            return 1;
+        }
+        if ((size_t)snprintf(log_path, sizeof log_path, "%s/%s.lcmlog", plot, o.move) >= sizeof log_path) {
+            fprintf(stderr, "plc: demo: --plot: the folder's name is too long\n");
+            return 1;
+        }
+        o.record = log_path;
     }
     static DemoResult r;
     if (demo_run(&o, &r) != 0) {
@@ -125,5 +186,8 @@ int plc_demo_main(int argc, char **argv)
     }
     if (r.error[0])
         fprintf(stderr, "plc: demo: %s\n", r.error);
+    fflush(stdout);
+    if (plot && draw(log_path, plot) != 0)
+        return 1;
     return ok ? 0 : 2;
 }

@@ -47,6 +47,7 @@
 
 #define DEMO_DRIVER "twin"           /* the table's I/O driver, the one `plc run` runs */
 #define DEMO_OPERATOR "demo_operator" /* the operator's service */
+#define DEMO_RECORDER "lcm"           /* --record: the LCM recorder (services/lcm/) */
 #define T_BUS 4e-4                   /* s */
 #define T_BUS_NS 400000LL            /* the same in ns: the bus instants are its multiples */
 #define SETTLE_CYCLES 250            /* 0.1 s at rest after a motion before "reached" */
@@ -495,6 +496,27 @@ static int add_operator(PlcConfig *cfg, Demo *d, DemoResult *r)
     return 0;
 }
 
+/* --record FILE: the recorder service beside the operator, its log at path. */
+static int add_recorder(PlcConfig *cfg, const char *path, DemoResult *r)
+{
+    PlcServiceCfg *s = &cfg->service[cfg->nservices];
+    if (!plc_service_find(DEMO_RECORDER)) {
+        snprintf(r->error, sizeof r->error, "--record: this binary has no service '%s'", DEMO_RECORDER);
+        return -1;
+    }
+    if (strlen(path) + 6 > sizeof s->option[0]) {
+        snprintf(r->error, sizeof r->error, "--record: the path is longer than %zu characters",
+                 sizeof s->option[0] - 6);
+        return -1;
+    }
+    memset(s, 0, sizeof *s);
+    snprintf(s->name, sizeof s->name, "%s", DEMO_RECORDER);
+    snprintf(s->option[0], sizeof s->option[0], "file=%s", path);
+    s->noptions = 1;
+    cfg->nservices++;
+    return 0;
+}
+
 /* The emulated time the script needs at most: its timeouts and settle times. */
 static int64_t script_bound_ns(const Demo *d)
 {
@@ -569,6 +591,8 @@ int demo_run(const DemoOptions *o, DemoResult *r)
     d->toggle_windows = o->speed;
     build_script(d, o);
     if (add_operator(&cfg, d, r) != 0)
+        return -1;
+    if (o->record && add_recorder(&cfg, o->record, r) != 0)
         return -1;
     /* The binary registers the twin (twin_app.c); a program that links the demo without it
      * registers it here. */

@@ -60,6 +60,8 @@ typedef struct Options {
     PlcCostModel cost_model;
     PlcReaction reaction;
     double cpu_factor;    /* 0: from the configuration */
+    const char *services[PLC_MAX_SERVICES]; /* --service NAME:key=value,... (--record FILE) */
+    int nservices;
 } Options;
 
 static void usage(FILE *f)
@@ -69,6 +71,7 @@ static void usage(FILE *f)
           "               [--profile FILE.json] [--trace FILE.json|FILE.vcd] [--fault P:US:K..L]\n"
           "               [--reaction log|service] [--cost-model fixed|reported|measured]\n"
           "               [--cpu-factor F] [--stub-missing] [--quiet] [--retain FILE [--cold]]\n"
+          "               [--service NAME[:key=value,...]] [--record FILE.lcmlog]\n"
           "       plc check [--config FILE] [--stub-missing]\n"
           "       plc vars [--config FILE] [--stub-missing]   the process variables after init\n"
           "       plc config          print the task table in force without --config\n"
@@ -80,7 +83,9 @@ static void usage(FILE *f)
           f);
     for (int i = 0; i < plc_command_count(); i++)
         fprintf(f, "       %s\n", plc_command_usage(i));
-    fputs("--pace FACTOR locks the emulated timeline to the wall clock (1 real time, the default;\n"
+    fputs("--service adds a [service NAME] section to the table (or sets those keys of it);\n"
+          "--record FILE is --service lcm:file=FILE, every class-#1 cycle into an LCM log\n"
+          "--pace FACTOR locks the emulated timeline to the wall clock (1 real time, the default;\n"
           "2 twice as fast): a host stall delays it, never a violation\n"
           "without --config: $PLC_CONFIG, else the application's table " PLC_DEFAULT_CONFIG "\n"
           "exit status: 0 ok, 1 bad option/configuration, 2 the run had cycle-time violations\n"
@@ -159,6 +164,17 @@ static int parse_valued(Options *o, const char *a, const char *v)
         o->trace = v;
     } else if (strcmp(a, "--retain") == 0) {
         o->retain = v;
+    } else if (strcmp(a, "--service") == 0 || strcmp(a, "--record") == 0) {
+        static char record[PLC_MAX_SERVICES][PLC_IO_OPTION_MAX + 16];
+        if (o->nservices >= PLC_MAX_SERVICES)
+            return bad("too many --service and --record options (at most %s)", "8");
+        if (strcmp(a, "--record") == 0) {
+            if (!*v || strlen(v) + 5 >= PLC_IO_OPTION_MAX)
+                return bad("--record: '%.60s' is no file name, or a longer one than the table takes", v);
+            snprintf(record[o->nservices], sizeof record[0], "lcm:file=%s", v);
+            v = record[o->nservices];
+        }
+        o->services[o->nservices++] = v;
     } else if (strcmp(a, "--fault") == 0) {
         if (o->nfaults >= PLC_MAX_FAULTS)
             return bad("too many --fault options%s", "");
@@ -186,7 +202,8 @@ static int parse_options(int argc, char **argv, Options *o)
 {
     static const char *const valued[] = {"--config", "--emulate", "--cycles", "--duration",
                                          "--profile", "--trace", "--fault", "--reaction",
-                                         "--cost-model", "--cpu-factor", "--retain"};
+                                         "--cost-model", "--cpu-factor", "--retain", "--service",
+                                         "--record"};
     memset(o, 0, sizeof *o);
     for (int i = 2; i < argc; i++) {
         const char *a = argv[i];
@@ -233,6 +250,47 @@ static int read_config(const char *path, PlcConfig *cfg)
     return 1;
 }
 
+/* --service NAME:key=value,...: the section NAME of cfg (added when the table has none),
+ * each key set (replaced, or appended). 0, or 1 after the message. */
+static int add_service(PlcConfig *cfg, const char *spec)
+{
+    char buf[1024], *opts;
+    PlcServiceCfg *s = NULL;
+    if (strlen(spec) >= sizeof buf)
+        return bad("--service '%.40s...' is too long", spec);
+    snprintf(buf, sizeof buf, "%s", spec);
+    opts = strchr(buf, ':');
+    if (opts)
+        *opts++ = '\0';
+    if (!buf[0] || strlen(buf) >= sizeof cfg->service[0].name)
+        return bad("--service '%s': NAME[:key=value,...] with a service's name", spec);
+    for (int i = 0; i < cfg->nservices; i++)
+        if (strcmp(cfg->service[i].name, buf) == 0)
+            s = &cfg->service[i];
+    if (!s) {
+        if (cfg->nservices >= PLC_MAX_SERVICES)
+            return bad("--service '%s': the table already runs the most services it may", spec);
+        s = &cfg->service[cfg->nservices++];
+        memset(s, 0, sizeof *s);
+        snprintf(s->name, sizeof s->name, "%s", buf);
+    }
+    for (char *kv = opts ? strtok(opts, ",") : NULL; kv; kv = strtok(NULL, ",")) {
+        char *eq = strchr(kv, '=');
+        int k;
+        if (!eq || eq == kv || strlen(kv) >= sizeof s->option[0])
+            return bad("--service: '%s' is not key=value (of at most 255 characters)", kv);
+        for (k = 0; k < s->noptions; k++)
+            if (strncmp(s->option[k], kv, (size_t)(eq - kv + 1)) == 0)
+                break;
+        if (k == s->noptions && s->noptions >= PLC_SERVICE_OPTIONS_MAX)
+            return bad("--service: no room for '%s' (16 keys at most)", kv);
+        if (k == s->noptions)
+            s->noptions++;
+        snprintf(s->option[k], sizeof s->option[k], "%s", kv);
+    }
+    return 0;
+}
+
 /* Load the configuration and apply the command-line overrides. */
 static int load_config(const Options *o, PlcConfig *cfg)
 {
@@ -250,6 +308,9 @@ static int load_config(const Options *o, PlcConfig *cfg)
         cfg->cpu_factor = o->cpu_factor;
     if (o->has_reaction)
         cfg->reaction = o->reaction;
+    for (int i = 0; i < o->nservices; i++)
+        if (add_service(cfg, o->services[i]) != 0)
+            return 1;
     return 0;
 }
 

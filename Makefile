@@ -70,7 +70,7 @@ $(SETUP_DEB): mk/debian-packages.txt mk/setup.sh
 	./mk/setup.sh debian
 	@touch $@
 
-$(SETUP_VENV): codegen/requirements.txt mk/setup.sh | $(SETUP_DEB)
+$(SETUP_VENV): codegen/requirements.txt services/lcm/requirements.txt mk/setup.sh | $(SETUP_DEB)
 	PYTHON=$(PYTHON) ./mk/setup.sh venv
 	@touch $@
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # setup.sh -- one-time machine set-up for the project: installs the pinned Debian
-# packages that are missing and creates the code generator's Python virtual environment.
+# packages that are missing and creates the project's Python virtual environment (the code
+# generator's and the LCM recorder's pins).
 # Called by make through stamp files, so a second run does nothing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,7 +38,8 @@ python_venv() {
         echo "setup: creating .venv for the code generator"
         "$py" -m venv .venv
     fi
-    .venv/bin/python -m pip install -q --disable-pip-version-check -r codegen/requirements.txt
+    .venv/bin/python -m pip install -q --disable-pip-version-check -r codegen/requirements.txt \
+        -r services/lcm/requirements.txt
 }
 
 case "$what" in

@@ -17,6 +17,7 @@ import sys
 
 AXES = 4
 STATE_MOVING, STATE_JOGGING = 2, 4
+MOTION = (2, 3, 4, 5)   # MainState: MOVING, REF_CHANGE, JOGGING, STOPPING
 FF_NAME = {0: "no feed-forward", 1: "parameter feed-forward", 2: "dynamic models",
            3: "exact model"}
 MODEL_NAME = {0: "none", 1: "DynModel1", 2: "DynModel2", 3: "exact", 4: "parameter"}
@@ -44,17 +45,39 @@ def load(path):
 def motion_window(cycles, before_s=0.02, after_s=0.1):
     """The indices of the last motion (Main1 in STATE_MOVING or STATE_JOGGING), with
     before_s ahead and after_s after it; the whole log when there is none."""
-    moving = [i for i, c in enumerate(cycles) if c.main_state in (STATE_MOVING, STATE_JOGGING)]
+    moving = [i for i, c in enumerate(cycles) if c.main_state in MOTION]
     if not moving:
         return 0, len(cycles)
     end = moving[-1]
     start = end
-    while start > 0 and cycles[start - 1].main_state in (STATE_MOVING, STATE_JOGGING):
+    while start > 0 and cycles[start - 1].main_state in MOTION:
         start -= 1
     t0, t1 = cycles[start].t_ns - before_s * 1e9, cycles[end].t_ns + after_s * 1e9
     lo = next(i for i, c in enumerate(cycles) if c.t_ns >= t0)
     hi = max(i for i, c in enumerate(cycles) if c.t_ns <= t1) + 1
     return lo, hi
+
+
+def position_error(w):
+    """Per cycle |FK(set angles at the drives) - FK(actual angles)| [m]: the thesis' position
+    error, from the motor angles (10.8: "based on the calculation of the angle positions of
+    the motor"). The set angle at a drive is the one its position loop compares with the
+    actual angle: s_act + lag_error of the same bus cycle (the s_set sent this cycle reaches
+    the loop later, and Main1's p_act is one cycle older)."""
+    import delta_fk
+    out, guess = [], None
+    for c in w:
+        if not c.gear_ratio[0]:
+            out.append(0.0)
+            continue
+        if guess is None:   # the plate hangs below the base: the closure's lower root
+            guess = c.p_act if c.p_act[1] < -0.1 else (0.0, -0.65, 0.0)
+        ps = delta_fk.fk([(c.s_act[i] + c.lag_error[i]) / c.gear_ratio[i] for i in range(3)],
+                         guess)
+        pa = delta_fk.fk([c.s_act[i] / c.gear_ratio[i] for i in range(3)], ps)
+        guess = ps
+        out.append(float(sum((ps - pa) ** 2) ** 0.5))
+    return out
 
 
 def save(fig, path, summary):
@@ -111,22 +134,25 @@ def fig_position(log, name, cycles, lo, hi, out):
     w = cycles[lo:hi]
     t0 = w[0].t_ns
     t = [(c.t_ns - t0) * 1e-9 for c in w]
-    fig, ax = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    fig, ax = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
     title = "%s: plate set position and position error (Fig. 10.8, 10.10, 10.12)" % name
     for k, axis in enumerate("xyz"):
-        ax[0].plot(t, [c.p_set[k] for c in w], label="set %s" % axis)
-    ax[0].set_ylabel("set position [m] in {R}")
-    ax[0].legend(fontsize=8)
-    ax[0].grid(True, alpha=0.3)
-    err = [c.pos_error * 1e3 for c in w]
-    ax[1].plot(t, err, "C3-")
-    ax[1].set_ylabel("|p_set - p_act| [mm]")
-    ax[1].set_xlabel("time [s] from cycle %d" % w[0].cycle)
-    ax[1].grid(True, alpha=0.3)
+        p = ax[k // 2][k % 2]
+        p.plot(t, [c.p_set[k] for c in w], "C0-")
+        p.set_title("set %s-position" % axis)
+        p.set_ylabel("%s [m] in {R}" % axis)
+        p.grid(True, alpha=0.3)
+    err = position_error(w)
+    ax[1][1].plot(t, [e * 1e3 for e in err], "C3-")
+    ax[1][1].set_title("position error (from the motor angles)")
+    ax[1][1].set_ylabel("|FK(set) - FK(actual)| [mm]")
+    ax[1][1].grid(True, alpha=0.3)
+    for p in ax[1]:
+        p.set_xlabel("time [s] from cycle %d" % w[0].cycle)
     fig.suptitle(title)
     fig.tight_layout()
     summary = base_summary(log, cycles, lo, hi, title)
-    summary["max_pos_error_m"] = max(c.pos_error for c in w)
+    summary["max_pos_error_m"] = max(err)
     summary["final_p_set_m"] = list(w[-1].p_set)
     save(fig, os.path.join(out, name + "-fig10_8-position.png"), summary)
 
@@ -190,16 +216,16 @@ def fig_compare(name, logs, out):
         cycles, _, _ = load(log)
         lo, hi = motion_window(cycles)
         w = cycles[lo:hi]
-        moving = [c for c in w if c.main_state in (STATE_MOVING, STATE_JOGGING)]
+        moving = [c for c in w if c.main_state in MOTION]
         ff = moving[0].ff_source if moving else w[0].ff_source
         t0 = w[0].t_ns
-        ax.plot([(c.t_ns - t0) * 1e-9 for c in w], [c.pos_error * 1e3 for c in w],
+        err = position_error(w)
+        ax.plot([(c.t_ns - t0) * 1e-9 for c in w], [e * 1e3 for e in err],
                 label=FF_NAME.get(ff, "ff %d" % ff))
         summary["runs"].append({"log": os.path.abspath(log), "ff_source": ff,
-                                "samples": hi - lo,
-                                "max_pos_error_m": max(c.pos_error for c in w)})
+                                "samples": hi - lo, "max_pos_error_m": max(err)})
     ax.set_xlabel("time [s] from the start of the move")
-    ax.set_ylabel("|p_set - p_act| [mm]")
+    ax.set_ylabel("|FK(set) - FK(actual)| [mm] (from the motor angles)")
     ax.legend()
     ax.grid(True, alpha=0.3)
     ax.set_title(title)
@@ -214,6 +240,7 @@ def main(argv):
     ap.add_argument("--compare", metavar="NAME", help="one Fig. 10.13 of all the logs")
     ap.add_argument("logs", nargs="+")
     a = ap.parse_args(argv)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     if a.types:
         sys.path.insert(0, a.types)
     import matplotlib

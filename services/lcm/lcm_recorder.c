@@ -27,7 +27,7 @@
 typedef struct Sample {
     int32_t axis_state[AXES];
     double s_act[AXES], v_act[AXES], torque_act[AXES], lag_error[AXES], s_set[AXES];
-    double torque_feed[AXES], torque_load[AXES];
+    double torque_feed[AXES], torque_load[AXES], gear_ratio[AXES];
     int32_t main_state, ff, model;
     uint8_t main_error;
     double p_set[3], p_act[3], pos_error, theta[AXES], dtheta[AXES], torque_ff[AXES];
@@ -45,7 +45,7 @@ typedef struct Sample {
     uint32_t param_generation;
 } Sample;
 
-#define NVARS (8 * AXES + 13 + 10 + 9)
+#define NVARS (9 * AXES + 13 + 10 + 9)
 typedef struct Recorder {
     char path[PATH_MAX_LEN];       /* file= (the event log), or "" with url */
     char url[PATH_MAX_LEN];        /* url= (an LCM provider: memq://, udpm://...), or "" */
@@ -170,6 +170,7 @@ static void record_names(void)
         add("Axis_0%d.state.s_set", i, &s->s_set[i]);
         add("gAxis0%d.status.torque_feed", i + 1, &s->torque_feed[i]);
         add("gAxis0%d.command.torque_load", i + 1, &s->torque_load[i]);
+        add("Axis_0%d.config.gear_ratio", i, &s->gear_ratio[i]);
     }
     add("Main1.status.state", 0, &s->main_state);
     add("Main1.status.ff", 0, &s->ff);
@@ -354,6 +355,7 @@ static void put_cycle(PlcRuntime *rt, const PlcCycleRecord *r, int violation)
         c.torque_drive[i] = s->torque_act[i];
         c.lag_error[i] = s->lag_error[i];
         c.axis_state[i] = s->axis_state[i];
+        c.gear_ratio[i] = s->gear_ratio[i];
         c.theta_set[i] = s->theta[i];
         c.dtheta_set[i] = s->dtheta[i];
         c.tau_dm1[i] = s->dm1_tau[i];

@@ -3,6 +3,7 @@ reference move decodes with the generated Python types in this (another) process
 with lcm-logplayer, holds every cycle in order; a stalled consumer gives one gap message of
 the right count; the figure tool draws from the log's data."""
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -136,15 +137,28 @@ def test_unwritable_file_refused(tmp_path):
     assert r.returncode == 1 and "cannot write" in r.stderr
 
 
-def synthetic_log(path, ff, pos_error, n=500):
-    """A log of n cycles written here: the figure tool must draw these numbers."""
+GEAR = 22.0   # MODEL.md GearRatio
+
+
+def plate_y(theta):
+    """MODEL.md: with the three upper arms at one angle theta the plate stays on the y axis,
+    at y = -(l4 sin + l4r cos) - sqrt(l3^2 - (R_A + l4 cos - l4r sin - R_B)^2)."""
+    l4, l4r, l3, ra, rb = 0.350, 0.030, 0.800, 0.200, 0.050
+    return (-(l4 * math.sin(theta) + l4r * math.cos(theta))
+            - math.sqrt(l3 ** 2 - (ra + l4 * math.cos(theta) - l4r * math.sin(theta) - rb) ** 2))
+
+
+def synthetic_log(path, ff, lag_rad, n=500):
+    """A log of n cycles written here: the figure tool must draw these numbers. At home
+    (s_act = 0), the three drives' lag error rising to lag_rad (arm side) at the end."""
     log = lcm.EventLog(str(path), "w", overwrite=True)
     for k in range(n):
         c = cycle_t()
         c.seq, c.cycle, c.t_ns = k, k + 1, k * T_CLASS1_NS
         c.main_state = 2 if 100 <= k < 400 else 0
         c.ff_source = ff
-        c.pos_error = pos_error * (k / n)
+        c.gear_ratio = [GEAR, GEAR, GEAR, 10.0]
+        c.lag_error = [GEAR * lag_rad * k / n] * 3 + [0.0]
         c.torque_drive = [0.5, -1.5, 2.5, 0.0]
         c.p_set = [0.01 * k, -0.75, 0.0]
         log.write_event(k * 400, "PLC_CYCLE", c.encode())
@@ -161,6 +175,8 @@ def test_figures_draw_the_log_data(tmp_path):
     a, b = tmp_path / "a.lcmlog", tmp_path / "b.lcmlog"
     synthetic_log(a, 0, 0.002)
     synthetic_log(b, 2, 0.0005)
+    err_a = abs(plate_y(0.002 * 499 / 500) - plate_y(0.0))
+    err_b = abs(plate_y(0.0005 * 499 / 500) - plate_y(0.0))
     out = tmp_path / "fig"
     r = subprocess.run([sys.executable, str(PLOTS), "--types", str(TYPES), "--out", str(out),
                         str(a)], capture_output=True, text=True)
@@ -174,7 +190,7 @@ def test_figures_draw_the_log_data(tmp_path):
     # The window: the motion (cycles 101..400) with 0.02 s (50 cycles) ahead, 0.1 s after.
     s = png_summary(out / "a-fig10_8-position.png")
     assert s["cycles"] == 500 and s["first_cycle"] == 51 and s["last_cycle"] == 500
-    assert s["max_pos_error_m"] == pytest.approx(0.002 * 499 / 500, rel=1e-12)
+    assert s["max_pos_error_m"] == pytest.approx(err_a, rel=1e-9)   # Newton to 1e-14 m
     assert s["final_p_set_m"] == pytest.approx([0.01 * 499, -0.75, 0.0])
     s = png_summary(out / "a-fig10_7-torque.png")
     assert s["max_abs_torque_drive_nm"] == [0.5, 1.5, 2.5, 0.0]
@@ -182,14 +198,30 @@ def test_figures_draw_the_log_data(tmp_path):
     assert s["periods"] == 499 and s["min_period_us"] == s["max_period_us"] == 400
     s = png_summary(out / "ab-fig10_13-compare.png")
     assert [run["ff_source"] for run in s["runs"]] == [0, 2]
-    assert [run["max_pos_error_m"] for run in s["runs"]] == pytest.approx(
-        [0.002 * 499 / 500, 0.0005 * 499 / 500])
+    assert [run["max_pos_error_m"] for run in s["runs"]] == pytest.approx([err_a, err_b],
+                                                                          rel=1e-9)
+
+
+def test_main1_fk_agrees_with_the_tools(move80):
+    """The tool's forward kinematics (services/lcm/delta_fk.py) against Main1's, both from
+    the log: Main1.status.p_act is FK of the actual angles Main1 latched, one class-#1 cycle
+    before the Axis_0i.state.s_act of the same record."""
+    sys.path.insert(0, str(PLOTS.parent))
+    import delta_fk
+    _, _, (msgs, _) = move80
+    cyc = [c for c in msgs["PLC_CYCLE"] if c.gear_ratio[0]]
+    worst = 0.0
+    for prev, c in list(zip(cyc, cyc[1:]))[::20]:
+        p = delta_fk.fk([prev.s_act[i] / prev.gear_ratio[i] for i in range(3)], c.p_act)
+        worst = max(worst, max(abs(p[k] - c.p_act[k]) for k in range(3)))
+    assert worst < 1e-9   # both solve the same closure to far below a micrometre
 
 
 def test_plc_demo_plot(tmp_path):
     out = tmp_path / "plots"
     r = run("demo", "thesis-80", "--plot", str(out))
     assert r.returncode == 0, r.stderr
+    demo = json.loads(r.stdout.splitlines()[0])
     log = out / "thesis-80.lcmlog"
     msgs, _ = read_log(log)
     for name in ("fig10_7-torque", "fig10_8-position", "fig10_9-speed", "cycle-histogram"):
@@ -199,3 +231,6 @@ def test_plc_demo_plot(tmp_path):
         assert s["log"] == str(log.resolve()) and s["cycles"] == len(msgs["PLC_CYCLE"])
     s = png_summary(out / "thesis-80-fig10_8-position.png")
     assert s["final_p_set_m"] == pytest.approx(TARGET_80, abs=1e-9)
+    # The demo measures the same position error from the twin's true angles; the log has the
+    # resolvers' quantised angles and the drives' lag error: the peaks agree within 20 %.
+    assert s["max_pos_error_m"] == pytest.approx(demo["max_pos_error_m"], rel=0.2)

@@ -46,3 +46,29 @@ $(SERVICES_LIB): $(SERVICES_OBJ) $(LCM_GEN_OBJ)
 PLC_APP_LIBS += $(SERVICES_LIB)
 PLC_APP_LDLIBS += $(SERVICES_LDLIBS)
 $(PLC_BIN) $(PLC_INSTALL_DIR)/plc: $(SERVICES_LIB)
+
+# `make plots`: the 9.6 moves recorded by `plc demo MOVE --plot` (Fig. 10.7-10.12 and the
+# cycle-time histogram of each) and Fig. 10.13, thesis-100 with each feed-forward source,
+# into PLOTS_DIR.
+PLOTS_DIR ?= $(BUILD)/plots
+PLOT_MOVES = thesis-80 thesis-100 thesis-160 thesis-circle
+PLOT_FF = none param dm exact
+.PHONY: plots
+plots: $(SETUP) $(PLC_BIN) $(LCM_GEN_PY)
+	@mkdir -p $(PLOTS_DIR)
+	for m in $(PLOT_MOVES); do \
+	    $(PLC_BIN) demo $$m --plot $(PLOTS_DIR) > $(PLOTS_DIR)/$$m.json || exit 1; done
+	for ff in $(PLOT_FF); do $(PLC_BIN) demo thesis-100 --ff $$ff \
+	    --record $(PLOTS_DIR)/thesis-100-ff-$$ff.lcmlog > $(PLOTS_DIR)/thesis-100-ff-$$ff.json \
+	    || exit 1; done
+	$(VENV_PY) services/lcm/lcm_plots.py --types $(LCM_GEN_DIR)/python --out $(PLOTS_DIR) \
+	    --compare thesis-100 $(PLOT_FF:%=$(PLOTS_DIR)/thesis-100-ff-%.lcmlog)
+
+# `make bench-lcm` (part of `make bench`): class #1 without and with the recorder in real
+# time, the log of LCM_BENCH_SECONDS checked, instructions per cycle (docs/recording.md).
+LCM_BENCH_SECONDS ?= 60
+LCM_BENCH_ROUNDS ?= 1
+BENCH_TARGETS += bench-lcm
+.PHONY: bench-lcm
+bench-lcm: $(SETUP) $(PLC_BIN) $(LCM_GEN_PY)
+	services/lcm/bench_lcm.sh $(PLC_BIN) $(LCM_GEN_DIR)/python $(LCM_BENCH_SECONDS) $(LCM_BENCH_ROUNDS)

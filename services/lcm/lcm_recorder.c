@@ -395,7 +395,8 @@ static void drain(PlcRuntime *rt)
         put_event(&at, "violation", (int)(v - R.violations), 0, 0, 0, "cycle-time violation");
     }
     R.violations = v;
-    for (int k = 0; k < R.capacity + 1; k++) {
+    int k;
+    for (k = 0; k < R.capacity + 1; k++) {
         if (plc_client_record_read(rt, R.rec, &r, R.outs) != 1)
             break;
         if (r.gap_before > 0)
@@ -410,6 +411,8 @@ static void drain(PlcRuntime *rt)
         R.stats.last_cycle = r.cycle;
         R.stats.last_t_ns = r.t_ns;
     }
+    if ((uint64_t)k > R.stats.most_waiting)
+        R.stats.most_waiting = (uint64_t)k;
 }
 
 static void recorder_poll(PlcRuntime *rt, int64_t t_ns, void *user)
@@ -427,6 +430,12 @@ static void recorder_stop(PlcRuntime *rt, void *user)
     uint64_t lost = plc_client_record_lost(rt, R.rec);
     if (lost > R.gaps_told)   /* dropped after the last record read: no later record tells */
         put_gap(R.stats.last_cycle + 1, lost - R.gaps_told, R.stats.last_t_ns);
+    fprintf(stderr, "plc: service 'lcm': %llu cycles, %llu events, %llu gaps (%llu cycles lost), "
+            "%llu bytes to %s; at most %llu records waiting at a poll (a ring of %d)\n",
+            (unsigned long long)R.stats.cycles, (unsigned long long)R.stats.events,
+            (unsigned long long)R.stats.gaps, (unsigned long long)R.stats.lost,
+            (unsigned long long)R.stats.bytes, R.url[0] ? R.url : R.path,
+            (unsigned long long)R.stats.most_waiting, R.capacity);
     if (R.log)
         lcm_eventlog_destroy(R.log);
     if (R.lcm)

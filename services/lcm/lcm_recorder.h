@@ -18,6 +18,8 @@ typedef struct LcmRecorderStats {
     uint64_t cycles, events, gaps, lost;      /* messages written of each kind; cycles lost */
     uint64_t messages, bytes;                 /* all messages, their encoded bytes */
     uint64_t last_cycle;                      /* the last cycle written */
+    uint64_t most_waiting;                    /* the most records read at one poll: the
+                                               * ring's high-water mark (full: capacity) */
     int64_t last_t_ns;
 } LcmRecorderStats;
 

@@ -16,12 +16,18 @@ trap 'rm -rf "$tmp"' EXIT
 export PLC_CONSOLE_SOCKET=$tmp/console.sock
 
 echo "== real time, tasks/tasks.cfg, $secs s per run, $rounds round(s)"
+# --reaction log: a host stall of this machine (a violation) is counted, the run goes on;
+# exit status 2 (the run had violations) is a figure here, not a failure.
+run() {
+    local rc=0
+    "$plc" run --duration "$secs" --quiet --reaction log "$@" > /dev/null 2>> "$tmp/err" || rc=$?
+    [ "$rc" -eq 0 ] || [ "$rc" -eq 2 ] || { cat "$tmp/err" >&2; exit 1; }
+}
 for r in $(seq 1 "$rounds"); do
-    "$plc" run --duration "$secs" --quiet --profile "$tmp/off$r.json" > /dev/null
-    "$plc" run --duration "$secs" --quiet --profile "$tmp/on$r.json" \
-        --record "$tmp/on$r.lcmlog" > /dev/null 2> "$tmp/on$r.err"
-    grep "service 'lcm'" "$tmp/on$r.err" || true
+    run --profile "$tmp/off$r.json"
+    run --profile "$tmp/on$r.json" --record "$tmp/on$r.lcmlog"
 done
+grep "service 'lcm'" "$tmp/err" || true
 PYTHONPATH=$types "$py" - "$tmp" "$rounds" "$secs" <<'PY'
 import json, os, statistics, sys
 import lcm
@@ -29,7 +35,8 @@ from plc_lcm import cycle_t
 tmp, rounds, secs = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
 def class1(path):
     c = json.load(open(path))["classes"][0]
-    return c["cycles"], c["latency_us"]["mean"], c["latency_p99_us"], c["latency_us"]["max"], c["run_us"]["mean"]
+    return (c["cycles"], c["latency_us"]["mean"], c["latency_p99_us"], c["latency_us"]["max"],
+            c["run_us"]["mean"], c["violations"])
 rows = {"off": [], "on": []}
 for r in range(1, rounds + 1):
     for v in rows:
@@ -45,8 +52,9 @@ for r in range(1, rounds + 1):
     cycles = rows["on"][-1][0]
     size = os.path.getsize(log)
     print("round %d: log of %d cycles (class #1 ran %d), in order: %s, gap messages: %d; "
-          "%.1f MB, %.1f MB per minute" % (r, len(nums), cycles, inorder, gaps, size / 1e6,
-                                           size / 1e6 * 60 / secs))
+          "%.1f MB, %.1f MB per minute; violations without / with: %d / %d"
+          % (r, len(nums), cycles, inorder, gaps, size / 1e6, size / 1e6 * 60 / secs,
+             rows["off"][-1][5], rows["on"][-1][5]))
 med = {v: [statistics.median(x[i] for x in rows[v]) for i in range(5)] for v in rows}
 print("class #1 at 0.4 ms        latency mean   p99     max      cycle time mean")
 for v, name in (("off", "without recording"), ("on", "with --record")):

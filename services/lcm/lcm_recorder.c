@@ -13,9 +13,11 @@
 
 #include "plc_runtime/plc_service.h"
 #include "tasks/main/main1_interface.h"
-#include "plc_lcm_cycle_t.h"
-#include "plc_lcm_event_t.h"
-#include "plc_lcm_gap_t.h"
+/* lcm-gen's output for plc_lcm.lcm, generated into the build ($(BUILD)/gen/lcm on the
+ * include path): outside the source tree, so included like a library's header. */
+#include <plc_lcm_cycle_t.h>
+#include <plc_lcm_event_t.h>
+#include <plc_lcm_gap_t.h>
 
 #define AXES 4
 #define PATH_MAX_LEN 512

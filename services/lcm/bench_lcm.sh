@@ -35,7 +35,9 @@ from plc_lcm import cycle_t
 tmp, rounds, secs = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
 def class1(path):
     c = json.load(open(path))["classes"][0]
-    return (c["cycles"], c["latency_us"]["mean"], c["latency_p99_us"], c["latency_us"]["max"],
+    p99 = c["latency_p99_us"]   # null: past the profile's histogram (1 ms)
+    return (c["cycles"], c["latency_us"]["mean"], p99 if p99 is not None else float("nan"),
+            c["latency_us"]["max"],
             c["run_us"]["mean"], c["violations"])
 rows = {"off": [], "on": []}
 for r in range(1, rounds + 1):

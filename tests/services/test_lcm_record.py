@@ -234,3 +234,14 @@ def test_plc_demo_plot(tmp_path):
     # The demo measures the same position error from the twin's true angles; the log has the
     # resolvers' quantised angles and the drives' lag error: the peaks agree within 20 %.
     assert s["max_pos_error_m"] == pytest.approx(demo["max_pos_error_m"], rel=0.2)
+
+
+def test_provider_url_instead_of_the_file(tmp_path):
+    """url = memq:// (LCM's in-process provider): every cycle published, no file written."""
+    env = dict(os.environ, PLC_CONSOLE_SOCKET=str(tmp_path / "console.sock"))
+    r = subprocess.run([str(PLC), "run", "--emulate", "x20cp1486", "--cycles", "25", "--quiet",
+                        "--service", "lcm:url=memq://"], cwd=tmp_path, capture_output=True,
+                       text=True, env=env, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert "service 'lcm': 25 cycles" in r.stderr and "to memq://" in r.stderr
+    assert not (tmp_path / "plc.lcmlog").exists()

@@ -66,6 +66,7 @@ typedef struct Recorder {
     int nforced;
     char forced_text[1024];
     int failed;                    /* a write failed: said once */
+    int violation_pending;         /* a violation not yet flagged on a cycle message */
     LcmRecorderStats stats;
 } Recorder;
 
@@ -392,7 +393,8 @@ static void drain(PlcRuntime *rt)
     PlcCycleRecord r;
     uint64_t v = plc_client_violations(rt);
     int violation = v != R.violations;
-    if (violation && R.have_last) {
+    R.violation_pending |= violation;   /* flagged on the next cycle written */
+    if (violation) {
         PlcCycleRecord at = {R.stats.last_cycle, R.stats.last_t_ns, 0};
         put_event(&at, "violation", (int)(v - R.violations), 0, 0, 0, "cycle-time violation");
     }
@@ -406,8 +408,8 @@ static void drain(PlcRuntime *rt)
         events_of(&r);
         if (k == 0)
             forces_of(rt, &r);
-        put_cycle(rt, &r, violation);
-        violation = 0;
+        put_cycle(rt, &r, R.violation_pending);
+        R.violation_pending = 0;
         R.last = R.cur;
         R.have_last = 1;
         R.stats.last_cycle = r.cycle;

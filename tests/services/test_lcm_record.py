@@ -245,3 +245,22 @@ def test_provider_url_instead_of_the_file(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "service 'lcm': 25 cycles" in r.stderr and "to memq://" in r.stderr
     assert not (tmp_path / "plc.lcmlog").exists()
+
+
+def test_violation_is_an_event_and_flags_its_cycle(tmp_path):
+    """--fault Main1:900:1000: class #1's cycle 1000 costs 0.9 ms more than its 0.4 ms
+    allow, a cycle-time violation (reaction log: the run goes on). The log has it as an
+    event and on the cycle message after it, and the count the runtime prints."""
+    log = tmp_path / "viol.lcmlog"
+    env = dict(os.environ, PLC_CONSOLE_SOCKET=str(tmp_path / "console.sock"))
+    r = run("run", "--emulate", "x20cp1486", "--duration", "1", "--reaction", "log",
+            "--fault", "Main1:900:1000", "--record", str(log), env=env)
+    assert r.returncode == 2, r.stderr   # 2: the run had violations
+    printed = int(r.stdout.split("cycle-time violations: ")[1].split()[0])
+    assert printed >= 1
+    msgs, _ = read_log(log)
+    viol = [e for e in msgs["PLC_EVENT"] if e.kind == "violation"]
+    assert sum(e.code for e in viol) == printed
+    flagged = [c for c in msgs["PLC_CYCLE"] if c.violation]
+    assert flagged and flagged[0].cycle >= 1000
+    assert msgs["PLC_CYCLE"][-1].violations == printed

@@ -264,3 +264,38 @@ def test_violation_is_an_event_and_flags_its_cycle(tmp_path):
     flagged = [c for c in msgs["PLC_CYCLE"] if c.violation]
     assert flagged and flagged[0].cycle >= 1000
     assert msgs["PLC_CYCLE"][-1].violations == printed
+
+
+def test_force_and_a_refusal_are_events(tmp_path):
+    """Operated through the console of a paced run: a force and its release, and a PARAM_SET
+    that Main1 refuses (no parameter request waits) each leave their event in the log."""
+    sys.path.insert(0, str(REPO / "tests" / "services"))
+    from plc_process import Client, Plc
+    table = (REPO / "tasks" / "tasks.cfg").read_text().replace(
+        "cost_table = costs.cfg", f"cost_table = {REPO / 'tasks' / 'costs.cfg'}")
+    cfg = tmp_path / "force.cfg"
+    cfg.write_text(table + "\n[force]\nallow = Main1.status.*\n")
+    log = tmp_path / "ops.lcmlog"
+    plc = Plc(tmp_path / "c.sock", "--config", str(cfg), "--emulate", "x20cp1486", "--pace",
+              "2", "--record", str(log))
+    try:
+        c = Client(plc.sock)
+        c.send("force Main1.status.at_home 0")
+        assert c.line() == "forced Main1.status.at_home"
+        c.send("release Main1.status.at_home")
+        assert c.line() == "released Main1.status.at_home"
+        c.send("param set")
+        assert "refused PARAM_REFUSED" in c.line()
+        c.close()
+    finally:
+        out = plc.close()
+    assert "service 'lcm'" in out
+    msgs, _ = read_log(log)
+    forces = [e for e in msgs["PLC_EVENT"] if e.kind == "force"]
+    assert [e.code for e in forces] == [1, 0]   # one part forced, then none
+    assert forces[0].text.startswith("Main1.status.at_home=FALSE by console:")
+    cmds = [e for e in msgs["PLC_EVENT"] if e.kind == "command" and e.code == 9]  # PARAM_SET
+    assert len(cmds) == 1 and cmds[0].client == 1 and cmds[0].request == 1
+    ans = [e for e in msgs["PLC_EVENT"] if e.kind == "answer" and e.request == 1]
+    assert len(ans) == 1 and not ans[0].accepted and ans[0].cycle >= cmds[0].cycle
+    assert ans[0].text.startswith("parameter set: no Main1.param_request")

@@ -272,7 +272,7 @@ static int add_service(PlcConfig *cfg, const char *spec)
             return bad("--service '%s': the table already runs the most services it may", spec);
         s = &cfg->service[cfg->nservices++];
         memset(s, 0, sizeof *s);
-        snprintf(s->name, sizeof s->name, "%s", buf);
+        memcpy(s->name, buf, strlen(buf) + 1);   /* shorter than name: checked above */
     }
     for (char *kv = opts ? strtok(opts, ",") : NULL; kv; kv = strtok(NULL, ",")) {
         char *eq = strchr(kv, '=');
@@ -286,7 +286,7 @@ static int add_service(PlcConfig *cfg, const char *spec)
             return bad("--service: no room for '%s' (16 keys at most)", kv);
         if (k == s->noptions)
             s->noptions++;
-        snprintf(s->option[k], sizeof s->option[k], "%s", kv);
+        memcpy(s->option[k], kv, strlen(kv) + 1);   /* shorter than an option: checked above */
     }
     return 0;
 }

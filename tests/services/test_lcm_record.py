@@ -299,3 +299,27 @@ def test_force_and_a_refusal_are_events(tmp_path):
     ans = [e for e in msgs["PLC_EVENT"] if e.kind == "answer" and e.request == 1]
     assert len(ans) == 1 and not ans[0].accepted and ans[0].cycle >= cmds[0].cycle
     assert ans[0].text.startswith("parameter set: no Main1.param_request")
+
+
+def test_workspace_refusal_is_an_error_event(tmp_path):
+    """A MOVE to (1, 1, 1) m, far outside the workspace (MODEL.md: the plate hangs about
+    0.65 m below the base, l3 = 0.8 m), is accepted, then refused by Main1's workspace check:
+    Main1's message (REASON_WORKSPACE) is an error event of the log."""
+    sys.path.insert(0, str(REPO / "tests" / "services"))
+    from plc_process import Plc
+    log = tmp_path / "ws.lcmlog"
+    plc = Plc(tmp_path / "d.sock", "--emulate", "x20cp1486", "--pace", "4", "--record", str(log))
+    try:
+        script = "motors on\nwait motors_on 10\nhome\nwait at_home 10\nmove 1 1 1 80\nwait answered\n"
+        r = subprocess.run([str(PLC), "console", "--socket", plc.sock], input=script,
+                           capture_output=True, text=True, timeout=60)
+        assert "workspace client=1 request=3 refused WORKSPACE" in r.stdout, r.stdout + r.stderr
+    finally:
+        plc.close()
+    msgs, _ = read_log(log)
+    ev = msgs["PLC_EVENT"]
+    move = [e for e in ev if e.kind == "command" and e.code == CMD_MOVE]
+    errors = [e for e in ev if e.kind == "error"]
+    assert len(move) == 1 and errors and errors[0].cycle >= move[0].cycle
+    assert errors[0].code == 7   # REASON_WORKSPACE (tasks/main/main1_reason.h)
+    assert errors[0].text.startswith("path outside the workspace at (1.000, 1.000, 1.000) m")

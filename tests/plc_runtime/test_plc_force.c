@@ -12,6 +12,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 #include <cmocka.h>
 
@@ -555,8 +556,9 @@ static volatile int handoff_done;
 static volatile long handoff_taken;   /* states the reader took, for the writer to see */
 static long handoff_published;
 
-/* At least HANDOFF_STATES states, and on until the reader has taken 1000 of them (a loaded
- * machine may run the writer alone for a while), at most 100 times as many. */
+/* At least HANDOFF_STATES states as fast as it can, then on with a pause of 20 us after
+ * each until the reader has taken 1000 of them (a loaded machine may run the writer alone for
+ * a while, or overtake every copy of the reader's), at most 100 times as many. */
 static void *handoff_writer(void *arg)
 {
     static PlcForceSet s;
@@ -576,6 +578,10 @@ static void *handoff_writer(void *arg)
         plc_pv_force_publish(&handoff, &s);
         if (v >= HANDOFF_STATES && __atomic_load_n(&handoff_taken, __ATOMIC_RELAXED) >= 1000)
             break;
+        if (v >= HANDOFF_STATES) {
+            struct timespec pause = {0, 20000};
+            nanosleep(&pause, NULL);
+        }
     }
     handoff_published = v > 100L * HANDOFF_STATES ? v - 1 : v;
     __atomic_store_n(&handoff_done, 1, __ATOMIC_RELEASE);

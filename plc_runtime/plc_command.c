@@ -4,6 +4,7 @@
 
 #include "plc_runtime/plc_api.h"
 #include "plc_runtime/plc_command.h"
+#include "plc_runtime/plc_runtime.h"   /* plc_signal_stop */
 
 typedef struct PlcCommand { char name[16]; PlcCommandFn fn; const char *usage; } PlcCommand;
 
@@ -48,4 +49,5 @@ PlcCommandFn plc_command_find(const char *name)
 }
 
 int plc_command_count(void) { return ncommands; }
+int plc_command_stopping(void) { return plc_signal_stop != 0; }
 const char *plc_command_usage(int i) { return i >= 0 && i < ncommands ? commands[i].usage : NULL; }

@@ -19,5 +19,8 @@ const char *plc_command_usage(int i);
 /* Defined by the binary (like plc_app_register): registers its subcommands. 0, or non-zero
  * on a failed registration. */
 int plc_command_app_register(void);
+/* 1 once SIGINT, SIGTERM or SIGHUP came (plc installs the handlers before it calls a
+ * subcommand): a long subcommand polls it and ends at its next step, said. */
+int plc_command_stopping(void);
 
 #endif

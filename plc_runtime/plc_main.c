@@ -54,24 +54,25 @@ static void on_pipe(int sig)
 
 /* The signal contract from the first instruction, before any init: a SIGTERM or SIGPIPE
  * during the start of `plc run` or `plc demo` used to end plc with 143 or 141, no exit
- * function run. run and demo: SIGINT, SIGTERM, SIGHUP stop the run (plc_signal_stop) as its
- * limit would, SIGPIPE too for run (documented: `plc run | head -1` is 0 or 2); the demo,
- * the experiments and the listing commands take SIGPIPE as EPIPE on their output. The
- * console (a terminal's client) and the doctor keep the defaults. */
+ * function run. SIGINT, SIGTERM, SIGHUP set plc_signal_stop: run and demo stop as a limit
+ * would, an experiment ends at its next bus cycle saying so (status 1: no result); SIGPIPE
+ * too for run (documented: `plc run | head -1` is 0 or 2); the demo, the experiments and the
+ * listing commands take SIGPIPE as EPIPE on their output. The console (a terminal's client)
+ * and the doctor keep the defaults. */
 static void install_signals(const char *cmd)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sigemptyset(&sa.sa_mask);
-    int run = strcmp(cmd, "run") == 0, demo = strcmp(cmd, "demo") == 0;
+    int run = strcmp(cmd, "run") == 0;
     if (strcmp(cmd, "console") == 0 || strcmp(cmd, "doctor") == 0)
         return;
+    /* run and demo stop as at a limit, an experiment at its next bus cycle
+     * (plc_command_stopping); the listing commands finish, they take no time */
     sa.sa_handler = on_signal;
-    if (run || demo) {
-        sigaction(SIGINT, &sa, NULL);
-        sigaction(SIGTERM, &sa, NULL);
-        sigaction(SIGHUP, &sa, NULL); /* the terminal or the session went away */
-    }
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL); /* the terminal or the session went away */
     sa.sa_handler = run ? on_signal : on_pipe;
     sigaction(SIGPIPE, &sa, NULL); /* the output pipe closed: writes fail with EPIPE instead */
 }

@@ -8,7 +8,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cmocka.h>
@@ -94,11 +96,42 @@ static void test_refusals(void **state)
     expect_out("identify");
 }
 
+/* SIGTERM during an experiment: it ends at its next bus cycle saying so, status 1 (there is
+ * no result to print), not the default 143. `identify` runs ~3 s of twin time: the signal
+ * 0.3 s after the start comes in its runs. */
+static void test_sigterm_ends_it_saying_so(void **state)
+{
+    (void)state;
+    int fd[2];
+    assert_int_equal(pipe(fd), 0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        dup2(fd[1], STDERR_FILENO);
+        close(fd[0]);
+        execl(plc, plc, "experiment", "identify", (char *)NULL);
+        _exit(127);
+    }
+    close(fd[1]);
+    struct timespec wait = {0, 300000000L};
+    nanosleep(&wait, NULL);
+    kill(pid, SIGTERM);
+    int status;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    ssize_t n = read(fd[0], out, sizeof out - 1);
+    close(fd[0]);
+    out[n > 0 ? n : 0] = '\0';
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 1);
+    expect_out("interrupted by a signal");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_json),
         cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_sigterm_ends_it_saying_so),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "plc_runtime/plc_command.h"
 #include "twin/experiments/exper_rig.h"
 #include "robot/dynamics.h"
 
@@ -87,6 +88,11 @@ int rig_run(ExperRig *g, RigRefFn fn, void *ctx, double t_end, char *why, size_t
     for (int n = 0; n < total; n++) {
         RigRef r;
         double t = (n < n_cmd ? n : n_cmd - 1) * RIG_T;
+        if (plc_command_stopping()) {   /* SIGINT, SIGTERM, SIGHUP: no result to give */
+            snprintf(why, nwhy, "interrupted by a signal (SIGINT, SIGTERM or SIGHUP): no result");
+            rc = -1;
+            break;
+        }
         if (fn(ctx, t, &r) != 0) {
             snprintf(why, nwhy, "the reference failed at t = %g s", t);
             rc = -1;

@@ -732,7 +732,9 @@ static int checked_stdout(int status)
     int e = fflush(stdout) != 0 ? errno : 0;
     if (!ferror(stdout) || e == EPIPE || pipe_closed)
         return status;
-    fprintf(stderr, "plc: standard output: cannot write: %s\n", e ? strerror(e) : "a write error");
+    /* e is 0 when the write that failed was an earlier flush: its errno is gone */
+    fprintf(stderr, "plc: standard output: cannot write: %s\n",
+            e ? strerror(e) : "an earlier write failed, the output is incomplete");
     return status ? status : 1;
 }
 

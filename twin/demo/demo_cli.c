@@ -186,7 +186,8 @@ int plc_demo_main(int argc, char **argv)
     }
     if (r.error[0])
         fprintf(stderr, "plc: demo: %s\n", r.error);
-    fflush(stdout);
+    if (plot)
+        fflush(stdout);   /* the figures' messages after the figures' numbers */
     if (plot && draw(log_path, plot) != 0)
         return 1;
     return ok ? 0 : 2;

@@ -459,51 +459,73 @@ static uint64_t repeat_key(int program, int level, int status, const char *msg)
     return h;
 }
 
-/* The line about the copies of class c's last message not printed, if any. */
-static void repeat_flush(PlcRuntime *rt, int c, PlcRepeat *r, const char *what)
+/* The line about the copies of one of class c's messages not printed, if any. */
+static void repeat_flush(PlcRuntime *rt, int c, PlcRepeatKey *k, const char *what)
 {
-    if (!r->hidden)
+    if (!k->hidden)
         return;
     if (rt->log_file) {
-        plc_log_time(rt->log_file, r->last_ns);
-        fprintf(rt->log_file, " #%d the %s above %llu more time(s) since ", c + 1, what,
-                (unsigned long long)r->hidden);
-        print_ms(rt->log_file, r->said_ns);
-        fprintf(rt->log_file, ", not printed (%llu in a row so far)\n",
-                (unsigned long long)r->same);
+        plc_log_time(rt->log_file, k->last_ns);
+        fprintf(rt->log_file, " #%d the %s \"%s\" %llu more time(s) since ", c + 1, what, k->text,
+                (unsigned long long)k->hidden);
+        print_ms(rt->log_file, k->said_ns);
+        fprintf(rt->log_file, ", not printed (%llu so far)\n", (unsigned long long)k->seen);
     }
-    r->hidden = 0;
+    k->hidden = 0;
+}
+
+/* The slot of key: its own, else a free one or the one seen longest ago (said first). Slots
+ * not seen for a period are said and freed: the message comes anew, printed again. */
+static PlcRepeatKey *repeat_slot(PlcRuntime *rt, int c, PlcRepeat *r, uint64_t key,
+                                 const char *text, int64_t t_ns, const char *what)
+{
+    PlcRepeatKey *own = NULL, *oldest = &r->k[0];
+    for (int i = 0; i < PLC_REPEAT_KEYS; i++) {
+        PlcRepeatKey *k = &r->k[i];
+        if (k->seen && k->key != key && t_ns - k->last_ns > PLC_REPEAT_PERIOD_NS) {
+            repeat_flush(rt, c, k, what);
+            k->seen = 0;
+        }
+        if (k->seen && k->key == key)
+            own = k;
+        if (!k->seen ? oldest->seen != 0 : oldest->seen && k->last_ns < oldest->last_ns)
+            oldest = k;
+    }
+    if (own)
+        return own;
+    repeat_flush(rt, c, oldest, what);
+    memset(oldest, 0, sizeof *oldest);
+    oldest->key = key;
+    snprintf(oldest->text, sizeof oldest->text, "%s", text);
+    return oldest;
 }
 
 /* Whether to print a message of class c with this key at t_ns (see PlcRepeat). */
-static int repeat_print(PlcRuntime *rt, int c, PlcRepeat *r, uint64_t key, int64_t t_ns,
-                        const char *what)
+static int repeat_print(PlcRuntime *rt, int c, PlcRepeat *r, uint64_t key, const char *text,
+                        int64_t t_ns, const char *what)
 {
-    if (key != r->key || r->same == 0) {
-        repeat_flush(rt, c, r, what);
-        r->key = key;
-        r->same = 0;
-    }
-    r->same++;
-    r->last_ns = t_ns;
-    if (r->same <= PLC_REPEAT_SHOWN) {
-        r->said_ns = t_ns;
+    PlcRepeatKey *k = repeat_slot(rt, c, r, key, text, t_ns, what);
+    k->seen++;
+    k->last_ns = t_ns;
+    if (k->seen <= PLC_REPEAT_SHOWN) {
+        k->said_ns = t_ns;
         return 1;
     }
-    r->hidden++;
-    if (t_ns - r->said_ns >= PLC_REPEAT_PERIOD_NS) {
-        repeat_flush(rt, c, r, what);
-        r->said_ns = t_ns;
+    k->hidden++;
+    if (t_ns - k->said_ns >= PLC_REPEAT_PERIOD_NS) {
+        repeat_flush(rt, c, k, what);
+        k->said_ns = t_ns;
     }
     return 0;
 }
 
 void plc_runtime_flush_repeats(PlcRuntime *rt)
 {
-    for (int c = 0; c < PLC_CLASS_COUNT; c++) {
-        repeat_flush(rt, c, &rt->ctx[c].log_repeat, "message");
-        repeat_flush(rt, c, &rt->ctx[c].fail_repeat, "failure");
-    }
+    for (int c = 0; c < PLC_CLASS_COUNT; c++)
+        for (int i = 0; i < PLC_REPEAT_KEYS; i++) {
+            repeat_flush(rt, c, &rt->ctx[c].log_repeat.k[i], "message");
+            repeat_flush(rt, c, &rt->ctx[c].fail_repeat.k[i], "failure");
+        }
     if (rt->log_file)
         fflush(rt->log_file);
 }
@@ -528,7 +550,7 @@ static void drain_failures(PlcRuntime *rt)
                 continue;
             if (!repeat_print(rt, c, &rt->ctx[c].fail_repeat,
                               repeat_key(0, (int)f.severity, f.status, f.msg) ^
-                              repeat_key(1, 0, 0, f.program), f.t_ns, "failure"))
+                              repeat_key(1, 0, 0, f.program), f.msg, f.t_ns, "failure"))
                 continue;
             plc_log_time(rt->log_file, f.t_ns);
             fprintf(rt->log_file, " #%d %s FAILURE %s, status %d: %s; reaction: %s\n", f.task_class,
@@ -546,7 +568,8 @@ void plc_runtime_drain_logs(PlcRuntime *rt)
         while ((e = plc_log_ring_peek(r)) != NULL) {
             if (rt->log_file && (!rt->quiet || e->level <= PLC_LOG_WARN) &&
                 repeat_print(rt, c, &rt->ctx[c].log_repeat,
-                             repeat_key(e->program, e->level, 0, e->msg), e->t_ns, "message")) {
+                             repeat_key(e->program, e->level, 0, e->msg), e->msg, e->t_ns,
+                             "message")) {
                 plc_log_time(rt->log_file, e->t_ns);
                 fprintf(rt->log_file, " #%d %s %s: %s\n", c + 1, plc_runtime_program_name(rt, e->program),
                         LEVEL_NAME[e->level & 3], e->msg);

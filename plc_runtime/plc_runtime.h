@@ -47,18 +47,26 @@ typedef struct PlcProgInst {
     PlcLoadState load;          /* synthetic load programs only */
 } PlcProgInst;
 
-/* The printer's memory of one class's last message (non-cyclic side only): a message raised
- * every cycle is printed PLC_REPEAT_SHOWN times, then once a second of run time with the
- * count of the copies not printed, and the rest's count when another message comes or the
- * run ends (as cycle-time violations stop being logged after PLC_MAX_VIOLATION_RECORDS). */
+/* The printer's memory of one class's recent messages (non-cyclic side only): a message
+ * raised again and again (every cycle, or in turn with up to PLC_REPEAT_KEYS - 1 others) is
+ * printed PLC_REPEAT_SHOWN times, then once a second of run time a line with the count of
+ * its copies not printed, and the rest's count when it has not come for a second, when a
+ * newer message needs its place, or at the run's end (as cycle-time violations stop being
+ * logged after PLC_MAX_VIOLATION_RECORDS). */
 #define PLC_REPEAT_SHOWN 3
 #define PLC_REPEAT_PERIOD_NS 1000000000LL
-typedef struct PlcRepeat {
+#define PLC_REPEAT_KEYS 4
+#define PLC_REPEAT_TEXT 48            /* of a message, in its count's line */
+typedef struct PlcRepeatKey {
     uint64_t key;               /* hash of program, level or severity, status and text */
-    uint64_t same;              /* consecutive copies of it */
+    uint64_t seen;              /* copies since it came (0: the slot is free) */
     uint64_t hidden;            /* not printed since the last line about it */
     int64_t said_ns;            /* run time of the last line about it */
     int64_t last_ns;
+    char text[PLC_REPEAT_TEXT];
+} PlcRepeatKey;
+typedef struct PlcRepeat {
+    PlcRepeatKey k[PLC_REPEAT_KEYS];
 } PlcRepeat;
 
 struct PlcContext {

@@ -206,7 +206,7 @@ static void every_cycle(PlcContext *ctx, void *u)
     plc_log(ctx, PLC_LOG_WARN, "no home pose");
 }
 
-/* Count of lines of text holding needle; *sum: the sum of the numbers after "above ". */
+/* Count of lines of text holding needle; *sum: the sum of the numbers before " more time(s)". */
 static int lines_with(const char *text, const char *needle, unsigned long long *sum)
 {
     int n = 0;
@@ -218,9 +218,11 @@ static int lines_with(const char *text, const char *needle, unsigned long long *
         snprintf(line, sizeof line, "%.*s", (int)(len < sizeof line ? len : sizeof line - 1), l);
         if (strstr(line, needle)) {
             n++;
-            const char *a = strstr(line, " above ");
+            const char *a = strstr(line, " more time(s)");
+            while (a && a > line && a[-1] >= '0' && a[-1] <= '9')
+                a--;
             if (a)
-                *sum += strtoull(a + 7, NULL, 10);
+                *sum += strtoull(a, NULL, 10);
         }
         l = nl ? nl + 1 : NULL;
     }
@@ -255,17 +257,59 @@ static void test_message_every_cycle_is_rate_limited(void **state)
     plc_runtime_destroy(rt);
     unsigned long long hidden;
     int printed = lines_with(text, "FAILURE error, status 1: Main1: the parameter set", &hidden);
-    int summaries = lines_with(text, "the failure above", &hidden);
+    int summaries = lines_with(text, "the failure \"Main1: the parameter set", &hidden);
     if (printed != PLC_REPEAT_SHOWN || summaries < 2 || summaries > 3 ||
         hidden + PLC_REPEAT_SHOWN != 5000)
         fail_msg("failure lines %d, summaries %d, hidden %llu:\n%.3000s", printed, summaries,
                  hidden, text);
     printed = lines_with(text, "WARN: no home pose", &hidden);
-    summaries = lines_with(text, "the message above", &hidden);
+    summaries = lines_with(text, "the message \"no home pose\"", &hidden);
     if (printed != PLC_REPEAT_SHOWN || summaries < 2 || summaries > 3 ||
         hidden + PLC_REPEAT_SHOWN != 5000)
         fail_msg("log lines %d, summaries %d, hidden %llu:\n%.3000s", printed, summaries, hidden,
                  text);
+}
+
+/* Two messages in turn, each every other cycle (the defect a one-message memory let pass):
+ * each printed 3 times, then counted, 2,500 copies each over 2 s, none lost without a word. */
+static void in_turn(PlcContext *ctx, void *u)
+{
+    (void)u;
+    plc_log(ctx, PLC_LOG_WARN, plc_cycle_count(ctx) % 2 ? "axis 1 lag" : "axis 2 lag");
+}
+
+static void test_messages_in_turn_are_rate_limited(void **state)
+{
+    (void)state;
+    char err[PLC_ERR_MAX + 128];
+    static char text[1 << 16];
+    plc_registry_clear();
+    PlcProgram m = {"Main1", NULL, in_turn, NULL, NULL};
+    assert_int_equal(plc_register_program(&m), PLC_OK);
+    PlcRuntime *rt = plc_test_create(&cfg, "[system]\ncost_model = fixed\ncost = 50 us\n"
+                                          "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
+                                          "programs = Main1\n", 1, 0);
+    FILE *log = tmpfile();
+    rt->log_file = log;
+    if (plc_runtime_init(rt, err, sizeof err) != 0)
+        fail_msg("init: %s", err);
+    run(rt, 5000);
+    rt->log_file = log;
+    plc_runtime_exit(rt);
+    plc_test_read_log(log, text, sizeof text);
+    rt->log_file = NULL;
+    plc_runtime_destroy(rt);
+    const char *msg[2] = {"WARN: axis 1 lag", "WARN: axis 2 lag"};
+    const char *sum[2] = {"the message \"axis 1 lag\"", "the message \"axis 2 lag\""};
+    for (int k = 0; k < 2; k++) {
+        unsigned long long hidden;
+        int printed = lines_with(text, msg[k], &hidden);
+        int summaries = lines_with(text, sum[k], &hidden);
+        if (printed != PLC_REPEAT_SHOWN || summaries < 2 || summaries > 3 ||
+            hidden + PLC_REPEAT_SHOWN != 2500)
+            fail_msg("%s: lines %d, summaries %d, hidden %llu:\n%.3000s", msg[k], printed,
+                     summaries, hidden, text);
+    }
 }
 
 int main(void)
@@ -277,6 +321,7 @@ int main(void)
         cmocka_unit_test(test_burst_keeps_the_newest),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_message_every_cycle_is_rate_limited),
+        cmocka_unit_test(test_messages_in_turn_are_rate_limited),
         cmocka_unit_test(test_fatal_in_real_time_enters_service_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -49,6 +49,16 @@ const char *plc_service_option(const char *const *options, const char *key)
 
 /* --- the services of one run ------------------------------------------------------------ */
 
+/* Where a section is: "FILE:LINE", or for one the command line added (line 0, plc run
+ * --service) "FILE (--service NAME)". */
+static void where(const PlcRuntime *rt, const PlcServiceCfg *sc, char *buf, size_t len)
+{
+    if (sc->line > 0)
+        snprintf(buf, len, "%s:%d", rt->cfg.source, sc->line);
+    else
+        snprintf(buf, len, "%s (--service %s)", rt->cfg.source, sc->name);
+}
+
 int plc_services_resolve(PlcRuntime *rt, char *err, size_t errlen)
 {
     for (int i = 0; i < rt->cfg.nservices; i++) {
@@ -60,8 +70,10 @@ int plc_services_resolve(PlcRuntime *rt, char *err, size_t errlen)
             for (int k = 0; k < nregistry && used < sizeof known; k++)
                 used += (size_t)snprintf(known + used, sizeof known - used, "%s%s",
                                          k ? ", " : "", registry[k].name);
-            snprintf(err, errlen, "%s:%d: unknown service '%s' in [service %s] (registered: %s)",
-                     rt->cfg.source, sc->line, sc->name, sc->name, nregistry ? known : "none");
+            char at[300];
+            where(rt, sc, at, sizeof at);
+            snprintf(err, errlen, "%s: unknown service '%s' in [service %s] (registered: %s)",
+                     at, sc->name, sc->name, nregistry ? known : "none");
             return -1;
         }
         PlcServiceInst *in = &rt->svc[i];
@@ -80,8 +92,10 @@ int plc_services_resolve(PlcRuntime *rt, char *err, size_t errlen)
 static int refused(PlcRuntime *rt, const PlcServiceInst *in, const char *step, const char *why,
                    char *err, size_t errlen)
 {
-    snprintf(err, errlen, "%s:%d: service '%s' refused to %s: %s", rt->cfg.source,
-             in->cfg->line, in->svc.name, step, why[0] ? why : "no reason given");
+    char at[300];
+    where(rt, in->cfg, at, sizeof at);
+    snprintf(err, errlen, "%s: service '%s' refused to %s: %s", at, in->svc.name, step,
+             why[0] ? why : "no reason given");
     return -1;
 }
 

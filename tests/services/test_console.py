@@ -4,6 +4,7 @@ from another process through its command console: the Start motors page's order,
 the same answers from a real-time PLC."""
 import math
 import os
+import re
 import subprocess
 
 import pytest
@@ -233,3 +234,19 @@ def test_stdin_is_a_client_when_asked(tmp_path):
                         "--duration", "1"], cwd=REPO, env=env, capture_output=True, text=True,
                        timeout=60)
     assert r.returncode == 1 and "stdin = 'maybe': yes or no" in r.stderr, r.stderr
+
+
+def test_service_option_errors_name_their_origin(tmp_path):
+    env = dict(os.environ, PLC_CONSOLE_SOCKET=str(tmp_path / "s.sock"))
+    r = subprocess.run([str(PLC), "run", "--emulate", "x20cp1486", "--duration", "0.1",
+                        "--service", "nope:a=1"], cwd=REPO, env=env, capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 1
+    assert "tasks.cfg (--service nope): unknown service 'nope'" in r.stderr, r.stderr
+    r = subprocess.run([str(PLC), "run", "--emulate", "x20cp1486", "--duration", "0.1",
+                        "--service", "console:bogus=1"], cwd=REPO, env=env,
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    # the table's own [service console] section, its keys set from the command line
+    assert re.search(r"tasks\.cfg:\d+: service 'console' refused to declare: unknown option "
+                     r"'bogus=1'", r.stderr), r.stderr

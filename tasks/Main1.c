@@ -510,11 +510,6 @@ static const char *axis_power(Main1 *m, int32_t axis)
     return NULL;
 }
 
-static int starts_motion(int32_t code)
-{
-    return code == CMD_MOVE || code == CMD_HOME || code == CMD_JOG_LINE || code == CMD_JOG_CIRCLE;
-}
-
 /* NULL: accepted and answered now; the parameter set may answer later. */
 static const char *command(Main1 *m, const MainCommand *c, int *later)
 {
@@ -574,7 +569,7 @@ static const char *command(Main1 *m, const MainCommand *c, int *later)
             return refuse(m, REASON_RESET_FIRST, "an axis reports an error: reset first");
     if (c->code != CMD_STOP && c->code != CMD_JOG_SPEED && drives_ff_state(m) != 1)
         return refuse(m, REASON_FEED_FORWARD, "feed-forward: the drives' Fig. 6.4 parameters are not in force (FF_SOURCE)");
-    if (starts_motion(c->code) && !(m->core.stop_decel > 0.0))
+    if (command_starts_motion(c->code) && !(m->core.stop_decel > 0.0))
         return refuse(m, REASON_SAFE_STOP, stop_decel_refusal(m));
     const char *why = main_core_command(&m->core, c);
     return why ? refuse(m, m->core.reason, why) : NULL;

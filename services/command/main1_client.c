@@ -2,7 +2,8 @@
 #include "services/command/main1_client.h"
 
 #include <string.h>
-#include <time.h>
+
+#include "plc_runtime/plc_clock.h"
 
 int main1_client_declare(Main1Client *c, PlcRuntime *rt)
 {
@@ -62,23 +63,16 @@ int main1_client_poll(Main1Client *c, int64_t now_ns, int64_t timeout_ns, MainRe
     return MAIN1_WAITING;
 }
 
-static int64_t mono_ns(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000000LL + ts.tv_nsec;
-}
-
 int main1_client_send(Main1Client *c, const MainCommand *cmd, int64_t timeout_ns,
                       MainReply *reply)
 {
-    int64_t t0 = mono_ns();
+    int64_t t0 = plc_mono_ns();
     uint64_t seen = plc_client_handovers(c->rt);
     int rc = main1_client_post(c, cmd, 0);
     if (rc != PLC_OK)
         return rc;
     for (;;) {
-        int64_t now = mono_ns() - t0;
+        int64_t now = plc_mono_ns() - t0;
         rc = main1_client_poll(c, now, timeout_ns, reply);
         if (rc != MAIN1_WAITING)
             return rc;

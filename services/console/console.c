@@ -99,11 +99,6 @@ static Conn *conn_of(uint32_t client)
     return NULL;
 }
 
-static int starts_motion(int32_t code)
-{
-    return code == CMD_MOVE || code == CMD_HOME || code == CMD_JOG_LINE || code == CMD_JOG_CIRCLE;
-}
-
 /* The command queue's answer to one of our clients (its lock held: only buffer it). */
 static void on_answer(const CommandAnswer *a, void *user)
 {
@@ -213,26 +208,37 @@ static int wait_line(Conn *c, const char *p)
     return 1;
 }
 
-/* A running wait: done, timed out, or on. */
-static void wait_step(Conn *c)
+/* Main1.status, read once per poll for the connections that watch or wait (*have: 0 not
+ * yet read, 1 read, -1 unreadable). NULL when unreadable. */
+static const MainStatus *poll_status(MainStatus *st, int *have)
 {
-    MainStatus st;
-    if (!c->wait_cond ||
-        plc_client_read(console.rt, console.pv_status, &main_status_type, &st) != PLC_OK)
+    if (*have == 0) {
+        *have = console.pv_status >= 0 &&
+                plc_client_read(console.rt, console.pv_status, &main_status_type, st) == PLC_OK
+                ? 1 : -1;
+        st->message[sizeof st->message - 1] = '\0';
+    }
+    return *have > 0 ? st : NULL;
+}
+
+/* A running wait: done, timed out, or on. */
+static void wait_step(Conn *c, MainStatus *buf, int *have)
+{
+    const MainStatus *st;
+    if (!c->wait_cond || (st = poll_status(buf, have)) == NULL)
         return;
     int answered = c->watching == 0 && command_queue_unanswered(console.queue, c->client) == 0;
     int met = answered && (c->wait_cond == WAIT_ANSWERED ||
-                           (c->wait_cond == WAIT_MOTORS_ON && st.motors_on) ||
-                           (c->wait_cond == WAIT_AT_HOME && st.at_home) ||
-                           (c->wait_cond == WAIT_IDLE && st.state == STATE_WAIT));
+                           (c->wait_cond == WAIT_MOTORS_ON && st->motors_on) ||
+                           (c->wait_cond == WAIT_AT_HOME && st->at_home) ||
+                           (c->wait_cond == WAIT_IDLE && st->state == STATE_WAIT));
     double s = (double)(now_ns - c->wait_from_ns) / 1e9;
     if (met) {
         say(c, "wait %s ok after %.3f s\n", WAIT_NAMES[c->wait_cond], s);
     } else if (now_ns - c->wait_from_ns > c->wait_for_ns) {
-        st.message[sizeof st.message - 1] = '\0';
         say(c, "wait %s timed out after %.3f s: state=%s error=%d code=%s message=%s\n",
-            WAIT_NAMES[c->wait_cond], s, main_state_name(st.state), st.error,
-            main_reason_name(st.message_code), st.message);
+            WAIT_NAMES[c->wait_cond], s, main_state_name(st->state), st->error,
+            main_reason_name(st->message_code), st->message);
     } else {
         return;
     }
@@ -284,24 +290,22 @@ static void take_line(Conn *c, char *line)
             c->client, request, main_reason_name(rc), COMMAND_QUEUE_MAX);
         return;
     }
-    if (starts_motion(cmd.code)) {
+    if (command_starts_motion(cmd.code)) {
         c->watching = 1;
         c->watch_request = request;
     }
 }
 
 /* An accepted motion's workspace check, once Main1 has left STATE_CHECK_WORKSPACE. */
-static void watch(Conn *c)
+static void watch(Conn *c, MainStatus *buf, int *have)
 {
-    MainStatus s;
-    if (c->watching != 2 ||
-        plc_client_read(console.rt, console.pv_status, &main_status_type, &s) != PLC_OK ||
-        s.state == STATE_CHECK_WORKSPACE)
+    const MainStatus *s;
+    if (c->watching != 2 || (s = poll_status(buf, have)) == NULL ||
+        s->state == STATE_CHECK_WORKSPACE)
         return;
-    s.message[sizeof s.message - 1] = '\0';
-    if (s.refused)
+    if (s->refused)
         say(c, "workspace client=%u request=%u refused %s: %s\n", c->client, c->watch_request,
-            main_reason_name(s.message_code), s.message);
+            main_reason_name(s->message_code), s->message);
     else
         say(c, "workspace client=%u request=%u ok\n", c->client, c->watch_request);
     c->watching = 0;
@@ -496,12 +500,14 @@ static void console_poll(PlcRuntime *rt, int64_t t_ns, void *user)
         if (console.conn[i].fd >= 0)
             read_lines(&console.conn[i]);
     command_queue_poll(console.queue, t_ns);
+    MainStatus st;
+    int have = 0;
     for (int i = 0; i < CONSOLE_CONNECTIONS_MAX; i++) {
         Conn *c = &console.conn[i];
         if (c->fd < 0)
             continue;
-        watch(c);
-        wait_step(c);
+        watch(c, &st, &have);
+        wait_step(c, &st, &have);
         if (c->quitting && !c->closing && !c->wait_cond && c->nin == 0 && c->watching == 0 &&
             command_queue_unanswered(console.queue, c->client) == 0) {
             say(c, "bye\n");

@@ -42,6 +42,11 @@ const CommandSpec *command_spec(int32_t code)
     return NULL;
 }
 
+int command_starts_motion(int32_t code)
+{
+    return code == CMD_MOVE || code == CMD_HOME || code == CMD_JOG_LINE || code == CMD_JOG_CIRCLE;
+}
+
 /* The spec whose words start line (longest first: "jog line" before "jog"); *rest after. */
 static const CommandSpec *match(const char *line, const char **rest)
 {

@@ -26,6 +26,9 @@ extern const int command_table_count;
 
 /* The spec of code, or NULL. */
 const CommandSpec *command_spec(int32_t code);
+/* 1 for the commands that start a motion (MOVE, HOME, JOG_LINE, JOG_CIRCLE): Main1 checks
+ * their safe stop, STATE_CHECK_WORKSPACE or REF_CHANGE follows their acceptance. */
+int command_starts_motion(int32_t code);
 /* A text command ("move -0.1 -0.75 0.3 80") into *out (counter, client, request 0): 0, or
  * -1 with why naming what was wrong (unknown words, a missing or non-finite number, an
  * unknown feed-forward source). Only the form and finiteness are checked here; ranges and

@@ -233,13 +233,13 @@ static int lines_with(const char *text, const char *needle, unsigned long long *
  * times, then one line a second with the count of the copies not printed, and the rest's
  * count at the end: 3 + 2 lines of each (5,000 lines used to come out). The counts add up:
  * 3 printed + the hidden = 5,000 copies, none lost without a word. */
-static void test_message_every_cycle_is_rate_limited(void **state)
+/* "Main1" with this cyclic function alone in class #1 (0.4 ms), failures logged, run 5,000
+ * cycles (2 s): what the runtime printed, into text. */
+static void log_of_2_s(PlcCyclicFn cyclic, char *text, size_t len)
 {
-    (void)state;
     char err[PLC_ERR_MAX + 128];
-    static char text[1 << 16];
     plc_registry_clear();
-    PlcProgram m = {"Main1", NULL, every_cycle, NULL, NULL};
+    PlcProgram m = {"Main1", NULL, cyclic, NULL, NULL};
     assert_int_equal(plc_register_program(&m), PLC_OK);
     PlcRuntime *rt = plc_test_create(&cfg, "[system]\ncost_model = fixed\ncost = 50 us\n"
                                           "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
@@ -252,9 +252,16 @@ static void test_message_every_cycle_is_rate_limited(void **state)
     run(rt, 5000);
     rt->log_file = log;
     plc_runtime_exit(rt);
-    plc_test_read_log(log, text, sizeof text);
+    plc_test_read_log(log, text, len);
     rt->log_file = NULL;
     plc_runtime_destroy(rt);
+}
+
+static void test_message_every_cycle_is_rate_limited(void **state)
+{
+    (void)state;
+    static char text[1 << 16];
+    log_of_2_s(every_cycle, text, sizeof text);
     unsigned long long hidden;
     int printed = lines_with(text, "FAILURE error, status 1: Main1: the parameter set", &hidden);
     int summaries = lines_with(text, "the failure \"Main1: the parameter set", &hidden);
@@ -281,24 +288,8 @@ static void in_turn(PlcContext *ctx, void *u)
 static void test_messages_in_turn_are_rate_limited(void **state)
 {
     (void)state;
-    char err[PLC_ERR_MAX + 128];
     static char text[1 << 16];
-    plc_registry_clear();
-    PlcProgram m = {"Main1", NULL, in_turn, NULL, NULL};
-    assert_int_equal(plc_register_program(&m), PLC_OK);
-    PlcRuntime *rt = plc_test_create(&cfg, "[system]\ncost_model = fixed\ncost = 50 us\n"
-                                          "[class 1]\ncycle = 0.4 ms\ntolerance = 0.4 ms\n"
-                                          "programs = Main1\n", 1, 0);
-    FILE *log = tmpfile();
-    rt->log_file = log;
-    if (plc_runtime_init(rt, err, sizeof err) != 0)
-        fail_msg("init: %s", err);
-    run(rt, 5000);
-    rt->log_file = log;
-    plc_runtime_exit(rt);
-    plc_test_read_log(log, text, sizeof text);
-    rt->log_file = NULL;
-    plc_runtime_destroy(rt);
+    log_of_2_s(in_turn, text, sizeof text);
     const char *msg[2] = {"WARN: axis 1 lag", "WARN: axis 2 lag"};
     const char *sum[2] = {"the message \"axis 1 lag\"", "the message \"axis 2 lag\""};
     for (int k = 0; k < 2; k++) {

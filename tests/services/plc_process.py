@@ -13,6 +13,15 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 PLC = REPO / os.environ.get("BUILD", "build") / "bin" / "plc"
 
 
+def shipped_table_text(extra=""):
+    """tasks/tasks.cfg as text that reads the same from any folder (its cost table named by
+    its full path), with extra appended: a copy a test changes without touching the tree."""
+    table = (REPO / "tasks" / "tasks.cfg").read_text()
+    assert "cost_table = costs.cfg" in table
+    return table.replace("cost_table = costs.cfg",
+                         f"cost_table = {REPO / 'tasks' / 'costs.cfg'}") + extra
+
+
 class Plc:
     """plc run [args] with the console on sock; stopped (SIGTERM) by close()."""
 

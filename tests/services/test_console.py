@@ -9,7 +9,7 @@ import subprocess
 
 import pytest
 
-from plc_process import PLC, REPO, Client, Plc, parse_answer
+from plc_process import PLC, REPO, Client, Plc, parse_answer, shipped_table_text
 
 # thesis 9.6 / MODEL.md: home (0, -0.6545, 0) -> (-0.1, -0.75, 0.3) at 80 m/s^2
 TARGET = (-0.1, -0.75, 0.3)
@@ -159,10 +159,8 @@ def test_force_from_the_console(tmp_path):
         c.close()
     finally:
         shipped.close()
-    table = (REPO / "tasks" / "tasks.cfg").read_text().replace(
-        "cost_table = costs.cfg", f"cost_table = {REPO / 'tasks' / 'costs.cfg'}")
     cfg = tmp_path / "force.cfg"
-    cfg.write_text(table + "\n[force]\nallow = Main1.status.*\n")
+    cfg.write_text(shipped_table_text("\n[force]\nallow = Main1.status.*\n"))
     plc = Plc(tmp_path / "b.sock", "--config", str(cfg), "--emulate", "x20cp1486", "--pace", "2")
     try:
         c = Client(plc.sock)
@@ -216,8 +214,7 @@ def test_plc_console_without_a_plc(tmp_path):
 
 
 def test_stdin_is_a_client_when_asked(tmp_path):
-    table = (REPO / "tasks" / "tasks.cfg").read_text().replace(
-        "cost_table = costs.cfg", f"cost_table = {REPO / 'tasks' / 'costs.cfg'}")
+    table = shipped_table_text()
     assert "[service console]\n" in table
     cfg = tmp_path / "stdin.cfg"
     cfg.write_text(table.replace("[service console]\n", "[service console]\nstdin = yes\n"))

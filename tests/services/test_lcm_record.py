@@ -270,11 +270,9 @@ def test_force_and_a_refusal_are_events(tmp_path):
     """Operated through the console of a paced run: a force and its release, and a PARAM_SET
     that Main1 refuses (no parameter request waits) each leave their event in the log."""
     sys.path.insert(0, str(REPO / "tests" / "services"))
-    from plc_process import Client, Plc
-    table = (REPO / "tasks" / "tasks.cfg").read_text().replace(
-        "cost_table = costs.cfg", f"cost_table = {REPO / 'tasks' / 'costs.cfg'}")
+    from plc_process import Client, Plc, shipped_table_text
     cfg = tmp_path / "force.cfg"
-    cfg.write_text(table + "\n[force]\nallow = Main1.status.*\n")
+    cfg.write_text(shipped_table_text("\n[force]\nallow = Main1.status.*\n"))
     log = tmp_path / "ops.lcmlog"
     plc = Plc(tmp_path / "c.sock", "--config", str(cfg), "--emulate", "x20cp1486", "--pace",
               "2", "--record", str(log))
